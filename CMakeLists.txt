@@ -1,0 +1,31 @@
+cmake_minimum_required(VERSION 3.25)
+project(headclone VERSION 0.1.0 LANGUAGES CXX C)
+
+# Release by default: the pipeline is numeric and the tests build real heads.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+add_compile_options(-Wall -Wextra)
+
+option(HEADCLONE_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+# Every dependency comes from a Debian package. A missing one stops the configure step with the
+# package to install (tools/setup.sh installs them all).
+include(cmake/Dependencies.cmake)
+
+set(HEADCLONE_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+set(HEADCLONE_GENERIC_MODELS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/generic_models)
+
+add_subdirectory(src)
+add_subdirectory(tools)
+
+if(HEADCLONE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+add_subdirectory(bench)

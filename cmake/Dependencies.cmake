@@ -1,0 +1,35 @@
+# Finds headclone's dependencies. Each failure names the Debian package that provides it.
+
+macro(headclone_require pkg debian)
+  find_package(${pkg} ${ARGN} QUIET)
+  if(NOT ${pkg}_FOUND)
+    message(FATAL_ERROR
+      "headclone: ${pkg} was not found. Install the Debian package '${debian}' "
+      "(tools/setup.sh installs every package the project needs).")
+  endif()
+endmacro()
+
+set(OpenGL_GL_PREFERENCE GLVND)
+
+headclone_require(Eigen3 libeigen3-dev NO_MODULE)
+# Debian's OpenImageIO CMake config references command-line tools from another package
+# (openimageio-tools), so it is found through pkg-config instead.
+find_package(PkgConfig QUIET)
+if(NOT PkgConfig_FOUND)
+  message(FATAL_ERROR "headclone: pkg-config was not found. Install the Debian package 'pkg-config'.")
+endif()
+pkg_check_modules(OIIO QUIET IMPORTED_TARGET OpenImageIO)
+if(NOT OIIO_FOUND)
+  message(FATAL_ERROR "headclone: OpenImageIO was not found. Install the Debian package "
+                      "'libopenimageio-dev' (tools/setup.sh installs every package the project needs).")
+endif()
+headclone_require(Coin libcoin-dev CONFIG)
+headclone_require(TinyGLTF libtinygltf-dev)
+headclone_require(nlohmann_json nlohmann-json3-dev)
+headclone_require(CLI11 libcli11-dev)
+headclone_require(spdlog libspdlog-dev)
+headclone_require(fmt libfmt-dev)
+headclone_require(OpenGL "libgl-dev and libegl-dev" COMPONENTS OpenGL EGL)
+if(HEADCLONE_BUILD_TESTS)
+  headclone_require(GTest libgtest-dev)
+endif()

@@ -1,0 +1,47 @@
+#pragma once
+// Shared plumbing of the headclone subcommands: exit codes, global flags, JSON summaries.
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/status.h"
+
+namespace headclone::cli {
+
+/// Exit codes, documented in docs/cli.md.
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitInternal = 1,     ///< a bug: an unexpected exception
+  kExitUsage = 2,        ///< bad arguments or options
+  kExitInput = 3,        ///< an input file is missing, unreadable or malformed
+  kExitProcessing = 4,   ///< the input was read but a stage failed on it
+  kExitOutput = 5,       ///< an output could not be written
+};
+
+int ExitCodeFor(const Status& status);
+
+struct GlobalFlags {
+  bool json = false;     ///< machine-readable summary on stdout
+  bool quiet = false;    ///< only errors on stderr
+  bool verbose = false;  ///< debug logging on stderr
+};
+
+/// What a subcommand leaves for main() to run after parsing.
+struct Context {
+  GlobalFlags flags;
+  std::function<int()> run;  ///< set by the chosen subcommand's callback
+};
+
+/// Reports a failed status on stderr (and as {"ok": false, ...} on stdout with --json) and returns
+/// its exit code.
+int Fail(const Context& ctx, const Status& status);
+/// Prints the summary on stdout when --json is given.
+void PrintJson(const Context& ctx, nlohmann::json summary);
+
+void RegisterInfo(CLI::App& app, Context& ctx);
+void RegisterConvert(CLI::App& app, Context& ctx);
+void RegisterRender(CLI::App& app, Context& ctx);
+
+}  // namespace headclone::cli

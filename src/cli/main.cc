@@ -1,0 +1,82 @@
+// headclone: two photos or a range scan in, an animatable textured 3D head out.
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+
+#include "cli/command.h"
+
+#ifndef HEADCLONE_VERSION
+#define HEADCLONE_VERSION "unknown"
+#endif
+
+namespace headclone::cli {
+
+int ExitCodeFor(const Status& status) {
+  switch (status.code()) {
+    case StatusCode::kOk: return kExitOk;
+    case StatusCode::kInvalidArgument: return kExitUsage;
+    case StatusCode::kInputError: return kExitInput;
+    case StatusCode::kProcessingError: return kExitProcessing;
+    case StatusCode::kOutputError: return kExitOutput;
+  }
+  return kExitInternal;
+}
+
+int Fail(const Context& ctx, const Status& status) {
+  spdlog::error("{}", status.message());
+  const int code = ExitCodeFor(status);
+  if (ctx.flags.json) {
+    std::cout << nlohmann::json{{"ok", false}, {"error", status.message()}, {"exit_code", code}}.dump(2)
+              << "\n";
+  }
+  return code;
+}
+
+void PrintJson(const Context& ctx, nlohmann::json summary) {
+  if (!ctx.flags.json) return;
+  summary["ok"] = true;
+  std::cout << summary.dump(2) << "\n";
+}
+
+}  // namespace headclone::cli
+
+int main(int argc, char** argv) {
+  using namespace headclone::cli;
+  auto logger = spdlog::stderr_color_mt("headclone");
+  spdlog::set_default_logger(logger);
+  spdlog::set_pattern("%^[%l]%$ %v");
+
+  CLI::App app{"headclone: clone a person's head from two photos or a range scan into an animatable "
+               "textured 3D head (Lee & Magnenat-Thalmann, Fast head modeling for animation, 2000)."};
+  app.set_version_flag("--version", std::string("headclone ") + HEADCLONE_VERSION);
+  app.require_subcommand(1);
+  app.footer("Exit codes: 0 ok, 1 internal error, 2 bad arguments, 3 unreadable or malformed input,\n"
+             "4 processing failure, 5 output not written. See docs/cli.md.");
+  Context ctx;
+  app.add_flag("--json", ctx.flags.json, "Print a machine-readable summary on stdout");
+  app.add_flag("-q,--quiet", ctx.flags.quiet, "Only report errors on stderr");
+  app.add_flag("-v,--verbose", ctx.flags.verbose, "Debug logging on stderr");
+  RegisterInfo(app, ctx);
+  RegisterConvert(app, ctx);
+  RegisterRender(app, ctx);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);  // --help, --version
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitUsage;
+  }
+  spdlog::set_level(ctx.flags.quiet ? spdlog::level::err
+                    : ctx.flags.verbose ? spdlog::level::debug
+                                        : spdlog::level::info);
+  if (!ctx.run) return kExitUsage;
+  try {
+    return ctx.run();
+  } catch (const std::exception& e) {
+    spdlog::critical("internal error: {}", e.what());
+    return kExitInternal;
+  }
+}

@@ -1,0 +1,15 @@
+# core: mesh, image and feature-point data plus all file I/O. Third-party readers stay private:
+# OpenImageIO only in image_io.cc, Coin3D only in vrml_io.cc, tinygltf only in gltf_io.cc.
+add_library(headclone_core
+  atomic_file.cc
+  image_io.cc
+  mesh.cc
+  mesh_io.cc
+  obj_io.cc
+  gltf_io.cc
+  vrml_io.cc
+)
+target_include_directories(headclone_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(headclone_core
+  PUBLIC Eigen3::Eigen
+  PRIVATE PkgConfig::OIIO Coin::Coin TinyGLTF::TinyGLTF spdlog::spdlog fmt::fmt)

@@ -1,0 +1,599 @@
+// glTF 2.0 binary (.glb) through tinygltf: the only file that includes it. Writes one mesh with a
+// primitive per part, embedded textures, named morph targets (mesh.extras.targetNames) and
+// animation clips of their weights; reads the same back (plus scans from elsewhere).
+#include <tiny_gltf.h>
+
+#include <Eigen/Geometry>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "core/atomic_file.h"
+#include "core/mesh_io.h"
+
+namespace headclone {
+namespace fs = std::filesystem;
+
+namespace {
+
+// ----------------------------------------------------------------------------------- writing
+
+class BinBuilder {
+ public:
+  explicit BinBuilder(tinygltf::Model* model) : model_(model) {}
+
+  int AddView(const void* data, size_t bytes, int target) {
+    while (bin_.size() % 4) bin_.push_back(0);
+    tinygltf::BufferView view;
+    view.buffer = 0;
+    view.byteOffset = bin_.size();
+    view.byteLength = bytes;
+    if (target) view.target = target;
+    const auto* p = static_cast<const unsigned char*>(data);
+    bin_.insert(bin_.end(), p, p + bytes);
+    model_->bufferViews.push_back(view);
+    return static_cast<int>(model_->bufferViews.size()) - 1;
+  }
+
+  // Adds a float accessor of `type` (VEC3, VEC2, SCALAR) with min/max filled in.
+  int AddFloats(const std::vector<float>& values, int type, int comps, int target, bool minmax) {
+    tinygltf::Accessor acc;
+    acc.bufferView = AddView(values.data(), values.size() * sizeof(float), target);
+    acc.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+    acc.type = type;
+    acc.count = values.size() / comps;
+    if (minmax && acc.count > 0) {
+      acc.minValues.assign(comps, 1e300);
+      acc.maxValues.assign(comps, -1e300);
+      for (size_t i = 0; i < acc.count; ++i) {
+        for (int c = 0; c < comps; ++c) {
+          acc.minValues[c] = std::min<double>(acc.minValues[c], values[i * comps + c]);
+          acc.maxValues[c] = std::max<double>(acc.maxValues[c], values[i * comps + c]);
+        }
+      }
+    }
+    model_->accessors.push_back(acc);
+    return static_cast<int>(model_->accessors.size()) - 1;
+  }
+
+  int AddIndices(const std::vector<uint32_t>& idx) {
+    tinygltf::Accessor acc;
+    acc.bufferView = AddView(idx.data(), idx.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+    acc.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+    acc.type = TINYGLTF_TYPE_SCALAR;
+    acc.count = idx.size();
+    model_->accessors.push_back(acc);
+    return static_cast<int>(model_->accessors.size()) - 1;
+  }
+
+  void Finish() {
+    while (bin_.size() % 4) bin_.push_back(0);
+    tinygltf::Buffer buffer;
+    buffer.data = std::move(bin_);
+    model_->buffers.push_back(std::move(buffer));
+  }
+
+ private:
+  tinygltf::Model* model_;
+  std::vector<unsigned char> bin_;
+};
+
+}  // namespace
+
+Status WriteGlb(const std::string& path, const Mesh& mesh, const MeshWriteOptions& options) {
+  Status s = ValidateMesh(mesh, path);
+  if (!s.ok()) return Status::InvalidArgument(s.message());
+  if (mesh.F.rows() == 0) return Status::InvalidArgument(path + ": a .glb needs triangles");
+
+  // glTF has one index per corner: split vertices that carry several texture coordinates.
+  const bool uv = mesh.has_uvs();
+  std::vector<int> gv_vertex, gv_uv;
+  Eigen::MatrixXi GF(mesh.F.rows(), 3);
+  if (uv) {
+    std::vector<std::map<int, int>> seen(mesh.V.rows());
+    for (int f = 0; f < mesh.F.rows(); ++f) {
+      for (int k = 0; k < 3; ++k) {
+        const int v = mesh.F(f, k), t = mesh.FUV(f, k);
+        auto [it, inserted] = seen[v].emplace(t, static_cast<int>(gv_vertex.size()));
+        if (inserted) {
+          gv_vertex.push_back(v);
+          gv_uv.push_back(t);
+        }
+        GF(f, k) = it->second;
+      }
+    }
+    // Vertices no face uses are kept too (the reader then returns the same vertex count).
+    for (int v = 0; v < mesh.V.rows(); ++v) {
+      if (seen[v].empty()) {
+        gv_vertex.push_back(v);
+        gv_uv.push_back(-1);
+      }
+    }
+  } else {
+    gv_vertex.resize(mesh.V.rows());
+    for (int v = 0; v < mesh.V.rows(); ++v) gv_vertex[v] = v;
+    GF = mesh.F;
+  }
+  const size_t ng = gv_vertex.size();
+  const Eigen::MatrixXd N =
+      mesh.N.rows() == mesh.V.rows() ? mesh.N : ComputeVertexNormals(mesh.V, mesh.F);
+
+  tinygltf::Model model;
+  model.asset.version = "2.0";
+  model.asset.generator = options.generator;
+  BinBuilder bin(&model);
+
+  std::vector<float> pos(ng * 3), nrm(ng * 3), tex, col;
+  for (size_t i = 0; i < ng; ++i) {
+    for (int c = 0; c < 3; ++c) {
+      pos[i * 3 + c] = static_cast<float>(mesh.V(gv_vertex[i], c));
+      nrm[i * 3 + c] = static_cast<float>(N(gv_vertex[i], c));
+    }
+  }
+  const int pos_acc = bin.AddFloats(pos, TINYGLTF_TYPE_VEC3, 3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+  const int nrm_acc = bin.AddFloats(nrm, TINYGLTF_TYPE_VEC3, 3, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+  int tex_acc = -1, col_acc = -1;
+  if (uv) {
+    tex.resize(ng * 2);
+    for (size_t i = 0; i < ng; ++i) {
+      const int t = gv_uv[i];
+      tex[i * 2] = t < 0 ? 0.f : static_cast<float>(mesh.UV(t, 0));
+      tex[i * 2 + 1] = t < 0 ? 0.f : static_cast<float>(1.0 - mesh.UV(t, 1));  // glTF: v down
+    }
+    tex_acc = bin.AddFloats(tex, TINYGLTF_TYPE_VEC2, 2, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+  }
+  if (mesh.C.rows() == mesh.V.rows() && mesh.C.rows() > 0) {
+    col.resize(ng * 3);
+    for (size_t i = 0; i < ng; ++i)
+      for (int c = 0; c < 3; ++c) col[i * 3 + c] = mesh.C(gv_vertex[i], c);
+    col_acc = bin.AddFloats(col, TINYGLTF_TYPE_VEC3, 3, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+  }
+  std::vector<int> target_acc;
+  for (const auto& t : mesh.morph_targets) {
+    std::vector<float> d(ng * 3);
+    for (size_t i = 0; i < ng; ++i)
+      for (int c = 0; c < 3; ++c) d[i * 3 + c] = static_cast<float>(t.dV(gv_vertex[i], c));
+    target_acc.push_back(bin.AddFloats(d, TINYGLTF_TYPE_VEC3, 3, TINYGLTF_TARGET_ARRAY_BUFFER, true));
+  }
+
+  // Materials and embedded textures.
+  std::vector<int> gltf_material(mesh.materials.size(), -1);
+  for (size_t i = 0; i < mesh.materials.size(); ++i) {
+    const Material& m = mesh.materials[i];
+    tinygltf::Material gm;
+    gm.name = m.name;
+    gm.doubleSided = true;
+    gm.pbrMetallicRoughness.baseColorFactor = {m.base_color.x(), m.base_color.y(),
+                                               m.base_color.z(), 1.0};
+    gm.pbrMetallicRoughness.metallicFactor = 0.0;
+    gm.pbrMetallicRoughness.roughnessFactor = 0.8;
+    if (!m.texture.empty()) {
+      std::vector<uint8_t> bytes;
+      ImageWriteOptions wo;
+      wo.jpeg_quality = options.jpeg_quality;
+      s = EncodeImage(m.texture, options.texture_format, &bytes, wo);
+      if (!s.ok()) return Status::OutputError(path + ": " + s.message());
+      tinygltf::Image image;
+      image.name = m.name;
+      image.mimeType = options.texture_format == "jpeg" ? "image/jpeg" : "image/png";
+      image.bufferView = bin.AddView(bytes.data(), bytes.size(), 0);
+      model.images.push_back(image);
+      if (model.samplers.empty()) {
+        tinygltf::Sampler sampler;
+        sampler.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
+        sampler.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR;
+        sampler.wrapS = sampler.wrapT = TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
+        model.samplers.push_back(sampler);
+      }
+      tinygltf::Texture texture;
+      texture.source = static_cast<int>(model.images.size()) - 1;
+      texture.sampler = 0;
+      model.textures.push_back(texture);
+      gm.pbrMetallicRoughness.baseColorTexture.index = static_cast<int>(model.textures.size()) - 1;
+    }
+    model.materials.push_back(gm);
+    gltf_material[i] = static_cast<int>(model.materials.size()) - 1;
+  }
+
+  tinygltf::Mesh gmesh;
+  gmesh.name = "head";
+  for (size_t p = 0; p < mesh.parts.size(); ++p) {
+    std::vector<uint32_t> idx;
+    for (int f = 0; f < mesh.F.rows(); ++f) {
+      if (mesh.face_part[f] != static_cast<int>(p)) continue;
+      for (int k = 0; k < 3; ++k) idx.push_back(static_cast<uint32_t>(GF(f, k)));
+    }
+    if (idx.empty()) continue;
+    tinygltf::Primitive prim;
+    prim.mode = TINYGLTF_MODE_TRIANGLES;
+    prim.indices = bin.AddIndices(idx);
+    prim.attributes["POSITION"] = pos_acc;
+    prim.attributes["NORMAL"] = nrm_acc;
+    if (tex_acc >= 0) prim.attributes["TEXCOORD_0"] = tex_acc;
+    if (col_acc >= 0) prim.attributes["COLOR_0"] = col_acc;
+    if (mesh.parts[p].material >= 0) prim.material = gltf_material[mesh.parts[p].material];
+    for (int a : target_acc) prim.targets.push_back({{"POSITION", a}});
+    prim.extras = tinygltf::Value(tinygltf::Value::Object{{"part", tinygltf::Value(mesh.parts[p].name)}});
+    gmesh.primitives.push_back(prim);
+  }
+  if (!mesh.morph_targets.empty()) {
+    tinygltf::Value::Array names;
+    for (const auto& t : mesh.morph_targets) names.emplace_back(t.name);
+    gmesh.extras = tinygltf::Value(tinygltf::Value::Object{{"targetNames", tinygltf::Value(names)}});
+    gmesh.weights.assign(mesh.morph_targets.size(), 0.0);
+  }
+  model.meshes.push_back(gmesh);
+  tinygltf::Node node;
+  node.mesh = 0;
+  node.name = "head";
+  model.nodes.push_back(node);
+  tinygltf::Scene scene;
+  scene.nodes = {0};
+  model.scenes.push_back(scene);
+  model.defaultScene = 0;
+
+  for (const auto& a : mesh.animations) {
+    std::vector<float> times(a.times.size()), weights(a.weights.size());
+    for (int k = 0; k < a.times.size(); ++k) times[k] = static_cast<float>(a.times[k]);
+    for (int k = 0; k < a.weights.rows(); ++k)
+      for (int t = 0; t < a.weights.cols(); ++t)
+        weights[k * a.weights.cols() + t] = static_cast<float>(a.weights(k, t));
+    tinygltf::Animation ga;
+    ga.name = a.name;
+    tinygltf::AnimationSampler sampler;
+    sampler.input = bin.AddFloats(times, TINYGLTF_TYPE_SCALAR, 1, 0, true);
+    sampler.output = bin.AddFloats(weights, TINYGLTF_TYPE_SCALAR, 1, 0, false);
+    sampler.interpolation = "LINEAR";
+    ga.samplers.push_back(sampler);
+    tinygltf::AnimationChannel channel;
+    channel.sampler = 0;
+    channel.target_node = 0;
+    channel.target_path = "weights";
+    ga.channels.push_back(channel);
+    model.animations.push_back(ga);
+  }
+  bin.Finish();
+
+  std::ostringstream stream;
+  tinygltf::TinyGLTF writer;
+  if (!writer.WriteGltfSceneToStream(&model, stream, false, true)) {
+    return Status::OutputError(path + ": glTF serialization failed");
+  }
+  return WriteTextFileAtomically(path, stream.str());
+}
+
+// ----------------------------------------------------------------------------------- reading
+
+namespace {
+
+// Keeps encoded image bytes; headclone decodes them itself (through OpenImageIO).
+bool KeepImageBytes(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
+                    const unsigned char* bytes, int size, void*) {
+  image->image.assign(bytes, bytes + size);
+  image->as_is = true;
+  return true;
+}
+
+struct AccessorReader {
+  const tinygltf::Model& model;
+  std::string path;
+
+  // Reads accessor `index` as floats (normalized integers scaled to [0,1]); `comps` per element.
+  std::vector<float> Floats(int index, int comps) const {
+    const auto& acc = Get(index);
+    const int ncomp = tinygltf::GetNumComponentsInType(acc.type);
+    if (ncomp != comps) Fail("accessor " + std::to_string(index) + " has the wrong element type");
+    const unsigned char* base = Data(acc, index);
+    const int csize = tinygltf::GetComponentSizeInBytes(acc.componentType);
+    const size_t stride = Stride(acc, index);
+    std::vector<float> out(acc.count * comps);
+    for (size_t i = 0; i < acc.count; ++i) {
+      for (int c = 0; c < comps; ++c) {
+        const unsigned char* p = base + i * stride + c * csize;
+        float v = 0;
+        switch (acc.componentType) {
+          case TINYGLTF_COMPONENT_TYPE_FLOAT: std::memcpy(&v, p, 4); break;
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: v = *p / 255.f; break;
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+            uint16_t u;
+            std::memcpy(&u, p, 2);
+            v = u / 65535.f;
+            break;
+          }
+          default: Fail("accessor " + std::to_string(index) + " has an unsupported component type");
+        }
+        if (!std::isfinite(v)) Fail("accessor " + std::to_string(index) + " contains NaN or infinite values");
+        out[i * comps + c] = v;
+      }
+    }
+    return out;
+  }
+
+  std::vector<uint32_t> Indices(int index) const {
+    const auto& acc = Get(index);
+    if (acc.type != TINYGLTF_TYPE_SCALAR) Fail("index accessor is not scalar");
+    const unsigned char* base = Data(acc, index);
+    const size_t stride = Stride(acc, index);
+    std::vector<uint32_t> out(acc.count);
+    for (size_t i = 0; i < acc.count; ++i) {
+      const unsigned char* p = base + i * stride;
+      switch (acc.componentType) {
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: out[i] = *p; break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t u; std::memcpy(&u, p, 2); out[i] = u; break; }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: std::memcpy(&out[i], p, 4); break;
+        default: Fail("index accessor has an unsupported component type");
+      }
+    }
+    return out;
+  }
+
+  const tinygltf::Accessor& Get(int index) const {
+    if (index < 0 || index >= static_cast<int>(model.accessors.size())) {
+      Fail("accessor " + std::to_string(index) + " does not exist");
+    }
+    const auto& acc = model.accessors[index];
+    if (acc.sparse.isSparse) Fail("sparse accessors are not supported");
+    return acc;
+  }
+  size_t Stride(const tinygltf::Accessor& acc, int index) const {
+    const int s = acc.ByteStride(model.bufferViews[acc.bufferView]);
+    if (s <= 0) Fail("accessor " + std::to_string(index) + " has an invalid stride");
+    return static_cast<size_t>(s);
+  }
+  const unsigned char* Data(const tinygltf::Accessor& acc, int index) const {
+    if (acc.bufferView < 0 || acc.bufferView >= static_cast<int>(model.bufferViews.size())) {
+      Fail("accessor " + std::to_string(index) + " has no buffer view");
+    }
+    const auto& view = model.bufferViews[acc.bufferView];
+    if (view.buffer < 0 || view.buffer >= static_cast<int>(model.buffers.size())) {
+      Fail("buffer view " + std::to_string(acc.bufferView) + " has no buffer");
+    }
+    const auto& buffer = model.buffers[view.buffer];
+    const size_t elem = tinygltf::GetComponentSizeInBytes(acc.componentType) *
+                        tinygltf::GetNumComponentsInType(acc.type);
+    const size_t stride = Stride(acc, index);
+    const size_t need = acc.count == 0 ? 0 : (acc.count - 1) * stride + elem;
+    if (view.byteOffset + view.byteLength > buffer.data.size() ||
+        acc.byteOffset + need > view.byteLength) {
+      Fail("accessor " + std::to_string(index) + " reaches past the end of its buffer (truncated file?)");
+    }
+    return buffer.data.data() + view.byteOffset + acc.byteOffset;
+  }
+  [[noreturn]] void Fail(const std::string& message) const {
+    throw StatusError{Status::InputError(path + ": " + message)};
+  }
+};
+
+Eigen::Matrix4d NodeMatrix(const tinygltf::Node& n) {
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  if (n.matrix.size() == 16) {
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r) m(r, c) = n.matrix[c * 4 + r];
+    return m;
+  }
+  Eigen::Affine3d a = Eigen::Affine3d::Identity();
+  if (n.translation.size() == 3) a.translate(Eigen::Vector3d(n.translation[0], n.translation[1], n.translation[2]));
+  if (n.rotation.size() == 4) {
+    a.rotate(Eigen::Quaterniond(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]).normalized());
+  }
+  if (n.scale.size() == 3) a.scale(Eigen::Vector3d(n.scale[0], n.scale[1], n.scale[2]));
+  return a.matrix();
+}
+
+}  // namespace
+
+Status ReadGlb(const std::string& path, Mesh* out, const MeshReadOptions& options) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return Status::InputError(path + ": no such file");
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(KeepImageBytes, nullptr);
+  tinygltf::Model model;
+  std::string err, warn;
+  if (!loader.LoadBinaryFromFile(&model, &err, &warn, path)) {
+    return Status::InputError(path + ": not a valid glTF binary: " + (err.empty() ? warn : err));
+  }
+  Mesh mesh;
+  try {
+    AccessorReader reader{model, path};
+    std::map<int, int> material_of;
+    auto material_for = [&](int gm) -> int {
+      if (gm < 0 || gm >= static_cast<int>(model.materials.size())) return -1;
+      auto it = material_of.find(gm);
+      if (it != material_of.end()) return it->second;
+      const auto& src = model.materials[gm];
+      Material m;
+      m.name = src.name.empty() ? "material" + std::to_string(gm) : src.name;
+      const auto& f = src.pbrMetallicRoughness.baseColorFactor;
+      if (f.size() >= 3) m.base_color = Eigen::Vector3f(f[0], f[1], f[2]);
+      const int ti = src.pbrMetallicRoughness.baseColorTexture.index;
+      if (ti >= 0 && ti < static_cast<int>(model.textures.size())) {
+        const int ii = model.textures[ti].source;
+        if (ii < 0 || ii >= static_cast<int>(model.images.size())) reader.Fail("texture without image");
+        const auto& img = model.images[ii];
+        m.texture_name = img.uri.empty() ? m.name + (img.mimeType == "image/jpeg" ? ".jpg" : ".png")
+                                         : fs::path(img.uri).filename().string();
+        if (options.load_textures) {
+          std::vector<uint8_t> bytes(img.image.begin(), img.image.end());
+          Status s = DecodeImage(bytes, path + " (image " + std::to_string(ii) + ")", &m.texture,
+                                 options.image);
+          if (!s.ok()) throw StatusError{s};
+        }
+      }
+      mesh.materials.push_back(std::move(m));
+      return material_of[gm] = static_cast<int>(mesh.materials.size()) - 1;
+    };
+
+    std::vector<Eigen::RowVector3d> V;
+    std::vector<Eigen::RowVector2d> UV;
+    std::vector<Eigen::RowVector3f> C;
+    std::vector<Eigen::RowVector3i> F;
+    std::vector<int> face_part;
+    bool any_uv = false, all_color = true;
+    std::map<std::pair<int, int>, int> block;  // (position accessor, node) -> vertex offset
+    int targets_mesh = -1, targets_offset = 0, targets_count = 0, targets_pos_acc = -1;
+
+    std::function<void(int, const Eigen::Matrix4d&)> visit = [&](int ni, const Eigen::Matrix4d& parent) {
+      if (ni < 0 || ni >= static_cast<int>(model.nodes.size())) reader.Fail("node index out of range");
+      const auto& node = model.nodes[ni];
+      const Eigen::Matrix4d M = parent * NodeMatrix(node);
+      if (node.mesh >= 0) {
+        if (node.mesh >= static_cast<int>(model.meshes.size())) reader.Fail("mesh index out of range");
+        const auto& gm = model.meshes[node.mesh];
+        for (size_t pi = 0; pi < gm.primitives.size(); ++pi) {
+          const auto& prim = gm.primitives[pi];
+          if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) continue;
+          auto pos_it = prim.attributes.find("POSITION");
+          if (pos_it == prim.attributes.end()) reader.Fail("primitive without POSITION");
+          const int nv = static_cast<int>(reader.Get(pos_it->second).count);
+          auto key = std::make_pair(pos_it->second, ni);
+          int base;
+          if (auto it = block.find(key); it != block.end()) {
+            base = it->second;
+          } else {
+            base = static_cast<int>(V.size());
+            block[key] = base;
+            const auto p = reader.Floats(pos_it->second, 3);
+            for (int i = 0; i < nv; ++i) {
+              const Eigen::Vector4d q = M * Eigen::Vector4d(p[i * 3], p[i * 3 + 1], p[i * 3 + 2], 1);
+              V.emplace_back(q.x(), q.y(), q.z());
+            }
+            if (auto t = prim.attributes.find("TEXCOORD_0"); t != prim.attributes.end()) {
+              const auto uv = reader.Floats(t->second, 2);
+              if (uv.size() != static_cast<size_t>(nv) * 2) reader.Fail("TEXCOORD_0 count differs from POSITION");
+              UV.resize(base);
+              for (int i = 0; i < nv; ++i) UV.emplace_back(uv[i * 2], 1.0 - uv[i * 2 + 1]);
+              any_uv = true;
+            }
+            UV.resize(V.size(), Eigen::RowVector2d(0, 0));
+            if (auto c = prim.attributes.find("COLOR_0"); c != prim.attributes.end()) {
+              const auto& acc = reader.Get(c->second);
+              const int comps = tinygltf::GetNumComponentsInType(acc.type);
+              const auto col = reader.Floats(c->second, comps);
+              C.resize(base);
+              for (int i = 0; i < nv; ++i) C.emplace_back(col[i * comps], col[i * comps + 1], col[i * comps + 2]);
+            } else {
+              all_color = false;
+            }
+            if (!prim.targets.empty() && targets_mesh < 0) {
+              targets_mesh = node.mesh;
+              targets_offset = base;
+              targets_count = nv;
+              targets_pos_acc = pos_it->second;
+            }
+          }
+          std::vector<uint32_t> idx;
+          if (prim.indices >= 0) {
+            idx = reader.Indices(prim.indices);
+          } else {
+            idx.resize(nv);
+            for (int i = 0; i < nv; ++i) idx[i] = i;
+          }
+          if (idx.size() % 3) reader.Fail("triangle index count is not a multiple of 3");
+          const int part = static_cast<int>(mesh.parts.size());
+          std::string pname = gm.name.empty() ? "mesh" + std::to_string(node.mesh) : gm.name;
+          if (prim.extras.IsObject() && prim.extras.Has("part") && prim.extras.Get("part").IsString()) {
+            pname = prim.extras.Get("part").Get<std::string>();
+          } else if (gm.primitives.size() > 1) {
+            pname += "_" + std::to_string(pi);
+          }
+          mesh.parts.push_back({pname, material_for(prim.material)});
+          for (size_t k = 0; k < idx.size(); k += 3) {
+            for (int j = 0; j < 3; ++j) {
+              if (idx[k + j] >= static_cast<uint32_t>(nv)) {
+                reader.Fail("triangle index " + std::to_string(idx[k + j]) + " out of range for " +
+                            std::to_string(nv) + " vertices");
+              }
+            }
+            F.emplace_back(base + idx[k], base + idx[k + 1], base + idx[k + 2]);
+            face_part.push_back(part);
+          }
+        }
+      }
+      for (int child : node.children) visit(child, M);
+    };
+    const int scene = model.defaultScene >= 0 ? model.defaultScene : 0;
+    if (model.scenes.empty()) {
+      for (size_t i = 0; i < model.nodes.size(); ++i) visit(static_cast<int>(i), Eigen::Matrix4d::Identity());
+    } else {
+      if (scene >= static_cast<int>(model.scenes.size())) reader.Fail("default scene does not exist");
+      for (int ni : model.scenes[scene].nodes) visit(ni, Eigen::Matrix4d::Identity());
+    }
+    if (V.empty()) reader.Fail("contains no triangle mesh");
+
+    mesh.V.resize(V.size(), 3);
+    for (size_t i = 0; i < V.size(); ++i) mesh.V.row(i) = V[i];
+    mesh.F.resize(F.size(), 3);
+    for (size_t i = 0; i < F.size(); ++i) mesh.F.row(i) = F[i];
+    mesh.face_part = Eigen::Map<Eigen::VectorXi>(face_part.data(), face_part.size());
+    if (any_uv) {
+      mesh.UV.resize(UV.size(), 2);
+      for (size_t i = 0; i < UV.size(); ++i) mesh.UV.row(i) = UV[i];
+      mesh.FUV = mesh.F;
+    }
+    if (all_color && C.size() == V.size()) {
+      mesh.C.resize(C.size(), 3);
+      for (size_t i = 0; i < C.size(); ++i) mesh.C.row(i) = C[i];
+    }
+
+    // Morph targets and their weight animations (for the one mesh that has targets).
+    if (targets_mesh >= 0) {
+      const auto& gm = model.meshes[targets_mesh];
+      const auto& prim0 = *std::find_if(gm.primitives.begin(), gm.primitives.end(), [&](const auto& p) {
+        auto it = p.attributes.find("POSITION");
+        return it != p.attributes.end() && it->second == targets_pos_acc && !p.targets.empty();
+      });
+      std::vector<std::string> names;
+      if (gm.extras.IsObject() && gm.extras.Has("targetNames") && gm.extras.Get("targetNames").IsArray()) {
+        const auto& arr = gm.extras.Get("targetNames");
+        for (size_t i = 0; i < arr.ArrayLen(); ++i)
+          names.push_back(arr.Get(static_cast<int>(i)).IsString() ? arr.Get(static_cast<int>(i)).Get<std::string>() : "");
+      }
+      for (size_t t = 0; t < prim0.targets.size(); ++t) {
+        MorphTarget target;
+        target.name = t < names.size() && !names[t].empty() ? names[t] : "target" + std::to_string(t);
+        target.dV = Eigen::MatrixXd::Zero(mesh.V.rows(), 3);
+        auto it = prim0.targets[t].find("POSITION");
+        if (it != prim0.targets[t].end()) {
+          const auto d = reader.Floats(it->second, 3);
+          if (d.size() != static_cast<size_t>(targets_count) * 3) reader.Fail("morph target size differs from POSITION");
+          for (int i = 0; i < targets_count; ++i)
+            for (int c = 0; c < 3; ++c) target.dV(targets_offset + i, c) = d[i * 3 + c];
+        }
+        mesh.morph_targets.push_back(std::move(target));
+      }
+      for (const auto& ga : model.animations) {
+        for (const auto& ch : ga.channels) {
+          if (ch.target_path != "weights") continue;
+          if (ch.sampler < 0 || ch.sampler >= static_cast<int>(ga.samplers.size())) reader.Fail("animation channel without sampler");
+          const auto& smp = ga.samplers[ch.sampler];
+          const auto times = reader.Floats(smp.input, 1);
+          const auto w = reader.Floats(smp.output, 1);
+          const size_t nt = mesh.morph_targets.size();
+          if (w.size() != times.size() * nt) reader.Fail("animation '" + ga.name + "' output size does not match its targets");
+          MorphAnimation anim;
+          anim.name = ga.name;
+          anim.times.resize(times.size());
+          anim.weights.resize(times.size(), nt);
+          for (size_t k = 0; k < times.size(); ++k) {
+            anim.times[k] = times[k];
+            for (size_t t = 0; t < nt; ++t) anim.weights(k, t) = w[k * nt + t];
+          }
+          mesh.animations.push_back(std::move(anim));
+          break;
+        }
+      }
+    }
+  } catch (const StatusError& e) {
+    return e.status;
+  }
+  if (options.merge_parts && mesh.parts.size() > 1) MergeParts(&mesh);
+  EnsureParts(&mesh);
+  Status s = ValidateMesh(mesh, path);
+  if (!s.ok()) return s;
+  *out = std::move(mesh);
+  return Status::Ok();
+}
+
+}  // namespace headclone

@@ -1,0 +1,213 @@
+// Image reading and writing through OpenImageIO: the only file of the project that includes it.
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "core/atomic_file.h"
+#include "core/image.h"
+
+namespace headclone {
+namespace {
+namespace oiio = OIIO;
+
+bool IsCmyk(const oiio::ImageSpec& spec) {
+  if (spec.nchannels != 4) return false;
+  std::string names;
+  for (const auto& n : spec.channelnames) names += n;
+  if (names == "CMYK") return true;
+  const std::string cs = spec.get_string_attribute("tiff:ColorSpace");
+  const std::string js = spec.get_string_attribute("jpeg:ColorSpace");
+  return cs == "CMYK" || js == "CMYK" || spec.get_int_attribute("tiff:PhotometricInterpretation") == 5;
+}
+
+// Converts what OpenImageIO decoded (any channel count, any type) into our float layout.
+Status FromImageBuf(const oiio::ImageBuf& buf_in, const std::string& what,
+                    const ImageReadOptions& options, Image* image) {
+  oiio::ImageBuf buf = buf_in;
+  if (options.apply_orientation && buf.orientation() != 1) {
+    buf = oiio::ImageBufAlgo::reorient(buf);
+    if (buf.has_error()) return Status::InputError(what + ": cannot apply EXIF orientation");
+  }
+  const oiio::ImageSpec& spec = buf.spec();
+  const int w = spec.width, h = spec.height, nc = spec.nchannels;
+  std::vector<float> raw(static_cast<size_t>(w) * h * nc);
+  if (!buf.get_pixels(oiio::ROI(spec.x, spec.x + w, spec.y, spec.y + h, 0, 1, 0, nc),
+                      oiio::TypeDesc::FLOAT, raw.data())) {
+    return Status::InputError(what + ": cannot decode pixels: " + buf.geterror());
+  }
+  const bool cmyk = IsCmyk(spec);
+  const bool has_alpha = !cmyk && (nc == 2 || nc >= 4);
+  const int out_c = (options.keep_alpha && has_alpha) ? 4 : 3;
+  *image = Image(w, h, out_c);
+  for (size_t i = 0, n = static_cast<size_t>(w) * h; i < n; ++i) {
+    const float* p = &raw[i * nc];
+    float* q = &image->pixels[i * out_c];
+    if (cmyk) {
+      // Adobe-style CMYK JPEGs store inverted values; OpenImageIO hands back plain 0..1 ink.
+      const float k = p[3];
+      q[0] = (1.f - p[0]) * (1.f - k);
+      q[1] = (1.f - p[1]) * (1.f - k);
+      q[2] = (1.f - p[2]) * (1.f - k);
+    } else if (nc <= 2) {
+      q[0] = q[1] = q[2] = p[0];
+    } else {
+      q[0] = p[0];
+      q[1] = p[1];
+      q[2] = p[2];
+    }
+    if (out_c == 4) q[3] = p[nc == 2 ? 1 : 3];
+    for (int c = 0; c < out_c; ++c) {
+      if (!std::isfinite(q[c])) q[c] = 0.f;
+      q[c] = std::clamp(q[c], 0.f, 1.f);
+    }
+  }
+  return Status::Ok();
+}
+
+Status CheckSpec(const oiio::ImageSpec& spec, const std::string& what,
+                 const ImageReadOptions& options) {
+  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) {
+    return Status::InputError(what + ": image has no pixels");
+  }
+  const int64_t pixels = static_cast<int64_t>(spec.width) * spec.height;
+  if (pixels > options.max_pixels) {
+    return Status::InputError(what + ": image is " + std::to_string(spec.width) + "x" +
+                              std::to_string(spec.height) + ", more than the limit of " +
+                              std::to_string(options.max_pixels) + " pixels");
+  }
+  return Status::Ok();
+}
+
+Status ReadFromInput(oiio::ImageInput* in, const std::string& what, const ImageReadOptions& options,
+                     Image* image) {
+  const oiio::ImageSpec spec = in->spec();
+  Status s = CheckSpec(spec, what, options);
+  if (!s.ok()) return s;
+  oiio::ImageBuf buf(spec);
+  if (!in->read_image(0, 0, 0, spec.nchannels, spec.format, buf.localpixels())) {
+    return Status::InputError(what + ": cannot decode image: " + in->geterror());
+  }
+  return FromImageBuf(buf, what, options, image);
+}
+
+oiio::ImageBuf ToImageBuf(const Image& image, int bits) {
+  oiio::ImageSpec spec(image.width, image.height, image.channels,
+                       bits == 16 ? oiio::TypeDesc::UINT16 : oiio::TypeDesc::UINT8);
+  if (image.channels == 4) spec.alpha_channel = 3;
+  oiio::ImageBuf buf(spec);
+  buf.set_pixels(oiio::ROI(0, image.width, 0, image.height, 0, 1, 0, image.channels),
+                 oiio::TypeDesc::FLOAT, image.pixels.data());
+  return buf;
+}
+
+Status CheckWritable(const Image& image, const std::string& what, const ImageWriteOptions& o) {
+  if (image.empty() || (image.channels != 1 && image.channels != 3 && image.channels != 4) ||
+      image.pixels.size() != static_cast<size_t>(image.width) * image.height * image.channels) {
+    return Status::InvalidArgument(what + ": image to write is empty or malformed");
+  }
+  if (o.bits != 8 && o.bits != 16) return Status::InvalidArgument(what + ": bits must be 8 or 16");
+  if (o.jpeg_quality < 1 || o.jpeg_quality > 100) {
+    return Status::InvalidArgument(what + ": JPEG quality must be in 1..100");
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+float Image::Sample(double x, double y, int c) const {
+  const double fx = std::clamp(x - 0.5, 0.0, static_cast<double>(width - 1));
+  const double fy = std::clamp(y - 0.5, 0.0, static_cast<double>(height - 1));
+  const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
+  const int x1 = std::min(x0 + 1, width - 1), y1 = std::min(y0 + 1, height - 1);
+  const float ax = static_cast<float>(fx - x0), ay = static_cast<float>(fy - y0);
+  const float top = at(x0, y0, c) * (1 - ax) + at(x1, y0, c) * ax;
+  const float bot = at(x0, y1, c) * (1 - ax) + at(x1, y1, c) * ax;
+  return top * (1 - ay) + bot * ay;
+}
+
+Image ToRgb(const Image& image) {
+  if (image.channels == 3) return image;
+  Image out(image.width, image.height, 3);
+  for (size_t i = 0, n = static_cast<size_t>(image.width) * image.height; i < n; ++i) {
+    for (int c = 0; c < 3; ++c) {
+      out.pixels[i * 3 + c] = image.pixels[i * image.channels + (image.channels == 1 ? 0 : c)];
+    }
+  }
+  return out;
+}
+
+Status ReadImage(const std::string& path, Image* image, const ImageReadOptions& options) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    return Status::InputError(path + ": no such file");
+  }
+  auto in = oiio::ImageInput::open(path);
+  if (!in) {
+    return Status::InputError(path + ": not a readable image (" + oiio::geterror() + ")");
+  }
+  return ReadFromInput(in.get(), path, options, image);
+}
+
+Status WriteImage(const std::string& path, const Image& image, const ImageWriteOptions& options) {
+  Status s = CheckWritable(image, path, options);
+  if (!s.ok()) return s;
+  const std::string ext = LowerExtension(path);
+  if (ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".tif" && ext != ".tiff") {
+    return Status::InvalidArgument(path + ": unsupported image extension '" + ext +
+                                   "' (use .png, .jpg or .tif)");
+  }
+  const bool jpeg = ext == ".jpg" || ext == ".jpeg";
+  Image src = image;
+  if (jpeg && image.channels == 4) src = ToRgb(image);  // JPEG has no alpha
+  oiio::ImageBuf buf = ToImageBuf(src, jpeg ? 8 : options.bits);
+  if (jpeg) buf.specmod().attribute("Compression", "jpeg:" + std::to_string(options.jpeg_quality));
+  return WriteFileAtomically(path, [&](const std::string& tmp) {
+    if (!buf.write(tmp)) return Status::OutputError(path + ": cannot write image: " + buf.geterror());
+    return Status::Ok();
+  });
+}
+
+Status EncodeImage(const Image& image, const std::string& format, std::vector<uint8_t>* bytes,
+                   const ImageWriteOptions& options) {
+  Status s = CheckWritable(image, "embedded " + format, options);
+  if (!s.ok()) return s;
+  const bool jpeg = format == "jpeg";
+  if (!jpeg && format != "png") return Status::InvalidArgument("cannot encode image as " + format);
+  Image src = jpeg ? ToRgb(image) : image;
+  oiio::ImageBuf buf = ToImageBuf(src, 8);
+  oiio::Filesystem::IOVecOutput vec(*bytes);
+  bytes->clear();
+  auto out = oiio::ImageOutput::create(jpeg ? "a.jpg" : "a.png");
+  if (!out) return Status::ProcessingError("no " + format + " encoder: " + oiio::geterror());
+  oiio::ImageSpec spec = buf.spec();
+  if (jpeg) spec.attribute("Compression", "jpeg:" + std::to_string(options.jpeg_quality));
+  void* ioproxy = &vec;
+  spec.attribute("oiio:ioproxy", oiio::TypeDesc::PTR, &ioproxy);
+  if (!out->open("a", spec) ||
+      !out->write_image(oiio::TypeDesc::UINT8, buf.localpixels()) || !out->close()) {
+    return Status::ProcessingError("cannot encode " + format + ": " + out->geterror());
+  }
+  return Status::Ok();
+}
+
+Status DecodeImage(const std::vector<uint8_t>& bytes, const std::string& what, Image* image,
+                   const ImageReadOptions& options) {
+  if (bytes.empty()) return Status::InputError(what + ": empty image data");
+  oiio::Filesystem::IOMemReader mem(bytes.data(), bytes.size());
+  void* ioproxy = &mem;
+  oiio::ImageSpec config;
+  config.attribute("oiio:ioproxy", oiio::TypeDesc::PTR, &ioproxy);
+  const bool png = bytes.size() > 4 && bytes[0] == 0x89 && bytes[1] == 'P';
+  const bool jpg = bytes.size() > 2 && bytes[0] == 0xFF && bytes[1] == 0xD8;
+  if (!png && !jpg) return Status::InputError(what + ": embedded image is neither PNG nor JPEG");
+  auto in = oiio::ImageInput::open(png ? "a.png" : "a.jpg", &config);
+  if (!in) return Status::InputError(what + ": cannot decode embedded image: " + oiio::geterror());
+  return ReadFromInput(in.get(), what, options, image);
+}
+
+}  // namespace headclone

@@ -1,0 +1,97 @@
+#include "core/mesh_io.h"
+
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+
+#include "core/atomic_file.h"
+#include "core/texture_files.h"
+
+namespace headclone {
+namespace fs = std::filesystem;
+
+Status ReadMesh(const std::string& path, Mesh* mesh, const MeshReadOptions& options) {
+  const std::string ext = LowerExtension(path);
+  Status s;
+  if (ext == ".wrl" || ext == ".iv" || ext == ".vrml") {
+    s = ReadInventorOrVrml(path, mesh, options);
+  } else if (ext == ".obj") {
+    s = ReadObj(path, mesh, options);
+  } else if (ext == ".glb") {
+    s = ReadGlb(path, mesh, options);
+  } else {
+    return Status::InputError(path + ": unsupported mesh format '" + ext +
+                              "' (readable: .wrl, .iv, .obj, .glb)");
+  }
+  return s;
+}
+
+Status WriteMesh(const std::string& path, const Mesh& mesh, const MeshWriteOptions& options) {
+  if (options.texture_format != "png" && options.texture_format != "jpeg") {
+    return Status::InvalidArgument("texture format must be png or jpeg, not '" +
+                                   options.texture_format + "'");
+  }
+  const std::string ext = LowerExtension(path);
+  if (ext == ".wrl") return WriteVrml(path, mesh, options);
+  if (ext == ".iv") return WriteInventor(path, mesh, options);
+  if (ext == ".obj") return WriteObj(path, mesh, options);
+  if (ext == ".glb") return WriteGlb(path, mesh, options);
+  return Status::InvalidArgument(path + ": unsupported output format '" + ext +
+                                 "' (writable: .wrl, .iv, .obj, .glb)");
+}
+
+Status ResolveTextureReference(const std::string& model_path, const std::string& reference,
+                               std::string* resolved) {
+  auto refuse = [&](const std::string& why) {
+    return Status::InputError(model_path + ": texture reference '" + reference + "' refused: " +
+                              why);
+  };
+  if (reference.empty()) return refuse("empty");
+  if (reference.find("://") != std::string::npos || reference.rfind("//", 0) == 0 ||
+      reference.rfind("data:", 0) == 0 || reference.rfind("file:", 0) == 0) {
+    return refuse("URLs are not followed; put the texture beside the model");
+  }
+  const fs::path ref(reference);
+  if (ref.is_absolute() || reference[0] == '/' || reference[0] == '\\' ||
+      (reference.size() > 1 && reference[1] == ':')) {
+    return refuse("absolute paths are not allowed; use a path relative to the model's folder");
+  }
+  for (const auto& component : ref) {
+    if (component == "..") return refuse("'..' would leave the model's folder");
+  }
+  *resolved = (fs::path(model_path).parent_path() / ref).lexically_normal().string();
+  return Status::Ok();
+}
+
+Status WriteTexturesBeside(const std::string& model_path, const Mesh& mesh,
+                           const MeshWriteOptions& options, TextureFiles* files) {
+  files->file_of_material.assign(mesh.materials.size(), "");
+  const fs::path model(model_path);
+  const std::string ext = options.texture_format == "jpeg" ? ".jpg" : ".png";
+  for (size_t i = 0; i < mesh.materials.size(); ++i) {
+    const Material& m = mesh.materials[i];
+    if (m.texture.empty()) continue;
+    std::string safe;
+    for (char c : m.name.empty() ? "material" + std::to_string(i) : m.name)
+      safe += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
+    const std::string name = model.stem().string() + "_" + safe + ext;
+    const std::string full = (model.parent_path() / name).string();
+    ImageWriteOptions wo;
+    wo.jpeg_quality = options.jpeg_quality;
+    Status s = WriteImage(full, m.texture, wo);
+    if (!s.ok()) {
+      RemoveTextureFiles(*files);
+      return Status::OutputError(s.message());
+    }
+    files->file_of_material[i] = name;
+    files->written.push_back(full);
+  }
+  return Status::Ok();
+}
+
+void RemoveTextureFiles(const TextureFiles& files) {
+  std::error_code ec;
+  for (const auto& f : files.written) fs::remove(f, ec);
+}
+
+}  // namespace headclone

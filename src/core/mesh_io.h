@@ -1,0 +1,56 @@
+#pragma once
+// Reading and writing meshes by file extension: VRML97 (.wrl) and Open Inventor (.iv) through
+// Coin3D, Wavefront OBJ (+MTL), and glTF 2.0 binary (.glb) through tinygltf. Textures travel with
+// the mesh: read from files beside the model (or embedded in a .glb) and written beside it (or
+// embedded). See docs/formats.md.
+
+#include <string>
+
+#include "core/image.h"
+#include "core/mesh.h"
+#include "core/status.h"
+
+namespace headclone {
+
+struct MeshReadOptions {
+  /// VRML/Inventor/OBJ/glTF: merge every shape into a single part instead of one part per shape.
+  bool merge_parts = false;
+  /// Decode referenced textures. When false, Material::texture_name is still filled in and a
+  /// missing texture file is not an error.
+  bool load_textures = true;
+  ImageReadOptions image;  ///< limits for texture images
+};
+
+/// Reads .wrl (VRML97), .iv (Inventor), .obj or .glb by extension. Errors name the file and, where
+/// the format has lines, the line.
+Status ReadMesh(const std::string& path, Mesh* mesh, const MeshReadOptions& options = {});
+
+struct MeshWriteOptions {
+  /// Texture files written beside .wrl/.iv/.obj outputs and embedded in .glb: "png" or "jpeg".
+  std::string texture_format = "png";
+  int jpeg_quality = 92;
+  /// Write comments with the program name (off for byte-stable test fixtures it never matters).
+  std::string generator = "headclone";
+};
+
+/// Writes .wrl, .iv, .obj (+ .mtl) or .glb by extension. Textures go beside text formats as
+/// "<stem>_<material>.<png|jpg>", referenced relatively; .glb embeds them. Every file is written
+/// to a temporary name and renamed; on failure nothing new is left behind.
+Status WriteMesh(const std::string& path, const Mesh& mesh, const MeshWriteOptions& options = {});
+
+/// Resolves a texture reference found in `model_path` relative to the model's folder. Absolute
+/// paths, ".." components and URLs with a scheme are refused (a model file must not make the
+/// program read files outside its own folder).
+Status ResolveTextureReference(const std::string& model_path, const std::string& reference,
+                               std::string* resolved);
+
+// Per-format entry points (ReadMesh/WriteMesh dispatch to these).
+Status ReadInventorOrVrml(const std::string& path, Mesh* mesh, const MeshReadOptions& options);
+Status ReadObj(const std::string& path, Mesh* mesh, const MeshReadOptions& options);
+Status ReadGlb(const std::string& path, Mesh* mesh, const MeshReadOptions& options);
+Status WriteVrml(const std::string& path, const Mesh& mesh, const MeshWriteOptions& options);
+Status WriteInventor(const std::string& path, const Mesh& mesh, const MeshWriteOptions& options);
+Status WriteObj(const std::string& path, const Mesh& mesh, const MeshWriteOptions& options);
+Status WriteGlb(const std::string& path, const Mesh& mesh, const MeshWriteOptions& options);
+
+}  // namespace headclone

@@ -1,0 +1,340 @@
+// Wavefront OBJ + MTL, by hand: v (with optional r g b), vt, f with v/vt/vn (negative indices
+// allowed), polygons triangulated, g/o/usemtl start parts, mtllib Kd/map_Kd give materials.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "core/atomic_file.h"
+#include "core/mesh_io.h"
+#include "core/texture_files.h"
+
+namespace headclone {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct LineError {
+  int line;
+  std::string message;
+};
+
+std::vector<std::string_view> Split(std::string_view s) {
+  std::vector<std::string_view> out;
+  size_t i = 0;
+  while (i < s.size()) {
+    while (i < s.size() && (s[i] == ' ' || s[i] == '\t' || s[i] == '\r')) ++i;
+    size_t j = i;
+    while (j < s.size() && s[j] != ' ' && s[j] != '\t' && s[j] != '\r') ++j;
+    if (j > i) out.push_back(s.substr(i, j - i));
+    i = j;
+  }
+  return out;
+}
+
+double ParseDouble(std::string_view s, int line) {
+  double v = 0;
+  // from_chars does not accept a leading '+'.
+  if (!s.empty() && s[0] == '+') s.remove_prefix(1);
+  auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (r.ec != std::errc() || r.ptr != s.data() + s.size()) {
+    throw LineError{line, "'" + std::string(s) + "' is not a number"};
+  }
+  if (!std::isfinite(v)) throw LineError{line, "NaN or infinite value"};
+  return v;
+}
+
+int ParseIndex(std::string_view s, int count, int line, const char* what) {
+  int v = 0;
+  auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (r.ec != std::errc() || r.ptr != s.data() + s.size() || v == 0) {
+    throw LineError{line, "bad " + std::string(what) + " index '" + std::string(s) + "'"};
+  }
+  const int idx = v > 0 ? v - 1 : count + v;
+  if (idx < 0 || idx >= count) {
+    throw LineError{line, std::string(what) + " index " + std::to_string(v) + " out of range (" +
+                              std::to_string(count) + " defined so far)"};
+  }
+  return idx;
+}
+
+struct MtlMaterial {
+  Eigen::Vector3f kd{0.8f, 0.8f, 0.8f};
+  std::string map_kd;
+};
+
+Status ReadMtl(const std::string& obj_path, const std::string& ref,
+               std::map<std::string, MtlMaterial>* out) {
+  std::string path;
+  Status s = ResolveTextureReference(obj_path, ref, &path);  // same folder rules as textures
+  if (!s.ok()) return s;
+  std::ifstream in(path);
+  if (!in) return Status::InputError(obj_path + ": material library '" + ref + "' not found");
+  std::string line;
+  int n = 0;
+  MtlMaterial* cur = nullptr;
+  try {
+    while (std::getline(in, line)) {
+      ++n;
+      auto t = Split(line);
+      if (t.empty() || t[0][0] == '#') continue;
+      if (t[0] == "newmtl" && t.size() >= 2) {
+        cur = &(*out)[std::string(t[1])];
+      } else if (cur && t[0] == "Kd" && t.size() >= 4) {
+        cur->kd = {static_cast<float>(ParseDouble(t[1], n)), static_cast<float>(ParseDouble(t[2], n)),
+                   static_cast<float>(ParseDouble(t[3], n))};
+      } else if (cur && t[0] == "map_Kd" && t.size() >= 2) {
+        cur->map_kd = std::string(t.back());  // options before the file name are ignored
+      }
+    }
+  } catch (const LineError& e) {
+    return Status::InputError(path + ":" + std::to_string(e.line) + ": " + e.message);
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status ReadObj(const std::string& path, Mesh* mesh, const MeshReadOptions& options) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status::InputError(path + ": no such file");
+  std::vector<Eigen::RowVector3d> V;
+  std::vector<Eigen::RowVector3f> C;
+  std::vector<Eigen::RowVector2d> UV;
+  std::vector<Eigen::RowVector3i> F, FUV;
+  std::vector<int> face_part;
+  std::map<std::string, MtlMaterial> mtl;
+  Mesh m;
+  std::map<std::string, int> material_index;
+  std::map<std::pair<std::string, std::string>, int> part_index;
+  std::set<std::string> part_names;
+  std::string group = "default", usemtl;
+  int current_part = -1;
+  bool faces_without_uv = false;
+  std::map<std::string, Image> texture_cache;
+
+  auto part_for = [&]() {
+    auto key = std::make_pair(group, usemtl);
+    auto it = part_index.find(key);
+    if (it != part_index.end()) return it->second;
+    int material = -1;
+    if (!usemtl.empty()) {
+      auto mi = material_index.find(usemtl);
+      if (mi == material_index.end()) {
+        Material mat;
+        mat.name = usemtl;
+        auto found = mtl.find(usemtl);
+        if (found != mtl.end()) {
+          mat.base_color = found->second.kd;
+          if (!found->second.map_kd.empty()) {
+            std::string resolved;
+            ThrowIfError(ResolveTextureReference(path, found->second.map_kd, &resolved));
+            mat.texture_name = fs::path(resolved).filename().string();
+            if (options.load_textures) {
+              auto c = texture_cache.find(resolved);
+              if (c == texture_cache.end()) {
+                Image img;
+                Status s = ReadImage(resolved, &img, options.image);
+                if (!s.ok()) {
+                  throw StatusError{Status::InputError(path + ": texture '" + found->second.map_kd +
+                                                       "' cannot be read: " + s.message())};
+                }
+                c = texture_cache.emplace(resolved, std::move(img)).first;
+              }
+              mat.texture = c->second;
+            }
+          }
+        }
+        m.materials.push_back(std::move(mat));
+        mi = material_index.emplace(usemtl, static_cast<int>(m.materials.size()) - 1).first;
+      }
+      material = mi->second;
+    }
+    std::string name = group;
+    for (int k = 2; part_names.count(name); ++k) name = group + "_" + std::to_string(k);
+    part_names.insert(name);
+    m.parts.push_back({name, material});
+    return part_index[key] = static_cast<int>(m.parts.size()) - 1;
+  };
+
+  std::string line;
+  int n = 0;
+  try {
+    while (std::getline(in, line)) {
+      ++n;
+      auto t = Split(line);
+      if (t.empty() || t[0][0] == '#') continue;
+      if (t[0] == "v") {
+        if (t.size() < 4) throw LineError{n, "vertex needs 3 coordinates"};
+        V.emplace_back(ParseDouble(t[1], n), ParseDouble(t[2], n), ParseDouble(t[3], n));
+        if (t.size() >= 7) {
+          C.emplace_back(ParseDouble(t[4], n), ParseDouble(t[5], n), ParseDouble(t[6], n));
+        }
+      } else if (t[0] == "vt") {
+        if (t.size() < 3) throw LineError{n, "texture coordinate needs u and v"};
+        UV.emplace_back(ParseDouble(t[1], n), ParseDouble(t[2], n));
+      } else if (t[0] == "f") {
+        if (t.size() < 4) throw LineError{n, "face needs at least 3 vertices"};
+        if (current_part < 0) current_part = part_for();
+        std::vector<int> poly, tpoly;
+        for (size_t k = 1; k < t.size(); ++k) {
+          std::string_view item = t[k];
+          const size_t s1 = item.find('/');
+          poly.push_back(ParseIndex(item.substr(0, s1), static_cast<int>(V.size()), n, "vertex"));
+          if (s1 != std::string_view::npos) {
+            std::string_view rest = item.substr(s1 + 1);
+            std::string_view vt = rest.substr(0, rest.find('/'));
+            if (!vt.empty()) tpoly.push_back(ParseIndex(vt, static_cast<int>(UV.size()), n, "texture"));
+          }
+        }
+        if (!tpoly.empty() && tpoly.size() != poly.size()) {
+          throw LineError{n, "some corners of the face have texture coordinates and some do not"};
+        }
+        if (tpoly.empty()) faces_without_uv = true;
+        Eigen::MatrixXd PV(poly.size(), 3);
+        for (size_t k = 0; k < poly.size(); ++k) PV.row(k) = V[poly[k]];
+        std::vector<int> local(poly.size());
+        for (size_t k = 0; k < poly.size(); ++k) local[k] = static_cast<int>(k);
+        for (auto tri : TriangulatePolygon(PV, local)) {
+          F.emplace_back(poly[tri[0]], poly[tri[1]], poly[tri[2]]);
+          if (tpoly.empty()) FUV.emplace_back(-1, -1, -1);
+          else FUV.emplace_back(tpoly[tri[0]], tpoly[tri[1]], tpoly[tri[2]]);
+          face_part.push_back(current_part);
+        }
+      } else if (t[0] == "g" || t[0] == "o") {
+        group = t.size() >= 2 ? std::string(t[1]) : "default";
+        current_part = -1;
+      } else if (t[0] == "usemtl") {
+        usemtl = t.size() >= 2 ? std::string(t[1]) : "";
+        current_part = -1;
+      } else if (t[0] == "mtllib" && t.size() >= 2) {
+        Status s = ReadMtl(path, std::string(t[1]), &mtl);
+        if (!s.ok()) return s;
+      }
+    }
+  } catch (const LineError& e) {
+    return Status::InputError(path + ":" + std::to_string(e.line) + ": " + e.message);
+  } catch (const StatusError& e) {
+    return e.status;
+  }
+  if (V.empty()) return Status::InputError(path + ": no vertices (empty or not an OBJ file)");
+  if (!C.empty() && C.size() != V.size()) {
+    return Status::InputError(path + ": only some vertices have colours");
+  }
+  m.V.resize(V.size(), 3);
+  for (size_t i = 0; i < V.size(); ++i) m.V.row(i) = V[i];
+  m.F.resize(F.size(), 3);
+  for (size_t i = 0; i < F.size(); ++i) m.F.row(i) = F[i];
+  if (!C.empty()) {
+    m.C.resize(C.size(), 3);
+    for (size_t i = 0; i < C.size(); ++i) m.C.row(i) = C[i];
+  }
+  if (!UV.empty()) {
+    if (faces_without_uv) UV.emplace_back(0, 0);
+    const int none = static_cast<int>(UV.size()) - 1;
+    m.UV.resize(UV.size(), 2);
+    for (size_t i = 0; i < UV.size(); ++i) m.UV.row(i) = UV[i];
+    m.FUV.resize(FUV.size(), 3);
+    for (size_t i = 0; i < FUV.size(); ++i) {
+      m.FUV.row(i) = FUV[i][0] < 0 ? Eigen::RowVector3i(none, none, none) : FUV[i];
+    }
+  }
+  m.face_part = Eigen::Map<Eigen::VectorXi>(face_part.data(), face_part.size());
+  if (options.merge_parts && m.parts.size() > 1) MergeParts(&m);
+  EnsureParts(&m);
+  Status s = ValidateMesh(m, path);
+  if (!s.ok()) return s;
+  *mesh = std::move(m);
+  return Status::Ok();
+}
+
+Status WriteObj(const std::string& path, const Mesh& mesh, const MeshWriteOptions& options) {
+  Status s = ValidateMesh(mesh, path);
+  if (!s.ok()) return Status::InvalidArgument(s.message());
+  TextureFiles textures;
+  s = WriteTexturesBeside(path, mesh, options, &textures);
+  if (!s.ok()) return s;
+  const fs::path obj(path);
+  const std::string mtl_name = obj.stem().string() + ".mtl";
+  const std::string mtl_path = (obj.parent_path() / mtl_name).string();
+
+  fmt::memory_buffer mtl;
+  fmt::format_to(std::back_inserter(mtl), "# {}\n", options.generator);
+  std::vector<std::string> mat_names(mesh.materials.size());
+  std::set<std::string> used;
+  for (size_t i = 0; i < mesh.materials.size(); ++i) {
+    std::string name = mesh.materials[i].name.empty() ? "material" + std::to_string(i)
+                                                      : mesh.materials[i].name;
+    for (auto& c : name)
+      if (c == ' ' || c == '\t') c = '_';
+    while (used.count(name)) name += "_" + std::to_string(i);
+    used.insert(name);
+    mat_names[i] = name;
+    const auto& kd = mesh.materials[i].base_color;
+    fmt::format_to(std::back_inserter(mtl), "newmtl {}\nKa 0 0 0\nKd {:.4g} {:.4g} {:.4g}\nKs 0 0 0\nillum 1\n",
+                   name, kd.x(), kd.y(), kd.z());
+    if (!textures.file_of_material[i].empty()) {
+      fmt::format_to(std::back_inserter(mtl), "map_Kd {}\n", textures.file_of_material[i]);
+    }
+    fmt::format_to(std::back_inserter(mtl), "\n");
+  }
+
+  fmt::memory_buffer out;
+  fmt::format_to(std::back_inserter(out), "# {}: {} vertices, {} triangles\n", options.generator,
+                 mesh.num_vertices(), mesh.num_faces());
+  if (!mesh.materials.empty()) fmt::format_to(std::back_inserter(out), "mtllib {}\n", mtl_name);
+  const bool colors = mesh.C.rows() == mesh.V.rows() && mesh.C.rows() > 0;
+  for (int i = 0; i < mesh.V.rows(); ++i) {
+    if (colors) {
+      fmt::format_to(std::back_inserter(out), "v {:.7g} {:.7g} {:.7g} {:.4g} {:.4g} {:.4g}\n",
+                     mesh.V(i, 0), mesh.V(i, 1), mesh.V(i, 2), mesh.C(i, 0), mesh.C(i, 1),
+                     mesh.C(i, 2));
+    } else {
+      fmt::format_to(std::back_inserter(out), "v {:.7g} {:.7g} {:.7g}\n", mesh.V(i, 0),
+                     mesh.V(i, 1), mesh.V(i, 2));
+    }
+  }
+  const bool uv = mesh.has_uvs();
+  if (uv) {
+    for (int i = 0; i < mesh.UV.rows(); ++i)
+      fmt::format_to(std::back_inserter(out), "vt {:.7g} {:.7g}\n", mesh.UV(i, 0), mesh.UV(i, 1));
+  }
+  for (size_t p = 0; p < mesh.parts.size(); ++p) {
+    std::string gname = mesh.parts[p].name;
+    for (auto& c : gname)
+      if (c == ' ' || c == '\t') c = '_';
+    fmt::format_to(std::back_inserter(out), "g {}\n", gname.empty() ? "default" : gname);
+    if (mesh.parts[p].material >= 0)
+      fmt::format_to(std::back_inserter(out), "usemtl {}\n", mat_names[mesh.parts[p].material]);
+    for (int f = 0; f < mesh.F.rows(); ++f) {
+      if (mesh.face_part[f] != static_cast<int>(p)) continue;
+      if (uv) {
+        fmt::format_to(std::back_inserter(out), "f {}/{} {}/{} {}/{}\n", mesh.F(f, 0) + 1,
+                       mesh.FUV(f, 0) + 1, mesh.F(f, 1) + 1, mesh.FUV(f, 1) + 1, mesh.F(f, 2) + 1,
+                       mesh.FUV(f, 2) + 1);
+      } else {
+        fmt::format_to(std::back_inserter(out), "f {} {} {}\n", mesh.F(f, 0) + 1, mesh.F(f, 1) + 1,
+                       mesh.F(f, 2) + 1);
+      }
+    }
+  }
+  if (!mesh.materials.empty()) {
+    s = WriteTextFileAtomically(mtl_path, fmt::to_string(mtl));
+    if (!s.ok()) {
+      RemoveTextureFiles(textures);
+      return s;
+    }
+    textures.written.push_back(mtl_path);
+  }
+  s = WriteTextFileAtomically(path, fmt::to_string(out));
+  if (!s.ok()) RemoveTextureFiles(textures);
+  return s;
+}
+
+}  // namespace headclone

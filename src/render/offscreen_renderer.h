@@ -1,0 +1,64 @@
+#pragma once
+// Headless OpenGL rendering through EGL surfaceless (Mesa llvmpipe; no display needed): a
+// textured (or vertex-coloured, or plain) mesh with Lambert + ambient lighting, to an RGB image
+// and a depth map. Used for previews, for tests, and to render scans and expression frames.
+
+#include <memory>
+
+#include "core/image.h"
+#include "core/mesh.h"
+#include "render/camera.h"
+
+namespace headclone {
+
+struct RenderOptions {
+  Eigen::Vector3f background{1.f, 1.f, 1.f};  ///< RGB in [0,1]
+  float ambient = 0.35f;                       ///< ambient term added to the diffuse term
+  float diffuse = 0.75f;                       ///< strength of the directional light
+  /// Light direction toward the light in camera coordinates (x right, y up, z toward the viewer).
+  Eigen::Vector3f light_direction{-0.3f, 0.4f, 1.0f};
+  bool use_textures = true;  ///< false: draw every material in its base colour
+  int samples = 4;           ///< MSAA samples (1 disables anti-aliasing)
+
+  Status Check() const;
+};
+
+struct RenderResult {
+  Image color;               ///< width x height RGB
+  std::vector<float> depth;  ///< width * height distances from the camera plane; +inf = background
+  int width = 0, height = 0;
+  float DepthAt(int x, int y) const { return depth[static_cast<size_t>(y) * width + x]; }
+  bool Covered(int x, int y) const;
+};
+
+/// Owns an EGL context and framebuffer; create once, render many times from the same thread.
+class OffscreenRenderer {
+ public:
+  /// Creates a renderer; fails with a readable message when no EGL/OpenGL is available.
+  static Status Create(std::unique_ptr<OffscreenRenderer>* renderer);
+  ~OffscreenRenderer();
+  OffscreenRenderer(const OffscreenRenderer&) = delete;
+  OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
+
+  /// Renders `mesh` as seen by `camera` (its width/height set the image size).
+  Status Render(const Mesh& mesh, const Camera& camera, const RenderOptions& options,
+                RenderResult* result);
+
+  /// "Mesa llvmpipe ..." etc., for logs.
+  std::string RendererName() const;
+
+ private:
+  struct Impl;
+  explicit OffscreenRenderer(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// CPU drawing on top of images (feature points, contours) for previews and docs.
+void DrawDisc(Image* image, const Eigen::Vector2d& center, double radius,
+              const Eigen::Vector3f& color);
+void DrawLine(Image* image, const Eigen::Vector2d& a, const Eigen::Vector2d& b, double width,
+              const Eigen::Vector3f& color);
+/// Pastes images side by side (same height: smaller ones are padded with `background`).
+Image HorizontalConcat(const std::vector<Image>& images, const Eigen::Vector3f& background);
+
+}  // namespace headclone
