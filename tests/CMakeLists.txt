@@ -1,1 +1,27 @@
+# GoogleTest suite through CTest; tests/ mirrors src/. Tests build their inputs with the synthetic
+# fixtures in support/; the ones that read ../shared/data skip with a message when it is absent.
+include(GoogleTest)
 
+add_library(headclone_test_support STATIC support/fixtures.cc)
+target_include_directories(headclone_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(headclone_test_support PUBLIC
+  HEADCLONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  HEADCLONE_BINARY="$<TARGET_FILE:headclone>")
+target_link_libraries(headclone_test_support PUBLIC headclone_core GTest::gtest GTest::gtest_main)
+
+function(headclone_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE headclone_test_support)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
+endfunction()
+
+headclone_test(core_test core/mesh_test.cc core/image_io_test.cc core/mesh_io_test.cc
+               core/vrml_io_test.cc)
+target_link_libraries(core_test PRIVATE PkgConfig::OIIO)  # to write EXIF/CMYK test inputs
+
+headclone_test(render_test render/offscreen_renderer_test.cc)
+target_link_libraries(render_test PRIVATE headclone_render)
+
+headclone_test(cli_test cli/cli_test.cc)
+add_dependencies(cli_test headclone)
+target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json)

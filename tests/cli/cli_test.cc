@@ -1,0 +1,102 @@
+// The headclone binary as a user runs it: exit codes, --json summaries, outputs.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "core/mesh_io.h"
+#include "support/fixtures.h"
+
+namespace headclone {
+namespace {
+namespace fs = std::filesystem;
+
+struct RunResult {
+  int code;
+  std::string out;
+};
+
+RunResult Headclone(const std::string& args) {
+  const std::string cmd = std::string(HEADCLONE_BINARY) + " " + args + " 2>/dev/null";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+TEST(Cli, VersionAndHelpSucceed) {
+  RunResult r = Headclone("--version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("headclone"), std::string::npos);
+  r = Headclone("render --help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("Example"), std::string::npos);
+}
+
+TEST(Cli, BadArgumentsExitWithTwo) {
+  EXPECT_EQ(Headclone("").code, 2);
+  EXPECT_EQ(Headclone("frobnicate").code, 2);
+  EXPECT_EQ(Headclone("info").code, 2);
+  EXPECT_EQ(Headclone("render x.obj -o y.png --size 3").code, 2);
+  EXPECT_EQ(Headclone("render x.obj -o y.png --view top").code, 2);
+}
+
+TEST(Cli, InfoReportsCountsAsJson) {
+  testing::TempDir dir;
+  ASSERT_TRUE(WriteMesh(dir.path("m.obj"), testing::MakeTwoPartTexturedMesh()).ok());
+  RunResult r = Headclone("--json info " + dir.path("m.obj"));
+  ASSERT_EQ(r.code, 0);
+  auto j = nlohmann::json::parse(r.out);
+  const Mesh m = testing::MakeTwoPartTexturedMesh();
+  EXPECT_EQ(j["vertices"], m.num_vertices());
+  EXPECT_EQ(j["triangles"], m.num_faces());
+  EXPECT_EQ(j["parts"].size(), 2u);
+  EXPECT_TRUE(j["uvs"].get<bool>());
+  EXPECT_EQ(j["textures"][0]["width"], 64);
+}
+
+TEST(Cli, UnreadableOrMalformedInputExitsWithThree) {
+  testing::TempDir dir;
+  RunResult r = Headclone("--json info " + dir.path("missing.wrl"));
+  EXPECT_EQ(r.code, 3);
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j["ok"].get<bool>());
+  EXPECT_NE(j["error"].get<std::string>().find("missing.wrl"), std::string::npos);
+  testing::WriteText(dir.path("bad.wrl"), "#VRML V2.0 utf8\nShape { geometry IndexedFaceSet {");
+  EXPECT_EQ(Headclone("convert " + dir.path("bad.wrl") + " " + dir.path("o.glb")).code, 3);
+  EXPECT_FALSE(fs::exists(dir.path("o.glb")));
+}
+
+TEST(Cli, ConvertCarriesTheTextureAlong) {
+  testing::TempDir dir;
+  ASSERT_TRUE(WriteMesh(dir.path("m.wrl"), testing::MakeTwoPartTexturedMesh()).ok());
+  ASSERT_EQ(Headclone("convert " + dir.path("m.wrl") + " " + dir.path("m.glb")).code, 0);
+  ASSERT_EQ(Headclone("convert " + dir.path("m.glb") + " " + dir.path("n.obj")).code, 0);
+  EXPECT_TRUE(fs::exists(dir.path("n.mtl")));
+  Mesh back;
+  ASSERT_TRUE(ReadMesh(dir.path("n.obj"), &back).ok());
+  EXPECT_TRUE(back.has_texture());
+  EXPECT_EQ(Headclone("convert " + dir.path("m.wrl") + " " + dir.path("m.stl")).code, 2);
+  EXPECT_EQ(Headclone("convert " + dir.path("m.wrl") + " " + dir.path("no/dir/m.obj")).code, 5);
+}
+
+TEST(Cli, RenderWritesAnImageOfTheMesh) {
+  testing::TempDir dir;
+  ASSERT_TRUE(WriteMesh(dir.path("m.glb"), testing::MakeTwoPartTexturedMesh()).ok());
+  RunResult r = Headclone("--json render " + dir.path("m.glb") + " -o " + dir.path("m.png") +
+                    " --size 64 --view three-quarter");
+  ASSERT_EQ(r.code, 0);
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["covered_pixels"].get<int>(), 64 * 64 / 4);
+  Image img;
+  ASSERT_TRUE(ReadImage(dir.path("m.png"), &img).ok());
+  EXPECT_EQ(img.width, 64);
+}
+
+}  // namespace
+}  // namespace headclone

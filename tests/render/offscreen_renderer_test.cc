@@ -1,0 +1,158 @@
+#include "render/offscreen_renderer.h"
+
+#include <gtest/gtest.h>
+
+#include "support/fixtures.h"
+
+namespace headclone {
+namespace {
+
+class Renderer : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    Status s = OffscreenRenderer::Create(&renderer_);
+    ASSERT_TRUE(s.ok()) << s.message();
+  }
+  static void TearDownTestSuite() { renderer_.reset(); }
+  static std::unique_ptr<OffscreenRenderer> renderer_;
+
+  // Flat lighting: pixel colour == albedo.
+  static RenderOptions Flat() {
+    RenderOptions o;
+    o.ambient = 1.0f;
+    o.diffuse = 0.0f;
+    o.samples = 1;
+    o.background = {0, 0, 0};
+    return o;
+  }
+};
+std::unique_ptr<OffscreenRenderer> Renderer::renderer_;
+
+TEST_F(Renderer, OptionDefaultsPassTheirCheck) { EXPECT_TRUE(RenderOptions().Check().ok()); }
+
+TEST_F(Renderer, BoxSilhouetteAndDepthMatchTheCamera) {
+  Mesh box = testing::MakeBox({-10, -5, -2}, {10, 5, 2});
+  Camera cam;
+  cam.width = 200;
+  cam.height = 100;
+  cam.rotation = ViewRotation(View::kFront);
+  cam.pixels_per_unit = 4.0;  // box spans 80 x 40 pixels around the centre
+  cam.distance = 50;
+  RenderResult r;
+  ASSERT_TRUE(renderer_->Render(box, cam, Flat(), &r).ok());
+  int covered = 0;
+  for (int y = 0; y < 100; ++y)
+    for (int x = 0; x < 200; ++x) covered += r.Covered(x, y);
+  EXPECT_NEAR(covered, 80 * 40, 2 * (80 + 40));
+  EXPECT_TRUE(r.Covered(100, 50));
+  EXPECT_FALSE(r.Covered(100 - 45, 50));
+  EXPECT_FALSE(r.Covered(100, 50 - 25));
+  // The front face (z = 2) is 48 units in front of an eye at z = 50.
+  EXPECT_NEAR(r.DepthAt(100, 50), 48.0, 0.05);
+  EXPECT_NEAR(r.DepthAt(100, 50), cam.Depth({0, 0, 2}), 0.05);
+  EXPECT_FLOAT_EQ(r.color.at(5, 5, 0), 0.f);  // background
+  EXPECT_NEAR(r.color.at(100, 50, 0), 0.8f, 0.01f);  // default grey material
+}
+
+TEST_F(Renderer, TexturesAppearUprightAndUnflipped) {
+  Mesh quad = testing::MakeQuad(1.0);
+  Material mat;
+  mat.name = "checker";
+  mat.base_color = {1, 1, 1};
+  mat.texture = testing::MakeChecker(64, 64, 4);  // red cell at the image's top-left
+  quad.materials = {mat};
+  quad.parts[0].material = 0;
+  Camera cam = FrameBox(ComputeBoundingBox(quad.V), View::kFront, 128, 128, 1.0);
+  RenderResult r;
+  ASSERT_TRUE(renderer_->Render(quad, cam, Flat(), &r).ok());
+  // The texture's top-left cell (red) lands at the image's top-left (u=0, v=1 corner).
+  EXPECT_GT(r.color.at(8, 8, 0), 0.8f);
+  EXPECT_LT(r.color.at(8, 8, 1), 0.2f);
+  // Centre of cell (1,0): colour b (0.1, 0.2, 0.6).
+  EXPECT_NEAR(r.color.at(48, 16, 2), 0.6f, 0.03f);
+  // Bottom-right cell (3,3) is colour a.
+  EXPECT_NEAR(r.color.at(120, 120, 0), 0.9f, 0.03f);
+}
+
+TEST_F(Renderer, SideViewShowsTheNoseToImageLeft) {
+  // A "head" sphere with a "nose" box at +z: from the subject's left the nose points left.
+  Mesh head = testing::MakeUvSphere(50, 16, 24);
+  AppendMesh(testing::MakeBox({-5, -5, 45}, {5, 5, 70}), &head);
+  Camera cam = FrameBox(ComputeBoundingBox(head.V), View::kSide, 200, 200, 1.3);
+  RenderResult r;
+  ASSERT_TRUE(renderer_->Render(head, cam, Flat(), &r).ok());
+  const Eigen::Vector2d nose = cam.Project({0, 0, 65});
+  const Eigen::Vector2d back = cam.Project({0, 0, -55});
+  EXPECT_LT(nose.x(), 100);
+  EXPECT_GT(back.x(), 100);
+  EXPECT_TRUE(r.Covered(static_cast<int>(nose.x()), static_cast<int>(nose.y())));
+  EXPECT_FALSE(r.Covered(static_cast<int>(back.x()), static_cast<int>(back.y())));
+}
+
+TEST_F(Renderer, ProjectedPointsLandOnTheirRenderedSpheres) {
+  const Eigen::Vector3d p(30, -20, 10);
+  Mesh ball = testing::MakeUvSphere(3, 12, 16, p);
+  Mesh scene = testing::MakeBox({-60, -60, -60}, {-59, -59, -59});  // widens the frame
+  AppendMesh(ball, &scene);
+  for (bool perspective : {false, true}) {
+    Camera cam = FrameBox(BoundingBox{{-60, -60, -60}, {60, 60, 60}}, View::kThreeQuarter, 300,
+                          300, 1.1, perspective);
+    RenderResult r;
+    ASSERT_TRUE(renderer_->Render(scene, cam, Flat(), &r).ok());
+    double sx = 0, sy = 0;
+    int n = 0;
+    for (int y = 0; y < 300; ++y)
+      for (int x = 0; x < 300; ++x)
+        if (r.Covered(x, y) && std::hypot(x - 150.0, y - 150.0) < 140 &&
+            (Eigen::Vector2d(x + 0.5, y + 0.5) - cam.Project(p)).norm() < 20) {
+          sx += x + 0.5;
+          sy += y + 0.5;
+          ++n;
+        }
+    ASSERT_GT(n, 10);
+    EXPECT_NEAR(sx / n, cam.Project(p).x(), 0.75) << "perspective " << perspective;
+    EXPECT_NEAR(sy / n, cam.Project(p).y(), 0.75) << "perspective " << perspective;
+  }
+}
+
+TEST_F(Renderer, LambertShadingDarkensFacesTurnedAwayFromTheLight) {
+  Mesh s = testing::MakeUvSphere(10, 24, 32);
+  Camera cam = FrameBox(ComputeBoundingBox(s.V), View::kFront, 100, 100, 1.1);
+  RenderOptions o;
+  o.samples = 1;
+  o.ambient = 0.1f;
+  o.diffuse = 0.9f;
+  o.light_direction = {1, 0, 0};  // light from the right
+  RenderResult r;
+  ASSERT_TRUE(renderer_->Render(s, cam, o, &r).ok());
+  EXPECT_GT(r.color.at(80, 50, 0), r.color.at(20, 50, 0) + 0.3f);
+  EXPECT_NEAR(r.color.at(20, 50, 0), 0.1f * 0.8f, 0.03f);  // ambient only on the dark side
+}
+
+TEST_F(Renderer, BadSizesAndOptionsAreRejected) {
+  Mesh box = testing::MakeBox({0, 0, 0}, {1, 1, 1});
+  Camera cam;
+  cam.width = 0;
+  RenderResult r;
+  EXPECT_EQ(renderer_->Render(box, cam, RenderOptions(), &r).code(), StatusCode::kInvalidArgument);
+  RenderOptions o;
+  o.samples = 0;
+  EXPECT_FALSE(o.Check().ok());
+}
+
+TEST(Overlay, DiscsAndLinesPaintWhereAsked) {
+  Image img(50, 50, 3, 0.f);
+  DrawDisc(&img, {10.5, 10.5}, 3, {1, 0, 0});
+  EXPECT_FLOAT_EQ(img.at(10, 10, 0), 1.f);
+  EXPECT_FLOAT_EQ(img.at(20, 20, 0), 0.f);
+  DrawLine(&img, {0, 40}, {50, 40}, 2, {0, 1, 0});
+  EXPECT_GT(img.at(25, 39, 1), 0.9f);
+  EXPECT_FLOAT_EQ(img.at(25, 30, 1), 0.f);
+  Image both = HorizontalConcat({img, Image(10, 20, 3, 1.f)}, {0.5f, 0.5f, 0.5f});
+  EXPECT_EQ(both.width, 60);
+  EXPECT_FLOAT_EQ(both.at(55, 10, 0), 1.f);
+  EXPECT_FLOAT_EQ(both.at(55, 30, 0), 0.5f);
+}
+
+}  // namespace
+}  // namespace headclone
