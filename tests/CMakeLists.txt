@@ -16,7 +16,10 @@ function(headclone_test name)
 endfunction()
 
 headclone_test(core_test core/mesh_test.cc core/image_io_test.cc core/mesh_io_test.cc
-               core/vrml_io_test.cc)
+               core/vrml_io_test.cc core/mesh_checks_test.cc core/generic_head_test.cc)
+target_compile_definitions(core_test PRIVATE
+  HEADCLONE_MAKE_GENERIC_HEAD="$<TARGET_FILE:make_generic_head>")
+add_dependencies(core_test make_generic_head)
 target_link_libraries(core_test PRIVATE PkgConfig::OIIO)  # to write EXIF/CMYK test inputs
 
 headclone_test(render_test render/offscreen_renderer_test.cc)

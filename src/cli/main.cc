@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
                "textured 3D head (Lee & Magnenat-Thalmann, Fast head modeling for animation, 2000)."};
   app.set_version_flag("--version", std::string("headclone ") + HEADCLONE_VERSION);
   app.require_subcommand(1);
+  app.fallthrough();  // --json, --quiet, --verbose also work after the subcommand
   app.footer("Exit codes: 0 ok, 1 internal error, 2 bad arguments, 3 unreadable or malformed input,\n"
              "4 processing failure, 5 output not written. See docs/cli.md.");
   Context ctx;
