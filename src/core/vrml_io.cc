@@ -65,6 +65,7 @@ struct ShapeInfo {
   Eigen::Vector3f color{0.8f, 0.8f, 0.8f};
   bool has_color = false;
   std::string texture_ref;  // as written in the file
+  std::string material_name;  // from a headclone-written appearance name, or ""
 };
 
 struct Collector {
@@ -95,12 +96,13 @@ struct Collector {
   // One material per distinct look; textures decoded once per file.
   int MaterialFor(const ShapeInfo& info) {
     if (info.texture_ref.empty() && !info.has_color) return -1;
-    const std::string key =
-        info.texture_ref + fmt::format("|{},{},{}", info.color.x(), info.color.y(), info.color.z());
+    const std::string key = info.material_name + "|" + info.texture_ref +
+                            fmt::format("|{},{},{}", info.color.x(), info.color.y(), info.color.z());
     auto it = material_of_key.find(key);
     if (it != material_of_key.end()) return it->second;
     Material m;
-    m.name = "material" + std::to_string(mesh.materials.size());
+    m.name = info.material_name.empty() ? "material" + std::to_string(mesh.materials.size())
+                                        : info.material_name;
     m.base_color = info.has_color ? info.color : Eigen::Vector3f(1, 1, 1);
     if (!info.texture_ref.empty()) {
       std::string resolved;
@@ -251,6 +253,8 @@ ShapeInfo VrmlShapeInfo(const SoFullPath* path, SoNode* geometry) {
   if (shape->getName().getLength() > 0) info.name = shape->getName().getString();
   auto* app = static_cast<SoVRMLAppearance*>(shape->appearance.getValue());
   if (!app || !app->isOfType(SoVRMLAppearance::getClassTypeId())) return info;
+  const std::string app_name = app->getName().getString();
+  if (app_name.rfind("M_", 0) == 0) info.material_name = app_name.substr(2);
   if (auto* mat = static_cast<SoVRMLMaterial*>(app->material.getValue());
       mat && mat->isOfType(SoVRMLMaterial::getClassTypeId())) {
     const SbColor c = mat->diffuseColor.getValue();
@@ -485,6 +489,15 @@ std::string SafeName(const std::string& name) {
   return out;
 }
 
+// "M_<material>" (unique per material index), so names survive a round trip and never clash
+// with the parts' DEF names.
+std::string AppearanceName(const Mesh& mesh, int material) {
+  const std::string& n = mesh.materials[material].name;
+  for (int i = 0; i < material; ++i)
+    if (mesh.materials[i].name == n) return SafeName("M_" + n + "_" + std::to_string(material));
+  return SafeName("M_" + (n.empty() ? "material" + std::to_string(material) : n));
+}
+
 }  // namespace
 
 Status WriteVrml(const std::string& path, const Mesh& mesh, const MeshWriteOptions& options) {
@@ -497,16 +510,23 @@ Status WriteVrml(const std::string& path, const Mesh& mesh, const MeshWriteOptio
   fmt::format_to(std::back_inserter(out), "#VRML V2.0 utf8\n# {}: {} vertices, {} triangles\n",
                  options.generator, mesh.num_vertices(), mesh.num_faces());
   const bool uv = mesh.has_uvs();
+  std::vector<bool> written_appearance(mesh.materials.size(), false);
   for (size_t p = 0; p < mesh.parts.size(); ++p) {
     const Part& part = mesh.parts[p];
     if (mesh.PartFaceCount(static_cast<int>(p)) == 0 && p > 0) continue;
     fmt::format_to(std::back_inserter(out), "DEF {} Shape {{\n", SafeName(part.name));
-    if (part.material >= 0) {
+    if (part.material >= 0 && written_appearance[part.material]) {
+      // The appearance node carries the material's name; later parts share it with USE.
+      fmt::format_to(std::back_inserter(out), "  appearance USE {}\n",
+                     AppearanceName(mesh, part.material));
+    } else if (part.material >= 0) {
+      written_appearance[part.material] = true;
       const Material& m = mesh.materials[part.material];
       fmt::format_to(std::back_inserter(out),
-                     "  appearance Appearance {{\n    material Material {{ diffuseColor {:.4g} "
+                     "  appearance DEF {} Appearance {{\n    material Material {{ diffuseColor {:.4g} "
                      "{:.4g} {:.4g} }}\n",
-                     m.base_color.x(), m.base_color.y(), m.base_color.z());
+                     AppearanceName(mesh, part.material), m.base_color.x(), m.base_color.y(),
+                     m.base_color.z());
       if (!textures.file_of_material[part.material].empty()) {
         fmt::format_to(std::back_inserter(out), "    texture ImageTexture {{ url \"{}\" }}\n",
                        textures.file_of_material[part.material]);

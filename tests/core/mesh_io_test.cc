@@ -48,6 +48,9 @@ TEST_P(RoundTrip, KeepsVerticesTrianglesUvsPartsAndTexture) {
   EXPECT_EQ(back.PartFaceCount(0), mesh.PartFaceCount(0));
   ASSERT_GE(back.parts[0].material, 0);
   const Material& skin = back.materials[back.parts[0].material];
+  if (GetParam() != ".iv") {  // Inventor files keep the look but not the material's name
+    EXPECT_EQ(skin.name, "skin");
+  }
   ASSERT_FALSE(skin.texture.empty());
   EXPECT_LE(testing::MaxAbsDifference(skin.texture, mesh.materials[0].texture), 0.51f / 255);
   ASSERT_GE(back.parts[1].material, 0);
