@@ -897,7 +897,7 @@ class Tables {
     Add("subnasale", "nose", B, "xy", "z", "9.15", Midline(-30));
     Add("nose_bridge_middle", "nose", S, "", "yz", "9.12", Midline(2));
     Add("columella", "nose", S, "", "yz", "", Midline(-27.5));
-    AddPair("nose_wing", "nose", B, "xy", "z", "9.1", "9.2", SilhouetteAt(-24.0, 30));
+    AddPair("nose_wing", "nose", B, "xy", "z", "9.1", "9.2", NearestFront(17.5, -24.5));
     AddPair("nostril_bottom", "nose", F, "xy", "", "", "", NearestFront(7, -29.5));
     AddPair("alar_base", "nose", F, "xy", "", "9.5", "9.4", NearestFront(15, -29));
     AddPair("nose_bridge_lower", "nose", F, "xy", "", "9.13", "9.14", NearestFront(9.5, -10));
@@ -967,8 +967,6 @@ class Tables {
       AddPair(sh_n[i], "side_hair", S, "", "yz", "", "", s_.Vid(s_.RowAt(HairlineY(s_.cols[c] * 180 / kPi)), c));
     }
   }
-
-  int SilhouetteAt(double y, double hi) const { return SilhouetteFront(y, hi); }
 
   void BuildWireframes(GenericHead* h) const {
     auto lr = [](const std::vector<std::string>& names, const char* side) {

@@ -113,6 +113,8 @@ TEST_F(GenericHeadTest, HasProportionsOfAnAdultHead) {
   EXPECT_NEAR(x("eye_outer_corner_l") - x("eye_outer_corner_r"), 90, 4);
   EXPECT_NEAR(x("eye_inner_corner_l") - x("eye_inner_corner_r"), 34, 4);
   EXPECT_NEAR(x("lip_corner_l") - x("lip_corner_r"), 55, 6);
+  EXPECT_NEAR(x("nose_wing_l") - x("nose_wing_r"), 35, 4);
+  EXPECT_NEAR(y("nasion") - y("subnasale"), 53, 4);
   EXPECT_NEAR(b.extent().z(), 215, 20);  // nose tip to back of the head
   EXPECT_GT(head_->PointPosition(head_->FindPoint("nose_tip")).z(), head_->PointPosition(head_->FindPoint("lip_upper_mid")).z());
 }
