@@ -1,2 +1,5 @@
-# Benchmarks (JSON output, run by hand or by a script; not part of the test suite). The photo,
-# texture, animation and range-scan benchmarks arrive with their stages.
+# Benchmarks: JSON on stdout, run by hand (not part of the test suite).
+#   build/bench/io_render_bench --repeat 5
+add_executable(io_render_bench io_render_bench.cc)
+target_compile_definitions(io_render_bench PRIVATE HEADCLONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(io_render_bench PRIVATE headclone_core headclone_render nlohmann_json::nlohmann_json)
