@@ -28,7 +28,8 @@ double MedianMs(int repeat, const std::function<void()>& f) {
   for (int i = 0; i < repeat; ++i) {
     const auto a = std::chrono::steady_clock::now();
     f();
-    t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count());
+    t.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count());
   }
   std::sort(t.begin(), t.end());
   return t[t.size() / 2];
@@ -39,7 +40,8 @@ int Run(int repeat) {
   out["repeat"] = repeat;
   std::vector<std::pair<std::string, std::string>> inputs = {
       {"generic_head", (fs::path(DefaultGenericModelsFolder()) / kGenericMeshFile).string()}};
-  const fs::path data = fs::path(HEADCLONE_SOURCE_DIR) / ".." / "shared" / "data" / "scans" / "lee-perry-smith";
+  const fs::path data =
+      fs::path(HEADCLONE_SOURCE_DIR) / ".." / "shared" / "data" / "scans" / "lee-perry-smith";
   if (fs::exists(data)) {
     inputs.emplace_back("lps_front_scan", (data / "lps_front_scan.wrl").string());
     inputs.emplace_back("lps_full_scan", (data / "lps_full_scan.wrl").string());
@@ -47,13 +49,15 @@ int Run(int repeat) {
   std::unique_ptr<OffscreenRenderer> renderer;
   const auto t0 = std::chrono::steady_clock::now();
   Status s = OffscreenRenderer::Create(&renderer);
-  out["renderer_create_ms"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  out["renderer_create_ms"] =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (!s.ok()) {
     std::fprintf(stderr, "%s\n", s.message().c_str());
     return 4;
   }
   out["renderer"] = renderer->RendererName();
-  const fs::path tmp = fs::temp_directory_path() / ("headclone_bench_" + std::to_string(::getpid()));
+  const fs::path tmp =
+      fs::temp_directory_path() / ("headclone_bench_" + std::to_string(::getpid()));
   fs::create_directories(tmp);
   for (const auto& [name, path] : inputs) {
     Mesh mesh;
@@ -61,15 +65,18 @@ int Run(int repeat) {
     j["read_ms"] = MedianMs(repeat, [&] { ThrowIfError(ReadMesh(path, &mesh)); });
     j["vertices"] = mesh.num_vertices();
     j["triangles"] = mesh.num_faces();
-    j["write_glb_ms"] = MedianMs(repeat, [&] { ThrowIfError(WriteMesh((tmp / "m.glb").string(), mesh)); });
+    j["write_glb_ms"] =
+        MedianMs(repeat, [&] { ThrowIfError(WriteMesh((tmp / "m.glb").string(), mesh)); });
     j["read_glb_ms"] = MedianMs(repeat, [&] {
       Mesh back;
       ThrowIfError(ReadMesh((tmp / "m.glb").string(), &back));
     });
-    j["write_wrl_ms"] = MedianMs(repeat, [&] { ThrowIfError(WriteMesh((tmp / "m.wrl").string(), mesh)); });
+    j["write_wrl_ms"] =
+        MedianMs(repeat, [&] { ThrowIfError(WriteMesh((tmp / "m.wrl").string(), mesh)); });
     const Camera cam = FrameBox(ComputeBoundingBox(mesh.V), View::kThreeQuarter, 1024, 1024);
     RenderResult r;
-    j["render_1024_ms"] = MedianMs(repeat, [&] { ThrowIfError(renderer->Render(mesh, cam, RenderOptions(), &r)); });
+    j["render_1024_ms"] =
+        MedianMs(repeat, [&] { ThrowIfError(renderer->Render(mesh, cam, RenderOptions(), &r)); });
     out["inputs"][name] = j;
   }
   fs::remove_all(tmp);

@@ -67,8 +67,8 @@ class Profile {
     const size_t i = std::upper_bound(y_.begin(), y_.end(), y) - y_.begin() - 1;
     const double h = y_[i + 1] - y_[i], t = (y - y_[i]) / h;
     const double t2 = t * t, t3 = t2 * t;
-    return (2 * t3 - 3 * t2 + 1) * v_[i] + (t3 - 2 * t2 + t) * h * m_[i] + (-2 * t3 + 3 * t2) * v_[i + 1] +
-           (t3 - t2) * h * m_[i + 1];
+    return (2 * t3 - 3 * t2 + 1) * v_[i] + (t3 - 2 * t2 + t) * h * m_[i] +
+           (-2 * t3 + 3 * t2) * v_[i + 1] + (t3 - t2) * h * m_[i + 1];
   }
 
  private:
@@ -78,10 +78,10 @@ class Profile {
 // ---------------------------------------------------------------------------------------------
 // Anthropometry (mm; origin between the ears at tragion height, y up, +z out of the face, +x the
 // subject's left). Midline heights after Farkas (1994) adult means; see docs/generic_head.md.
-constexpr double kVertexY = 134;      // top of the head (vertex)
-constexpr double kCapY = 42;          // where the skull cap starts
-constexpr double kEyeY = 10;          // eye fissure line (endocanthion/exocanthion height)
-constexpr double kStomionY = -51;     // mouth line
+constexpr double kVertexY = 134;   // top of the head (vertex)
+constexpr double kCapY = 42;       // where the skull cap starts
+constexpr double kEyeY = 10;       // eye fissure line (endocanthion/exocanthion height)
+constexpr double kStomionY = -51;  // mouth line
 constexpr double kNeckBottomY = -175;
 constexpr double kEyeCenterX = 31.5;  // pupil: interpupillary distance 63
 constexpr double kEyeInnerX = 18.0;   // endocanthion: intercanthal width 36
@@ -89,18 +89,22 @@ constexpr double kEyeOuterX = 45.0;   // exocanthion: biocular width 90
 constexpr double kEyeballRadius = 12.5;
 constexpr double kCorneaZ = 81.0;
 constexpr double kEyeballZ = kCorneaZ - kEyeballRadius;
-constexpr double kLidRadius = 17.0;   // lid surface sphere: flatter than the eyeball
+constexpr double kLidRadius = 17.0;  // lid surface sphere: flatter than the eyeball
 constexpr double kLidCenterZ = kCorneaZ + 1.3 - kLidRadius;
 constexpr double kMouthCornerX = 26.5;  // cheilion: mouth width 53
 
 // Midline profiles of the base surface (without nose, lips and chin relief).
-const Profile kFrontZ({-175, -130, -112, -105, -100, -95, -85, -72, -62, -51, -40, -29, -20, -5, 10, 24, 38, 48, 60},
-                      {44, 39, 40, 48, 64, 80, 90, 88, 93, 94.5, 97, 99.5, 97, 93, 89, 91, 97, 95, 88});
-const Profile kBackZ({-175, -100, -70, -45, -20, 10, 40, 60}, {-62, -52, -54, -62, -78, -90, -95, -90});
+const Profile kFrontZ({-175, -130, -112, -105, -100, -95, -85, -72, -62, -51, -40, -29, -20, -5, 10,
+                       24, 38, 48, 60},
+                      {44, 39, 40, 48, 64, 80, 90, 88, 93, 94.5, 97, 99.5, 97, 93, 89, 91, 97, 95,
+                       88});
+const Profile kBackZ({-175, -100, -70, -45, -20, 10, 40, 60},
+                     {-62, -52, -54, -62, -78, -90, -95, -90});
 const Profile kCenterZ({-175, -120, -80, -40, 0, 40, 60}, {-8, -5, 0, 5, 0, -5, 0});
 const Profile kHalfWidth({-175, -150, -115, -100, -88, -70, -45, -20, 5, 20, 45, 60},
-                          {66, 56, 52, 49, 48, 52, 60, 66, 70, 74, 76, 72});
-const Profile kExponent({-175, -120, -90, -60, -20, 10, 40, 60}, {2.1, 2.1, 1.95, 1.95, 2.1, 2.25, 2.15, 2.1});
+                         {66, 56, 52, 49, 48, 52, 60, 66, 70, 74, 76, 72});
+const Profile kExponent({-175, -120, -90, -60, -20, 10, 40, 60},
+                        {2.1, 2.1, 1.95, 1.95, 2.1, 2.25, 2.15, 2.1});
 
 // Polar superellipse section at height y: the surface point at polar angle theta (0 = front,
 // +90 degrees = the subject's left) in the horizontal plane, as (x, z).
@@ -117,7 +121,9 @@ Eigen::Vector2d Section(double y, double theta) {
   const double d = (std::cos(theta) >= 0 ? kFrontZ(yy) - c : c - kBackZ(yy)) * s;
   const double n = kExponent(yy);
   const double st = std::abs(std::sin(theta)), ct = std::abs(std::cos(theta));
-  const double r = 1.0 / std::pow(std::pow(st / std::max(w, 1e-9), n) + std::pow(ct / std::max(d, 1e-9), n), 1.0 / n);
+  const double r =
+      1.0 /
+      std::pow(std::pow(st / std::max(w, 1e-9), n) + std::pow(ct / std::max(d, 1e-9), n), 1.0 / n);
   return {r * std::sin(theta), c + r * std::cos(theta)};
 }
 
@@ -135,7 +141,8 @@ Eigen::Vector2d SectionNormal(double y, double theta) {
 // Nose profile: protrusion over the base surface at the midline, and half-width.
 const Profile kNoseProtrusion({-31, -29.5, -27.5, -26, -23, -20, -17, -10, 2, 14, 24, 26},
                               {0, 0, 9, 16, 22, 23.5, 21.5, 16, 9.5, 4, 0.5, 0});
-const Profile kNoseHalfWidth({-31, -29.5, -26, -22, -18, -12, 0, 14, 26}, {14, 16, 17, 15, 12.5, 10.5, 9, 8, 7});
+const Profile kNoseHalfWidth({-31, -29.5, -26, -22, -18, -12, 0, 14, 26},
+                             {14, 16, 17, 15, 12.5, 10.5, 9, 8, 7});
 
 double DistanceToSegment(double x, double y, double ax, double ay, double bx, double by) {
   const double vx = bx - ax, vy = by - ay;
@@ -150,8 +157,8 @@ double FaceRelief(double x, double y) {
   // Nose: ridge, tip, alae and nostril hollows.
   const double hw = kNoseHalfWidth(y);
   double nose = kNoseProtrusion(y) * Bump(x / hw);
-  nose += 5.0 * Gauss2(ax, y, 14.0, -25.0, 3.5, 3.0);            // alae
-  nose -= 7.0 * Gauss2(ax, y, 6.5, -28.6, 2.6, 1.2);             // nostrils (from below)
+  nose += 5.0 * Gauss2(ax, y, 14.0, -25.0, 3.5, 3.0);  // alae
+  nose -= 7.0 * Gauss2(ax, y, 6.5, -28.6, 2.6, 1.2);   // nostrils (from below)
   d += std::max(nose, 0.0);
   // Brow ridge, stronger above the eyes.
   const double brow_y = 32.0 + 3.0 * std::exp(-std::pow((ax - 30) / 14.0, 2)) - 0.002 * ax * ax;
@@ -170,9 +177,11 @@ double FaceRelief(double x, double y) {
   d -= 3.0 * Gauss2(ax, y, kMouthCornerX, kStomionY, 3.0, 3.0);
   // Philtrum: a groove between two ridges on the upper lip.
   const double philtrum = Bump((y + 34.5) / 5.0);
-  d += philtrum * (-0.8 * std::exp(-0.5 * std::pow(x / 1.8, 2)) + 0.6 * std::exp(-0.5 * std::pow((ax - 4.5) / 1.5, 2)));
+  d += philtrum * (-0.8 * std::exp(-0.5 * std::pow(x / 1.8, 2)) +
+                   0.6 * std::exp(-0.5 * std::pow((ax - 4.5) / 1.5, 2)));
   // Nasolabial folds from the alae toward the mouth corners.
-  d -= 2.2 * std::exp(-0.5 * std::pow(DistanceToSegment(ax, y, 18.5, -27, 30, -57) / 2.5, 2)) * Smoothstep(-62, -55, y);
+  d -= 2.2 * std::exp(-0.5 * std::pow(DistanceToSegment(ax, y, 18.5, -27, 30, -57) / 2.5, 2)) *
+       Smoothstep(-62, -55, y);
   // Mandible: below the jaw line (rising from the chin toward the gonion) the surface recedes.
   const double jaw_y = -99.0 + 0.0095 * ax * ax;
   d -= 9.0 * Smoothstep(jaw_y + 1.0, jaw_y - 9.0, y) * Smoothstep(8.0, 24.0, ax) *
@@ -186,7 +195,7 @@ double FaceRelief(double x, double y) {
 // The left ear as relief on the side of the head, in side coordinates (z, y); mirrored for the
 // right one. Returns the outward displacement (mm).
 struct EarFrame {
-  double zc = -14, yc = 2;   // centre
+  double zc = -14, yc = 2;    // centre
   double az = 17, ay = 31.5;  // half-width and half-height
   double tilt = Deg(12);      // top leaning back
   // Local coordinates: p toward the face (+z), q up.
@@ -195,7 +204,8 @@ struct EarFrame {
     return {dz * std::cos(tilt) - dy * std::sin(tilt), dz * std::sin(tilt) + dy * std::cos(tilt)};
   }
   Eigen::Vector2d Global(double p, double q) const {
-    return {zc + p * std::cos(tilt) + q * std::sin(tilt), yc - p * std::sin(tilt) + q * std::cos(tilt)};
+    return {zc + p * std::cos(tilt) + q * std::sin(tilt),
+            yc - p * std::sin(tilt) + q * std::cos(tilt)};
   }
   Eigen::Vector2d AtAngle(double degrees, double rho) const {  // ear-local polar position
     return Global(rho * az * std::cos(Deg(degrees)), rho * ay * std::sin(Deg(degrees)));
@@ -212,11 +222,13 @@ double EarRelief(double z, double y) {
   const double back = std::max(0.0, -p / kEar.az);
   // Helix: a rim from the front-top attachment over the top and down the back to the lobe.
   const double helix_span = Smoothstep(45, 75, ang) + Smoothstep(-70, -100, ang);
-  double h = (2.5 + 4.0 * back) * std::exp(-std::pow((rho - 0.82) / 0.2, 2)) * std::min(1.0, helix_span);
+  double h =
+      (2.5 + 4.0 * back) * std::exp(-std::pow((rho - 0.82) / 0.2, 2)) * std::min(1.0, helix_span);
   // The ear's body, falling off at the rim; more at the back, where the ear stands off the head.
   h += (3.0 + 7.0 * back) * Smoothstep(1.05, 0.75, rho);
   // Antihelix ridge inside the helix, concha bowl, lobe, tragus.
-  h += 2.5 * std::exp(-std::pow((rho - 0.58) / 0.09, 2)) * Smoothstep(10, 60, ang) * Smoothstep(-80, -40, -std::abs(ang - 120) + 40);
+  h += 2.5 * std::exp(-std::pow((rho - 0.58) / 0.09, 2)) * Smoothstep(10, 60, ang) *
+       Smoothstep(-80, -40, -std::abs(ang - 120) + 40);
   h -= 3.5 * Gauss2(p, q, 2.0, -3.0, 6.0, 8.0);
   h += 5.0 * Gauss2(p, q, -2.0, -24.0, 6.5, 5.5);
   h += 4.0 * Gauss2(p, q, 13.0, -2.0, 3.0, 5.0);
@@ -238,19 +250,20 @@ std::vector<double> MakeRows() {
   for (double a : {12.0, 25.0, 38.0, 50.0, 61.0, 71.0, 79.0, 85.5})  // skull cap
     rows.push_back(kCapY + (kVertexY - kCapY) * std::cos(Deg(a)));
   rows.push_back(38.5);
-  for (double y = 35.0; y >= -30.0 - 1e-9; y -= 2.5) rows.push_back(y);  // eyes and nose
+  for (double y = 35.0; y >= -30.0 - 1e-9; y -= 2.5) rows.push_back(y);   // eyes and nose
   for (double y = -33.0; y >= -96.0 - 1e-9; y -= 3.0) rows.push_back(y);  // lips and chin
-  for (double y : {-99.5, -103.0, -107.0, -112.0, -121.0, -135.0, -154.0, kNeckBottomY}) rows.push_back(y);
+  for (double y : {-99.5, -103.0, -107.0, -112.0, -121.0, -135.0, -154.0, kNeckBottomY})
+    rows.push_back(y);
   return rows;
 }
 
 // Polar angles (radians) in increasing order over (-pi, pi], symmetric about 0.
 std::vector<double> MakeColumns() {
-  std::vector<double> half;  // (0, 180) degrees
-  for (double a = 3; a <= 30 + 1e-9; a += 3) half.push_back(a);         // face
+  std::vector<double> half;                                      // (0, 180) degrees
+  for (double a = 3; a <= 30 + 1e-9; a += 3) half.push_back(a);  // face
   for (double a : {34.0, 38.0, 42.5, 47.5, 54.0, 62.0, 70.0}) half.push_back(a);  // cheeks
-  for (double a = 75; a <= 123 + 1e-9; a += 4) half.push_back(a);       // ears
-  for (double a : {134.0, 148.0, 164.0}) half.push_back(a);             // back of the head
+  for (double a = 75; a <= 123 + 1e-9; a += 4) half.push_back(a);                 // ears
+  for (double a : {134.0, 148.0, 164.0}) half.push_back(a);  // back of the head
   std::vector<double> cols;
   for (auto it = half.rbegin(); it != half.rend(); ++it) cols.push_back(-Deg(*it));
   cols.push_back(0.0);
@@ -262,11 +275,11 @@ std::vector<double> MakeColumns() {
 struct Skin {
   std::vector<double> rows, cols;
   int R = 0, C = 0;
-  std::vector<Eigen::Vector3d> V;      // all skin vertices
-  std::vector<int> row_of, col_of;     // grid position of each vertex (-1 for the pole)
-  std::vector<char> lower_copy;        // vertex is the lower-side copy of a slit vertex
-  std::vector<int> grid;               // R*C -> vertex (upper / original)
-  std::map<int, int> lower;            // grid index -> lower-side copy (slit interiors)
+  std::vector<Eigen::Vector3d> V;   // all skin vertices
+  std::vector<int> row_of, col_of;  // grid position of each vertex (-1 for the pole)
+  std::vector<char> lower_copy;     // vertex is the lower-side copy of a slit vertex
+  std::vector<int> grid;            // R*C -> vertex (upper / original)
+  std::map<int, int> lower;         // grid index -> lower-side copy (slit interiors)
   int pole = -1;
   int eye_row = -1, mouth_row = -1;
   std::array<int, 2> eye_cols_l{}, mouth_cols{};  // corner columns (left eye; mouth left corner..)
@@ -308,8 +321,12 @@ Eigen::Vector3d SurfacePoint(double y, double theta) {
 }
 
 // Height of the lid opening at s in [0, 1] across the eye (0 = inner corner).
-double UpperLidLift(double s) { return 3.9 * std::pow(std::max(0.0, std::sin(kPi * s)), 0.85) * (1.0 + 0.12 * (0.5 - s)); }
-double LowerLidDrop(double s) { return 3.2 * std::max(0.0, std::sin(kPi * s)) * (1.0 + 0.15 * (s - 0.5)); }
+double UpperLidLift(double s) {
+  return 3.9 * std::pow(std::max(0.0, std::sin(kPi * s)), 0.85) * (1.0 + 0.12 * (0.5 - s));
+}
+double LowerLidDrop(double s) {
+  return 3.2 * std::max(0.0, std::sin(kPi * s)) * (1.0 + 0.15 * (s - 0.5));
+}
 
 Skin BuildSkin() {
   Skin s;
@@ -339,7 +356,8 @@ Skin BuildSkin() {
     int best = -1;
     for (int c = 0; c < s.C; ++c) {
       if (s.cols[c] < 0 || s.cols[c] > Deg(80)) continue;
-      if (best < 0 || std::abs(s.V[s.Vid(r, c)].x() - x) < std::abs(s.V[s.Vid(r, best)].x() - x)) best = c;
+      if (best < 0 || std::abs(s.V[s.Vid(r, c)].x() - x) < std::abs(s.V[s.Vid(r, best)].x() - x))
+        best = c;
     }
     return best;
   };
@@ -385,7 +403,8 @@ Skin BuildSkin() {
   const double down_w[] = {1.0, 0.7, 0.4, 0.15};
   for (auto [a, b] : {std::pair{el0, el1}, std::pair{er0, er1}}) {
     // u runs from the eye's inner corner (0) to its outer corner (1) on both sides.
-    const double xa = std::abs(s.V[s.Vid(s.eye_row, a)].x()), xb = std::abs(s.V[s.Vid(s.eye_row, b)].x());
+    const double xa = std::abs(s.V[s.Vid(s.eye_row, a)].x()),
+                 xb = std::abs(s.V[s.Vid(s.eye_row, b)].x());
     const double inner = std::min(xa, xb), outer = std::max(xa, xb);
     for (int c = a + 1; c < b; ++c) {
       const double u = (std::abs(s.V[s.Vid(s.eye_row, c)].x()) - inner) / (outer - inner);
@@ -435,10 +454,10 @@ struct Assembly {
   Mesh mesh;
   Skin skin;
   int skin_vertices = 0;
-  std::array<int, 2> eye_first{}, eye_count{};   // eyeball vertex ranges (left, right)
-  std::array<int, 2> eye_front{};                 // front pole (pupil) of each eyeball
+  std::array<int, 2> eye_first{}, eye_count{};      // eyeball vertex ranges (left, right)
+  std::array<int, 2> eye_front{};                   // front pole (pupil) of each eyeball
   std::array<int, 2> teeth_first{}, teeth_count{};  // upper, lower
-  std::vector<int> mirror;                        // vertex -> mirror vertex
+  std::vector<int> mirror;                          // vertex -> mirror vertex
 };
 
 // Texture coordinates of the skin: a front projection between the two feature lines at +-62
@@ -452,7 +471,8 @@ Eigen::Vector2d SkinUv(const Eigen::Vector3d& p, double theta, bool right_side_o
     return {0.5 + p.x() / kUvScaleU, v};
   }
   const Eigen::Vector2d line = Section(p.y(), Deg(kFeatureLineDeg));  // (x, z) on the feature line
-  const double side = (theta > 0 || (std::abs(theta - kPi) < 1e-9 && !right_side_of_seam)) ? 1.0 : -1.0;
+  const double side =
+      (theta > 0 || (std::abs(theta - kPi) < 1e-9 && !right_side_of_seam)) ? 1.0 : -1.0;
   return {0.5 + side * (std::abs(line.x()) + (line.y() - p.z())) / kUvScaleU, v};
 }
 
@@ -472,7 +492,8 @@ void AddSphere(const Eigen::Vector3d& center, double radius, const std::vector<d
     const double a = Deg(polar_deg[r]);
     for (int k = 0; k < segments; ++k) {
       const double az = 2 * kPi * k / segments;
-      V->push_back(center + radius * Eigen::Vector3d(std::sin(a) * std::cos(az), std::sin(a) * std::sin(az), std::cos(a)));
+      V->push_back(center + radius * Eigen::Vector3d(std::sin(a) * std::cos(az),
+                                                     std::sin(a) * std::sin(az), std::cos(a)));
       UV->push_back(uv_of(a, az));
     }
   }
@@ -487,7 +508,8 @@ void AddSphere(const Eigen::Vector3d& center, double radius, const std::vector<d
       F->emplace_back(ring(r, k), ring(r + 1, k + 1), ring(r, k + 1));
     }
   }
-  for (int k = 0; k < segments; ++k) F->emplace_back(back, ring(rings - 1, k + 1), ring(rings - 1, k));
+  for (int k = 0; k < segments; ++k)
+    F->emplace_back(back, ring(rings - 1, k + 1), ring(rings - 1, k));
 }
 
 // A tooth row: a rectangle swept along a parabolic arch, closed at both ends.
@@ -561,7 +583,8 @@ Image MakeEyeTexture() {
         if (t > 0.88) c *= 0.6;  // limbal ring
       } else {
         const double pink = Smoothstep(Deg(60), Deg(110), polar);
-        c = Eigen::Vector3d(0.93, 0.91, 0.88) * (1 - pink) + Eigen::Vector3d(0.85, 0.62, 0.6) * pink;
+        c = Eigen::Vector3d(0.93, 0.91, 0.88) * (1 - pink) +
+            Eigen::Vector3d(0.85, 0.62, 0.6) * pink;
       }
       for (int k = 0; k < 3; ++k) img.at(x, y, k) = static_cast<float>(std::clamp(c[k], 0.0, 1.0));
     }
@@ -644,7 +667,8 @@ Assembly Assemble() {
     for (int c = 0; c < s.C; ++c) {
       const int c1 = (c + 1) % s.C;
       const bool wrap = c1 == 0;
-      const int tl = s.VidBelow(r, c), tr = s.VidBelow(r, c1), bl = s.Vid(r + 1, c), br = s.Vid(r + 1, c1);
+      const int tl = s.VidBelow(r, c), tr = s.VidBelow(r, c1), bl = s.Vid(r + 1, c),
+                br = s.Vid(r + 1, c1);
       const bool right_half = s.cols[c] >= 0 && !wrap;  // quad lies at theta >= 0
       if (right_half) {
         add_skin_face(tl, bl, br, wrap);
@@ -682,8 +706,10 @@ Assembly Assemble() {
     std::vector<Eigen::Vector3i> TF;
     std::vector<Eigen::Vector2d> TUV;
     std::vector<Eigen::Vector3d> TV;
-    if (t == 0) AddTeethRow(-41.5, -51.6, 91.0, 6.5, true, &TV, &TUV, &TF);
-    else AddTeethRow(-51.9, -60.0, 89.0, 6.0, false, &TV, &TUV, &TF);
+    if (t == 0)
+      AddTeethRow(-41.5, -51.6, 91.0, 6.5, true, &TV, &TUV, &TF);
+    else
+      AddTeethRow(-51.9, -60.0, 89.0, 6.0, false, &TV, &TUV, &TF);
     const int first = static_cast<int>(V.size());
     const int uv_first = static_cast<int>(UV.size());
     for (auto& p : TV) V.push_back(p);
@@ -718,7 +744,8 @@ Assembly Assemble() {
   Material eye_mat{"eye", {1, 1, 1}, MakeEyeTexture(), "eye.png"};
   Material teeth_mat{"teeth", {1, 1, 1}, MakeTeethTexture(), "teeth.png"};
   m.materials = {skin_mat, hair_mat, eye_mat, teeth_mat};
-  m.parts = {{"skin", 0}, {"hair", 1}, {"eye_l", 2}, {"eye_r", 2}, {"teeth_upper", 3}, {"teeth_lower", 3}};
+  m.parts = {{"skin", 0},  {"hair", 1},        {"eye_l", 2},
+             {"eye_r", 2}, {"teeth_upper", 3}, {"teeth_lower", 3}};
 
   // Mirror map: grid (row, -theta), slit copies to slit copies, eyes and teeth by position.
   a.mirror.assign(m.V.rows(), -1);
@@ -809,7 +836,9 @@ class Tables {
   int MouthColX(double x) const {
     int best = Col0();
     for (int c = Col0(); c < s_.mouth_cols[1]; ++c)
-      if (std::abs(P(s_.Vid(s_.mouth_row, c)).x() - x) < std::abs(P(s_.Vid(s_.mouth_row, best)).x() - x)) best = c;
+      if (std::abs(P(s_.Vid(s_.mouth_row, c)).x() - x) <
+          std::abs(P(s_.Vid(s_.mouth_row, best)).x() - x))
+        best = c;
     return best;
   }
   int EarVertex(double ear_angle_deg, double rho) const {
@@ -817,8 +846,9 @@ class Tables {
     return NearestSide(zy.x(), zy.y(), 70, 130);
   }
 
-  void Add(const std::string& name, const std::string& group, FeatureView view, const std::string& front,
-           const std::string& side, const std::string& fdp, int vertex, const std::string& part = "skin") {
+  void Add(const std::string& name, const std::string& group, FeatureView view,
+           const std::string& front, const std::string& side, const std::string& fdp, int vertex,
+           const std::string& part = "skin") {
     FeaturePoint p;
     p.name = name;
     p.group = group;
@@ -831,12 +861,14 @@ class Tables {
     points_.push_back(p);
   }
   // A left point (subject's left, +x) and its mirror on the right.
-  void AddPair(const std::string& base, const std::string& group, FeatureView view, const std::string& front,
-               const std::string& side, const std::string& fdp_l, const std::string& fdp_r, int vertex_l,
-               const std::string& part_l = "skin", int vertex_r = -1, const std::string& part_r = "skin") {
+  void AddPair(const std::string& base, const std::string& group, FeatureView view,
+               const std::string& front, const std::string& side, const std::string& fdp_l,
+               const std::string& fdp_r, int vertex_l, const std::string& part_l = "skin",
+               int vertex_r = -1, const std::string& part_r = "skin") {
     Add(base + "_l", group, view, front, side, fdp_l, vertex_l, part_l);
     points_.back().mirror = base + "_r";
-    Add(base + "_r", group, view, front, side, fdp_r, vertex_r >= 0 ? vertex_r : a_.mirror[vertex_l], part_r);
+    Add(base + "_r", group, view, front, side, fdp_r,
+        vertex_r >= 0 ? vertex_r : a_.mirror[vertex_l], part_r);
     points_.back().mirror = base + "_l";
   }
 
@@ -847,11 +879,13 @@ class Tables {
     Add("head_top", "outline", B, "xy", "z", "11.4", s_.pole);
     const double hs[] = {122, 110, 96, 80, 64, 48};
     for (int i = 0; i < 6; ++i)
-      AddPair("hair_silhouette_" + std::to_string(i + 1), "hair_silhouette", F, "xy", "", "", "", SilhouetteFront(hs[i], 120));
+      AddPair("hair_silhouette_" + std::to_string(i + 1), "hair_silhouette", F, "xy", "", "", "",
+              SilhouetteFront(hs[i], 120));
     // Hairline.
     Add("hairline_mid", "hairline", B, "xy", "z", "11.1", Midline(HairlineY(0)));
     const double hl_t[] = {10, 22, 34, 55, 70};
-    const char* hl_n[] = {"hairline_inner", "hairline_middle", "hairline_corner", "hairline_temple", "sideburn_top"};
+    const char* hl_n[] = {"hairline_inner", "hairline_middle", "hairline_corner", "hairline_temple",
+                          "sideburn_top"};
     for (int i = 0; i < 5; ++i) {
       const int c = s_.ColAt(Deg(hl_t[i]));
       const int v = s_.Vid(s_.RowAt(HairlineY(s_.cols[c] * 180 / kPi)), c);
@@ -860,20 +894,38 @@ class Tables {
     // Face outline (front silhouette in front of the ears).
     Add("chin_bottom", "outline", B, "xy", "z", "2.1", Midline(-100.0));
     const double fo_y[] = {40, 5, -12, -26, -51, -72, -84, -93, -98};
-    const char* fo_n[] = {"face_temple", "face_cheekbone", "face_midcheek", "face_nose_level", "face_mouth_level",
-                          "jaw_angle", "jaw_middle", "chin_corner", "under_jaw"};
+    const char* fo_n[] = {"face_temple",     "face_cheekbone",   "face_midcheek",
+                          "face_nose_level", "face_mouth_level", "jaw_angle",
+                          "jaw_middle",      "chin_corner",      "under_jaw"};
     for (int i = 0; i < 9; ++i) {
-      const std::string fl = i == 5 ? "2.13" : i == 7 ? "2.11" : "", fr = i == 5 ? "2.14" : i == 7 ? "2.12" : "";
+      const std::string fl = i == 5   ? "2.13"
+                             : i == 7 ? "2.11"
+                                      : "",
+                        fr = i == 5   ? "2.14"
+                             : i == 7 ? "2.12"
+                                      : "";
       // Below the mouth the jaw's outline is what the front photo shows: search a narrower arc.
-      const int v = fo_y[i] > -60 ? SilhouetteFront(fo_y[i], 72) : NearestFront(i == 5 ? 52 : i == 6 ? 42 : i == 7 ? 28 : 16, fo_y[i], 0, 90);
+      const int v = fo_y[i] > -60 ? SilhouetteFront(fo_y[i], 72)
+                                  : NearestFront(i == 5   ? 52
+                                                 : i == 6 ? 42
+                                                 : i == 7 ? 28
+                                                          : 16,
+                                                 fo_y[i], 0, 90);
       AddPair(fo_n[i], "outline", F, "xy", "", fl, fr, v);
     }
     // Eyebrows.
-    struct B2 { const char* n; double x, y; const char* fl; const char* fr; FeatureView v; };
-    const B2 brows[] = {{"brow_inner", 15, 30, "4.1", "4.2", F},   {"brow_inner_top", 22, 34.5, "", "", F},
-                        {"brow_top", 31, 37, "4.3", "4.4", B},     {"brow_outer_top", 41, 35.5, "", "", F},
-                        {"brow_outer", 50, 30, "4.5", "4.6", B},   {"brow_lower_inner", 20, 27.5, "", "", F},
-                        {"brow_lower_middle", 32, 29.5, "", "", F}};
+    struct B2 {
+      const char* n;
+      double x, y;
+      const char* fl;
+      const char* fr;
+      FeatureView v;
+    };
+    const B2 brows[] = {
+        {"brow_inner", 15, 30, "4.1", "4.2", F},   {"brow_inner_top", 22, 34.5, "", "", F},
+        {"brow_top", 31, 37, "4.3", "4.4", B},     {"brow_outer_top", 41, 35.5, "", "", F},
+        {"brow_outer", 50, 30, "4.5", "4.6", B},   {"brow_lower_inner", 20, 27.5, "", "", F},
+        {"brow_lower_middle", 32, 29.5, "", "", F}};
     for (const auto& b : brows)
       AddPair(b.n, "brows", b.v, "xy", b.v == B ? "z" : "", b.fl, b.fr, NearestFront(b.x, b.y));
     // Eyes: corners are the slit ends, lids the slit's two sides.
@@ -885,8 +937,10 @@ class Tables {
     AddPair("upper_lid_outer", "eyes", F, "xy", "", "", "", s_.Vid(er, EyeCol(2.0 / 3)));
     AddPair("lower_lid_center", "eyes", F, "xy", "", "3.3", "3.4", s_.VidBelow(er, EyeCol(0.5)));
     AddPair("lower_lid_inner", "eyes", F, "xy", "", "", "", s_.VidBelow(er, EyeCol(1.0 / 3)));
-    AddPair("lower_lid_outer", "eyes", F, "xy", "", "3.9", "3.10", s_.VidBelow(er, EyeCol(2.0 / 3)));
-    AddPair("pupil", "eyes", F, "xy", "", "3.5", "3.6", a_.eye_front[0], "eye_l", a_.eye_front[1], "eye_r");
+    AddPair("lower_lid_outer", "eyes", F, "xy", "", "3.9", "3.10",
+            s_.VidBelow(er, EyeCol(2.0 / 3)));
+    AddPair("pupil", "eyes", F, "xy", "", "3.5", "3.6", a_.eye_front[0], "eye_l", a_.eye_front[1],
+            "eye_r");
     AddPair("upper_crease", "eyes", F, "xy", "", "3.13", "3.14", NearestFront(kEyeCenterX, 20.5));
     // Nose.
     Add("nasion", "nose", B, "xy", "z", "", Midline(24));
@@ -914,9 +968,11 @@ class Tables {
     Add("lip_inner_upper_mid", "mouth", B, "xy", "z", "2.2", s_.Vid(mr, Col0()));
     Add("lip_inner_lower_mid", "mouth", F, "xy", "", "2.3", s_.VidBelow(mr, Col0()));
     // With the lips closed the inner contour's corner sits just inside the commissure.
-    AddPair("lip_inner_corner", "mouth", F, "xy", "", "2.4", "2.5", s_.Vid(mr, s_.mouth_cols[1] - 1));
+    AddPair("lip_inner_corner", "mouth", F, "xy", "", "2.4", "2.5",
+            s_.Vid(mr, s_.mouth_cols[1] - 1));
     AddPair("lip_inner_upper_side", "mouth", F, "xy", "", "2.6", "2.7", s_.Vid(mr, MouthColX(13)));
-    AddPair("lip_inner_lower_side", "mouth", F, "xy", "", "2.8", "2.9", s_.VidBelow(mr, MouthColX(13)));
+    AddPair("lip_inner_lower_side", "mouth", F, "xy", "", "2.8", "2.9",
+            s_.VidBelow(mr, MouthColX(13)));
     // Chin and cheeks.
     Add("chin_boss", "chin", B, "xy", "z", "2.10", Midline(-85));
     Add("labiomental_fold", "chin", S, "", "yz", "", Midline(-72));
@@ -928,7 +984,8 @@ class Tables {
       int outer = EarVertex(180, 0.8);
       for (int v = 0; v < a_.skin_vertices; ++v) {
         const double t = Theta(v) * 180 / kPi;
-        if (t > 70 && t < 130 && std::abs(P(v).y() - kEar.yc) < 25 && P(v).x() > P(outer).x()) outer = v;
+        if (t > 70 && t < 130 && std::abs(P(v).y() - kEar.yc) < 25 && P(v).x() > P(outer).x())
+          outer = v;
       }
       AddPair("ear_outermost", "ears", B, "x", "yz", "", "", outer);
     }
@@ -961,10 +1018,12 @@ class Tables {
     Add("above_nape", "back", S, "", "yz", "", BackLine(-25));
     // Side hair (the hairline seen from the side).
     const double sh_t[] = {64, 78, 97, 112, 124};
-    const char* sh_n[] = {"side_hair_temple", "sideburn_bottom", "hair_above_ear", "hair_behind_ear_upper", "hair_behind_ear_lower"};
+    const char* sh_n[] = {"side_hair_temple", "sideburn_bottom", "hair_above_ear",
+                          "hair_behind_ear_upper", "hair_behind_ear_lower"};
     for (int i = 0; i < 5; ++i) {
       const int c = s_.ColAt(Deg(sh_t[i]));
-      AddPair(sh_n[i], "side_hair", S, "", "yz", "", "", s_.Vid(s_.RowAt(HairlineY(s_.cols[c] * 180 / kPi)), c));
+      AddPair(sh_n[i], "side_hair", S, "", "yz", "", "",
+              s_.Vid(s_.RowAt(HairlineY(s_.cols[c] * 180 / kPi)), c));
     }
   }
 
@@ -984,62 +1043,84 @@ class Tables {
     };
     Wireframe& f = h->front;
     f.view = "front";
-    const std::vector<std::string> outline = {"face_temple", "face_cheekbone", "face_midcheek", "face_nose_level",
-                                              "face_mouth_level", "jaw_angle", "jaw_middle", "chin_corner", "under_jaw"};
+    const std::vector<std::string> outline = {
+        "face_temple", "face_cheekbone", "face_midcheek", "face_nose_level", "face_mouth_level",
+        "jaw_angle",   "jaw_middle",     "chin_corner",   "under_jaw"};
     // Open contours run from the subject's right (image left) to the left.
-    f.contours.push_back({"face_outline", false, cat(cat(lr(outline, "_r"), {"chin_bottom"}), rev(lr(outline, "_l")))});
+    f.contours.push_back({"face_outline", false,
+                          cat(cat(lr(outline, "_r"), {"chin_bottom"}), rev(lr(outline, "_l")))});
     std::vector<std::string> hair;
     for (int i = 6; i >= 1; --i) hair.push_back("hair_silhouette_" + std::to_string(i) + "_r");
     hair.push_back("head_top");
     for (int i = 1; i <= 6; ++i) hair.push_back("hair_silhouette_" + std::to_string(i) + "_l");
     f.contours.push_back({"hair_silhouette", false, hair});
-    const std::vector<std::string> hl = {"sideburn_top", "hairline_temple", "hairline_corner", "hairline_middle", "hairline_inner"};
-    f.contours.push_back({"hairline", false, cat(cat(lr(hl, "_r"), {"hairline_mid"}), rev(lr(hl, "_l")))});
+    const std::vector<std::string> hl = {"sideburn_top", "hairline_temple", "hairline_corner",
+                                         "hairline_middle", "hairline_inner"};
+    f.contours.push_back(
+        {"hairline", false, cat(cat(lr(hl, "_r"), {"hairline_mid"}), rev(lr(hl, "_l")))});
     for (const char* sd : {"_l", "_r"}) {
       f.contours.push_back({std::string("brow") + sd, true,
-                            lr({"brow_inner", "brow_inner_top", "brow_top", "brow_outer_top", "brow_outer",
-                                "brow_lower_middle", "brow_lower_inner"}, sd)});
-      f.contours.push_back({std::string("eye") + sd, true,
-                            lr({"eye_inner_corner", "upper_lid_inner", "upper_lid_center", "upper_lid_outer",
-                                "eye_outer_corner", "lower_lid_outer", "lower_lid_center", "lower_lid_inner"}, sd)});
-      f.contours.push_back({std::string("ear_front") + sd, false, lr({"ear_top", "ear_outermost", "ear_lobe_bottom"}, sd)});
+                            lr({"brow_inner", "brow_inner_top", "brow_top", "brow_outer_top",
+                                "brow_outer", "brow_lower_middle", "brow_lower_inner"},
+                               sd)});
+      f.contours.push_back(
+          {std::string("eye") + sd, true,
+           lr({"eye_inner_corner", "upper_lid_inner", "upper_lid_center", "upper_lid_outer",
+               "eye_outer_corner", "lower_lid_outer", "lower_lid_center", "lower_lid_inner"},
+              sd)});
+      f.contours.push_back({std::string("ear_front") + sd, false,
+                            lr({"ear_top", "ear_outermost", "ear_lobe_bottom"}, sd)});
       f.contours.push_back({std::string("neck") + sd, false, lr({"neck_top", "neck_bottom"}, sd)});
-      f.contours.push_back({std::string("eye_points") + sd, false, lr({"pupil", "upper_crease"}, sd)});
-      f.contours.push_back({std::string("cheek_points") + sd, false, lr({"cheek_center", "cheekbone"}, sd)});
+      f.contours.push_back(
+          {std::string("eye_points") + sd, false, lr({"pupil", "upper_crease"}, sd)});
+      f.contours.push_back(
+          {std::string("cheek_points") + sd, false, lr({"cheek_center", "cheekbone"}, sd)});
     }
-    f.contours.push_back({"lips_outer", true,
-                          {"lip_corner_r", "lip_upper_side_r", "cupid_bow_r", "lip_upper_mid", "cupid_bow_l",
-                           "lip_upper_side_l", "lip_corner_l", "lip_lower_side_l", "lip_lower_mid", "lip_lower_side_r"}});
-    f.contours.push_back({"lips_inner", true,
-                          {"lip_inner_corner_r", "lip_inner_upper_side_r", "lip_inner_upper_mid", "lip_inner_upper_side_l",
-                           "lip_inner_corner_l", "lip_inner_lower_side_l", "lip_inner_lower_mid", "lip_inner_lower_side_r"}});
-    f.contours.push_back({"nose", false,
-                          {"nose_bridge_upper_r", "nose_bridge_lower_r", "nose_wing_r", "alar_base_r", "nostril_bottom_r",
-                           "subnasale", "nostril_bottom_l", "alar_base_l", "nose_wing_l", "nose_bridge_lower_l",
-                           "nose_bridge_upper_l"}});
+    f.contours.push_back({"lips_outer",
+                          true,
+                          {"lip_corner_r", "lip_upper_side_r", "cupid_bow_r", "lip_upper_mid",
+                           "cupid_bow_l", "lip_upper_side_l", "lip_corner_l", "lip_lower_side_l",
+                           "lip_lower_mid", "lip_lower_side_r"}});
+    f.contours.push_back({"lips_inner",
+                          true,
+                          {"lip_inner_corner_r", "lip_inner_upper_side_r", "lip_inner_upper_mid",
+                           "lip_inner_upper_side_l", "lip_inner_corner_l", "lip_inner_lower_side_l",
+                           "lip_inner_lower_mid", "lip_inner_lower_side_r"}});
+    f.contours.push_back(
+        {"nose",
+         false,
+         {"nose_bridge_upper_r", "nose_bridge_lower_r", "nose_wing_r", "alar_base_r",
+          "nostril_bottom_r", "subnasale", "nostril_bottom_l", "alar_base_l", "nose_wing_l",
+          "nose_bridge_lower_l", "nose_bridge_upper_l"}});
     f.contours.push_back({"midline_points", false, {"nasion", "nose_tip", "chin_boss"}});
 
     Wireframe& sd = h->side;
     sd.view = "side";
-    sd.contours.push_back({"profile", false,
-                           {"head_top", "crown_front", "hairline_mid", "forehead_mid", "glabella", "nasion",
-                            "nose_bridge_middle", "nose_tip", "columella", "subnasale", "lip_upper_mid",
-                            "lip_inner_upper_mid", "lip_lower_mid", "labiomental_fold", "chin_boss", "chin_bottom",
-                            "submental", "chin_neck", "throat_base"}});
-    sd.contours.push_back({"back_of_head", false,
-                           {"head_top", "crown_back", "back_upper", "back_middle", "back_of_skull", "occiput_lower",
-                            "above_nape", "nape_top", "nape_bottom"}});
+    sd.contours.push_back(
+        {"profile",
+         false,
+         {"head_top", "crown_front", "hairline_mid", "forehead_mid", "glabella", "nasion",
+          "nose_bridge_middle", "nose_tip", "columella", "subnasale", "lip_upper_mid",
+          "lip_inner_upper_mid", "lip_lower_mid", "labiomental_fold", "chin_boss", "chin_bottom",
+          "submental", "chin_neck", "throat_base"}});
+    sd.contours.push_back({"back_of_head",
+                           false,
+                           {"head_top", "crown_back", "back_upper", "back_middle", "back_of_skull",
+                            "occiput_lower", "above_nape", "nape_top", "nape_bottom"}});
     // The side photo shows the subject's left: its contours use the "_l" points.
     sd.contours.push_back({"ear", true,
-                           lr({"ear_top", "helix_upper_back", "ear_back", "helix_lower_back", "ear_lobe_bottom",
-                               "ear_attach_lower", "tragus", "ear_attach_upper"}, "_l")});
+                           lr({"ear_top", "helix_upper_back", "ear_back", "helix_lower_back",
+                               "ear_lobe_bottom", "ear_attach_lower", "tragus", "ear_attach_upper"},
+                              "_l")});
     sd.contours.push_back({"ear_points", false, lr({"ear_canal", "ear_outermost"}, "_l")});
     sd.contours.push_back({"side_hairline", false,
-                           lr({"side_hair_temple", "sideburn_bottom", "hair_above_ear", "hair_behind_ear_upper",
-                               "hair_behind_ear_lower"}, "_l")});
-    sd.contours.push_back({"face_points", false,
-                           {"brow_top_l", "brow_outer_l", "upper_lid_center_l", "eye_outer_corner_l", "nose_wing_l",
-                            "lip_corner_l"}});
+                           lr({"side_hair_temple", "sideburn_bottom", "hair_above_ear",
+                               "hair_behind_ear_upper", "hair_behind_ear_lower"},
+                              "_l")});
+    sd.contours.push_back({"face_points",
+                           false,
+                           {"brow_top_l", "brow_outer_l", "upper_lid_center_l",
+                            "eye_outer_corner_l", "nose_wing_l", "lip_corner_l"}});
   }
 
   // -------------------------------------------------------------------------------- MPAs
@@ -1052,11 +1133,12 @@ class Tables {
     return r >= 0 && (r < s_.mouth_row || (r == s_.mouth_row && !s_.lower_copy[v]));
   }
   bool MouthCorner(int v) const {
-    return s_.row_of[v] == s_.mouth_row && (s_.col_of[v] == s_.mouth_cols[0] || s_.col_of[v] == s_.mouth_cols[1]);
+    return s_.row_of[v] == s_.mouth_row &&
+           (s_.col_of[v] == s_.mouth_cols[0] || s_.col_of[v] == s_.mouth_cols[1]);
   }
 
-  Mpa Displace(const std::string& name, const std::string& description, double lo, double hi, const std::string& driver,
-               const std::function<Eigen::Vector3d(int)>& field) const {
+  Mpa Displace(const std::string& name, const std::string& description, double lo, double hi,
+               const std::string& driver, const std::function<Eigen::Vector3d(int)>& field) const {
     Mpa m;
     m.name = name;
     m.description = description;
@@ -1072,7 +1154,8 @@ class Tables {
     }
     return m;
   }
-  static double G(const Eigen::Vector3d& p, const Eigen::Vector3d& c, double sx, double sy, double sz) {
+  static double G(const Eigen::Vector3d& p, const Eigen::Vector3d& c, double sx, double sy,
+                  double sz) {
     const Eigen::Vector3d d = (p - c).cwiseQuotient(Eigen::Vector3d(sx, sy, sz));
     return std::exp(-0.5 * d.squaredNorm());
   }
@@ -1087,13 +1170,14 @@ class Tables {
     for (int sgn : {1, -1}) {
       const std::string sd = sgn > 0 ? "_l" : "_r";
       const Eigen::Vector3d corner = At(*h, "lip_corner" + sd);
-      out.push_back(Displace("raise_cornerlip" + sd, "lip corner up (smile); negative lowers it", -1, 1, "lip_corner" + sd,
-                             [&, corner, sgn](int v) -> Eigen::Vector3d {
+      out.push_back(Displace("raise_cornerlip" + sd, "lip corner up (smile); negative lowers it",
+                             -1, 1, "lip_corner" + sd, [&, corner, sgn](int v) -> Eigen::Vector3d {
                                if (!front(v)) return Eigen::Vector3d::Zero();
                                const double w = G(P(v), corner, 11, 11, 14);
                                return w * Eigen::Vector3d(1.5 * sgn, 7.0, -1.5);
                              }));
-      out.push_back(Displace("stretch_cornerlip" + sd, "lip corner outward (wider mouth); negative narrows", -1, 1,
+      out.push_back(Displace("stretch_cornerlip" + sd,
+                             "lip corner outward (wider mouth); negative narrows", -1, 1,
                              "lip_corner" + sd, [&, corner, sgn](int v) -> Eigen::Vector3d {
                                if (!front(v)) return Eigen::Vector3d::Zero();
                                const double w = G(P(v), corner, 12, 10, 14);
@@ -1107,51 +1191,60 @@ class Tables {
                                return 8.0 * w * N.row(v).transpose();
                              }));
       const Eigen::Vector3d inner = At(*h, "brow_inner" + sd), outer = At(*h, "brow_outer" + sd);
-      out.push_back(Displace("raise_inner_brow" + sd, "inner eyebrow up; negative lowers it", -1, 1, "brow_inner" + sd,
-                             [&, inner](int v) -> Eigen::Vector3d {
-                               if (!front(v) || P(v).y() < kEyeY + 6) return Eigen::Vector3d::Zero();
-                               const double up = P(v).y() > inner.y() ? 18.0 : 7.0;  // reaches into the forehead
+      out.push_back(Displace("raise_inner_brow" + sd, "inner eyebrow up; negative lowers it", -1, 1,
+                             "brow_inner" + sd, [&, inner](int v) -> Eigen::Vector3d {
+                               if (!front(v) || P(v).y() < kEyeY + 6)
+                                 return Eigen::Vector3d::Zero();
+                               const double up =
+                                   P(v).y() > inner.y() ? 18.0 : 7.0;  // reaches into the forehead
                                return 6.0 * G(P(v), inner, 10, up, 20) * Eigen::Vector3d(0, 1, 0);
                              }));
-      out.push_back(Displace("raise_outer_brow" + sd, "outer eyebrow up; negative lowers it", -1, 1, "brow_outer" + sd,
-                             [&, outer](int v) -> Eigen::Vector3d {
-                               if (!front(v) || P(v).y() < kEyeY + 6) return Eigen::Vector3d::Zero();
+      out.push_back(Displace("raise_outer_brow" + sd, "outer eyebrow up; negative lowers it", -1, 1,
+                             "brow_outer" + sd, [&, outer](int v) -> Eigen::Vector3d {
+                               if (!front(v) || P(v).y() < kEyeY + 6)
+                                 return Eigen::Vector3d::Zero();
                                const double up = P(v).y() > outer.y() ? 18.0 : 7.0;
                                return 6.0 * G(P(v), outer, 10, up, 20) * Eigen::Vector3d(0, 1, 0);
                              }));
     }
     const Eigen::Vector3d mouth = At(*h, "lip_inner_upper_mid");
-    out.push_back(Displace("pucker_lips", "lips pushed forward and rounded", 0, 1, "lip_upper_mid", [&](int v) -> Eigen::Vector3d {
-      if (!front(v)) return Eigen::Vector3d::Zero();
-      const double w = G(P(v), mouth, 20, 12, 30);
-      return w * Eigen::Vector3d(-0.35 * P(v).x(), 0, 7.0);
-    }));
-    out.push_back(Displace("press_lips", "lips pressed together and thinned", 0, 1, "lip_inner_upper_mid",
+    out.push_back(Displace("pucker_lips", "lips pushed forward and rounded", 0, 1, "lip_upper_mid",
                            [&](int v) -> Eigen::Vector3d {
+                             if (!front(v)) return Eigen::Vector3d::Zero();
+                             const double w = G(P(v), mouth, 20, 12, 30);
+                             return w * Eigen::Vector3d(-0.35 * P(v).x(), 0, 7.0);
+                           }));
+    out.push_back(Displace("press_lips", "lips pressed together and thinned", 0, 1,
+                           "lip_inner_upper_mid", [&](int v) -> Eigen::Vector3d {
                              if (!front(v)) return Eigen::Vector3d::Zero();
                              const double w = G(P(v), mouth, 22, 6, 30);
                              const double dir = MouthCorner(v) ? 0.0 : UpperFace(v) ? -1.0 : 1.0;
                              return w * Eigen::Vector3d(0, 1.5 * dir, -1.0);
                            }));
-    out.push_back(Displace("raise_upper_lip", "upper lip up (sneer); negative lowers it", -1, 1, "lip_inner_upper_mid",
-                           [&](int v) -> Eigen::Vector3d {
-                             if (!front(v) || !UpperFace(v) || MouthCorner(v)) return Eigen::Vector3d::Zero();
-                             return G(P(v), Eigen::Vector3d(0, -46, 100), 20, 7, 30) * Eigen::Vector3d(0, 4.5, 0.5);
+    out.push_back(Displace("raise_upper_lip", "upper lip up (sneer); negative lowers it", -1, 1,
+                           "lip_inner_upper_mid", [&](int v) -> Eigen::Vector3d {
+                             if (!front(v) || !UpperFace(v) || MouthCorner(v))
+                               return Eigen::Vector3d::Zero();
+                             return G(P(v), Eigen::Vector3d(0, -46, 100), 20, 7, 30) *
+                                    Eigen::Vector3d(0, 4.5, 0.5);
                            }));
-    out.push_back(Displace("lower_lower_lip", "lower lip down; negative raises it", -1, 1, "lip_inner_lower_mid",
-                           [&](int v) -> Eigen::Vector3d {
-                             if (!front(v) || !LowerFace(v) || MouthCorner(v)) return Eigen::Vector3d::Zero();
-                             return G(P(v), Eigen::Vector3d(0, -57, 100), 20, 7, 30) * Eigen::Vector3d(0, -4.5, 0.5);
+    out.push_back(Displace("lower_lower_lip", "lower lip down; negative raises it", -1, 1,
+                           "lip_inner_lower_mid", [&](int v) -> Eigen::Vector3d {
+                             if (!front(v) || !LowerFace(v) || MouthCorner(v))
+                               return Eigen::Vector3d::Zero();
+                             return G(P(v), Eigen::Vector3d(0, -57, 100), 20, 7, 30) *
+                                    Eigen::Vector3d(0, -4.5, 0.5);
                            }));
-    out.push_back(Displace("squeeze_brows", "inner brows pulled together and down (frown)", 0, 1, "brow_inner_l",
-                           [&](int v) -> Eigen::Vector3d {
+    out.push_back(Displace("squeeze_brows", "inner brows pulled together and down (frown)", 0, 1,
+                           "brow_inner_l", [&](int v) -> Eigen::Vector3d {
                              if (!front(v) || P(v).y() < kEyeY + 6) return Eigen::Vector3d::Zero();
                              const double wl = G(P(v), At(*h, "brow_inner_l"), 9, 9, 20);
                              const double wr = G(P(v), At(*h, "brow_inner_r"), 9, 9, 20);
-                             return wl * Eigen::Vector3d(-4, -1.5, 0.5) + wr * Eigen::Vector3d(4, -1.5, 0.5);
+                             return wl * Eigen::Vector3d(-4, -1.5, 0.5) +
+                                    wr * Eigen::Vector3d(4, -1.5, 0.5);
                            }));
-    out.push_back(Displace("wrinkle_nose", "nose wrinkled: alae and nose sides up", 0, 1, "nose_wing_l",
-                           [&](int v) -> Eigen::Vector3d {
+    out.push_back(Displace("wrinkle_nose", "nose wrinkled: alae and nose sides up", 0, 1,
+                           "nose_wing_l", [&](int v) -> Eigen::Vector3d {
                              if (!front(v)) return Eigen::Vector3d::Zero();
                              const double w = G(P(v), Eigen::Vector3d(12, -18, 100), 8, 9, 30) +
                                               G(P(v), Eigen::Vector3d(-12, -18, 100), 8, 9, 30);
@@ -1175,11 +1268,15 @@ class Tables {
         const Eigen::Vector3d p = P(v);
         if (p.z() < -5 || s_.row_of[v] < 0) continue;
         double wy;
-        if (MouthCorner(v)) wy = 0.5;
-        else if (LowerFace(v)) wy = 1.0;
-        else wy = Smoothstep(kStomionY + 1, kStomionY - 8, p.y());
+        if (MouthCorner(v))
+          wy = 0.5;
+        else if (LowerFace(v))
+          wy = 1.0;
+        else
+          wy = Smoothstep(kStomionY + 1, kStomionY - 8, p.y());
         const double theta = std::abs(Theta(v)) * 180 / kPi;
-        const double w = wy * Smoothstep(85, 45, theta) * Smoothstep(-135, -108, p.y()) * Smoothstep(-5, 25, p.z());
+        const double w = wy * Smoothstep(85, 45, theta) * Smoothstep(-135, -108, p.y()) *
+                         Smoothstep(-5, 25, p.z());
         if (w < 0.01) continue;
         r.vertices.push_back(v);
         r.weights.push_back(w);
@@ -1201,7 +1298,8 @@ class Tables {
       for (int lid = 0; lid < 2; ++lid) {
         Mpa m;
         m.name = std::string(lid == 0 ? "close_upper_lid" : "close_lower_lid") + sd;
-        m.description = lid == 0 ? "upper eyelid down over the eye (1 = closed)" : "lower eyelid up";
+        m.description =
+            lid == 0 ? "upper eyelid down over the eye (1 = closed)" : "lower eyelid up";
         m.min = 0;
         m.max = 1;
         m.kind = "rotate";
@@ -1210,14 +1308,16 @@ class Tables {
         r.pivot = {sx * kEyeCenterX, kEyeY, kLidCenterZ};
         r.axis = {1, 0, 0};
         r.angle_degrees = lid == 0 ? 22.0 : -6.0;
-        const std::vector<double> rows_w = lid == 0 ? std::vector<double>{1.0, 0.75, 0.45, 0.2, 0.05}
-                                                    : std::vector<double>{1.0, 0.6, 0.3, 0.1};
+        const std::vector<double> rows_w = lid == 0
+                                               ? std::vector<double>{1.0, 0.75, 0.45, 0.2, 0.05}
+                                               : std::vector<double>{1.0, 0.6, 0.3, 0.1};
         for (int c = a + 1; c < b; ++c) {
           const double u = (std::abs(P(s_.Vid(s_.eye_row, c)).x()) - inner) / (outer - inner);
           const double wc = std::pow(std::max(0.0, std::sin(kPi * u)), 0.35);
           for (size_t k = 0; k < rows_w.size(); ++k) {
             const int v = lid == 0 ? s_.Vid(s_.eye_row - static_cast<int>(k), c)
-                                   : (k == 0 ? s_.VidBelow(s_.eye_row, c) : s_.Vid(s_.eye_row + static_cast<int>(k), c));
+                                   : (k == 0 ? s_.VidBelow(s_.eye_row, c)
+                                             : s_.Vid(s_.eye_row + static_cast<int>(k), c));
             r.vertices.push_back(v);
             r.weights.push_back(wc * rows_w[k]);
           }
@@ -1226,7 +1326,12 @@ class Tables {
         out.push_back(m);
       }
     }
-    struct Look { const char* name; const char* desc; Eigen::Vector3d axis; double angle; };
+    struct Look {
+      const char* name;
+      const char* desc;
+      Eigen::Vector3d axis;
+      double angle;
+    };
     const Look looks[] = {{"look_left", "both eyes turn to the subject's left", {0, 1, 0}, 30},
                           {"look_right", "both eyes turn to the subject's right", {0, 1, 0}, -30},
                           {"look_up", "both eyes turn up", {1, 0, 0}, -22},
@@ -1255,8 +1360,10 @@ class Tables {
   }
 
   void BuildFapMappings(GenericHead* h) const {
-    auto add = [&](int fap, const char* name, const char* mpa, const char* point, const char* axis, const char* fapu,
-                   double weight) { h->fap_mappings.push_back({fap, name, mpa, point, axis, fapu, weight}); };
+    auto add = [&](int fap, const char* name, const char* mpa, const char* point, const char* axis,
+                   const char* fapu, double weight) {
+      h->fap_mappings.push_back({fap, name, mpa, point, axis, fapu, weight});
+    };
     add(3, "open_jaw", "open_jaw", "chin_bottom", "-y", "MNS", 1);
     // Inner (2.x) and outer (8.x) lip FAPs share the lip MPAs.
     const double third = 1.0 / 3;
@@ -1353,6 +1460,7 @@ int main(int argc, char** argv) {
     return 5;
   }
   std::printf("generic head: %d vertices (%d skin), %d triangles, %zu feature points, %zu MPAs\n",
-              a.mesh.num_vertices(), a.skin_vertices, a.mesh.num_faces(), head.points.size(), head.mpas.size());
+              a.mesh.num_vertices(), a.skin_vertices, a.mesh.num_faces(), head.points.size(),
+              head.mpas.size());
   return 0;
 }

@@ -16,11 +16,13 @@ namespace {
 
 Eigen::Vector3f GroupColor(const std::string& group) {
   static const std::map<std::string, Eigen::Vector3f> colors = {
-      {"outline", {0.9f, 0.2f, 0.2f}},   {"hair_silhouette", {0.6f, 0.3f, 0.9f}}, {"hairline", {0.9f, 0.5f, 0.1f}},
-      {"brows", {0.2f, 0.7f, 0.2f}},     {"eyes", {0.1f, 0.5f, 0.95f}},           {"nose", {0.95f, 0.8f, 0.1f}},
-      {"mouth", {0.95f, 0.2f, 0.6f}},    {"chin", {0.2f, 0.8f, 0.8f}},            {"cheeks", {0.5f, 0.9f, 0.4f}},
-      {"ears", {0.8f, 0.4f, 0.2f}},      {"profile", {0.9f, 0.2f, 0.2f}},         {"neck", {0.4f, 0.4f, 0.9f}},
-      {"back", {0.6f, 0.3f, 0.9f}},      {"side_hair", {0.9f, 0.5f, 0.1f}}};
+      {"outline", {0.9f, 0.2f, 0.2f}},  {"hair_silhouette", {0.6f, 0.3f, 0.9f}},
+      {"hairline", {0.9f, 0.5f, 0.1f}}, {"brows", {0.2f, 0.7f, 0.2f}},
+      {"eyes", {0.1f, 0.5f, 0.95f}},    {"nose", {0.95f, 0.8f, 0.1f}},
+      {"mouth", {0.95f, 0.2f, 0.6f}},   {"chin", {0.2f, 0.8f, 0.8f}},
+      {"cheeks", {0.5f, 0.9f, 0.4f}},   {"ears", {0.8f, 0.4f, 0.2f}},
+      {"profile", {0.9f, 0.2f, 0.2f}},  {"neck", {0.4f, 0.4f, 0.9f}},
+      {"back", {0.6f, 0.3f, 0.9f}},     {"side_hair", {0.9f, 0.5f, 0.1f}}};
   auto it = colors.find(group);
   return it == colors.end() ? Eigen::Vector3f(0.1f, 0.1f, 0.1f) : it->second;
 }
@@ -40,7 +42,11 @@ int Run(const std::string& models, const std::string& out) {
   }
   std::filesystem::create_directories(out);
   const BoundingBox box = ComputeBoundingBox(head.mesh.V);
-  struct ViewSpec { View view; const char* name; const Wireframe* wire; };
+  struct ViewSpec {
+    View view;
+    const char* name;
+    const Wireframe* wire;
+  };
   const ViewSpec views[] = {{View::kFront, "front", &head.front},
                             {View::kSide, "side", &head.side},
                             {View::kThreeQuarter, "three_quarter", nullptr}};
@@ -59,7 +65,9 @@ int Run(const std::string& models, const std::string& out) {
       for (int dy = -2; dy <= 2; ++dy)
         for (int dx = -2; dx <= 2; ++dx)
           if (x + dx >= 0 && y + dy >= 0 && x + dx < cam.width && y + dy < cam.height)
-            nearest = std::max(nearest, std::isfinite(shaded.DepthAt(x + dx, y + dy)) ? shaded.DepthAt(x + dx, y + dy) : nearest);
+            nearest = std::max(nearest, std::isfinite(shaded.DepthAt(x + dx, y + dy))
+                                            ? shaded.DepthAt(x + dx, y + dy)
+                                            : nearest);
       return cam.Depth(p) <= nearest + 2.5;
     };
     if (v.wire) {
@@ -75,9 +83,10 @@ int Run(const std::string& models, const std::string& out) {
     }
     for (size_t i = 0; i < head.points.size(); ++i) {
       const auto& p = head.points[i];
-      const bool shown = v.view == View::kFront   ? p.view != FeatureView::kSide
-                         : v.view == View::kSide ? p.view != FeatureView::kFront && !p.name.ends_with("_r")
-                                                 : true;
+      const bool shown = v.view == View::kFront ? p.view != FeatureView::kSide
+                         : v.view == View::kSide
+                             ? p.view != FeatureView::kFront && !p.name.ends_with("_r")
+                             : true;
       const Eigen::Vector3d pos = head.PointPosition(static_cast<int>(i));
       if (!shown || !visible(pos)) continue;
       DrawDisc(&marked, cam.Project(pos), 3.2, {0.f, 0.f, 0.f});

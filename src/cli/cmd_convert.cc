@@ -18,8 +18,9 @@ struct ConvertArgs {
 void RegisterConvert(CLI::App& app, Context& ctx) {
   auto args = std::make_shared<ConvertArgs>();
   CLI::App* cmd = app.add_subcommand("convert", "Convert a mesh between .wrl, .iv, .obj and .glb");
-  cmd->footer("Example:\n  headclone convert scan.wrl scan.glb\n"
-              "  headclone convert head.glb head.obj --texture-format jpeg");
+  cmd->footer(
+      "Example:\n  headclone convert scan.wrl scan.glb\n"
+      "  headclone convert head.glb head.obj --texture-format jpeg");
   cmd->add_option("input", args->in, "Mesh to read (.wrl .iv .obj .glb)")->required();
   cmd->add_option("output", args->out, "Mesh to write (.wrl .iv .obj .glb)")->required();
   cmd->add_flag("--merge-parts", args->merge_parts, "Merge all shapes/groups into one part");

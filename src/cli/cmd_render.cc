@@ -21,10 +21,12 @@ struct RenderArgs {
 void RegisterRender(CLI::App& app, Context& ctx) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* cmd = app.add_subcommand("render", "Render a mesh offscreen to an image");
-  cmd->footer("Example:\n  headclone render head.glb -o front.png --view three-quarter --size 1024");
+  cmd->footer(
+      "Example:\n  headclone render head.glb -o front.png --view three-quarter --size 1024");
   cmd->add_option("mesh", args->mesh, "Mesh to render (.wrl .iv .obj .glb)")->required();
   cmd->add_option("-o,--output", args->out, "Image to write (.png .jpg .tif)")->required();
-  cmd->add_option("--view", args->view, "front, side (the subject's left), right, three-quarter, back")
+  cmd->add_option("--view", args->view,
+                  "front, side (the subject's left), right, three-quarter, back")
       ->check(CLI::IsMember({"front", "side", "left", "right", "three-quarter", "back"}))
       ->capture_default_str();
   cmd->add_option("--size", args->size, "Image width and height in pixels")

@@ -13,11 +13,11 @@ namespace headclone::cli {
 /// Exit codes, documented in docs/cli.md.
 enum ExitCode : int {
   kExitOk = 0,
-  kExitInternal = 1,     ///< a bug: an unexpected exception
-  kExitUsage = 2,        ///< bad arguments or options
-  kExitInput = 3,        ///< an input file is missing, unreadable or malformed
-  kExitProcessing = 4,   ///< the input was read but a stage failed on it
-  kExitOutput = 5,       ///< an output could not be written
+  kExitInternal = 1,    ///< a bug: an unexpected exception
+  kExitUsage = 2,       ///< bad arguments or options
+  kExitInput = 3,       ///< an input file is missing, unreadable or malformed
+  kExitProcessing = 4,  ///< the input was read but a stage failed on it
+  kExitOutput = 5,      ///< an output could not be written
 };
 
 int ExitCodeFor(const Status& status);

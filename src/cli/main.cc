@@ -14,11 +14,16 @@ namespace headclone::cli {
 
 int ExitCodeFor(const Status& status) {
   switch (status.code()) {
-    case StatusCode::kOk: return kExitOk;
-    case StatusCode::kInvalidArgument: return kExitUsage;
-    case StatusCode::kInputError: return kExitInput;
-    case StatusCode::kProcessingError: return kExitProcessing;
-    case StatusCode::kOutputError: return kExitOutput;
+    case StatusCode::kOk:
+      return kExitOk;
+    case StatusCode::kInvalidArgument:
+      return kExitUsage;
+    case StatusCode::kInputError:
+      return kExitInput;
+    case StatusCode::kProcessingError:
+      return kExitProcessing;
+    case StatusCode::kOutputError:
+      return kExitOutput;
   }
   return kExitInternal;
 }
@@ -27,8 +32,9 @@ int Fail(const Context& ctx, const Status& status) {
   spdlog::error("{}", status.message());
   const int code = ExitCodeFor(status);
   if (ctx.flags.json) {
-    std::cout << nlohmann::json{{"ok", false}, {"error", status.message()}, {"exit_code", code}}.dump(2)
-              << "\n";
+    std::cout
+        << nlohmann::json{{"ok", false}, {"error", status.message()}, {"exit_code", code}}.dump(2)
+        << "\n";
   }
   return code;
 }
@@ -47,13 +53,15 @@ int main(int argc, char** argv) {
   spdlog::set_default_logger(logger);
   spdlog::set_pattern("%^[%l]%$ %v");
 
-  CLI::App app{"headclone: clone a person's head from two photos or a range scan into an animatable "
-               "textured 3D head (Lee & Magnenat-Thalmann, Fast head modeling for animation, 2000)."};
+  CLI::App app{
+      "headclone: clone a person's head from two photos or a range scan into an animatable "
+      "textured 3D head (Lee & Magnenat-Thalmann, Fast head modeling for animation, 2000)."};
   app.set_version_flag("--version", std::string("headclone ") + HEADCLONE_VERSION);
   app.require_subcommand(1);
   app.fallthrough();  // --json, --quiet, --verbose also work after the subcommand
-  app.footer("Exit codes: 0 ok, 1 internal error, 2 bad arguments, 3 unreadable or malformed input,\n"
-             "4 processing failure, 5 output not written. See docs/cli.md.");
+  app.footer(
+      "Exit codes: 0 ok, 1 internal error, 2 bad arguments, 3 unreadable or malformed input,\n"
+      "4 processing failure, 5 output not written. See docs/cli.md.");
   Context ctx;
   app.add_flag("--json", ctx.flags.json, "Print a machine-readable summary on stdout");
   app.add_flag("-q,--quiet", ctx.flags.quiet, "Only report errors on stderr");
@@ -70,7 +78,7 @@ int main(int argc, char** argv) {
     app.exit(e);
     return kExitUsage;
   }
-  spdlog::set_level(ctx.flags.quiet ? spdlog::level::err
+  spdlog::set_level(ctx.flags.quiet     ? spdlog::level::err
                     : ctx.flags.verbose ? spdlog::level::debug
                                         : spdlog::level::info);
   if (!ctx.run) return kExitUsage;

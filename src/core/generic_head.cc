@@ -19,7 +19,9 @@ namespace {
 double Round3(double v) { return std::round(v * 1000.0) / 1000.0 + 0.0; }  // + 0.0: no "-0"
 
 json Vec(const Eigen::Vector3d& v) { return {Round3(v.x()), Round3(v.y()), Round3(v.z())}; }
-Eigen::Vector3d ToVec(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
+Eigen::Vector3d ToVec(const json& j) {
+  return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()};
+}
 
 // Table rows on one line each: an object or array whose members are all scalars (or vectors of
 // at most three numbers) prints on one line; anything containing more structure is indented.
@@ -78,9 +80,12 @@ FeatureView ParseView(const std::string& s) {
 
 std::string FeatureViewName(FeatureView v) {
   switch (v) {
-    case FeatureView::kFront: return "front";
-    case FeatureView::kSide: return "side";
-    case FeatureView::kBoth: return "both";
+    case FeatureView::kFront:
+      return "front";
+    case FeatureView::kSide:
+      return "side";
+    case FeatureView::kBoth:
+      return "both";
   }
   return "front";
 }
@@ -103,14 +108,22 @@ std::string DefaultGenericModelsFolder() {
 Status WriteGenericHeadTables(const std::string& folder, const GenericHead& head) {
   json points = json::array();
   for (const auto& p : head.points) {
-    points.push_back({{"name", p.name}, {"group", p.group}, {"view", FeatureViewName(p.view)},
-                      {"front", p.front_coords}, {"side", p.side_coords}, {"fdp", p.fdp},
-                      {"mirror", p.mirror}, {"vertex", p.vertex}, {"part", p.part}});
+    points.push_back({{"name", p.name},
+                      {"group", p.group},
+                      {"view", FeatureViewName(p.view)},
+                      {"front", p.front_coords},
+                      {"side", p.side_coords},
+                      {"fdp", p.fdp},
+                      {"mirror", p.mirror},
+                      {"vertex", p.vertex},
+                      {"part", p.part}});
   }
-  json fp{{"description", "Feature points of the generic head: name, group, view that sees it, "
-                          "coordinates each view gives, MPEG-4 FDP, mirror partner, bound vertex."},
+  json fp{{"description",
+           "Feature points of the generic head: name, group, view that sees it, "
+           "coordinates each view gives, MPEG-4 FDP, mirror partner, bound vertex."},
           {"points", points}};
-  Status s = WriteTextFileAtomically((fs::path(folder) / kFeaturePointsFile).string(), DumpTable(fp));
+  Status s =
+      WriteTextFileAtomically((fs::path(folder) / kFeaturePointsFile).string(), DumpTable(fp));
   if (!s.ok()) return s;
 
   auto wire = [](const Wireframe& w) {
@@ -119,30 +132,38 @@ Status WriteGenericHeadTables(const std::string& folder, const GenericHead& head
       contours.push_back({{"name", c.name}, {"closed", c.closed}, {"nodes", c.nodes}});
     return json{{"view", w.view}, {"contours", contours}};
   };
-  json wf{{"description", "Front wireframe in (x, y); side wireframe in (z, y) seen from the subject's "
-                          "left. Each node is a feature point; node order is fixed."},
-          {"front", wire(head.front)}, {"side", wire(head.side)}};
+  json wf{{"description",
+           "Front wireframe in (x, y); side wireframe in (z, y) seen from the subject's "
+           "left. Each node is a feature point; node order is fixed."},
+          {"front", wire(head.front)},
+          {"side", wire(head.side)}};
   s = WriteTextFileAtomically((fs::path(folder) / kWireframesFile).string(), DumpTable(wf));
   if (!s.ok()) return s;
 
   json mpas = json::array();
   for (const auto& m : head.mpas) {
-    json j{{"name", m.name}, {"description", m.description}, {"range", {m.min, m.max}},
-           {"kind", m.kind}, {"driver", m.driver}};
+    json j{{"name", m.name},
+           {"description", m.description},
+           {"range", {m.min, m.max}},
+           {"kind", m.kind},
+           {"driver", m.driver}};
     if (m.kind == "displace") {
       json region = json::array();
       for (size_t i = 0; i < m.vertices.size(); ++i) {
-        region.push_back({m.vertices[i], Round3(m.displacements[i].x()), Round3(m.displacements[i].y()),
-                          Round3(m.displacements[i].z())});
+        region.push_back({m.vertices[i], Round3(m.displacements[i].x()),
+                          Round3(m.displacements[i].y()), Round3(m.displacements[i].z())});
       }
       j["region"] = region;
     } else {
       json rotations = json::array();
       for (const auto& r : m.rotations) {
         json region = json::array();
-        for (size_t i = 0; i < r.vertices.size(); ++i) region.push_back({r.vertices[i], Round3(r.weights[i])});
-        rotations.push_back({{"pivot", Vec(r.pivot)}, {"axis", Vec(r.axis)},
-                             {"angle_degrees", Round3(r.angle_degrees)}, {"region", region}});
+        for (size_t i = 0; i < r.vertices.size(); ++i)
+          region.push_back({r.vertices[i], Round3(r.weights[i])});
+        rotations.push_back({{"pivot", Vec(r.pivot)},
+                             {"axis", Vec(r.axis)},
+                             {"angle_degrees", Round3(r.angle_degrees)},
+                             {"region", region}});
       }
       j["rotations"] = rotations;
     }
@@ -150,18 +171,26 @@ Status WriteGenericHeadTables(const std::string& folder, const GenericHead& head
   }
   json faps = json::array();
   for (const auto& f : head.fap_mappings) {
-    faps.push_back({{"fap", f.fap}, {"name", f.fap_name}, {"mpa", f.mpa}, {"point", f.point},
-                    {"axis", f.axis}, {"fapu", f.fapu}, {"weight", Round3(f.weight)}});
+    faps.push_back({{"fap", f.fap},
+                    {"name", f.fap_name},
+                    {"mpa", f.mpa},
+                    {"point", f.point},
+                    {"axis", f.axis},
+                    {"fapu", f.fapu},
+                    {"weight", Round3(f.weight)}});
   }
   json fapu = json::object();
   for (const auto& [k, v] : head.fapu0) fapu[k] = Round3(v);
   json anim{{"description",
-             "Pseudo-muscle structure: Minimum Perceptible Actions (region = [vertex, dx, dy, dz] in mm at "
+             "Pseudo-muscle structure: Minimum Perceptible Actions (region = [vertex, dx, dy, dz] "
+             "in mm at "
              "intensity 1 for 'displace'; rotations of [vertex, weight] about pivot/axis by "
              "weight * intensity * angle for 'rotate'), the MPEG-4 FAP -> MPA mapping "
              "(intensity = weight * FAP * FAPU / g, g the point's motion at intensity 1) and the "
              "neutral FAPU distances in mm."},
-            {"fapu0", fapu}, {"mpas", mpas}, {"fap_mappings", faps}};
+            {"fapu0", fapu},
+            {"mpas", mpas},
+            {"fap_mappings", faps}};
   return WriteTextFileAtomically((fs::path(folder) / kAnimationFile).string(), DumpTable(anim));
 }
 
@@ -192,14 +221,17 @@ Status LoadGenericHead(const std::string& folder, GenericHead* head) {
       q.vertex = p.at("vertex");
       q.part = p.at("part");
       if (q.vertex < 0 || q.vertex >= h.mesh.num_vertices()) {
-        return Status::InputError(fp_path + ": point '" + q.name + "' is bound to a missing vertex");
+        return Status::InputError(fp_path + ": point '" + q.name +
+                                  "' is bound to a missing vertex");
       }
-      if (!names.insert(q.name).second) return Status::InputError(fp_path + ": duplicate point '" + q.name + "'");
+      if (!names.insert(q.name).second)
+        return Status::InputError(fp_path + ": duplicate point '" + q.name + "'");
       h.points.push_back(q);
     }
     for (const auto& p : h.points) {
       if (!p.mirror.empty() && !names.count(p.mirror)) {
-        return Status::InputError(fp_path + ": mirror '" + p.mirror + "' of '" + p.name + "' is not a point");
+        return Status::InputError(fp_path + ": mirror '" + p.mirror + "' of '" + p.name +
+                                  "' is not a point");
       }
     }
     auto read_wire = [&](const json& j, Wireframe* w) -> Status {
@@ -210,12 +242,16 @@ Status LoadGenericHead(const std::string& folder, GenericHead* head) {
         k.closed = c.at("closed");
         k.nodes = c.at("nodes").get<std::vector<std::string>>();
         for (const auto& n : k.nodes)
-          if (!names.count(n)) return Status::InputError(wf_path + ": contour '" + k.name + "' names unknown point '" + n + "'");
+          if (!names.count(n))
+            return Status::InputError(wf_path + ": contour '" + k.name + "' names unknown point '" +
+                                      n + "'");
         w->contours.push_back(k);
       }
       return Status::Ok();
     };
-    if (!(s = read_wire(wf.at("front"), &h.front)).ok() || !(s = read_wire(wf.at("side"), &h.side)).ok()) return s;
+    if (!(s = read_wire(wf.at("front"), &h.front)).ok() ||
+        !(s = read_wire(wf.at("side"), &h.side)).ok())
+      return s;
     for (const auto& [k, v] : an.at("fapu0").items()) h.fapu0[k] = v.get<double>();
     std::set<std::string> mpa_names;
     for (const auto& j : an.at("mpas")) {
@@ -228,7 +264,8 @@ Status LoadGenericHead(const std::string& folder, GenericHead* head) {
       m.driver = j.at("driver");
       auto check_vertex = [&](int v) {
         if (v < 0 || v >= h.mesh.num_vertices()) {
-          throw StatusError{Status::InputError(an_path + ": MPA '" + m.name + "' moves a missing vertex")};
+          throw StatusError{
+              Status::InputError(an_path + ": MPA '" + m.name + "' moves a missing vertex")};
         }
       };
       if (m.kind == "displace") {
@@ -251,9 +288,11 @@ Status LoadGenericHead(const std::string& folder, GenericHead* head) {
           m.rotations.push_back(std::move(rot));
         }
       } else {
-        return Status::InputError(an_path + ": MPA '" + m.name + "' has unknown kind '" + m.kind + "'");
+        return Status::InputError(an_path + ": MPA '" + m.name + "' has unknown kind '" + m.kind +
+                                  "'");
       }
-      if (!m.driver.empty() && !names.count(m.driver)) return Status::InputError(an_path + ": MPA '" + m.name + "' driver is not a point");
+      if (!m.driver.empty() && !names.count(m.driver))
+        return Status::InputError(an_path + ": MPA '" + m.name + "' driver is not a point");
       mpa_names.insert(m.name);
       h.mpas.push_back(std::move(m));
     }
@@ -266,8 +305,12 @@ Status LoadGenericHead(const std::string& folder, GenericHead* head) {
       f.axis = j.at("axis");
       f.fapu = j.at("fapu");
       f.weight = j.at("weight");
-      if (!names.count(f.point)) return Status::InputError(an_path + ": FAP " + std::to_string(f.fap) + " names unknown point '" + f.point + "'");
-      if (!mpa_names.count(f.mpa)) return Status::InputError(an_path + ": FAP " + std::to_string(f.fap) + " maps to unknown MPA '" + f.mpa + "'");
+      if (!names.count(f.point))
+        return Status::InputError(an_path + ": FAP " + std::to_string(f.fap) +
+                                  " names unknown point '" + f.point + "'");
+      if (!mpa_names.count(f.mpa))
+        return Status::InputError(an_path + ": FAP " + std::to_string(f.fap) +
+                                  " maps to unknown MPA '" + f.mpa + "'");
       h.fap_mappings.push_back(f);
     }
   } catch (const json::exception& e) {

@@ -18,8 +18,8 @@ enum class FeatureView { kFront, kSide, kBoth };
 
 /// One named feature point (ALGORITHMS.md section 7).
 struct FeaturePoint {
-  std::string name;    ///< unique, e.g. "eye_outer_corner_l"
-  std::string group;   ///< outline, hairline, brows, eyes, nose, mouth, ears, chin, neck, back ...
+  std::string name;   ///< unique, e.g. "eye_outer_corner_l"
+  std::string group;  ///< outline, hairline, brows, eyes, nose, mouth, ears, chin, neck, back ...
   FeatureView view = FeatureView::kFront;
   /// Coordinates each view gives, e.g. front "xy", side "z"; ear points: front "x", side "yz".
   std::string front_coords, side_coords;
@@ -47,7 +47,7 @@ struct Wireframe {
 struct MpaRotation {
   Eigen::Vector3d pivot = Eigen::Vector3d::Zero();
   Eigen::Vector3d axis = Eigen::Vector3d::UnitX();  ///< unit; right-hand rule
-  double angle_degrees = 0;                          ///< at intensity 1
+  double angle_degrees = 0;                         ///< at intensity 1
   std::vector<int> vertices;
   std::vector<double> weights;
 };

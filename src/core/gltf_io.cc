@@ -133,7 +133,8 @@ Status WriteGlb(const std::string& path, const Mesh& mesh, const MeshWriteOption
     }
   }
   const int pos_acc = bin.AddFloats(pos, TINYGLTF_TYPE_VEC3, 3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
-  const int nrm_acc = bin.AddFloats(nrm, TINYGLTF_TYPE_VEC3, 3, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+  const int nrm_acc =
+      bin.AddFloats(nrm, TINYGLTF_TYPE_VEC3, 3, TINYGLTF_TARGET_ARRAY_BUFFER, false);
   int tex_acc = -1, col_acc = -1;
   if (uv) {
     tex.resize(ng * 2);
@@ -155,7 +156,8 @@ Status WriteGlb(const std::string& path, const Mesh& mesh, const MeshWriteOption
     std::vector<float> d(ng * 3);
     for (size_t i = 0; i < ng; ++i)
       for (int c = 0; c < 3; ++c) d[i * 3 + c] = static_cast<float>(t.dV(gv_vertex[i], c));
-    target_acc.push_back(bin.AddFloats(d, TINYGLTF_TYPE_VEC3, 3, TINYGLTF_TARGET_ARRAY_BUFFER, true));
+    target_acc.push_back(
+        bin.AddFloats(d, TINYGLTF_TYPE_VEC3, 3, TINYGLTF_TARGET_ARRAY_BUFFER, true));
   }
 
   // Materials and embedded textures.
@@ -165,8 +167,8 @@ Status WriteGlb(const std::string& path, const Mesh& mesh, const MeshWriteOption
     tinygltf::Material gm;
     gm.name = m.name;
     gm.doubleSided = true;
-    gm.pbrMetallicRoughness.baseColorFactor = {m.base_color.x(), m.base_color.y(),
-                                               m.base_color.z(), 1.0};
+    gm.pbrMetallicRoughness.baseColorFactor = {m.base_color.x(), m.base_color.y(), m.base_color.z(),
+                                               1.0};
     gm.pbrMetallicRoughness.metallicFactor = 0.0;
     gm.pbrMetallicRoughness.roughnessFactor = 0.8;
     if (!m.texture.empty()) {
@@ -215,13 +217,15 @@ Status WriteGlb(const std::string& path, const Mesh& mesh, const MeshWriteOption
     if (col_acc >= 0) prim.attributes["COLOR_0"] = col_acc;
     if (mesh.parts[p].material >= 0) prim.material = gltf_material[mesh.parts[p].material];
     for (int a : target_acc) prim.targets.push_back({{"POSITION", a}});
-    prim.extras = tinygltf::Value(tinygltf::Value::Object{{"part", tinygltf::Value(mesh.parts[p].name)}});
+    prim.extras =
+        tinygltf::Value(tinygltf::Value::Object{{"part", tinygltf::Value(mesh.parts[p].name)}});
     gmesh.primitives.push_back(prim);
   }
   if (!mesh.morph_targets.empty()) {
     tinygltf::Value::Array names;
     for (const auto& t : mesh.morph_targets) names.emplace_back(t.name);
-    gmesh.extras = tinygltf::Value(tinygltf::Value::Object{{"targetNames", tinygltf::Value(names)}});
+    gmesh.extras =
+        tinygltf::Value(tinygltf::Value::Object{{"targetNames", tinygltf::Value(names)}});
     gmesh.weights.assign(mesh.morph_targets.size(), 0.0);
   }
   model.meshes.push_back(gmesh);
@@ -294,17 +298,23 @@ struct AccessorReader {
         const unsigned char* p = base + i * stride + c * csize;
         float v = 0;
         switch (acc.componentType) {
-          case TINYGLTF_COMPONENT_TYPE_FLOAT: std::memcpy(&v, p, 4); break;
-          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: v = *p / 255.f; break;
+          case TINYGLTF_COMPONENT_TYPE_FLOAT:
+            std::memcpy(&v, p, 4);
+            break;
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            v = *p / 255.f;
+            break;
           case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
             uint16_t u;
             std::memcpy(&u, p, 2);
             v = u / 65535.f;
             break;
           }
-          default: Fail("accessor " + std::to_string(index) + " has an unsupported component type");
+          default:
+            Fail("accessor " + std::to_string(index) + " has an unsupported component type");
         }
-        if (!std::isfinite(v)) Fail("accessor " + std::to_string(index) + " contains NaN or infinite values");
+        if (!std::isfinite(v))
+          Fail("accessor " + std::to_string(index) + " contains NaN or infinite values");
         out[i * comps + c] = v;
       }
     }
@@ -320,10 +330,20 @@ struct AccessorReader {
     for (size_t i = 0; i < acc.count; ++i) {
       const unsigned char* p = base + i * stride;
       switch (acc.componentType) {
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: out[i] = *p; break;
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t u; std::memcpy(&u, p, 2); out[i] = u; break; }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: std::memcpy(&out[i], p, 4); break;
-        default: Fail("index accessor has an unsupported component type");
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+          out[i] = *p;
+          break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+          uint16_t u;
+          std::memcpy(&u, p, 2);
+          out[i] = u;
+          break;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+          std::memcpy(&out[i], p, 4);
+          break;
+        default:
+          Fail("index accessor has an unsupported component type");
       }
     }
     return out;
@@ -357,7 +377,8 @@ struct AccessorReader {
     const size_t need = acc.count == 0 ? 0 : (acc.count - 1) * stride + elem;
     if (view.byteOffset + view.byteLength > buffer.data.size() ||
         acc.byteOffset + need > view.byteLength) {
-      Fail("accessor " + std::to_string(index) + " reaches past the end of its buffer (truncated file?)");
+      Fail("accessor " + std::to_string(index) +
+           " reaches past the end of its buffer (truncated file?)");
     }
     return buffer.data.data() + view.byteOffset + acc.byteOffset;
   }
@@ -374,9 +395,11 @@ Eigen::Matrix4d NodeMatrix(const tinygltf::Node& n) {
     return m;
   }
   Eigen::Affine3d a = Eigen::Affine3d::Identity();
-  if (n.translation.size() == 3) a.translate(Eigen::Vector3d(n.translation[0], n.translation[1], n.translation[2]));
+  if (n.translation.size() == 3)
+    a.translate(Eigen::Vector3d(n.translation[0], n.translation[1], n.translation[2]));
   if (n.rotation.size() == 4) {
-    a.rotate(Eigen::Quaterniond(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]).normalized());
+    a.rotate(Eigen::Quaterniond(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2])
+                 .normalized());
   }
   if (n.scale.size() == 3) a.scale(Eigen::Vector3d(n.scale[0], n.scale[1], n.scale[2]));
   return a.matrix();
@@ -410,7 +433,8 @@ Status ReadGlb(const std::string& path, Mesh* out, const MeshReadOptions& option
       const int ti = src.pbrMetallicRoughness.baseColorTexture.index;
       if (ti >= 0 && ti < static_cast<int>(model.textures.size())) {
         const int ii = model.textures[ti].source;
-        if (ii < 0 || ii >= static_cast<int>(model.images.size())) reader.Fail("texture without image");
+        if (ii < 0 || ii >= static_cast<int>(model.images.size()))
+          reader.Fail("texture without image");
         const auto& img = model.images[ii];
         m.texture_name = img.uri.empty() ? m.name + (img.mimeType == "image/jpeg" ? ".jpg" : ".png")
                                          : fs::path(img.uri).filename().string();
@@ -434,12 +458,15 @@ Status ReadGlb(const std::string& path, Mesh* out, const MeshReadOptions& option
     std::map<std::pair<int, int>, int> block;  // (position accessor, node) -> vertex offset
     int targets_mesh = -1, targets_offset = 0, targets_count = 0, targets_pos_acc = -1;
 
-    std::function<void(int, const Eigen::Matrix4d&)> visit = [&](int ni, const Eigen::Matrix4d& parent) {
-      if (ni < 0 || ni >= static_cast<int>(model.nodes.size())) reader.Fail("node index out of range");
+    std::function<void(int, const Eigen::Matrix4d&)> visit = [&](int ni,
+                                                                 const Eigen::Matrix4d& parent) {
+      if (ni < 0 || ni >= static_cast<int>(model.nodes.size()))
+        reader.Fail("node index out of range");
       const auto& node = model.nodes[ni];
       const Eigen::Matrix4d M = parent * NodeMatrix(node);
       if (node.mesh >= 0) {
-        if (node.mesh >= static_cast<int>(model.meshes.size())) reader.Fail("mesh index out of range");
+        if (node.mesh >= static_cast<int>(model.meshes.size()))
+          reader.Fail("mesh index out of range");
         const auto& gm = model.meshes[node.mesh];
         for (size_t pi = 0; pi < gm.primitives.size(); ++pi) {
           const auto& prim = gm.primitives[pi];
@@ -456,12 +483,14 @@ Status ReadGlb(const std::string& path, Mesh* out, const MeshReadOptions& option
             block[key] = base;
             const auto p = reader.Floats(pos_it->second, 3);
             for (int i = 0; i < nv; ++i) {
-              const Eigen::Vector4d q = M * Eigen::Vector4d(p[i * 3], p[i * 3 + 1], p[i * 3 + 2], 1);
+              const Eigen::Vector4d q =
+                  M * Eigen::Vector4d(p[i * 3], p[i * 3 + 1], p[i * 3 + 2], 1);
               V.emplace_back(q.x(), q.y(), q.z());
             }
             if (auto t = prim.attributes.find("TEXCOORD_0"); t != prim.attributes.end()) {
               const auto uv = reader.Floats(t->second, 2);
-              if (uv.size() != static_cast<size_t>(nv) * 2) reader.Fail("TEXCOORD_0 count differs from POSITION");
+              if (uv.size() != static_cast<size_t>(nv) * 2)
+                reader.Fail("TEXCOORD_0 count differs from POSITION");
               UV.resize(base);
               for (int i = 0; i < nv; ++i) UV.emplace_back(uv[i * 2], 1.0 - uv[i * 2 + 1]);
               any_uv = true;
@@ -472,7 +501,8 @@ Status ReadGlb(const std::string& path, Mesh* out, const MeshReadOptions& option
               const int comps = tinygltf::GetNumComponentsInType(acc.type);
               const auto col = reader.Floats(c->second, comps);
               C.resize(base);
-              for (int i = 0; i < nv; ++i) C.emplace_back(col[i * comps], col[i * comps + 1], col[i * comps + 2]);
+              for (int i = 0; i < nv; ++i)
+                C.emplace_back(col[i * comps], col[i * comps + 1], col[i * comps + 2]);
             } else {
               all_color = false;
             }
@@ -493,7 +523,8 @@ Status ReadGlb(const std::string& path, Mesh* out, const MeshReadOptions& option
           if (idx.size() % 3) reader.Fail("triangle index count is not a multiple of 3");
           const int part = static_cast<int>(mesh.parts.size());
           std::string pname = gm.name.empty() ? "mesh" + std::to_string(node.mesh) : gm.name;
-          if (prim.extras.IsObject() && prim.extras.Has("part") && prim.extras.Get("part").IsString()) {
+          if (prim.extras.IsObject() && prim.extras.Has("part") &&
+              prim.extras.Get("part").IsString()) {
             pname = prim.extras.Get("part").Get<std::string>();
           } else if (gm.primitives.size() > 1) {
             pname += "_" + std::to_string(pi);
@@ -515,9 +546,11 @@ Status ReadGlb(const std::string& path, Mesh* out, const MeshReadOptions& option
     };
     const int scene = model.defaultScene >= 0 ? model.defaultScene : 0;
     if (model.scenes.empty()) {
-      for (size_t i = 0; i < model.nodes.size(); ++i) visit(static_cast<int>(i), Eigen::Matrix4d::Identity());
+      for (size_t i = 0; i < model.nodes.size(); ++i)
+        visit(static_cast<int>(i), Eigen::Matrix4d::Identity());
     } else {
-      if (scene >= static_cast<int>(model.scenes.size())) reader.Fail("default scene does not exist");
+      if (scene >= static_cast<int>(model.scenes.size()))
+        reader.Fail("default scene does not exist");
       for (int ni : model.scenes[scene].nodes) visit(ni, Eigen::Matrix4d::Identity());
     }
     if (V.empty()) reader.Fail("contains no triangle mesh");
@@ -540,24 +573,30 @@ Status ReadGlb(const std::string& path, Mesh* out, const MeshReadOptions& option
     // Morph targets and their weight animations (for the one mesh that has targets).
     if (targets_mesh >= 0) {
       const auto& gm = model.meshes[targets_mesh];
-      const auto& prim0 = *std::find_if(gm.primitives.begin(), gm.primitives.end(), [&](const auto& p) {
-        auto it = p.attributes.find("POSITION");
-        return it != p.attributes.end() && it->second == targets_pos_acc && !p.targets.empty();
-      });
+      const auto& prim0 =
+          *std::find_if(gm.primitives.begin(), gm.primitives.end(), [&](const auto& p) {
+            auto it = p.attributes.find("POSITION");
+            return it != p.attributes.end() && it->second == targets_pos_acc && !p.targets.empty();
+          });
       std::vector<std::string> names;
-      if (gm.extras.IsObject() && gm.extras.Has("targetNames") && gm.extras.Get("targetNames").IsArray()) {
+      if (gm.extras.IsObject() && gm.extras.Has("targetNames") &&
+          gm.extras.Get("targetNames").IsArray()) {
         const auto& arr = gm.extras.Get("targetNames");
         for (size_t i = 0; i < arr.ArrayLen(); ++i)
-          names.push_back(arr.Get(static_cast<int>(i)).IsString() ? arr.Get(static_cast<int>(i)).Get<std::string>() : "");
+          names.push_back(arr.Get(static_cast<int>(i)).IsString()
+                              ? arr.Get(static_cast<int>(i)).Get<std::string>()
+                              : "");
       }
       for (size_t t = 0; t < prim0.targets.size(); ++t) {
         MorphTarget target;
-        target.name = t < names.size() && !names[t].empty() ? names[t] : "target" + std::to_string(t);
+        target.name =
+            t < names.size() && !names[t].empty() ? names[t] : "target" + std::to_string(t);
         target.dV = Eigen::MatrixXd::Zero(mesh.V.rows(), 3);
         auto it = prim0.targets[t].find("POSITION");
         if (it != prim0.targets[t].end()) {
           const auto d = reader.Floats(it->second, 3);
-          if (d.size() != static_cast<size_t>(targets_count) * 3) reader.Fail("morph target size differs from POSITION");
+          if (d.size() != static_cast<size_t>(targets_count) * 3)
+            reader.Fail("morph target size differs from POSITION");
           for (int i = 0; i < targets_count; ++i)
             for (int c = 0; c < 3; ++c) target.dV(targets_offset + i, c) = d[i * 3 + c];
         }
@@ -566,12 +605,14 @@ Status ReadGlb(const std::string& path, Mesh* out, const MeshReadOptions& option
       for (const auto& ga : model.animations) {
         for (const auto& ch : ga.channels) {
           if (ch.target_path != "weights") continue;
-          if (ch.sampler < 0 || ch.sampler >= static_cast<int>(ga.samplers.size())) reader.Fail("animation channel without sampler");
+          if (ch.sampler < 0 || ch.sampler >= static_cast<int>(ga.samplers.size()))
+            reader.Fail("animation channel without sampler");
           const auto& smp = ga.samplers[ch.sampler];
           const auto times = reader.Floats(smp.input, 1);
           const auto w = reader.Floats(smp.output, 1);
           const size_t nt = mesh.morph_targets.size();
-          if (w.size() != times.size() * nt) reader.Fail("animation '" + ga.name + "' output size does not match its targets");
+          if (w.size() != times.size() * nt)
+            reader.Fail("animation '" + ga.name + "' output size does not match its targets");
           MorphAnimation anim;
           anim.name = ga.name;
           anim.times.resize(times.size());

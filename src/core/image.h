@@ -22,7 +22,9 @@ struct Image {
       : width(w), height(h), channels(c), pixels(static_cast<size_t>(w) * h * c, fill) {}
 
   bool empty() const { return width <= 0 || height <= 0; }
-  float& at(int x, int y, int c) { return pixels[(static_cast<size_t>(y) * width + x) * channels + c]; }
+  float& at(int x, int y, int c) {
+    return pixels[(static_cast<size_t>(y) * width + x) * channels + c];
+  }
   float at(int x, int y, int c) const {
     return pixels[(static_cast<size_t>(y) * width + x) * channels + c];
   }
@@ -53,7 +55,8 @@ struct ImageWriteOptions {
 };
 
 /// Writes by extension (.png, .jpg/.jpeg, .tif/.tiff) to a temporary file renamed into place.
-Status WriteImage(const std::string& path, const Image& image, const ImageWriteOptions& options = {});
+Status WriteImage(const std::string& path, const Image& image,
+                  const ImageWriteOptions& options = {});
 
 /// Encodes to PNG or JPEG bytes in memory (`format` "png" or "jpeg"), for embedding in glTF.
 Status EncodeImage(const Image& image, const std::string& format, std::vector<uint8_t>* bytes,

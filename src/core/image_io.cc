@@ -22,7 +22,8 @@ bool IsCmyk(const oiio::ImageSpec& spec) {
   if (names == "CMYK") return true;
   const std::string cs = spec.get_string_attribute("tiff:ColorSpace");
   const std::string js = spec.get_string_attribute("jpeg:ColorSpace");
-  return cs == "CMYK" || js == "CMYK" || spec.get_int_attribute("tiff:PhotometricInterpretation") == 5;
+  return cs == "CMYK" || js == "CMYK" ||
+         spec.get_int_attribute("tiff:PhotometricInterpretation") == 5;
 }
 
 // Converts what OpenImageIO decoded (any channel count, any type) into our float layout.
@@ -167,7 +168,8 @@ Status WriteImage(const std::string& path, const Image& image, const ImageWriteO
   oiio::ImageBuf buf = ToImageBuf(src, jpeg ? 8 : options.bits);
   if (jpeg) buf.specmod().attribute("Compression", "jpeg:" + std::to_string(options.jpeg_quality));
   return WriteFileAtomically(path, [&](const std::string& tmp) {
-    if (!buf.write(tmp)) return Status::OutputError(path + ": cannot write image: " + buf.geterror());
+    if (!buf.write(tmp))
+      return Status::OutputError(path + ": cannot write image: " + buf.geterror());
     return Status::Ok();
   });
 }
@@ -188,8 +190,8 @@ Status EncodeImage(const Image& image, const std::string& format, std::vector<ui
   if (jpeg) spec.attribute("Compression", "jpeg:" + std::to_string(options.jpeg_quality));
   void* ioproxy = &vec;
   spec.attribute("oiio:ioproxy", oiio::TypeDesc::PTR, &ioproxy);
-  if (!out->open("a", spec) ||
-      !out->write_image(oiio::TypeDesc::UINT8, buf.localpixels()) || !out->close()) {
+  if (!out->open("a", spec) || !out->write_image(oiio::TypeDesc::UINT8, buf.localpixels()) ||
+      !out->close()) {
     return Status::ProcessingError("cannot encode " + format + ": " + out->geterror());
   }
   return Status::Ok();

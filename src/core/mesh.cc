@@ -41,8 +41,10 @@ Eigen::MatrixXd ComputeVertexNormals(const Eigen::MatrixXd& V, const Eigen::Matr
   }
   for (int v = 0; v < N.rows(); ++v) {
     const double len = N.row(v).norm();
-    if (len > 0) N.row(v) /= len;
-    else N.row(v) << 0, 0, 1;
+    if (len > 0)
+      N.row(v) /= len;
+    else
+      N.row(v) << 0, 0, 1;
   }
   return N;
 }
@@ -52,7 +54,8 @@ Status ValidateMesh(const Mesh& m, const std::string& what) {
   if (m.V.cols() != 3 && m.V.rows() > 0) return err("vertex array must be #V by 3");
   if (!m.V.allFinite()) {
     for (int v = 0; v < m.V.rows(); ++v)
-      if (!m.V.row(v).allFinite()) return err("vertex " + std::to_string(v) + " is NaN or infinite");
+      if (!m.V.row(v).allFinite())
+        return err("vertex " + std::to_string(v) + " is NaN or infinite");
   }
   if (m.F.rows() > 0) {
     if (m.F.cols() != 3) return err("face array must be #F by 3");
@@ -96,7 +99,8 @@ Status ValidateMesh(const Mesh& m, const std::string& what) {
       return err("animation '" + a.name + "' does not match the morph targets");
     }
     for (int k = 1; k < a.times.size(); ++k) {
-      if (!(a.times[k] > a.times[k - 1])) return err("animation '" + a.name + "' times must increase");
+      if (!(a.times[k] > a.times[k - 1]))
+        return err("animation '" + a.name + "' times must increase");
     }
   }
   return Status::Ok();
@@ -141,7 +145,10 @@ void AppendMesh(const Mesh& other, Mesh* mesh) {
     a = std::move(r);
   };
   stack(mesh->V, other.V);
-  if (keep_normals) stack(mesh->N, other.N); else mesh->N.resize(0, 3);
+  if (keep_normals)
+    stack(mesh->N, other.N);
+  else
+    mesh->N.resize(0, 3);
   if (keep_colors) {
     Eigen::MatrixXf c(v0 + other.V.rows(), 3);
     if (v0) c.topRows(v0) = mesh->C;

@@ -14,9 +14,9 @@ namespace headclone {
 
 /// A surface look: a base colour and optionally a texture image.
 struct Material {
-  std::string name;                                 ///< unique within a mesh
-  Eigen::Vector3f base_color{0.8f, 0.8f, 0.8f};     ///< linear RGB in [0,1]
-  Image texture;                                    ///< empty() when the material is untextured
+  std::string name;                              ///< unique within a mesh
+  Eigen::Vector3f base_color{0.8f, 0.8f, 0.8f};  ///< linear RGB in [0,1]
+  Image texture;                                 ///< empty() when the material is untextured
   std::string texture_name;  ///< file name the texture had when read (or should get when written)
 };
 
@@ -40,16 +40,17 @@ struct MorphAnimation {
 };
 
 struct Mesh {
-  Eigen::MatrixXd V;   ///< #V by 3 vertex positions (model units; mm for heads)
-  Eigen::MatrixXi F;   ///< #F by 3 triangle vertex indices, counter-clockwise seen from outside
-  Eigen::MatrixXd UV;  ///< #UV by 2 texture coordinates (u right, v up, OpenGL convention); may be empty
-  Eigen::MatrixXi FUV; ///< #F by 3 indices into UV, or empty when there are no UVs
-  Eigen::MatrixXd N;   ///< #V by 3 unit vertex normals, or empty (computed when needed)
-  Eigen::MatrixXf C;   ///< #V by 3 vertex colours in [0,1], or empty
+  Eigen::MatrixXd V;  ///< #V by 3 vertex positions (model units; mm for heads)
+  Eigen::MatrixXi F;  ///< #F by 3 triangle vertex indices, counter-clockwise seen from outside
+  Eigen::MatrixXd
+      UV;  ///< #UV by 2 texture coordinates (u right, v up, OpenGL convention); may be empty
+  Eigen::MatrixXi FUV;  ///< #F by 3 indices into UV, or empty when there are no UVs
+  Eigen::MatrixXd N;    ///< #V by 3 unit vertex normals, or empty (computed when needed)
+  Eigen::MatrixXf C;    ///< #V by 3 vertex colours in [0,1], or empty
 
   std::vector<Material> materials;
-  std::vector<Part> parts;      ///< at least one part when F is non-empty
-  Eigen::VectorXi face_part;    ///< #F part index of every face
+  std::vector<Part> parts;    ///< at least one part when F is non-empty
+  Eigen::VectorXi face_part;  ///< #F part index of every face
 
   std::vector<MorphTarget> morph_targets;
   std::vector<MorphAnimation> animations;

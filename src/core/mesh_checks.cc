@@ -52,8 +52,10 @@ TopologyReport AnalyzeTopology(const Eigen::MatrixXi& F, const std::vector<int>&
     if (total == 2 && (count.first == 2 || count.second == 2)) ++r.inconsistent_edges;
     if (total == 1) {
       // The boundary runs opposite to the face's edge so loops are oriented consistently.
-      if (count.first == 1) next[key.second].push_back(key.first);
-      else next[key.first].push_back(key.second);
+      if (count.first == 1)
+        next[key.second].push_back(key.first);
+      else
+        next[key.first].push_back(key.second);
     }
   }
   while (!next.empty()) {
@@ -81,8 +83,9 @@ TopologyReport AnalyzeTopology(const Eigen::MatrixXi& F, const std::vector<int>&
 namespace {
 
 // Does segment pq cross triangle abc (proper crossing, Möller-Trumbore with tolerance)?
-bool SegmentHitsTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& q, const Eigen::Vector3d& a,
-                         const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+bool SegmentHitsTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& q,
+                         const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                         const Eigen::Vector3d& c) {
   const Eigen::Vector3d d = q - p, e1 = b - a, e2 = c - a;
   const Eigen::Vector3d h = d.cross(e2);
   const double det = e1.dot(h);
@@ -120,7 +123,9 @@ std::vector<std::pair<int, int>> FindSelfIntersections(const Eigen::MatrixXd& V,
   mean_edge /= 3.0 * faces.size();
   const double cell = std::max(2.0 * mean_edge, 1e-9);
   const Eigen::Vector3i dims = ((hi - lo) / cell).array().floor().cast<int>() + 1;
-  auto key = [&](int x, int y, int z) { return (static_cast<int64_t>(x) * dims.y() + y) * dims.z() + z; };
+  auto key = [&](int x, int y, int z) {
+    return (static_cast<int64_t>(x) * dims.y() + y) * dims.z() + z;
+  };
   std::unordered_map<int64_t, std::vector<int>> grid;
   std::vector<Eigen::Vector3i> fmin(F.rows()), fmax(F.rows());
   for (int f : faces) {
@@ -162,7 +167,8 @@ std::vector<std::pair<int, int>> FindSelfIntersections(const Eigen::MatrixXd& V,
   return hits;
 }
 
-double SignedVolume(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::vector<int>& faces_in) {
+double SignedVolume(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                    const std::vector<int>& faces_in) {
   double vol = 0;
   for (int f : AllFaces(F, faces_in)) {
     const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));

@@ -9,11 +9,11 @@
 namespace headclone {
 
 struct TopologyReport {
-  int non_manifold_edges = 0;   ///< edges with more than two faces
-  int inconsistent_edges = 0;   ///< interior edges whose two faces run it in the same direction
-  int degenerate_faces = 0;     ///< faces with a repeated vertex
+  int non_manifold_edges = 0;  ///< edges with more than two faces
+  int inconsistent_edges = 0;  ///< interior edges whose two faces run it in the same direction
+  int degenerate_faces = 0;    ///< faces with a repeated vertex
   std::vector<std::vector<int>> boundary_loops;  ///< each an ordered loop of vertex indices
-  int components = 0;           ///< connected components (by shared vertices)
+  int components = 0;                            ///< connected components (by shared vertices)
   bool manifold() const { return non_manifold_edges == 0 && degenerate_faces == 0; }
   bool oriented() const { return inconsistent_edges == 0; }
 };

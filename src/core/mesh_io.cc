@@ -43,8 +43,8 @@ Status WriteMesh(const std::string& path, const Mesh& mesh, const MeshWriteOptio
 Status ResolveTextureReference(const std::string& model_path, const std::string& reference,
                                std::string* resolved) {
   auto refuse = [&](const std::string& why) {
-    return Status::InputError(model_path + ": texture reference '" + reference + "' refused: " +
-                              why);
+    return Status::InputError(model_path + ": texture reference '" + reference +
+                              "' refused: " + why);
   };
   if (reference.empty()) return refuse("empty");
   if (reference.find("://") != std::string::npos || reference.rfind("//", 0) == 0 ||

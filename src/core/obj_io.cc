@@ -87,7 +87,8 @@ Status ReadMtl(const std::string& obj_path, const std::string& ref,
       if (t[0] == "newmtl" && t.size() >= 2) {
         cur = &(*out)[std::string(t[1])];
       } else if (cur && t[0] == "Kd" && t.size() >= 4) {
-        cur->kd = {static_cast<float>(ParseDouble(t[1], n)), static_cast<float>(ParseDouble(t[2], n)),
+        cur->kd = {static_cast<float>(ParseDouble(t[1], n)),
+                   static_cast<float>(ParseDouble(t[2], n)),
                    static_cast<float>(ParseDouble(t[3], n))};
       } else if (cur && t[0] == "map_Kd" && t.size() >= 2) {
         cur->map_kd = std::string(t.back());  // options before the file name are ignored
@@ -190,7 +191,8 @@ Status ReadObj(const std::string& path, Mesh* mesh, const MeshReadOptions& optio
           if (s1 != std::string_view::npos) {
             std::string_view rest = item.substr(s1 + 1);
             std::string_view vt = rest.substr(0, rest.find('/'));
-            if (!vt.empty()) tpoly.push_back(ParseIndex(vt, static_cast<int>(UV.size()), n, "texture"));
+            if (!vt.empty())
+              tpoly.push_back(ParseIndex(vt, static_cast<int>(UV.size()), n, "texture"));
           }
         }
         if (!tpoly.empty() && tpoly.size() != poly.size()) {
@@ -203,8 +205,10 @@ Status ReadObj(const std::string& path, Mesh* mesh, const MeshReadOptions& optio
         for (size_t k = 0; k < poly.size(); ++k) local[k] = static_cast<int>(k);
         for (auto tri : TriangulatePolygon(PV, local)) {
           F.emplace_back(poly[tri[0]], poly[tri[1]], poly[tri[2]]);
-          if (tpoly.empty()) FUV.emplace_back(-1, -1, -1);
-          else FUV.emplace_back(tpoly[tri[0]], tpoly[tri[1]], tpoly[tri[2]]);
+          if (tpoly.empty())
+            FUV.emplace_back(-1, -1, -1);
+          else
+            FUV.emplace_back(tpoly[tri[0]], tpoly[tri[1]], tpoly[tri[2]]);
           face_part.push_back(current_part);
         }
       } else if (t[0] == "g" || t[0] == "o") {
@@ -269,16 +273,17 @@ Status WriteObj(const std::string& path, const Mesh& mesh, const MeshWriteOption
   std::vector<std::string> mat_names(mesh.materials.size());
   std::set<std::string> used;
   for (size_t i = 0; i < mesh.materials.size(); ++i) {
-    std::string name = mesh.materials[i].name.empty() ? "material" + std::to_string(i)
-                                                      : mesh.materials[i].name;
+    std::string name =
+        mesh.materials[i].name.empty() ? "material" + std::to_string(i) : mesh.materials[i].name;
     for (auto& c : name)
       if (c == ' ' || c == '\t') c = '_';
     while (used.count(name)) name += "_" + std::to_string(i);
     used.insert(name);
     mat_names[i] = name;
     const auto& kd = mesh.materials[i].base_color;
-    fmt::format_to(std::back_inserter(mtl), "newmtl {}\nKa 0 0 0\nKd {:.4g} {:.4g} {:.4g}\nKs 0 0 0\nillum 1\n",
-                   name, kd.x(), kd.y(), kd.z());
+    fmt::format_to(std::back_inserter(mtl),
+                   "newmtl {}\nKa 0 0 0\nKd {:.4g} {:.4g} {:.4g}\nKs 0 0 0\nillum 1\n", name,
+                   kd.x(), kd.y(), kd.z());
     if (!textures.file_of_material[i].empty()) {
       fmt::format_to(std::back_inserter(mtl), "map_Kd {}\n", textures.file_of_material[i]);
     }

@@ -24,9 +24,13 @@ class Status {
   Status(StatusCode code, std::string message) : code_(code), message_(std::move(message)) {}
 
   static Status Ok() { return {}; }
-  static Status InvalidArgument(std::string m) { return {StatusCode::kInvalidArgument, std::move(m)}; }
+  static Status InvalidArgument(std::string m) {
+    return {StatusCode::kInvalidArgument, std::move(m)};
+  }
   static Status InputError(std::string m) { return {StatusCode::kInputError, std::move(m)}; }
-  static Status ProcessingError(std::string m) { return {StatusCode::kProcessingError, std::move(m)}; }
+  static Status ProcessingError(std::string m) {
+    return {StatusCode::kProcessingError, std::move(m)};
+  }
   static Status OutputError(std::string m) { return {StatusCode::kOutputError, std::move(m)}; }
 
   bool ok() const { return code_ == StatusCode::kOk; }
@@ -50,11 +54,10 @@ inline void ThrowIfError(const Status& s) {
 }
 
 /// Programmer-error check that survives Release builds.
-#define HEADCLONE_CHECK(cond, msg)                                                       \
-  do {                                                                                   \
-    if (!(cond))                                                                         \
-      throw std::logic_error(std::string("headclone check failed: ") + #cond + ": " + \
-                             (msg));                                                     \
+#define HEADCLONE_CHECK(cond, msg)                                                            \
+  do {                                                                                        \
+    if (!(cond))                                                                              \
+      throw std::logic_error(std::string("headclone check failed: ") + #cond + ": " + (msg)); \
   } while (0)
 
 }  // namespace headclone

@@ -64,7 +64,7 @@ struct ShapeInfo {
   std::string name;
   Eigen::Vector3f color{0.8f, 0.8f, 0.8f};
   bool has_color = false;
-  std::string texture_ref;  // as written in the file
+  std::string texture_ref;    // as written in the file
   std::string material_name;  // from a headclone-written appearance name, or ""
 };
 
@@ -96,8 +96,9 @@ struct Collector {
   // One material per distinct look; textures decoded once per file.
   int MaterialFor(const ShapeInfo& info) {
     if (info.texture_ref.empty() && !info.has_color) return -1;
-    const std::string key = info.material_name + "|" + info.texture_ref +
-                            fmt::format("|{},{},{}", info.color.x(), info.color.y(), info.color.z());
+    const std::string key =
+        info.material_name + "|" + info.texture_ref +
+        fmt::format("|{},{},{}", info.color.x(), info.color.y(), info.color.z());
     auto it = material_of_key.find(key);
     if (it != material_of_key.end()) return it->second;
     Material m;
@@ -168,9 +169,9 @@ struct Collector {
     const bool indexed_uv = nuv > 0 && nti > 0;
     if (indexed_uv && nti != nci && !(nti == nci - 1 && ci[nci - 1] == -1) &&
         !(nci == nti - 1 && ti[nti - 1] == -1)) {
-      throw StatusError{Status::InputError(
-          path + ": " + what + ": texCoordIndex has " + std::to_string(nti) +
-          " entries but coordIndex has " + std::to_string(nci) + " (mismatched index lists)")};
+      throw StatusError{Status::InputError(path + ": " + what + ": texCoordIndex has " +
+                                           std::to_string(nti) + " entries but coordIndex has " +
+                                           std::to_string(nci) + " (mismatched index lists)")};
     }
     if (nuv > 0) any_uv = true;
     const int part = static_cast<int>(mesh.parts.size());
@@ -218,18 +219,17 @@ struct Collector {
             std::to_string(ci[i]) + ", out of range for " + std::to_string(nv) + " points")};
       }
       if (per_vertex_uv && ci[i] >= nuv) {
-        throw StatusError{Status::InputError(path + ": " + what + ": only " +
-                                             std::to_string(nuv) +
+        throw StatusError{Status::InputError(path + ": " + what + ": only " + std::to_string(nuv) +
                                              " texture coordinates for per-vertex mapping")};
       }
       poly.push_back(ci[i]);
       if (indexed_uv) {
         const int t = i < nti ? ti[i] : -1;
         if (t < 0 || t >= nuv) {
-          throw StatusError{Status::InputError(
-              path + ": " + what + ": texCoordIndex entry " + std::to_string(i) + " is " +
-              std::to_string(t) + ", out of range for " + std::to_string(nuv) +
-              " texture coordinates")};
+          throw StatusError{Status::InputError(path + ": " + what + ": texCoordIndex entry " +
+                                               std::to_string(i) + " is " + std::to_string(t) +
+                                               ", out of range for " + std::to_string(nuv) +
+                                               " texture coordinates")};
         }
         tpoly.push_back(t);
       }
@@ -276,7 +276,8 @@ ShapeInfo InventorShapeInfo(const SoFullPath* path, SoNode* geometry) {
   for (int depth = path->getLength() - 2; depth >= 0 && !(got_tex && got_mat); --depth) {
     auto* group = static_cast<SoGroup*>(path->getNode(depth));
     if (!group->isOfType(SoGroup::getClassTypeId())) continue;
-    if (info.name.empty() && group->getName().getLength() > 0) info.name = group->getName().getString();
+    if (info.name.empty() && group->getName().getLength() > 0)
+      info.name = group->getName().getString();
     for (int i = path->getIndex(depth + 1) - 1; i >= 0; --i) {
       SoNode* n = group->getChild(i);
       if (!got_tex && n->isOfType(SoTexture2::getClassTypeId())) {
@@ -304,22 +305,25 @@ SoCallbackAction::Response OnVrmlFaceSet(void* data, SoCallbackAction* action, c
     const auto* path = static_cast<const SoFullPath*>(action->getCurPath());
     ShapeInfo info = VrmlShapeInfo(path, ifs);
     ++c->shape_counter;
-    const std::string what = "IndexedFaceSet '" + (info.name.empty() ? std::string("#") +
-                             std::to_string(c->shape_counter) : info.name) + "'";
+    const std::string what =
+        "IndexedFaceSet '" +
+        (info.name.empty() ? std::string("#") + std::to_string(c->shape_counter) : info.name) + "'";
     auto* coord = static_cast<SoVRMLCoordinate*>(ifs->coord.getValue());
-    if (!coord || !coord->isOfType(SoVRMLCoordinate::getClassTypeId()) || coord->point.getNum() == 0) {
+    if (!coord || !coord->isOfType(SoVRMLCoordinate::getClassTypeId()) ||
+        coord->point.getNum() == 0) {
       throw StatusError{Status::InputError(c->path + ": " + what + " has no Coordinate points")};
     }
     const int nv = coord->point.getNum();
     const SbVec3f* pts = coord->point.getValues(0);
-    const int vbase = c->AddVertices(coord, action->getModelMatrix(), nv,
-                                     [&](int i) { return pts[i]; }, what);
+    const int vbase = c->AddVertices(
+        coord, action->getModelMatrix(), nv, [&](int i) { return pts[i]; }, what);
     int nuv = 0, uvbase = 0;
     auto* tc = static_cast<SoVRMLTextureCoordinate*>(ifs->texCoord.getValue());
     if (tc && tc->isOfType(SoVRMLTextureCoordinate::getClassTypeId()) && tc->point.getNum() > 0) {
       nuv = tc->point.getNum();
       const SbVec2f* uvs = tc->point.getValues(0);
-      uvbase = c->AddUvs(tc, nuv, [&](int i) { return uvs[i]; }, what);
+      uvbase = c->AddUvs(
+          tc, nuv, [&](int i) { return uvs[i]; }, what);
     }
     c->AddFaces(what, ifs->coordIndex.getValues(0), ifs->coordIndex.getNum(),
                 ifs->texCoordIndex.getValues(0), ifs->texCoordIndex.getNum(), vbase, nv, uvbase,
@@ -331,16 +335,19 @@ SoCallbackAction::Response OnVrmlFaceSet(void* data, SoCallbackAction* action, c
   return SoCallbackAction::CONTINUE;
 }
 
-SoCallbackAction::Response OnVrmlPointSet(void* data, SoCallbackAction* action, const SoNode* node) {
+SoCallbackAction::Response OnVrmlPointSet(void* data, SoCallbackAction* action,
+                                          const SoNode* node) {
   auto* c = static_cast<Collector*>(data);
   if (!c->status.ok()) return SoCallbackAction::ABORT;
   try {
     auto* ps = static_cast<const SoVRMLPointSet*>(node);
     auto* coord = static_cast<SoVRMLCoordinate*>(ps->coord.getValue());
-    if (!coord || !coord->isOfType(SoVRMLCoordinate::getClassTypeId())) return SoCallbackAction::CONTINUE;
+    if (!coord || !coord->isOfType(SoVRMLCoordinate::getClassTypeId()))
+      return SoCallbackAction::CONTINUE;
     const SbVec3f* pts = coord->point.getValues(0);
-    c->AddVertices(coord, action->getModelMatrix(), coord->point.getNum(),
-                   [&](int i) { return pts[i]; }, "PointSet");
+    c->AddVertices(
+        coord, action->getModelMatrix(), coord->point.getNum(), [&](int i) { return pts[i]; },
+        "PointSet");
   } catch (const StatusError& e) {
     c->status = e.status;
     return SoCallbackAction::ABORT;
@@ -357,17 +364,21 @@ SoCallbackAction::Response OnInventorFaceSet(void* data, SoCallbackAction* actio
     const auto* path = static_cast<const SoFullPath*>(action->getCurPath());
     ShapeInfo info = InventorShapeInfo(path, const_cast<SoNode*>(node));
     ++c->shape_counter;
-    const std::string what = "IndexedFaceSet '" + (info.name.empty() ? std::string("#") +
-                             std::to_string(c->shape_counter) : info.name) + "'";
+    const std::string what =
+        "IndexedFaceSet '" +
+        (info.name.empty() ? std::string("#") + std::to_string(c->shape_counter) : info.name) + "'";
     const int nv = action->getNumCoordinates();
-    if (nv == 0) throw StatusError{Status::InputError(c->path + ": " + what + " has no Coordinate3")};
-    const int vbase = c->AddVertices(&action->getCoordinate3(0), action->getModelMatrix(), nv,
-                                     [&](int i) { return action->getCoordinate3(i); }, what);
+    if (nv == 0)
+      throw StatusError{Status::InputError(c->path + ": " + what + " has no Coordinate3")};
+    const int vbase = c->AddVertices(
+        &action->getCoordinate3(0), action->getModelMatrix(), nv,
+        [&](int i) { return action->getCoordinate3(i); }, what);
     const int nuv = action->getNumTextureCoordinates();
     int uvbase = 0;
     if (nuv > 0) {
-      uvbase = c->AddUvs(&action->getTextureCoordinate2(0), nuv,
-                         [&](int i) { return action->getTextureCoordinate2(i); }, what);
+      uvbase = c->AddUvs(
+          &action->getTextureCoordinate2(0), nuv,
+          [&](int i) { return action->getTextureCoordinate2(i); }, what);
     }
     c->AddFaces(what, ifs->coordIndex.getValues(0), ifs->coordIndex.getNum(),
                 ifs->textureCoordIndex.getValues(0), ifs->textureCoordIndex.getNum(), vbase, nv,
@@ -435,7 +446,10 @@ Status ReadInventorOrVrml(const std::string& path, Mesh* mesh, const MeshReadOpt
     m.FUV.resize(c.FUV.size(), 3);
     for (size_t i = 0; i < c.FUV.size(); ++i) {
       Eigen::RowVector3i t = c.FUV[i];
-      if (t[0] < 0) { t.setConstant(none); used_none = true; }
+      if (t[0] < 0) {
+        t.setConstant(none);
+        used_none = true;
+      }
       m.FUV.row(i) = t;
     }
     if (!used_none) c.UV.pop_back();
@@ -469,8 +483,8 @@ void AppendPoints2(fmt::memory_buffer& out, const Eigen::MatrixXd& P, const char
                    i + 1 < P.rows() ? "," : "");
   }
 }
-void AppendIndices(fmt::memory_buffer& out, const Eigen::MatrixXi& I, const Eigen::VectorXi& part_of,
-                   int part, const char* indent) {
+void AppendIndices(fmt::memory_buffer& out, const Eigen::MatrixXi& I,
+                   const Eigen::VectorXi& part_of, int part, const char* indent) {
   bool first = true;
   for (int f = 0; f < I.rows(); ++f) {
     if (part_of[f] != part) continue;
@@ -484,7 +498,8 @@ void AppendIndices(fmt::memory_buffer& out, const Eigen::MatrixXi& I, const Eige
 std::string SafeName(const std::string& name) {
   // VRML/Inventor DEF names: no leading digit, no spaces or special characters.
   std::string out;
-  for (char ch : name) out += (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_') ? ch : '_';
+  for (char ch : name)
+    out += (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_') ? ch : '_';
   if (out.empty() || std::isdigit(static_cast<unsigned char>(out[0]))) out = "_" + out;
   return out;
 }
@@ -522,11 +537,12 @@ Status WriteVrml(const std::string& path, const Mesh& mesh, const MeshWriteOptio
     } else if (part.material >= 0) {
       written_appearance[part.material] = true;
       const Material& m = mesh.materials[part.material];
-      fmt::format_to(std::back_inserter(out),
-                     "  appearance DEF {} Appearance {{\n    material Material {{ diffuseColor {:.4g} "
-                     "{:.4g} {:.4g} }}\n",
-                     AppearanceName(mesh, part.material), m.base_color.x(), m.base_color.y(),
-                     m.base_color.z());
+      fmt::format_to(
+          std::back_inserter(out),
+          "  appearance DEF {} Appearance {{\n    material Material {{ diffuseColor {:.4g} "
+          "{:.4g} {:.4g} }}\n",
+          AppearanceName(mesh, part.material), m.base_color.x(), m.base_color.y(),
+          m.base_color.z());
       if (!textures.file_of_material[part.material].empty()) {
         fmt::format_to(std::back_inserter(out), "    texture ImageTexture {{ url \"{}\" }}\n",
                        textures.file_of_material[part.material]);
@@ -540,7 +556,8 @@ Status WriteVrml(const std::string& path, const Mesh& mesh, const MeshWriteOptio
       AppendPoints3(out, mesh.V, "      ");
       fmt::format_to(std::back_inserter(out), "    ] }}\n");
       if (uv) {
-        fmt::format_to(std::back_inserter(out), "    texCoord DEF HC_UV TextureCoordinate {{ point [\n");
+        fmt::format_to(std::back_inserter(out),
+                       "    texCoord DEF HC_UV TextureCoordinate {{ point [\n");
         AppendPoints2(out, mesh.UV, "      ");
         fmt::format_to(std::back_inserter(out), "    ] }}\n");
       }
@@ -589,8 +606,9 @@ Status WriteInventor(const std::string& path, const Mesh& mesh, const MeshWriteO
     fmt::format_to(std::back_inserter(out), "  DEF {} Separator {{\n", SafeName(part.name));
     if (part.material >= 0) {
       const Material& m = mesh.materials[part.material];
-      fmt::format_to(std::back_inserter(out), "    Material {{ diffuseColor {:.4g} {:.4g} {:.4g} }}\n",
-                     m.base_color.x(), m.base_color.y(), m.base_color.z());
+      fmt::format_to(std::back_inserter(out),
+                     "    Material {{ diffuseColor {:.4g} {:.4g} {:.4g} }}\n", m.base_color.x(),
+                     m.base_color.y(), m.base_color.z());
       if (!textures.file_of_material[part.material].empty()) {
         fmt::format_to(std::back_inserter(out), "    Texture2 {{ filename \"{}\" }}\n",
                        textures.file_of_material[part.material]);

@@ -6,22 +6,33 @@
 namespace headclone {
 
 bool ParseView(const std::string& name, View* view) {
-  if (name == "front") *view = View::kFront;
-  else if (name == "side" || name == "left") *view = View::kSide;
-  else if (name == "right") *view = View::kRightSide;
-  else if (name == "three-quarter" || name == "3/4") *view = View::kThreeQuarter;
-  else if (name == "back") *view = View::kBack;
-  else return false;
+  if (name == "front")
+    *view = View::kFront;
+  else if (name == "side" || name == "left")
+    *view = View::kSide;
+  else if (name == "right")
+    *view = View::kRightSide;
+  else if (name == "three-quarter" || name == "3/4")
+    *view = View::kThreeQuarter;
+  else if (name == "back")
+    *view = View::kBack;
+  else
+    return false;
   return true;
 }
 
 std::string ViewName(View view) {
   switch (view) {
-    case View::kFront: return "front";
-    case View::kSide: return "side";
-    case View::kRightSide: return "right";
-    case View::kThreeQuarter: return "three-quarter";
-    case View::kBack: return "back";
+    case View::kFront:
+      return "front";
+    case View::kSide:
+      return "side";
+    case View::kRightSide:
+      return "right";
+    case View::kThreeQuarter:
+      return "three-quarter";
+    case View::kBack:
+      return "back";
   }
   return "front";
 }
@@ -30,11 +41,21 @@ Eigen::Matrix3d ViewRotation(View view) {
   // Camera position direction (backward axis) for each view; up is always +y.
   Eigen::Vector3d back(0, 0, 1);
   switch (view) {
-    case View::kFront: back = {0, 0, 1}; break;
-    case View::kSide: back = {1, 0, 0}; break;
-    case View::kRightSide: back = {-1, 0, 0}; break;
-    case View::kThreeQuarter: back = Eigen::Vector3d(1, 0, 1).normalized(); break;
-    case View::kBack: back = {0, 0, -1}; break;
+    case View::kFront:
+      back = {0, 0, 1};
+      break;
+    case View::kSide:
+      back = {1, 0, 0};
+      break;
+    case View::kRightSide:
+      back = {-1, 0, 0};
+      break;
+    case View::kThreeQuarter:
+      back = Eigen::Vector3d(1, 0, 1).normalized();
+      break;
+    case View::kBack:
+      back = {0, 0, -1};
+      break;
   }
   const Eigen::Vector3d up(0, 1, 0);
   const Eigen::Vector3d right = up.cross(back).normalized();
@@ -96,7 +117,8 @@ Camera FrameBox(const BoundingBox& box, View view, int width, int height, double
   // Extent of the box's corners in the image plane.
   double hx = 0, hy = 0, hz = 0;
   for (int i = 0; i < 8; ++i) {
-    const Eigen::Vector3d c((i & 1) ? box.max.x() : box.min.x(), (i & 2) ? box.max.y() : box.min.y(),
+    const Eigen::Vector3d c((i & 1) ? box.max.x() : box.min.x(),
+                            (i & 2) ? box.max.y() : box.min.y(),
                             (i & 4) ? box.max.z() : box.min.z());
     const Eigen::Vector3d q = cam.rotation * (c - cam.center);
     hx = std::max(hx, std::abs(q.x()));

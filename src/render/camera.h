@@ -12,8 +12,8 @@ namespace headclone {
 
 /// Named views of a head in the MPEG-4 frame (+x subject's left, +y up, +z out of the face).
 enum class View {
-  kFront,         ///< camera on +z looking at the face
-  kSide,          ///< camera on +x (the subject's left side): nose toward image left, -z to the right
+  kFront,  ///< camera on +z looking at the face
+  kSide,   ///< camera on +x (the subject's left side): nose toward image left, -z to the right
   kThreeQuarter,  ///< camera 45 degrees between front and the subject's left
   kBack,          ///< camera on -z
   kRightSide,     ///< camera on -x (the subject's right side): nose toward image right
@@ -27,12 +27,13 @@ struct Camera {
   int width = 512;
   int height = 512;
   bool orthographic = true;
-  /// Rows are the camera axes in model coordinates: right, up, backward (camera looks along -row 2).
+  /// Rows are the camera axes in model coordinates: right, up, backward (camera looks along -row
+  /// 2).
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< model point that lands on the image centre
-  double pixels_per_unit = 1.0;  ///< orthographic scale (pixels per model unit)
-  double distance = 1000.0;      ///< eye distance from `center` along the backward axis
-  double fov_y_degrees = 30.0;   ///< perspective only
+  double pixels_per_unit = 1.0;                      ///< orthographic scale (pixels per model unit)
+  double distance = 1000.0;     ///< eye distance from `center` along the backward axis
+  double fov_y_degrees = 30.0;  ///< perspective only
 
   /// Projects a model point to continuous pixel coordinates.
   Eigen::Vector2d Project(const Eigen::Vector3d& p) const;

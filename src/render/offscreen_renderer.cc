@@ -79,9 +79,11 @@ GLuint Compile(GLenum type, const char* src, std::string* log) {
 }  // namespace
 
 Status RenderOptions::Check() const {
-  if (samples < 1 || samples > 16) return Status::InvalidArgument("render samples must be in 1..16");
+  if (samples < 1 || samples > 16)
+    return Status::InvalidArgument("render samples must be in 1..16");
   if (ambient < 0 || diffuse < 0) return Status::InvalidArgument("light strengths must be >= 0");
-  if (light_direction.norm() == 0) return Status::InvalidArgument("light direction must be non-zero");
+  if (light_direction.norm() == 0)
+    return Status::InvalidArgument("light direction must be non-zero");
   return Status::Ok();
 }
 
@@ -114,7 +116,8 @@ std::string OffscreenRenderer::RendererName() const { return impl_->name; }
 
 Status OffscreenRenderer::Create(std::unique_ptr<OffscreenRenderer>* renderer) {
   auto impl = std::make_unique<Impl>();
-  impl->display = eglGetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+  impl->display =
+      eglGetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
   if (impl->display == EGL_NO_DISPLAY) {
     return Status::ProcessingError(EglError("no EGL surfaceless display (install libegl-mesa0)"));
   }
@@ -131,9 +134,13 @@ Status OffscreenRenderer::Create(std::unique_ptr<OffscreenRenderer>* renderer) {
     return Status::ProcessingError(EglError("no EGL config for desktop OpenGL"));
   }
   if (!eglBindAPI(EGL_OPENGL_API)) return Status::ProcessingError(EglError("cannot bind OpenGL"));
-  const EGLint ctx_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
+  const EGLint ctx_attribs[] = {EGL_CONTEXT_MAJOR_VERSION,
+                                3,
+                                EGL_CONTEXT_MINOR_VERSION,
+                                3,
                                 EGL_CONTEXT_OPENGL_PROFILE_MASK,
-                                EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+                                EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                                EGL_NONE};
   impl->context = eglCreateContext(impl->display, config, EGL_NO_CONTEXT, ctx_attribs);
   if (impl->context == EGL_NO_CONTEXT) {
     return Status::ProcessingError(EglError("cannot create an OpenGL 3.3 core context"));
@@ -163,8 +170,8 @@ Status OffscreenRenderer::Create(std::unique_ptr<OffscreenRenderer>* renderer) {
   return Status::Ok();
 }
 
-Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera, const RenderOptions& options,
-                                 RenderResult* result) {
+Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera,
+                                 const RenderOptions& options, RenderResult* result) {
   Status s = options.Check();
   if (!s.ok()) return s;
   const int W = camera.width, H = camera.height;
@@ -176,7 +183,8 @@ Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera, const R
   }
 
   // Unindexed corner arrays sorted by part: every corner has its own UV (seams need no splitting).
-  const Eigen::MatrixXd N = mesh.N.rows() == mesh.V.rows() ? mesh.N : ComputeVertexNormals(mesh.V, mesh.F);
+  const Eigen::MatrixXd N =
+      mesh.N.rows() == mesh.V.rows() ? mesh.N : ComputeVertexNormals(mesh.V, mesh.F);
   const bool uv = mesh.has_uvs();
   const bool colors = mesh.C.rows() == mesh.V.rows() && mesh.C.rows() > 0;
   const size_t nf = mesh.F.rows();
@@ -186,7 +194,8 @@ Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera, const R
   for (size_t p = 0; p < mesh.parts.size(); ++p) {
     ranges[p].first = static_cast<int>(data.size() / 11);
     for (size_t f = 0; f < nf; ++f) {
-      if (mesh.face_part.size() == static_cast<int>(nf) && mesh.face_part[f] != static_cast<int>(p)) continue;
+      if (mesh.face_part.size() == static_cast<int>(nf) && mesh.face_part[f] != static_cast<int>(p))
+        continue;
       for (int k = 0; k < 3; ++k) {
         const int v = mesh.F(f, k);
         for (int c = 0; c < 3; ++c) data.push_back(static_cast<float>(mesh.V(v, c)));
@@ -250,9 +259,12 @@ Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera, const R
   glBufferData(GL_ARRAY_BUFFER, data.size() * sizeof(float), data.data(), GL_STREAM_DRAW);
   const GLsizei stride = 11 * sizeof(float);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(0));
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(3 * sizeof(float)));
-  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(6 * sizeof(float)));
-  glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(8 * sizeof(float)));
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride,
+                        reinterpret_cast<void*>(3 * sizeof(float)));
+  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride,
+                        reinterpret_cast<void*>(6 * sizeof(float)));
+  glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, stride,
+                        reinterpret_cast<void*>(8 * sizeof(float)));
   for (int i = 0; i < 4; ++i) glEnableVertexAttribArray(i);
 
   glUseProgram(impl_->program);
@@ -291,7 +303,8 @@ Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera, const R
           glGenTextures(1, &textures[mi]);
           glBindTexture(GL_TEXTURE_2D, textures[mi]);
           glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-          glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, rgb.width, rgb.height, 0, GL_RGB, GL_UNSIGNED_BYTE, px.data());
+          glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, rgb.width, rgb.height, 0, GL_RGB,
+                       GL_UNSIGNED_BYTE, px.data());
           glGenerateMipmap(GL_TEXTURE_2D);
           glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
           glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -345,7 +358,8 @@ Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera, const R
         if (camera.orthographic) {
           eye_z = 0.5 * (ndc * (far_plane - near_plane) + far_plane + near_plane);
         } else {
-          eye_z = 2.0 * far_plane * near_plane / (far_plane + near_plane - ndc * (far_plane - near_plane));
+          eye_z = 2.0 * far_plane * near_plane /
+                  (far_plane + near_plane - ndc * (far_plane - near_plane));
         }
         result->depth[static_cast<size_t>(y) * W + x] = static_cast<float>(eye_z);
       }
@@ -374,7 +388,8 @@ void DrawLine(Image* image, const Eigen::Vector2d& a, const Eigen::Vector2d& b, 
               const Eigen::Vector3f& color) {
   const double len = (b - a).norm();
   const int steps = std::max(1, static_cast<int>(std::ceil(len / std::max(0.5, width * 0.5))));
-  for (int i = 0; i <= steps; ++i) DrawDisc(image, a + (b - a) * (double(i) / steps), 0.5 * width, color);
+  for (int i = 0; i <= steps; ++i)
+    DrawDisc(image, a + (b - a) * (double(i) / steps), 0.5 * width, color);
 }
 
 Image HorizontalConcat(const std::vector<Image>& images, const Eigen::Vector3f& bg) {

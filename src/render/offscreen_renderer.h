@@ -13,8 +13,8 @@ namespace headclone {
 
 struct RenderOptions {
   Eigen::Vector3f background{1.f, 1.f, 1.f};  ///< RGB in [0,1]
-  float ambient = 0.3f;                        ///< ambient term added to the diffuse term
-  float diffuse = 0.8f;                        ///< strength of the directional light
+  float ambient = 0.3f;                       ///< ambient term added to the diffuse term
+  float diffuse = 0.8f;                       ///< strength of the directional light
   /// Light direction toward the light in camera coordinates (x right, y up, z toward the viewer).
   Eigen::Vector3f light_direction{-0.55f, 0.5f, 0.8f};
   bool use_textures = true;  ///< false: draw every material in its base colour

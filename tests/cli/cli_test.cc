@@ -89,7 +89,7 @@ TEST(Cli, RenderWritesAnImageOfTheMesh) {
   testing::TempDir dir;
   ASSERT_TRUE(WriteMesh(dir.path("m.glb"), testing::MakeTwoPartTexturedMesh()).ok());
   RunResult r = Headclone("--json render " + dir.path("m.glb") + " -o " + dir.path("m.png") +
-                    " --size 64 --view three-quarter");
+                          " --size 64 --view three-quarter");
   ASSERT_EQ(r.code, 0);
   auto j = nlohmann::json::parse(r.out);
   EXPECT_GT(j["covered_pixels"].get<int>(), 64 * 64 / 4);

@@ -84,8 +84,8 @@ TEST_F(GenericHeadTest, EyesAndTeethAreClosedSurfaces) {
 
 TEST_F(GenericHeadTest, NoPartIntersectsItselfOrAnother) {
   const auto hits = FindSelfIntersections(head_->mesh.V, head_->mesh.F);
-  EXPECT_TRUE(hits.empty()) << hits.size() << " intersecting face pairs, first " << hits[0].first << " and "
-                            << hits[0].second;
+  EXPECT_TRUE(hits.empty()) << hits.size() << " intersecting face pairs, first " << hits[0].first
+                            << " and " << hits[0].second;
 }
 
 TEST_F(GenericHeadTest, IsSymmetricAboutTheMidplane) {
@@ -116,7 +116,8 @@ TEST_F(GenericHeadTest, HasProportionsOfAnAdultHead) {
   EXPECT_NEAR(x("nose_wing_l") - x("nose_wing_r"), 35, 4);
   EXPECT_NEAR(y("nasion") - y("subnasale"), 53, 4);
   EXPECT_NEAR(b.extent().z(), 215, 20);  // nose tip to back of the head
-  EXPECT_GT(head_->PointPosition(head_->FindPoint("nose_tip")).z(), head_->PointPosition(head_->FindPoint("lip_upper_mid")).z());
+  EXPECT_GT(head_->PointPosition(head_->FindPoint("nose_tip")).z(),
+            head_->PointPosition(head_->FindPoint("lip_upper_mid")).z());
 }
 
 TEST_F(GenericHeadTest, FeaturePointsAreBoundAndMirrored) {
@@ -130,7 +131,9 @@ TEST_F(GenericHeadTest, FeaturePointsAreBoundAndMirrored) {
     bool in_part = false;
     const int part = head_->mesh.FindPart(p.part);
     for (int f = 0; f < head_->mesh.num_faces() && !in_part; ++f) {
-      if (head_->mesh.face_part[f] != part && !(p.part == "skin" && head_->mesh.parts[head_->mesh.face_part[f]].name == "hair")) continue;
+      if (head_->mesh.face_part[f] != part &&
+          !(p.part == "skin" && head_->mesh.parts[head_->mesh.face_part[f]].name == "hair"))
+        continue;
       in_part = head_->mesh.F.row(f).cwiseEqual(p.vertex).any();
     }
     EXPECT_TRUE(in_part) << p.name << " is not on part " << p.part;
@@ -146,7 +149,8 @@ TEST_F(GenericHeadTest, FeaturePointsAreBoundAndMirrored) {
       EXPECT_EQ(head_->points[mi].mirror, p.name);
       const Eigen::Vector3d q = head_->PointPosition(mi);
       EXPECT_LT((q - Eigen::Vector3d(-pos.x(), pos.y(), pos.z())).norm(), 1e-3) << p.name;
-      EXPECT_EQ(p.name.back() == 'l', pos.x() > 0) << p.name << ": _l points lie at +x (the subject's left)";
+      EXPECT_EQ(p.name.back() == 'l', pos.x() > 0)
+          << p.name << ": _l points lie at +x (the subject's left)";
     }
     // Rules of paper 2.3: front-only points give x and y, side-only points y and z.
     if (p.view == FeatureView::kFront) {
@@ -159,7 +163,8 @@ TEST_F(GenericHeadTest, FeaturePointsAreBoundAndMirrored) {
       EXPECT_EQ(p.side_coords, "yz") << p.name;
     }
   }
-  for (const char* fdp : {"2.1", "2.2", "2.3", "3.5", "3.6", "8.3", "8.4", "9.3", "9.15", "4.1", "10.1", "11.4"})
+  for (const char* fdp :
+       {"2.1", "2.2", "2.3", "3.5", "3.6", "8.3", "8.4", "9.3", "9.15", "4.1", "10.1", "11.4"})
     EXPECT_TRUE(fdps.count(fdp)) << "FDP " << fdp << " missing";
 }
 
@@ -207,11 +212,31 @@ TEST_F(GenericHeadTest, AnimationStructureIsComplete) {
       for (const auto& r : m.rotations) EXPECT_FALSE(r.vertices.empty()) << m.name;
     }
   }
-  for (const char* n : {"open_jaw", "raise_cornerlip_l", "raise_cornerlip_r", "stretch_cornerlip_l", "stretch_cornerlip_r",
-                        "pucker_lips", "press_lips", "raise_upper_lip", "lower_lower_lip", "puff_cheek_l", "puff_cheek_r",
-                        "raise_inner_brow_l", "raise_inner_brow_r", "raise_outer_brow_l", "raise_outer_brow_r",
-                        "squeeze_brows", "close_upper_lid_l", "close_upper_lid_r", "close_lower_lid_l", "close_lower_lid_r",
-                        "wrinkle_nose", "look_left", "look_right", "look_up", "look_down"})
+  for (const char* n : {"open_jaw",
+                        "raise_cornerlip_l",
+                        "raise_cornerlip_r",
+                        "stretch_cornerlip_l",
+                        "stretch_cornerlip_r",
+                        "pucker_lips",
+                        "press_lips",
+                        "raise_upper_lip",
+                        "lower_lower_lip",
+                        "puff_cheek_l",
+                        "puff_cheek_r",
+                        "raise_inner_brow_l",
+                        "raise_inner_brow_r",
+                        "raise_outer_brow_l",
+                        "raise_outer_brow_r",
+                        "squeeze_brows",
+                        "close_upper_lid_l",
+                        "close_upper_lid_r",
+                        "close_lower_lid_l",
+                        "close_lower_lid_r",
+                        "wrinkle_nose",
+                        "look_left",
+                        "look_right",
+                        "look_up",
+                        "look_down"})
     EXPECT_TRUE(names.count(n)) << "missing MPA " << n;
   // FAPU of an adult face (mm).
   EXPECT_NEAR(head_->fapu0.at("ES0"), 63, 3);
@@ -221,7 +246,8 @@ TEST_F(GenericHeadTest, AnimationStructureIsComplete) {
   EXPECT_GT(head_->fapu0.at("MNS0"), 12);
   std::set<int> faps;
   for (const auto& f : head_->fap_mappings) faps.insert(f.fap);
-  for (int fap : {3, 4, 5, 6, 7, 12, 13, 19, 20, 21, 22, 23, 25, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40})
+  for (int fap :
+       {3, 4, 5, 6, 7, 12, 13, 19, 20, 21, 22, 23, 25, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40})
     EXPECT_TRUE(faps.count(fap)) << "FAP " << fap << " unmapped";
 }
 
@@ -240,7 +266,8 @@ TEST_F(GenericHeadTest, RaisingALipCornerMovesOnlyTheMouthRegionUp) {
 TEST(GenericHeadGenerator, WritesTheCommittedFilesByteForByte) {
   testing::TempDir a, b;
   for (const auto* dir : {&a, &b}) {
-    const std::string cmd = std::string(HEADCLONE_MAKE_GENERIC_HEAD) + " " + dir->dir().string() + " > /dev/null";
+    const std::string cmd =
+        std::string(HEADCLONE_MAKE_GENERIC_HEAD) + " " + dir->dir().string() + " > /dev/null";
     ASSERT_EQ(std::system(cmd.c_str()), 0);
   }
   int compared = 0;
@@ -248,9 +275,11 @@ TEST(GenericHeadGenerator, WritesTheCommittedFilesByteForByte) {
     const std::string name = e.path().filename().string();
     const std::string first = testing::ReadText(e.path().string());
     EXPECT_TRUE(first == testing::ReadText(b.path(name))) << name << " differs between two runs";
-    const std::string committed = testing::ReadText((fs::path(DefaultGenericModelsFolder()) / name).string());
-    EXPECT_TRUE(first == committed) << "generic_models/" << name
-                                    << " is stale: run `cmake --build build --target generic_models`";
+    const std::string committed =
+        testing::ReadText((fs::path(DefaultGenericModelsFolder()) / name).string());
+    EXPECT_TRUE(first == committed)
+        << "generic_models/" << name
+        << " is stale: run `cmake --build build --target generic_models`";
     ++compared;
   }
   EXPECT_GE(compared, 6);

@@ -41,7 +41,9 @@ TEST(MeshChecks, InterpenetratingBoxesIntersectAndSeparateOnesDoNot) {
   Mesh b = testing::MakeBox({0, 0, 0}, {1, 1, 1});
   AppendMesh(testing::MakeBox({2, 0, 0}, {3, 1, 1}), &b);
   EXPECT_TRUE(FindSelfIntersections(b.V, b.F).empty());
-  EXPECT_TRUE(FindSelfIntersections(testing::MakeUvSphere(5, 20, 30).V, testing::MakeUvSphere(5, 20, 30).F).empty());
+  EXPECT_TRUE(
+      FindSelfIntersections(testing::MakeUvSphere(5, 20, 30).V, testing::MakeUvSphere(5, 20, 30).F)
+          .empty());
 }
 
 }  // namespace

@@ -95,7 +95,8 @@ TEST(MeshIo, GlbKeepsNamedMorphTargetsAndWeightAnimations) {
   for (int f = 0; f < mesh.num_faces(); ++f) {
     for (int k = 0; k < 3; ++k) {
       EXPECT_NEAR(back.morph_targets[0].dV(back.F(f, k), 1), 2.0, 1e-6);
-      EXPECT_LE((back.morph_targets[1].dV.row(back.F(f, k)) - out.dV.row(mesh.F(f, k))).norm(), 1e-5);
+      EXPECT_LE((back.morph_targets[1].dV.row(back.F(f, k)) - out.dV.row(mesh.F(f, k))).norm(),
+                1e-5);
     }
   }
   ASSERT_EQ(back.animations.size(), 1u);

@@ -1,7 +1,7 @@
 #include "core/mesh.h"
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "support/fixtures.h"
 

@@ -29,7 +29,8 @@ TEST(VrmlIo, PolygonsOfAnySizeAreTriangulated) {
     Shape { geometry IndexedFaceSet {
       coord Coordinate { point [ 0 0 0, 2 0 0, 2 1 0, 1 1 0, 1 2 0, 0 2 0, 5 5 5, 6 5 5, 5 6 5 ] }
       coordIndex [ 0, 1, 2, 3, 4, 5, -1, 6, 7, 8 ]
-    } })", &m);
+    } })",
+                          &m);
   ASSERT_TRUE(s.ok()) << s.message();
   EXPECT_EQ(m.num_vertices(), 9);
   EXPECT_EQ(m.num_faces(), 4 + 1);  // hexagon (L shape) + final triangle without -1
@@ -38,11 +39,14 @@ TEST(VrmlIo, PolygonsOfAnySizeAreTriangulated) {
 TEST(VrmlIo, TransformsNestAndUseInstancesAreCopied) {
   testing::TempDir dir;
   Mesh m;
-  Status s = ReadVrmlText(dir, std::string(R"(
+  Status s = ReadVrmlText(dir,
+                          std::string(R"(
     Transform { translation 10 0 0 children [
-      Transform { scale 2 2 2 children [ DEF Q )") + (kQuadShape + 7) + R"( ] }
+      Transform { scale 2 2 2 children [ DEF Q )") +
+                              (kQuadShape + 7) + R"( ] }
     ] }
-    Transform { translation 0 0 -5 children [ USE Q ] })", &m);
+    Transform { translation 0 0 -5 children [ USE Q ] })",
+                          &m);
   ASSERT_TRUE(s.ok()) << s.message();
   ASSERT_EQ(m.num_vertices(), 8);
   EXPECT_EQ(m.num_faces(), 4);
@@ -76,7 +80,8 @@ TEST(VrmlIo, TextureCoordinatesIndexedOrPerVertex) {
         coord Coordinate { point [ 0 0 1, 1 0 1, 1 1 1 ] }
         texCoord TextureCoordinate { point [ 0.1 0.1, 0.2 0.2, 0.3 0.3 ] }
         coordIndex [ 2, 1, 0, -1 ]
-      } })", &m);
+      } })",
+                          &m);
   ASSERT_TRUE(s.ok()) << s.message();
   ASSERT_TRUE(m.has_uvs());
   EXPECT_EQ(m.UV.row(m.FUV(0, 2)), Eigen::RowVector2d(1, 1));
@@ -90,7 +95,8 @@ TEST(VrmlIo, PointSetsAddVertices) {
   testing::TempDir dir;
   Mesh m;
   Status s = ReadVrmlText(dir, R"(
-    Shape { geometry PointSet { coord Coordinate { point [ 0 0 0, 1 2 3 ] } } })", &m);
+    Shape { geometry PointSet { coord Coordinate { point [ 0 0 0, 1 2 3 ] } } })",
+                          &m);
   ASSERT_TRUE(s.ok()) << s.message();
   EXPECT_EQ(m.num_vertices(), 2);
   EXPECT_EQ(m.num_faces(), 0);

@@ -50,7 +50,7 @@ TEST_F(Renderer, BoxSilhouetteAndDepthMatchTheCamera) {
   // The front face (z = 2) is 48 units in front of an eye at z = 50.
   EXPECT_NEAR(r.DepthAt(100, 50), 48.0, 0.05);
   EXPECT_NEAR(r.DepthAt(100, 50), cam.Depth({0, 0, 2}), 0.05);
-  EXPECT_FLOAT_EQ(r.color.at(5, 5, 0), 0.f);  // background
+  EXPECT_FLOAT_EQ(r.color.at(5, 5, 0), 0.f);         // background
   EXPECT_NEAR(r.color.at(100, 50, 0), 0.8f, 0.01f);  // default grey material
 }
 
@@ -95,8 +95,8 @@ TEST_F(Renderer, ProjectedPointsLandOnTheirRenderedSpheres) {
   Mesh scene = testing::MakeBox({-60, -60, -60}, {-59, -59, -59});  // widens the frame
   AppendMesh(ball, &scene);
   for (bool perspective : {false, true}) {
-    Camera cam = FrameBox(BoundingBox{{-60, -60, -60}, {60, 60, 60}}, View::kThreeQuarter, 300,
-                          300, 1.1, perspective);
+    Camera cam = FrameBox(BoundingBox{{-60, -60, -60}, {60, 60, 60}}, View::kThreeQuarter, 300, 300,
+                          1.1, perspective);
     RenderResult r;
     ASSERT_TRUE(renderer_->Render(scene, cam, Flat(), &r).ok());
     double sx = 0, sy = 0;

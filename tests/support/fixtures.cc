@@ -127,9 +127,9 @@ Mesh MakeTwoPartTexturedMesh() {
 TempDir::TempDir() {
   static int counter = 0;
   std::random_device rd;
-  dir_ = fs::temp_directory_path() /
-         ("headclone_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + "_" +
-          std::to_string(rd() % 100000));
+  dir_ =
+      fs::temp_directory_path() / ("headclone_test_" + std::to_string(::getpid()) + "_" +
+                                   std::to_string(counter++) + "_" + std::to_string(rd() % 100000));
   fs::create_directories(dir_);
 }
 TempDir::~TempDir() {
