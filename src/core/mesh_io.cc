@@ -89,6 +89,25 @@ Status WriteTexturesBeside(const std::string& model_path, const Mesh& mesh,
   return Status::Ok();
 }
 
+void LoadTextureInto(const std::string& model_path, const std::string& reference,
+                     const MeshReadOptions& options, TextureCache* cache, Material* material) {
+  std::string resolved;
+  ThrowIfError(ResolveTextureReference(model_path, reference, &resolved));
+  material->texture_name = fs::path(resolved).filename().string();
+  if (!options.load_textures) return;
+  auto cached = cache->find(resolved);
+  if (cached == cache->end()) {
+    Image image;
+    Status s = ReadImage(resolved, &image, options.image);
+    if (!s.ok()) {
+      throw StatusError{Status::InputError(model_path + ": texture '" + reference +
+                                           "' cannot be read: " + s.message())};
+    }
+    cached = cache->emplace(resolved, std::move(image)).first;
+  }
+  material->texture = cached->second;
+}
+
 void RemoveTextureFiles(const TextureFiles& files) {
   std::error_code ec;
   for (const auto& f : files.written) fs::remove(f, ec);

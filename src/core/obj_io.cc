@@ -118,7 +118,7 @@ Status ReadObj(const std::string& path, Mesh* mesh, const MeshReadOptions& optio
   std::string group = "default", usemtl;
   int current_part = -1;
   bool faces_without_uv = false;
-  std::map<std::string, Image> texture_cache;
+  TextureCache texture_cache;
 
   auto part_for = [&]() {
     auto key = std::make_pair(group, usemtl);
@@ -134,22 +134,7 @@ Status ReadObj(const std::string& path, Mesh* mesh, const MeshReadOptions& optio
         if (found != mtl.end()) {
           mat.base_color = found->second.kd;
           if (!found->second.map_kd.empty()) {
-            std::string resolved;
-            ThrowIfError(ResolveTextureReference(path, found->second.map_kd, &resolved));
-            mat.texture_name = fs::path(resolved).filename().string();
-            if (options.load_textures) {
-              auto c = texture_cache.find(resolved);
-              if (c == texture_cache.end()) {
-                Image img;
-                Status s = ReadImage(resolved, &img, options.image);
-                if (!s.ok()) {
-                  throw StatusError{Status::InputError(path + ": texture '" + found->second.map_kd +
-                                                       "' cannot be read: " + s.message())};
-                }
-                c = texture_cache.emplace(resolved, std::move(img)).first;
-              }
-              mat.texture = c->second;
-            }
+            LoadTextureInto(path, found->second.map_kd, options, &texture_cache, &mat);
           }
         }
         m.materials.push_back(std::move(mat));

@@ -1,6 +1,7 @@
 #pragma once
 // Texture files that travel beside text mesh formats (.wrl, .iv, .obj). Internal to core.
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -20,5 +21,14 @@ Status WriteTexturesBeside(const std::string& model_path, const Mesh& mesh,
 
 /// Removes the texture files a failed write left.
 void RemoveTextureFiles(const TextureFiles& files);
+
+/// Textures a reader has decoded, by resolved path (several shapes often share one file).
+using TextureCache = std::map<std::string, Image>;
+
+/// Resolves a texture reference of `model_path` (ResolveTextureReference), records its file name in
+/// `material`, and decodes it (once per file, through `cache`) unless options.load_textures is off.
+/// Throws StatusError naming the model and the reference when it cannot be read.
+void LoadTextureInto(const std::string& model_path, const std::string& reference,
+                     const MeshReadOptions& options, TextureCache* cache, Material* material);
 
 }  // namespace headclone

@@ -79,11 +79,18 @@ struct Collector {
   std::map<std::pair<const void*, std::string>, int> vertex_block;  // (coords, matrix) -> offset
   std::map<const void*, int> uv_block;
   std::map<std::string, int> material_of_key;
-  std::map<std::string, Image> texture_cache;
+  TextureCache texture_cache;
   std::set<std::string> part_names;
   bool any_uv = false;
   int shape_counter = 0;
   Status status;
+
+  // "IndexedFaceSet 'name'" (or '#N') for messages; counts the shapes.
+  std::string ShapeLabel(const ShapeInfo& info) {
+    ++shape_counter;
+    return "IndexedFaceSet '" +
+           (info.name.empty() ? "#" + std::to_string(shape_counter) : info.name) + "'";
+  }
 
   std::string UniquePartName(std::string name) {
     if (name.empty()) name = "shape" + std::to_string(shape_counter);
@@ -105,24 +112,8 @@ struct Collector {
     m.name = info.material_name.empty() ? "material" + std::to_string(mesh.materials.size())
                                         : info.material_name;
     m.base_color = info.has_color ? info.color : Eigen::Vector3f(1, 1, 1);
-    if (!info.texture_ref.empty()) {
-      std::string resolved;
-      ThrowIfError(ResolveTextureReference(path, info.texture_ref, &resolved));
-      m.texture_name = fs::path(resolved).filename().string();
-      if (options.load_textures) {
-        auto cached = texture_cache.find(resolved);
-        if (cached == texture_cache.end()) {
-          Image image;
-          Status s = ReadImage(resolved, &image, options.image);
-          if (!s.ok()) {
-            throw StatusError{Status::InputError(path + ": texture '" + info.texture_ref +
-                                                 "' cannot be read: " + s.message())};
-          }
-          cached = texture_cache.emplace(resolved, std::move(image)).first;
-        }
-        m.texture = cached->second;
-      }
-    }
+    if (!info.texture_ref.empty())
+      LoadTextureInto(path, info.texture_ref, options, &texture_cache, &m);
     mesh.materials.push_back(std::move(m));
     return material_of_key[key] = static_cast<int>(mesh.materials.size()) - 1;
   }
@@ -297,17 +288,26 @@ ShapeInfo InventorShapeInfo(const SoFullPath* path, SoNode* geometry) {
   return info;
 }
 
-SoCallbackAction::Response OnVrmlFaceSet(void* data, SoCallbackAction* action, const SoNode* node) {
+// Runs one node's reading; the first error stops the traversal and is kept in the collector.
+template <typename Read>
+SoCallbackAction::Response Guarded(void* data, Read&& read) {
   auto* c = static_cast<Collector*>(data);
   if (!c->status.ok()) return SoCallbackAction::ABORT;
   try {
+    read(c);
+  } catch (const StatusError& e) {
+    c->status = e.status;
+    return SoCallbackAction::ABORT;
+  }
+  return SoCallbackAction::CONTINUE;
+}
+
+SoCallbackAction::Response OnVrmlFaceSet(void* data, SoCallbackAction* action, const SoNode* node) {
+  return Guarded(data, [&](Collector* c) {
     auto* ifs = const_cast<SoVRMLIndexedFaceSet*>(static_cast<const SoVRMLIndexedFaceSet*>(node));
     const auto* path = static_cast<const SoFullPath*>(action->getCurPath());
-    ShapeInfo info = VrmlShapeInfo(path, ifs);
-    ++c->shape_counter;
-    const std::string what =
-        "IndexedFaceSet '" +
-        (info.name.empty() ? std::string("#") + std::to_string(c->shape_counter) : info.name) + "'";
+    const ShapeInfo info = VrmlShapeInfo(path, ifs);
+    const std::string what = c->ShapeLabel(info);
     auto* coord = static_cast<SoVRMLCoordinate*>(ifs->coord.getValue());
     if (!coord || !coord->isOfType(SoVRMLCoordinate::getClassTypeId()) ||
         coord->point.getNum() == 0) {
@@ -328,48 +328,33 @@ SoCallbackAction::Response OnVrmlFaceSet(void* data, SoCallbackAction* action, c
     c->AddFaces(what, ifs->coordIndex.getValues(0), ifs->coordIndex.getNum(),
                 ifs->texCoordIndex.getValues(0), ifs->texCoordIndex.getNum(), vbase, nv, uvbase,
                 nuv, ifs->ccw.getValue(), info);
-  } catch (const StatusError& e) {
-    c->status = e.status;
-    return SoCallbackAction::ABORT;
-  }
-  return SoCallbackAction::CONTINUE;
+  });
 }
 
 SoCallbackAction::Response OnVrmlPointSet(void* data, SoCallbackAction* action,
                                           const SoNode* node) {
-  auto* c = static_cast<Collector*>(data);
-  if (!c->status.ok()) return SoCallbackAction::ABORT;
-  try {
+  return Guarded(data, [&](Collector* c) {
     auto* ps = static_cast<const SoVRMLPointSet*>(node);
     auto* coord = static_cast<SoVRMLCoordinate*>(ps->coord.getValue());
-    if (!coord || !coord->isOfType(SoVRMLCoordinate::getClassTypeId()))
-      return SoCallbackAction::CONTINUE;
+    if (!coord || !coord->isOfType(SoVRMLCoordinate::getClassTypeId())) return;
     const SbVec3f* pts = coord->point.getValues(0);
     c->AddVertices(
         coord, action->getModelMatrix(), coord->point.getNum(), [&](int i) { return pts[i]; },
         "PointSet");
-  } catch (const StatusError& e) {
-    c->status = e.status;
-    return SoCallbackAction::ABORT;
-  }
-  return SoCallbackAction::CONTINUE;
+  });
 }
 
 SoCallbackAction::Response OnInventorFaceSet(void* data, SoCallbackAction* action,
                                              const SoNode* node) {
-  auto* c = static_cast<Collector*>(data);
-  if (!c->status.ok()) return SoCallbackAction::ABORT;
-  try {
+  return Guarded(data, [&](Collector* c) {
     auto* ifs = static_cast<const SoIndexedFaceSet*>(node);
     const auto* path = static_cast<const SoFullPath*>(action->getCurPath());
-    ShapeInfo info = InventorShapeInfo(path, const_cast<SoNode*>(node));
-    ++c->shape_counter;
-    const std::string what =
-        "IndexedFaceSet '" +
-        (info.name.empty() ? std::string("#") + std::to_string(c->shape_counter) : info.name) + "'";
+    const ShapeInfo info = InventorShapeInfo(path, const_cast<SoNode*>(node));
+    const std::string what = c->ShapeLabel(info);
     const int nv = action->getNumCoordinates();
-    if (nv == 0)
+    if (nv == 0) {
       throw StatusError{Status::InputError(c->path + ": " + what + " has no Coordinate3")};
+    }
     const int vbase = c->AddVertices(
         &action->getCoordinate3(0), action->getModelMatrix(), nv,
         [&](int i) { return action->getCoordinate3(i); }, what);
@@ -383,11 +368,7 @@ SoCallbackAction::Response OnInventorFaceSet(void* data, SoCallbackAction* actio
     c->AddFaces(what, ifs->coordIndex.getValues(0), ifs->coordIndex.getNum(),
                 ifs->textureCoordIndex.getValues(0), ifs->textureCoordIndex.getNum(), vbase, nv,
                 uvbase, nuv, true, info);
-  } catch (const StatusError& e) {
-    c->status = e.status;
-    return SoCallbackAction::ABORT;
-  }
-  return SoCallbackAction::CONTINUE;
+  });
 }
 
 }  // namespace
