@@ -3,3 +3,7 @@
 add_executable(io_render_bench io_render_bench.cc)
 target_compile_definitions(io_render_bench PRIVATE HEADCLONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(io_render_bench PRIVATE headclone_core headclone_render nlohmann_json::nlohmann_json)
+
+#   build/bench/dffd_bench --repeat 5
+add_executable(dffd_bench dffd_bench.cc)
+target_link_libraries(dffd_bench PRIVATE headclone_deform nlohmann_json::nlohmann_json)

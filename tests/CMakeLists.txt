@@ -28,3 +28,6 @@ target_link_libraries(render_test PRIVATE headclone_render)
 headclone_test(cli_test cli/cli_test.cc)
 add_dependencies(cli_test headclone)
 target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json)
+
+headclone_test(deform_test deform/dirichlet_ffd_test.cc)
+target_link_libraries(deform_test PRIVATE headclone_deform)

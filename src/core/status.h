@@ -5,6 +5,7 @@
 // functions that touch user data return a Status whose message names the file and, where it has
 // one, the line. The CLI maps the code to a documented exit code (docs/cli.md).
 
+#include <stdexcept>
 #include <string>
 #include <utility>
 
