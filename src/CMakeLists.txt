@@ -1,4 +1,6 @@
 add_subdirectory(core)
 add_subdirectory(render)
 add_subdirectory(deform)
+add_subdirectory(points)
+add_subdirectory(synth)
 add_subdirectory(cli)

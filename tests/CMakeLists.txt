@@ -31,3 +31,6 @@ target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json)
 
 headclone_test(deform_test deform/dirichlet_ffd_test.cc)
 target_link_libraries(deform_test PRIVATE headclone_deform)
+
+headclone_test(points_test points/feature_points_3d_test.cc synth/random_subject_test.cc)
+target_link_libraries(points_test PRIVATE headclone_points headclone_synth)
