@@ -16,7 +16,8 @@ function(headclone_test name)
 endfunction()
 
 headclone_test(core_test core/mesh_test.cc core/image_io_test.cc core/mesh_io_test.cc
-               core/vrml_io_test.cc core/mesh_checks_test.cc core/generic_head_test.cc)
+               core/vrml_io_test.cc core/mesh_checks_test.cc core/generic_head_test.cc
+               core/pyramid_test.cc)
 target_compile_definitions(core_test PRIVATE
   HEADCLONE_MAKE_GENERIC_HEAD="$<TARGET_FILE:make_generic_head>")
 add_dependencies(core_test make_generic_head)
@@ -34,3 +35,6 @@ target_link_libraries(deform_test PRIVATE headclone_deform)
 
 headclone_test(points_test points/feature_points_3d_test.cc synth/random_subject_test.cc)
 target_link_libraries(points_test PRIVATE headclone_points headclone_synth)
+
+headclone_test(features_test features/structured_snake_test.cc)
+target_link_libraries(features_test PRIVATE headclone_features)

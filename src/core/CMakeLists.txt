@@ -10,6 +10,7 @@ add_library(headclone_core
   vrml_io.cc
   generic_head.cc
   mesh_checks.cc
+  pyramid.cc
 )
 target_include_directories(headclone_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(headclone_core

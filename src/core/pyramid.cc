@@ -1,0 +1,91 @@
+#include "core/pyramid.h"
+
+#include <algorithm>
+
+namespace headclone {
+
+namespace {
+// Reflect-101: f(-1) = f(1), f(n) = f(n - 2).
+inline int Reflect(int i, int n) {
+  if (n == 1) return 0;
+  while (i < 0 || i >= n) i = i < 0 ? -i : 2 * (n - 1) - i;
+  return i;
+}
+
+// Separable pass along x (horizontal) or y, producing `out_n` samples along that axis.
+// reduce: out[i] = sum_m k[m] in[2i + m]; expand: out[i] = 2 sum_m k[m] in[(i - m) / 2] (integer).
+Image Pass(const Image& in, bool along_x, bool reduce, int out_n, const std::array<float, 5>& k) {
+  const int w = along_x ? out_n : in.width, h = along_x ? in.height : out_n;
+  const int n_in = along_x ? in.width : in.height;
+  Image out(w, h, in.channels);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const int i = along_x ? x : y;
+      for (int c = 0; c < in.channels; ++c) {
+        float acc = 0;
+        for (int m = -2; m <= 2; ++m) {
+          int src;
+          if (reduce) {
+            src = 2 * i + m;
+          } else {
+            if ((i - m) % 2 != 0) continue;
+            src = (i - m) / 2;
+          }
+          src = Reflect(src, n_in);
+          acc += k[m + 2] * (along_x ? in.at(src, y, c) : in.at(x, src, c));
+        }
+        out.at(x, y, c) = reduce ? acc : 2.f * acc;
+      }
+    }
+  }
+  return out;
+}
+}  // namespace
+
+std::array<float, 5> PyramidKernel(double a) {
+  const float b = 0.25f, c = static_cast<float>(0.25 - a / 2);
+  return {c, b, static_cast<float>(a), b, c};
+}
+
+Image Reduce(const Image& image, double a) {
+  const auto k = PyramidKernel(a);
+  const Image h = Pass(image, true, true, (image.width + 1) / 2, k);
+  return Pass(h, false, true, (image.height + 1) / 2, k);
+}
+
+Image Expand(const Image& image, int width, int height, double a) {
+  const auto k = PyramidKernel(a);
+  const Image h = Pass(image, true, false, width, k);
+  return Pass(h, false, false, height, k);
+}
+
+std::vector<Image> GaussianPyramid(const Image& image, int levels, double a) {
+  std::vector<Image> g = {image};
+  while (static_cast<int>(g.size()) < levels && (g.back().width > 1 || g.back().height > 1))
+    g.push_back(Reduce(g.back(), a));
+  return g;
+}
+
+std::vector<Image> LaplacianPyramid(const Image& image, int levels, double a) {
+  std::vector<Image> g = GaussianPyramid(image, levels, a);
+  std::vector<Image> l(g.size());
+  for (size_t i = 0; i + 1 < g.size(); ++i) {
+    const Image e = Expand(g[i + 1], g[i].width, g[i].height, a);
+    l[i] = g[i];
+    for (size_t p = 0; p < l[i].pixels.size(); ++p) l[i].pixels[p] -= e.pixels[p];
+  }
+  l.back() = g.back();
+  return l;
+}
+
+Image CollapseLaplacian(const std::vector<Image>& laplacian, double a) {
+  Image s = laplacian.back();
+  for (int i = static_cast<int>(laplacian.size()) - 2; i >= 0; --i) {
+    Image e = Expand(s, laplacian[i].width, laplacian[i].height, a);
+    for (size_t p = 0; p < e.pixels.size(); ++p) e.pixels[p] += laplacian[i].pixels[p];
+    s = std::move(e);
+  }
+  return s;
+}
+
+}  // namespace headclone
