@@ -165,10 +165,10 @@ double FaceRelief(double x, double y) {
   d += 2.8 * Bump((y - brow_y) / 9.0) * (0.5 + 0.5 * std::exp(-std::pow((ax - 28) / 16.0, 2))) *
        Smoothstep(62, 45, ax);
   // Eye sockets and the hollow under the eyes.
-  d -= 6.0 * Gauss2(ax, y, kEyeCenterX, 11.0, 14.0, 11.0);
+  d -= 6.0 * Gauss2(ax, y, kEyeCenterX, 11.0, 11.0, 10.0);
   d -= 1.5 * Gauss2(ax, y, 30.0, -6.0, 10.0, 4.0);
   // Cheekbones and cheeks.
-  d += 5.0 * Gauss2(ax, y, 47.0, -2.0, 12.0, 9.0);
+  d += 4.0 * Gauss2(ax, y, 46.0, -2.0, 9.0, 8.0);
   d += 3.0 * Gauss2(ax, y, 38.0, -30.0, 14.0, 14.0);
   // Lips: upper and lower vermilion, the rolled-in mouth line, corner dimples.
   d += 6.5 * Bump((y + 45.5) / 7.0) * Bump(x / 28.0);
