@@ -38,3 +38,6 @@ target_link_libraries(points_test PRIVATE headclone_points headclone_synth)
 
 headclone_test(features_test features/structured_snake_test.cc)
 target_link_libraries(features_test PRIVATE headclone_features)
+
+headclone_test(pipeline_test pipeline/photo_pipeline_test.cc)
+target_link_libraries(pipeline_test PRIVATE headclone_pipeline headclone_synth)

@@ -43,5 +43,7 @@ void PrintJson(const Context& ctx, nlohmann::json summary);
 void RegisterInfo(CLI::App& app, Context& ctx);
 void RegisterConvert(CLI::App& app, Context& ctx);
 void RegisterRender(CLI::App& app, Context& ctx);
+void RegisterPhotos(CLI::App& app, Context& ctx);
+void RegisterDemo(CLI::App& app, Context& ctx);
 
 }  // namespace headclone::cli

@@ -69,6 +69,8 @@ int main(int argc, char** argv) {
   RegisterInfo(app, ctx);
   RegisterConvert(app, ctx);
   RegisterRender(app, ctx);
+  RegisterPhotos(app, ctx);
+  RegisterDemo(app, ctx);
 
   try {
     app.parse(argc, argv);

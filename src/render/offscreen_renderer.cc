@@ -105,7 +105,7 @@ struct OffscreenRenderer::Impl {
         eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
         eglDestroyContext(display, context);
       }
-      eglTerminate(display);
+      // No eglTerminate: the display is shared by every renderer of the process.
     }
   }
 };

@@ -98,5 +98,29 @@ TEST(Cli, RenderWritesAnImageOfTheMesh) {
   EXPECT_EQ(img.width, 64);
 }
 
+TEST(Cli, PhotosWritesEveryOutputAndRefusesFacelessPhotos) {
+  testing::TempDir dir;
+  ASSERT_EQ(Headclone("demo --out " + dir.path("demo") + " --size 512").code, 0);
+  for (const char* f :
+       {"head.glb", "head.wrl", "features.json", "report.json", "preview.png", "subject_front.png"})
+    EXPECT_TRUE(fs::exists(dir.path("demo/") + f)) << f;
+  RunResult r =
+      Headclone("--json photos --front " + dir.path("demo/subject_front.png") + " --side " +
+                dir.path("demo/subject_side.png") + " --out " + dir.path("clone"));
+  ASSERT_EQ(r.code, 0);
+  EXPECT_TRUE(nlohmann::json::parse(r.out)["side_used"].get<bool>());
+  Mesh head;
+  ASSERT_TRUE(ReadMesh(dir.path("clone/head.glb"), &head).ok());
+  EXPECT_EQ(head.num_faces(), 9556);
+  ASSERT_TRUE(WriteImage(dir.path("blank.png"), Image(256, 256, 3, 0.8f)).ok());
+  r = Headclone("--json photos --front " + dir.path("blank.png") + " --out " + dir.path("none"));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(nlohmann::json::parse(r.out)["error"].get<std::string>().find("blank.png"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(dir.path("none/head.glb")));
+  EXPECT_EQ(Headclone("photos --front " + dir.path("missing.jpg") + " --out " + dir.path("x")).code,
+            3);
+}
+
 }  // namespace
 }  // namespace headclone

@@ -156,3 +156,17 @@ TEST(Overlay, DiscsAndLinesPaintWhereAsked) {
 
 }  // namespace
 }  // namespace headclone
+
+namespace headclone {
+namespace {
+TEST(RendererLifetime, TwoRenderersInOneProcessOutliveEachOther) {
+  std::unique_ptr<OffscreenRenderer> a, b;
+  ASSERT_TRUE(OffscreenRenderer::Create(&a).ok());
+  ASSERT_TRUE(OffscreenRenderer::Create(&b).ok());
+  a.reset();
+  Mesh box = testing::MakeBox({0, 0, 0}, {1, 1, 1});
+  RenderResult r;
+  EXPECT_TRUE(b->Render(box, FrameBox(ComputeBoundingBox(box.V), View::kFront, 32, 32), RenderOptions(), &r).ok());
+}
+}  // namespace
+}  // namespace headclone

@@ -1,0 +1,104 @@
+// headclone demo: the whole photo path on a known subject made without any input, with the
+// shape error against the truth.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <iostream>
+
+#include "cli/command.h"
+#include "cli/photo_outputs.h"
+#include "synth/random_subject.h"
+#include "synth/subject_photos.h"
+
+namespace headclone::cli {
+
+namespace {
+struct DemoArgs {
+  std::string out = "demo";
+  unsigned seed = 1;
+  int size = 1024;
+};
+}  // namespace
+
+void RegisterDemo(CLI::App& app, Context& ctx) {
+  auto args = std::make_shared<DemoArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "demo",
+      "Make a known synthetic subject, photograph it, clone it from the photos, report the error");
+  cmd->footer(
+      "Example:\n  headclone demo --out demo/ --seed 3\n\n"
+      "The subject is the generic head deformed by a random plausible shape; its front and\n"
+      "side photos are rendered; the photo path runs on them and the result is compared with\n"
+      "the subject (vertex distances after scale and translation, in mm).");
+  cmd->add_option("--out", args->out, "Output folder")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Which subject")->capture_default_str();
+  cmd->add_option("--size", args->size, "Photo size in pixels")
+      ->check(CLI::Range(256, 4096))
+      ->capture_default_str();
+  cmd->callback([&ctx, args]() {
+    ctx.run = [&ctx, args]() {
+      GenericHead head;
+      Status s = LoadGenericHead(DefaultGenericModelsFolder(), &head);
+      if (!s.ok()) return Fail(ctx, s);
+      SubjectGenerator generator;
+      if (!(s = SubjectGenerator::Create(head, &generator)).ok()) return Fail(ctx, s);
+      RandomSubject subject;
+      if (!(s = generator.Make(args->seed, RandomSubjectOptions(), &subject)).ok())
+        return Fail(ctx, s);
+      std::unique_ptr<OffscreenRenderer> renderer;
+      if (!(s = OffscreenRenderer::Create(&renderer)).ok()) return Fail(ctx, s);
+      SubjectPhotos photos;
+      if (!(s = RenderSubjectPhotos(renderer.get(), subject.mesh, args->size, &photos)).ok())
+        return Fail(ctx, s);
+      std::error_code ec;
+      std::filesystem::create_directories(args->out, ec);
+      if (!(s = WriteImage(args->out + "/subject_front.png", photos.front)).ok())
+        return Fail(ctx, s);
+      if (!(s = WriteImage(args->out + "/subject_side.png", photos.side)).ok()) return Fail(ctx, s);
+      std::unique_ptr<PhotoPipeline> pipeline;
+      if (!(s = PhotoPipeline::Create(head, PhotoPipelineOptions(), &pipeline)).ok())
+        return Fail(ctx, s);
+      PhotoHead result;
+      if (!(s = pipeline->Run(photos.front, photos.side, &result)).ok()) return Fail(ctx, s);
+      // Front detection against the truth: the subject's feature points through the camera.
+      nlohmann::json detection = nlohmann::json::object();
+      std::vector<double> errs;
+      for (size_t i = 0; i < head.points.size(); ++i) {
+        const DetectedPoint& d = result.features.points[i];
+        if (!d.in_front || d.front_source == "wireframe") continue;
+        const Eigen::Vector2d truth =
+            photos.front_camera.Project(subject.feature_points.row(i).transpose());
+        const double e = (d.front_px - truth).norm();
+        errs.push_back(e);
+        detection[head.points[i].name] = {{"error_px", std::round(e * 100) / 100},
+                                          {"source", d.front_source}};
+      }
+      std::sort(errs.begin(), errs.end());
+      const nlohmann::json fitted = ShapeError(head, result.mesh.V, subject.mesh.V);
+      const nlohmann::json generic = ShapeError(head, head.mesh.V, subject.mesh.V);
+      nlohmann::json extra{{"demo", {{"seed", args->seed}, {"modes", subject.modes}}},
+                           {"front_detection_error_px",
+                            {{"median", errs.empty() ? 0.0 : errs[errs.size() / 2]},
+                             {"p90", errs.empty() ? 0.0 : errs[errs.size() * 9 / 10]},
+                             {"points", detection}}},
+                           {"shape_error_mm", {{"fitted", fitted}, {"generic_head", generic}}}};
+      nlohmann::json report;
+      s = WritePhotoOutputs(args->out, head, result, renderer.get(), extra, &report);
+      if (!s.ok()) return Fail(ctx, s);
+      if (!ctx.flags.json) {
+        std::cout << fmt::format(
+            "demo subject {}: shape error after the photo path  median {:.2f} mm, p90 {:.2f} mm\n"
+            "                 the generic head, unfitted       median {:.2f} mm, p90 {:.2f} mm\n"
+            "outputs in {}/ (subject_front.png, subject_side.png, head.glb, preview.png, "
+            "report.json)\n",
+            args->seed, fitted["median"].get<double>(), fitted["p90"].get<double>(),
+            generic["median"].get<double>(), generic["p90"].get<double>(), args->out);
+      }
+      PrintJson(ctx, report);
+      return static_cast<int>(kExitOk);
+    };
+  });
+}
+
+}  // namespace headclone::cli

@@ -1,0 +1,61 @@
+// headclone photos --front F --side S --out DIR: two photos of one person -> their head.
+#include <spdlog/spdlog.h>
+
+#include "cli/command.h"
+#include "cli/photo_outputs.h"
+
+namespace headclone::cli {
+
+namespace {
+struct PhotosArgs {
+  std::string front, side, out;
+};
+}  // namespace
+
+void RegisterPhotos(CLI::App& app, Context& ctx) {
+  auto args = std::make_shared<PhotosArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "photos", "Make a head from a front photo and (optionally) a profile photo");
+  cmd->footer(
+      "Example:\n  headclone photos --front front.jpg --side side.jpg --out clone/\n\n"
+      "Writes head.glb, head.wrl, features.json, report.json and preview.png into the folder.\n"
+      "Without --side the depth comes from the typical-face relation (report.json warns).\n"
+      "The head is untextured for now (texture mosaic: issue #5).");
+  cmd->add_option("--front", args->front, "Front photo (JPEG, PNG, TIFF)")->required();
+  cmd->add_option("--side", args->side,
+                  "Profile photo, either side (mirrored when it faces right)");
+  cmd->add_option("--out", args->out, "Output folder")->required();
+  cmd->callback([&ctx, args]() {
+    ctx.run = [&ctx, args]() {
+      GenericHead head;
+      Status s = LoadGenericHead(DefaultGenericModelsFolder(), &head);
+      if (!s.ok()) return Fail(ctx, s);
+      Image front, side;
+      if (!(s = ReadImage(args->front, &front)).ok()) return Fail(ctx, s);
+      if (!args->side.empty() && !(s = ReadImage(args->side, &side)).ok()) return Fail(ctx, s);
+      std::unique_ptr<PhotoPipeline> pipeline;
+      if (!(s = PhotoPipeline::Create(head, PhotoPipelineOptions(), &pipeline)).ok())
+        return Fail(ctx, s);
+      PhotoHead result;
+      s = pipeline->Run(front, side, &result);
+      if (!s.ok()) {
+        const std::string which =
+            s.message().find("side photo") != std::string::npos ? args->side : args->front;
+        return Fail(ctx, Status(s.code(), which + ": " + s.message()));
+      }
+      for (const auto& w : result.warnings) spdlog::warn("{}", w);
+      std::unique_ptr<OffscreenRenderer> renderer;
+      if (!(s = OffscreenRenderer::Create(&renderer)).ok()) return Fail(ctx, s);
+      nlohmann::json report;
+      s = WritePhotoOutputs(args->out, head, result, renderer.get(),
+                            {{"front", args->front}, {"side", args->side}}, &report);
+      if (!s.ok()) return Fail(ctx, s);
+      spdlog::info("wrote {} (head.glb, head.wrl, features.json, report.json, preview.png)",
+                   args->out);
+      PrintJson(ctx, report);
+      return static_cast<int>(kExitOk);
+    };
+  });
+}
+
+}  // namespace headclone::cli

@@ -1,0 +1,23 @@
+#pragma once
+// Writing the outputs of the photo path into a folder: head.glb, head.wrl, features.json,
+// report.json, preview.png (docs/cli.md lists them).
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "pipeline/photo_pipeline.h"
+#include "render/offscreen_renderer.h"
+
+namespace headclone::cli {
+
+/// Writes every output file (each atomically); `report_extra` is merged into report.json.
+Status WritePhotoOutputs(const std::string& folder, const GenericHead& head,
+                         const PhotoHead& result, OffscreenRenderer* renderer,
+                         const nlohmann::json& report_extra, nlohmann::json* report);
+
+/// Per-vertex distances between two meshes of the generic topology over the skin and hair, after
+/// the scale and translation that align them best: median, p90, max (in b's units).
+nlohmann::json ShapeError(const GenericHead& head, const Eigen::MatrixXd& a,
+                          const Eigen::MatrixXd& b);
+
+}  // namespace headclone::cli

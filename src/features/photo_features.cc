@@ -1,0 +1,243 @@
+#include "features/photo_features.h"
+
+#include <map>
+
+namespace headclone {
+
+namespace {
+// Our front feature points that iBUG 68-point landmarks give directly (averages of indices). The
+// landmarks are numbered in image order: 0..16 jaw from the subject's right, 36..41 right eye ...
+const std::map<std::string, std::vector<int>>& LandmarkTable() {
+  static const std::map<std::string, std::vector<int>> t = {
+      {"chin_bottom", {8}},
+      {"brow_outer_r", {17}},
+      {"brow_outer_top_r", {18}},
+      {"brow_top_r", {19}},
+      {"brow_inner_top_r", {20}},
+      {"brow_inner_r", {21}},
+      {"brow_inner_l", {22}},
+      {"brow_inner_top_l", {23}},
+      {"brow_top_l", {24}},
+      {"brow_outer_top_l", {25}},
+      {"brow_outer_l", {26}},
+      {"nose_tip", {30}},
+      {"subnasale", {33}},
+      {"nostril_bottom_r", {32}},
+      {"alar_base_r", {31}},
+      {"nostril_bottom_l", {34}},
+      {"alar_base_l", {35}},
+      {"eye_outer_corner_r", {36}},
+      {"upper_lid_outer_r", {37}},
+      {"upper_lid_inner_r", {38}},
+      {"eye_inner_corner_r", {39}},
+      {"lower_lid_inner_r", {40}},
+      {"lower_lid_outer_r", {41}},
+      {"upper_lid_center_r", {37, 38}},
+      {"lower_lid_center_r", {40, 41}},
+      {"eye_inner_corner_l", {42}},
+      {"upper_lid_inner_l", {43}},
+      {"upper_lid_outer_l", {44}},
+      {"eye_outer_corner_l", {45}},
+      {"lower_lid_outer_l", {46}},
+      {"lower_lid_inner_l", {47}},
+      {"upper_lid_center_l", {43, 44}},
+      {"lower_lid_center_l", {46, 47}},
+      {"pupil_r", {36, 37, 38, 39, 40, 41}},
+      {"pupil_l", {42, 43, 44, 45, 46, 47}},
+      {"lip_corner_r", {48}},
+      {"lip_upper_side_r", {49}},
+      {"cupid_bow_r", {50}},
+      {"lip_upper_mid", {51}},
+      {"cupid_bow_l", {52}},
+      {"lip_upper_side_l", {53}},
+      {"lip_corner_l", {54}},
+      {"lip_lower_side_l", {55, 56}},
+      {"lip_lower_mid", {57}},
+      {"lip_lower_side_r", {58, 59}},
+      {"lip_inner_upper_mid", {62}},
+      {"lip_inner_lower_mid", {66}},
+  };
+  return t;
+}
+
+bool OnFrontSilhouette(const FeaturePoint& p) {
+  return p.group == "hair_silhouette" || p.name == "head_top" ||
+         p.group == "neck" && p.view == FeatureView::kFront ||
+         p.name.rfind("ear_outermost", 0) == 0;
+}
+}  // namespace
+
+std::vector<FeatureObservation> DetectedFeatures::Observations(
+    const NormalizedPhotos& photos, const DetectionCalibration* cal) const {
+  std::vector<FeatureObservation> obs(points.size());
+  const bool use = cal && !cal->empty() && cal->front.size() == points.size();
+  for (size_t i = 0; i < points.size(); ++i) {
+    const DetectedPoint& d = points[i];
+    if (d.in_front && d.front_source != "wireframe") {
+      obs[i].in_front = true;
+      obs[i].front =
+          photos.front_frame.ToModel(d.front_px) - (use ? cal->front[i] : Eigen::Vector2d::Zero());
+    }
+    if (d.in_side && d.side_source != "wireframe") {
+      obs[i].in_side = true;
+      obs[i].side =
+          photos.side_frame.ToModel(d.side_px) - (use ? cal->side[i] : Eigen::Vector2d::Zero());
+    }
+  }
+  return obs;
+}
+
+DetectionCalibration CalibrateDetection(const GenericHead& head, const NormalizedPhotos& photos,
+                                        const DetectedFeatures& detected) {
+  DetectionCalibration c;
+  const size_t n = head.points.size();
+  c.front.assign(n, Eigen::Vector2d::Zero());
+  c.side.assign(n, Eigen::Vector2d::Zero());
+  const std::vector<FeatureObservation> obs = detected.Observations(photos);
+  // The side frame puts z = 0 at the nose tip: compare depths relative to the nose.
+  const int nose = head.FindPoint("nose_tip");
+  const double nose_z = head.PointPosition(nose).z();
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d g = head.PointPosition(static_cast<int>(i));
+    if (obs[i].in_front) c.front[i] = obs[i].front - Eigen::Vector2d(g.x(), g.y());
+    if (obs[i].in_side) c.side[i] = obs[i].side - Eigen::Vector2d(g.z() - nose_z, g.y());
+  }
+  return c;
+}
+
+Status DetectPhotoFeatures(const GenericHead& head, const NormalizedPhotos& photos,
+                           DetectedFeatures* out) {
+  const int n = static_cast<int>(head.points.size());
+  DetectedFeatures r;
+  r.points.assign(n, {});
+  const auto& L = photos.front_m.landmarks;
+  const ViewFrame& ff = photos.front_frame;
+
+  // 1. Landmarks.
+  std::vector<Eigen::Vector2d> gen2, meas2;
+  for (const auto& [name, ids] : LandmarkTable()) {
+    const int i = head.FindPoint(name);
+    if (i < 0) continue;
+    Eigen::Vector2d px = Eigen::Vector2d::Zero();
+    for (int k : ids) px += L[k];
+    px /= ids.size();
+    DetectedPoint& d = r.points[i];
+    d.in_front = true;
+    d.front_px = px;
+    d.front_confidence = 0.9;
+    d.front_anchored = true;
+    d.front_source = "landmark";
+    const Eigen::Vector3d g = head.PointPosition(i);
+    gen2.emplace_back(g.x(), g.y());
+    meas2.push_back(ff.ToModel(px));
+  }
+  // 2. The generic front wireframe fitted to them (scale and translation in the model frame).
+  Eigen::MatrixXd G(gen2.size(), 3), M(gen2.size(), 3);
+  for (size_t k = 0; k < gen2.size(); ++k) {
+    G.row(k) << gen2[k].x(), gen2[k].y(), 0;
+    M.row(k) << meas2[k].x(), meas2[k].y(), 0;
+  }
+  const Similarity front_fit = FitScaleTranslation(G, M);
+  auto predict_front = [&](int i) {
+    const Eigen::Vector3d g = head.PointPosition(i);
+    return Eigen::Vector2d(front_fit.scale * g.x() + front_fit.translation.x(),
+                           front_fit.scale * g.y() + front_fit.translation.y());
+  };
+  const auto& fl = photos.front_m.left_edge;
+  const auto& fr = photos.front_m.right_edge;
+  for (int i = 0; i < n; ++i) {
+    const FeaturePoint& p = head.points[i];
+    DetectedPoint& d = r.points[i];
+    if (p.view == FeatureView::kSide || d.in_front) continue;
+    d.in_front = true;
+    d.front_px = ff.ToPixel(predict_front(i));
+    d.front_confidence = 0.3;
+    d.front_source = "wireframe";
+    // 3a. The face outline below the ears: onto dlib's jaw contour (landmarks 0..16), nearest
+    // point, since the contour's samples do not correspond to ours one by one.
+    if (p.group == "outline" && p.name != "head_top" && p.name.rfind("face_temple", 0) != 0 &&
+        p.name.rfind("face_cheekbone", 0) != 0) {
+      double best = 1e300;
+      Eigen::Vector2d q = d.front_px;
+      for (int k = 0; k < 16; ++k) {
+        const Eigen::Vector2d a = L[k], b = L[k + 1];
+        const double t = std::clamp(
+            (d.front_px - a).dot(b - a) / std::max((b - a).squaredNorm(), 1e-9), 0.0, 1.0);
+        const Eigen::Vector2d c = a + t * (b - a);
+        if ((c - d.front_px).squaredNorm() < best) best = (c - d.front_px).squaredNorm(), q = c;
+      }
+      d.front_px = q;
+      d.front_confidence = 0.7;
+      d.front_source = "landmark_contour";
+      continue;
+    }
+    // 3b. Points on the head's outline: onto the silhouette at the predicted height.
+    if (OnFrontSilhouette(p)) {
+      if (p.name == "head_top") {
+        d.front_px.y() = photos.front_m.top_row + 0.5;
+      } else {
+        // The nearest point of that side's silhouette boundary (where the outline runs nearly
+        // horizontally, at the top of the head, a horizontal search would miss it).
+        const bool left_side = head.PointPosition(i).x() > 0;  // subject's left: image right
+        const int r0 = static_cast<int>(d.front_px.y());
+        double best = 1e300;
+        Eigen::Vector2d q(-1, -1);
+        for (int row = std::max(0, r0 - 60); row <= std::min(ff.height - 1, r0 + 60); ++row) {
+          const int e = left_side ? fr[row] : fl[row];
+          if (e < 0) continue;
+          const Eigen::Vector2d c(e + 0.5, row + 0.5);
+          if ((c - d.front_px).squaredNorm() < best) best = (c - d.front_px).squaredNorm(), q = c;
+        }
+        if (q.x() < 0) continue;
+        d.front_px = q;
+      }
+      d.front_confidence = 0.7;
+      d.front_source = "silhouette";
+    }
+  }
+
+  // A closed mouth: the inner lip points lie on one line, and the upper one must not end up
+  // below the lower one (the lips would cross).
+  const int up = head.FindPoint("lip_inner_upper_mid"), lo = head.FindPoint("lip_inner_lower_mid");
+  if (r.points[lo].front_px.y() < r.points[up].front_px.y()) {
+    const double m = 0.5 * (r.points[lo].front_px.y() + r.points[up].front_px.y());
+    r.points[lo].front_px.y() = r.points[up].front_px.y() = m;
+  }
+
+  // 4. Side: profile and back of the head from the silhouette, at heights the front gives.
+  if (photos.has_side) {
+    const ViewFrame& sf = photos.side_frame;
+    const auto& se = photos.side_m.front_edge;
+    const auto& sb = photos.side_m.back_edge;
+    auto model_y = [&](int i) {
+      // The point's own front measurement when it has one, else the fitted generic height.
+      if (r.points[i].in_front && r.points[i].front_source != "wireframe")
+        return ff.ToModel(r.points[i].front_px).y();
+      return predict_front(i).y();
+    };
+    for (const Contour* c :
+         {&head.side.contours[0], &head.side.contours[1]}) {  // profile, back of head
+      const bool back = c->name == "back_of_head";
+      for (const auto& name : c->nodes) {
+        const int i = head.FindPoint(name);
+        DetectedPoint& d = r.points[i];
+        if (d.in_side) continue;
+        double y = model_y(i);
+        int row = static_cast<int>(sf.ToPixel({0, y}).y());
+        if (name == "head_top") row = photos.side_m.top_row;
+        row = std::clamp(row, 0, sf.height - 1);
+        const int e = back ? sb[row] : se[row];
+        if (e < 0) continue;
+        d.in_side = true;
+        d.side_px = {e + 0.5, row + 0.5};
+        d.side_confidence = 0.8;
+        d.side_source = "profile";
+        d.side_anchored = name == "nose_tip" || name == "chin_bottom" || name == "head_top";
+      }
+    }
+  }
+  *out = std::move(r);
+  return Status::Ok();
+}
+
+}  // namespace headclone

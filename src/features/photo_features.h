@@ -1,0 +1,50 @@
+#pragma once
+// Feature points on the two normalized photos (paper 2.2), automatic initialization: dlib's 68
+// landmarks give the eyes, brows, nose, mouth and jaw on the front; the head silhouettes give
+// the hair outline, neck and top of the head on the front and the profile and back of the head
+// on the side (at the heights the front measured: y agrees between the views); the remaining
+// points come from the generic wireframes fitted to those by a similarity. Each point records
+// where it came from, its confidence and whether it is anchored (a sure point the snakes keep).
+
+#include <string>
+#include <vector>
+
+#include "normalize/photo_normalize.h"
+#include "points/feature_points_3d.h"
+
+namespace headclone {
+
+struct DetectedPoint {
+  bool in_front = false, in_side = false;
+  Eigen::Vector2d front_px = Eigen::Vector2d::Zero(),
+                  side_px = Eigen::Vector2d::Zero();  ///< pixels
+  double front_confidence = 0, side_confidence = 0;
+  bool front_anchored = false, side_anchored = false;
+  std::string front_source,
+      side_source;  ///< "landmark", "landmark_contour", "silhouette", "profile", "wireframe"
+};
+
+/// Systematic offsets between what the detectors find and the generic head's own definitions of
+/// the points (dlib's brow points sit on the brow hair, the silhouette rows shift ...), measured
+/// by running the detection on photos of the generic head itself (mm, in the view frames).
+struct DetectionCalibration {
+  std::vector<Eigen::Vector2d> front, side;  ///< per point; zero where not measured
+  bool empty() const { return front.empty(); }
+};
+
+struct DetectedFeatures {
+  std::vector<DetectedPoint> points;  ///< indexed like GenericHead::points
+  /// The measurements handed to the 3D stage, corrected by `calibration` when given
+  /// (wireframe-predicted points are left out: the 3D stage's own relations place them).
+  std::vector<FeatureObservation> Observations(
+      const NormalizedPhotos& photos, const DetectionCalibration* calibration = nullptr) const;
+};
+
+/// Runs on the detections of the generic head's own photos: residual = measured - generic.
+DetectionCalibration CalibrateDetection(const GenericHead& head, const NormalizedPhotos& photos,
+                                        const DetectedFeatures& detected);
+
+Status DetectPhotoFeatures(const GenericHead& head, const NormalizedPhotos& photos,
+                           DetectedFeatures* out);
+
+}  // namespace headclone

@@ -1,0 +1,255 @@
+#include "normalize/photo_normalize.h"
+
+#include <dlib/image_processing.h>
+#include <dlib/image_processing/frontal_face_detector.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+namespace headclone {
+
+Status NormalizeOptions::Check() const {
+  if (!(background_threshold > 0 && background_threshold < 1)) {
+    return Status::InvalidArgument("background_threshold must be in (0, 1)");
+  }
+  return Status::Ok();
+}
+
+Eigen::Vector2d ViewFrame::ToModel(const Eigen::Vector2d& px) const {
+  return {h_sign * mm_per_pixel * (px.x() - origin.x()), y0 - mm_per_pixel * (px.y() - origin.y())};
+}
+
+Eigen::Vector2d ViewFrame::ToPixel(const Eigen::Vector2d& m) const {
+  return {origin.x() + h_sign * m.x() / mm_per_pixel, origin.y() + (y0 - m.y()) / mm_per_pixel};
+}
+
+struct PhotoNormalizer::Impl {
+  dlib::frontal_face_detector detector = dlib::get_frontal_face_detector();
+  dlib::shape_predictor predictor;
+};
+
+PhotoNormalizer::~PhotoNormalizer() = default;
+
+Status PhotoNormalizer::Create(const NormalizeOptions& options,
+                               std::unique_ptr<PhotoNormalizer>* out) {
+  Status s = options.Check();
+  if (!s.ok()) return s;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(options.landmark_model, ec)) {
+    return Status::InputError(options.landmark_model +
+                              ": landmark model not found (Debian package libdlib-data)");
+  }
+  std::unique_ptr<PhotoNormalizer> n(new PhotoNormalizer);
+  n->impl_ = std::make_unique<Impl>();
+  n->options_ = options;
+  try {
+    dlib::deserialize(options.landmark_model) >> n->impl_->predictor;
+  } catch (const std::exception& e) {
+    return Status::InputError(options.landmark_model +
+                              ": cannot load the landmark model: " + e.what());
+  }
+  *out = std::move(n);
+  return Status::Ok();
+}
+
+namespace {
+
+dlib::array2d<dlib::rgb_pixel> ToDlib(const Image& img) {
+  dlib::array2d<dlib::rgb_pixel> d(img.height, img.width);
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      auto c = [&](int k) {
+        return static_cast<unsigned char>(
+            std::lround(255 * img.at(x, y, std::min(k, img.channels - 1))));
+      };
+      d[y][x] = dlib::rgb_pixel(c(0), c(1), c(2));
+    }
+  return d;
+}
+
+// The backdrop colour: the median of the border pixels; the subject is what differs from it.
+std::vector<char> ForegroundMask(const Image& img, double threshold) {
+  std::vector<float> r, g, b;
+  auto push = [&](int x, int y) {
+    r.push_back(img.at(x, y, 0));
+    g.push_back(img.at(x, y, 1));
+    b.push_back(img.at(x, y, 2));
+  };
+  for (int x = 0; x < img.width; ++x) push(x, 0);
+  for (int y = 0; y < img.height; ++y) push(0, y), push(img.width - 1, y);
+  auto median = [](std::vector<float> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  const float br = median(r), bg = median(g), bb = median(b);
+  std::vector<char> mask(static_cast<size_t>(img.width) * img.height, 0);
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const double d =
+          std::sqrt(std::pow(img.at(x, y, 0) - br, 2) + std::pow(img.at(x, y, 1) - bg, 2) +
+                    std::pow(img.at(x, y, 2) - bb, 2));
+      mask[static_cast<size_t>(y) * img.width + x] = d > threshold;
+    }
+  return mask;
+}
+
+// Per row, the first and last subject pixel of the largest run-connected region (-1: none).
+void RowExtents(const std::vector<char>& mask, int w, int h, std::vector<int>* left,
+                std::vector<int>* right, int* top) {
+  left->assign(h, -1);
+  right->assign(h, -1);
+  *top = -1;
+  for (int y = 0; y < h; ++y) {
+    // Ignore specks: a row counts when it has a run of at least 3 pixels.
+    int best_l = -1, best_r = -1;
+    for (int x = 0; x < w;) {
+      if (!mask[static_cast<size_t>(y) * w + x]) {
+        ++x;
+        continue;
+      }
+      int e = x;
+      while (e < w && mask[static_cast<size_t>(y) * w + e]) ++e;
+      if (e - x >= 3) {
+        if (best_l < 0) best_l = x;
+        best_r = e - 1;
+      }
+      x = e;
+    }
+    (*left)[y] = best_l;
+    (*right)[y] = best_r;
+    if (best_l >= 0 && *top < 0) *top = y;
+  }
+}
+
+}  // namespace
+
+Status PhotoNormalizer::Normalize(const GenericHead& head, const Image& front_in,
+                                  const Image& side_in, NormalizedPhotos* out) const {
+  NormalizedPhotos r;
+  r.front = ToRgb(front_in);
+  // Front: exactly one face.
+  const auto dimg = ToDlib(r.front);
+  std::vector<dlib::rectangle> faces = impl_->detector(dimg, 0);
+  if (faces.empty()) faces = impl_->detector(dimg, 1);  // small faces: upsample once
+  if (faces.empty()) return Status::InputError("no face found in the front photo");
+  if (faces.size() > 1) {
+    return Status::InputError("the front photo shows " + std::to_string(faces.size()) +
+                              " faces; headclone needs one person");
+  }
+  const auto shape = impl_->predictor(dimg, faces[0]);
+  for (int i = 0; i < 68; ++i)
+    r.front_m.landmarks[i] = {shape.part(i).x() + 0.5, shape.part(i).y() + 0.5};
+  r.front_m.face_box = {static_cast<int>(faces[0].left()), static_cast<int>(faces[0].top()),
+                        static_cast<int>(faces[0].width()), static_cast<int>(faces[0].height())};
+  const auto fmask = ForegroundMask(r.front, options_.background_threshold);
+  RowExtents(fmask, r.front.width, r.front.height, &r.front_m.left_edge, &r.front_m.right_edge,
+             &r.front_m.top_row);
+  const auto& L = r.front_m.landmarks;
+  const Eigen::Vector2d eye_r = 0.5 * (L[36] + L[39]), eye_l = 0.5 * (L[42] + L[45]);
+  r.front_m.roll_degrees = std::atan2(eye_l.y() - eye_r.y(), eye_l.x() - eye_r.x()) * 180 / M_PI;
+  if (std::abs(r.front_m.roll_degrees) > 3) {
+    r.warnings.push_back("front photo: head rolled by " + std::to_string(r.front_m.roll_degrees) +
+                         " degrees; not corrected yet");
+  }
+  // Front frame: the generic head's top-to-chin height over the photo's, origin at the face's
+  // midline, y0 at the chin.
+  const Eigen::Vector3d g_top = head.PointPosition(head.FindPoint("head_top"));
+  const Eigen::Vector3d g_chin = head.PointPosition(head.FindPoint("chin_bottom"));
+  const double chin_row = L[8].y();
+  const double h_front = chin_row - r.front_m.top_row;
+  if (r.front_m.top_row < 0 || h_front < 20)
+    return Status::InputError("front photo: cannot find the top of the head");
+  ViewFrame& ff = r.front_frame;
+  ff.width = r.front.width;
+  ff.height = r.front.height;
+  ff.mm_per_pixel = (g_top.y() - g_chin.y()) / h_front;
+  const double mid_x = 0.25 * (L[27].x() + L[30].x() + L[33].x() + L[8].x());
+  ff.origin = {mid_x, chin_row};
+  ff.y0 = g_chin.y();
+
+  if (!side_in.empty()) {
+    Image side = ToRgb(side_in);
+    const auto smask = ForegroundMask(side, options_.background_threshold);
+    std::vector<int> left, right;
+    int top = -1;
+    RowExtents(smask, side.width, side.height, &left, &right, &top);
+    if (top < 0) return Status::InputError("side photo: no subject against the backdrop");
+    // Which way does the profile face? Below the chin the face side recedes to the neck much more
+    // than the back of the head does to the nape.
+    int last = side.height - 1;
+    while (last > top && left[last] < 0) --last;
+    const int hh = last - top;
+    auto band = [&](const std::vector<int>& e, double a, double b, bool want_min) {
+      int best = want_min ? 1 << 30 : -1;
+      for (int y = top + static_cast<int>(a * hh); y <= top + static_cast<int>(b * hh); ++y)
+        if (e[y] >= 0) best = want_min ? std::min(best, e[y]) : std::max(best, e[y]);
+      return best;
+    };
+    const double left_recess = band(left, 0.85, 0.97, true) - band(left, 0.3, 0.6, true);
+    const double right_recess = band(right, 0.3, 0.6, false) - band(right, 0.85, 0.97, false);
+    r.side_m.was_facing_right = right_recess > left_recess;
+    if (std::abs(right_recess - left_recess) < 0.02 * hh) {
+      return Status::InputError("side photo: does not look like a profile (no face side found)");
+    }
+    if (r.side_m.was_facing_right) {  // mirror so that the nose points to image left
+      Image m(side.width, side.height, 3);
+      for (int y = 0; y < side.height; ++y)
+        for (int x = 0; x < side.width; ++x)
+          for (int c = 0; c < 3; ++c) m.at(x, y, c) = side.at(side.width - 1 - x, y, c);
+      side = std::move(m);
+      std::vector<int> nl(side.height), nr(side.height);
+      for (int y = 0; y < side.height; ++y) {
+        nl[y] = right[y] < 0 ? -1 : side.width - 1 - right[y];
+        nr[y] = left[y] < 0 ? -1 : side.width - 1 - left[y];
+      }
+      left = nl;
+      right = nr;
+      r.warnings.push_back("side photo faced right: mirrored");
+    }
+    r.side_m.front_edge = left;
+    r.side_m.back_edge = right;
+    r.side_m.top_row = top;
+    // Nose tip: the most protruding point of the front profile in the middle of the head.
+    int nose_y = -1;
+    for (int y = top + hh / 4; y < top + 3 * hh / 4; ++y)
+      if (left[y] >= 0 && (nose_y < 0 || left[y] < left[nose_y])) nose_y = y;
+    // Chin: going down from the nose, the front profile passes lips and chin, then recedes to the
+    // neck; the chin's bottom is where it has receded half way from the chin to the neck.
+    std::vector<int> neck_rows;
+    for (int y = top + static_cast<int>(0.9 * hh); y <= last; ++y)
+      if (left[y] >= 0) neck_rows.push_back(left[y]);
+    if (neck_rows.empty() || nose_y < 0)
+      return Status::InputError("side photo: no neck below the head");
+    std::nth_element(neck_rows.begin(), neck_rows.begin() + neck_rows.size() / 2, neck_rows.end());
+    const int neck = neck_rows[neck_rows.size() / 2];
+    int pogonion = nose_y + 1;
+    const int search_end = top + static_cast<int>(0.85 * hh);
+    // The chin is the most protruding point between a mouth-height start and the neck.
+    for (int y = nose_y + (last - nose_y) / 6; y < search_end; ++y)
+      if (left[y] >= 0 && left[y] <= left[pogonion]) pogonion = y;
+    int chin_y = pogonion;
+    const double half = 0.5 * (left[pogonion] + neck);
+    while (chin_y < last && left[chin_y] >= 0 && left[chin_y] < half) ++chin_y;
+    r.side_m.nose_tip = {left[nose_y] + 0.5, nose_y + 0.5};
+    r.side_m.chin = {left[chin_y] + 0.5, chin_y + 0.5};
+    const double h_side = chin_y - top;
+    if (h_side < 20) return Status::InputError("side photo: cannot measure the head height");
+    ViewFrame& sf = r.side_frame;
+    sf.width = side.width;
+    sf.height = side.height;
+    sf.mirrored = r.side_m.was_facing_right;
+    sf.mm_per_pixel = (g_top.y() - g_chin.y()) / h_side;  // heights agree between the views
+    sf.h_sign = -1;  // the nose points to image left: image right is -z
+    sf.origin = {r.side_m.nose_tip.x(), chin_y + 0.5};  // z = 0 at the nose tip
+    sf.y0 = g_chin.y();
+    r.side = std::move(side);
+    r.has_side = true;
+  } else {
+    r.warnings.push_back("no side photo: depth comes from the typical-face relation");
+  }
+  *out = std::move(r);
+  return Status::Ok();
+}
+
+}  // namespace headclone

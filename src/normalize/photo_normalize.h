@@ -1,0 +1,82 @@
+#pragma once
+// Normalization of the two photos (paper section 2.1): find the face (dlib HOG + the 68-point
+// shape model) on the front photo, the head silhouettes on both (against the studio backdrop),
+// make the side photo face left (mirror when the profile faces right), measure the head height in
+// both views and bring both into the frames of the front and side wireframes: millimetres of the
+// generic head, front (x, y) and side (z, y), with y agreeing between the views.
+// dlib stays inside photo_normalize.cc.
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/generic_head.h"
+#include "core/image.h"
+
+namespace headclone {
+
+struct NormalizeOptions {
+  std::string landmark_model = "/usr/share/dlib/shape_predictor_68_face_landmarks.dat";
+  /// Colour distance (RGB, 0..1) from the backdrop above which a pixel belongs to the subject.
+  double background_threshold = 0.12;
+  Status Check() const;
+};
+
+/// One view (its normalized image: the side one mirrored when needed) mapped into its wireframe
+/// frame: h = h_sign * mm * (u - origin.u), y = y0 - mm * (v - origin.v).
+struct ViewFrame {
+  double mm_per_pixel = 1;
+  double h_sign = 1;  ///< +1 front (image right = +x), -1 side (image right = -z)
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();  ///< pixel that maps to (0, y0)
+  double y0 = 0;
+  bool mirrored = false;  ///< the side photo was flipped so that the nose points left
+  int width = 0, height = 0;
+  /// Front: (x, y); side: (z, y).
+  Eigen::Vector2d ToModel(const Eigen::Vector2d& px) const;
+  Eigen::Vector2d ToPixel(const Eigen::Vector2d& model) const;
+};
+
+struct FrontMeasurements {
+  std::array<Eigen::Vector2d, 68> landmarks;           ///< iBUG 68 points, pixels
+  Eigen::Vector4i face_box = Eigen::Vector4i::Zero();  ///< left, top, width, height
+  std::vector<int> left_edge, right_edge;  ///< per image row: silhouette extent (-1: none)
+  int top_row = 0;                         ///< top of the head (first silhouette row)
+  double roll_degrees = 0;                 ///< head tilt measured from the eye line
+};
+
+struct SideMeasurements {
+  std::vector<int> front_edge, back_edge;  ///< per row of the (mirrored) side photo, -1: none
+  int top_row = 0;
+  Eigen::Vector2d nose_tip = Eigen::Vector2d::Zero(), chin = Eigen::Vector2d::Zero();  ///< pixels
+  bool was_facing_right = false;
+};
+
+struct NormalizedPhotos {
+  Image front, side;  ///< side mirrored when needed (nose toward image left)
+  bool has_side = false;
+  FrontMeasurements front_m;
+  SideMeasurements side_m;
+  ViewFrame front_frame, side_frame;
+  std::vector<std::string> warnings;
+};
+
+/// Loads the landmark model once; reuse for many photo pairs.
+class PhotoNormalizer {
+ public:
+  static Status Create(const NormalizeOptions& options,
+                       std::unique_ptr<PhotoNormalizer>* normalizer);
+  ~PhotoNormalizer();
+  /// `side` may be empty (front only). Errors: no face, several faces, a side photo without a
+  /// profile silhouette.
+  Status Normalize(const GenericHead& head, const Image& front, const Image& side,
+                   NormalizedPhotos* out) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  NormalizeOptions options_;
+  PhotoNormalizer() = default;
+};
+
+}  // namespace headclone

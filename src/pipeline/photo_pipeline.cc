@@ -1,0 +1,113 @@
+#include "pipeline/photo_pipeline.h"
+
+#include <chrono>
+
+#include "deform/restore_parts.h"
+#include "synth/subject_photos.h"
+
+namespace headclone {
+
+namespace {
+double Since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+}  // namespace
+
+Status PhotoPipelineOptions::Check() const {
+  Status s = normalize.Check();
+  if (s.ok()) s = points.Check();
+  if (s.ok()) s = dffd.Check();
+  return s;
+}
+
+Status HeadFitter::Create(const GenericHead& head, const DirichletFfdOptions& options,
+                          HeadFitter* f) {
+  f->head_ = &head;
+  const Eigen::MatrixXd& V = head.mesh.V;
+  f->controls_.resize(head.points.size(), 3);
+  std::vector<int> bound(V.rows(), -1);
+  for (size_t i = 0; i < head.points.size(); ++i) {
+    f->controls_.row(i) = V.row(head.points[i].vertex);
+    bound[head.points[i].vertex] = static_cast<int>(i);
+  }
+  for (const std::vector<const char*>& group : std::vector<std::vector<const char*>>{
+           {"eye_l"}, {"eye_r"}, {"teeth_upper", "teeth_lower"}}) {
+    std::vector<char> seen(V.rows(), 0);
+    std::vector<int> vertices;
+    for (const char* part : group) {
+      const int p = head.mesh.FindPart(part);
+      for (int fi = 0; fi < head.mesh.num_faces(); ++fi) {
+        if (head.mesh.face_part[fi] != p) continue;
+        for (int k = 0; k < 3; ++k)
+          if (!seen[head.mesh.F(fi, k)])
+            seen[head.mesh.F(fi, k)] = 1, vertices.push_back(head.mesh.F(fi, k));
+      }
+    }
+    f->rigid_groups_.push_back(vertices);
+  }
+  return DirichletFfd::Precompute(f->controls_, V, bound, options, &f->ffd_);
+}
+
+Mesh HeadFitter::Fit(const Eigen::MatrixXd& targets) const {
+  Mesh mesh = head_->mesh;
+  mesh.V = ffd_.Apply(targets - controls_);
+  for (const auto& g : rigid_groups_) RestorePartShape(head_->mesh.V, g, &mesh.V);  // paper 2.3.1
+  mesh.N.resize(0, 3);
+  return mesh;
+}
+
+Status PhotoPipeline::Create(const GenericHead& head, const PhotoPipelineOptions& options,
+                             std::unique_ptr<PhotoPipeline>* out) {
+  Status s = options.Check();
+  if (!s.ok()) return s;
+  std::unique_ptr<PhotoPipeline> p(new PhotoPipeline);
+  p->head_ = &head;
+  p->options_ = options;
+  if (!(s = PhotoNormalizer::Create(options.normalize, &p->normalizer_)).ok()) return s;
+  if (!(s = HeadFitter::Create(head, options.dffd, &p->fitter_)).ok()) return s;
+  // Calibration on the generic head's own photos (the studio set-up of synth/subject_photos).
+  std::unique_ptr<OffscreenRenderer> renderer;
+  if (!(s = OffscreenRenderer::Create(&renderer)).ok()) return s;
+  SubjectPhotos photos;
+  if (!(s = RenderSubjectPhotos(renderer.get(), head.mesh, 1024, &photos)).ok()) return s;
+  NormalizedPhotos normalized;
+  if (!(s = p->normalizer_->Normalize(head, photos.front, photos.side, &normalized)).ok()) {
+    return Status::ProcessingError("calibration on the generic head failed: " + s.message());
+  }
+  DetectedFeatures detected;
+  if (!(s = DetectPhotoFeatures(head, normalized, &detected)).ok()) return s;
+  p->calibration_ = CalibrateDetection(head, normalized, detected);
+  *out = std::move(p);
+  return Status::Ok();
+}
+
+Status PhotoPipeline::Run(const Image& front, const Image& side, PhotoHead* out) const {
+  PhotoHead r;
+  auto t = std::chrono::steady_clock::now();
+  Status s = normalizer_->Normalize(*head_, front, side, &r.photos);
+  if (!s.ok()) return s;
+  r.seconds["normalize"] = Since(t);
+  t = std::chrono::steady_clock::now();
+  if (!(s = DetectPhotoFeatures(*head_, r.photos, &r.features)).ok()) return s;
+  r.seconds["features"] = Since(t);
+  t = std::chrono::steady_clock::now();
+  s = BuildFeaturePoints3d(*head_, r.features.Observations(r.photos, &calibration_),
+                           options_.points, &r.points3d);
+  if (!s.ok()) return s;
+  // Global scale and translation into the generic head's space (paper 2.3).
+  Eigen::MatrixXd G(head_->points.size(), 3);
+  for (size_t i = 0; i < head_->points.size(); ++i)
+    G.row(i) = head_->PointPosition(static_cast<int>(i)).transpose();
+  r.to_generic = FitScaleTranslation(r.points3d.points, G);
+  r.fitted_points = r.to_generic.Apply(r.points3d.points);
+  r.seconds["points"] = Since(t);
+  t = std::chrono::steady_clock::now();
+  r.mesh = fitter_.Fit(r.fitted_points);
+  r.seconds["deform"] = Since(t);
+  r.warnings = r.photos.warnings;
+  for (const auto& w : r.points3d.warnings) r.warnings.push_back(w);
+  *out = std::move(r);
+  return Status::Ok();
+}
+
+}  // namespace headclone

@@ -1,0 +1,71 @@
+#pragma once
+// The photo path end to end (paper 2.1-2.3.1): normalize the two photos, detect the feature
+// points, build the 3D points, bring them into the generic head's space by scale and
+// translation, and deform the generic head by the Dirichlet FFD (eyes and teeth restored).
+// Models (landmarks, Sibson weights) are prepared once and reused for every photo pair.
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/generic_head.h"
+#include "deform/dirichlet_ffd.h"
+#include "features/photo_features.h"
+#include "normalize/photo_normalize.h"
+#include "points/feature_points_3d.h"
+
+namespace headclone {
+
+struct PhotoPipelineOptions {
+  NormalizeOptions normalize;
+  FeaturePoints3dOptions points;
+  DirichletFfdOptions dffd;
+  Status Check() const;
+};
+
+struct PhotoHead {
+  Mesh mesh;  ///< the deformed generic head (untextured), generic mm space
+  NormalizedPhotos photos;
+  DetectedFeatures features;
+  FeaturePoints3dResult points3d;  ///< in the photos' frames
+  Eigen::MatrixXd fitted_points;   ///< #points by 3 in the generic head's space
+  Similarity to_generic;
+  std::map<std::string, double> seconds;  ///< per stage
+  std::vector<std::string> warnings;
+};
+
+/// The DFFD of the generic head on its feature points, precomputed; Fit moves the feature points.
+class HeadFitter {
+ public:
+  static Status Create(const GenericHead& head, const DirichletFfdOptions& options,
+                       HeadFitter* fitter);
+  /// `targets`: #points by 3 feature positions in the generic head's space.
+  Mesh Fit(const Eigen::MatrixXd& targets) const;
+
+ private:
+  const GenericHead* head_ = nullptr;
+  DirichletFfd ffd_;
+  Eigen::MatrixXd controls_;
+  std::vector<std::vector<int>> rigid_groups_;  ///< eyes, teeth
+};
+
+/// Creation also photographs the generic head (offscreen) and runs the detection on it, to
+/// calibrate the detectors against the generic head's own point definitions.
+class PhotoPipeline {
+ public:
+  static Status Create(const GenericHead& head, const PhotoPipelineOptions& options,
+                       std::unique_ptr<PhotoPipeline>* pipeline);
+  /// `side` may be empty (front only: depth from the typical-face relation, with a warning).
+  Status Run(const Image& front, const Image& side, PhotoHead* result) const;
+  const GenericHead& head() const { return *head_; }
+
+ private:
+  const GenericHead* head_ = nullptr;
+  PhotoPipelineOptions options_;
+  std::unique_ptr<PhotoNormalizer> normalizer_;
+  HeadFitter fitter_;
+  DetectionCalibration calibration_;
+};
+
+}  // namespace headclone

@@ -1,0 +1,133 @@
+// The photo path on synthetic subjects with known shapes (and on the LPS renders when
+// ../shared/data is present).
+#include "pipeline/photo_pipeline.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "support/fixtures.h"
+#include "synth/random_subject.h"
+#include "synth/subject_photos.h"
+
+namespace headclone {
+namespace {
+
+class PhotoPath : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    head_ = new GenericHead;
+    ASSERT_TRUE(LoadGenericHead(DefaultGenericModelsFolder(), head_).ok());
+    ASSERT_TRUE(PhotoPipeline::Create(*head_, PhotoPipelineOptions(), &pipeline_).ok());
+    ASSERT_TRUE(SubjectGenerator::Create(*head_, &generator_).ok());
+    ASSERT_TRUE(OffscreenRenderer::Create(&renderer_).ok());
+  }
+  static void TearDownTestSuite() {
+    pipeline_.reset();
+    renderer_.reset();
+    delete head_;
+  }
+  // Median distance over the skin after the best scale and translation.
+  static double MedianError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+    std::set<int> surface;
+    for (int f = 0; f < head_->mesh.num_faces(); ++f) {
+      const std::string& part = head_->mesh.parts[head_->mesh.face_part[f]].name;
+      if (part == "skin" || part == "hair")
+        for (int k = 0; k < 3; ++k) surface.insert(head_->mesh.F(f, k));
+    }
+    Eigen::MatrixXd A(surface.size(), 3), B(surface.size(), 3);
+    int k = 0;
+    for (int v : surface) A.row(k) = a.row(v), B.row(k++) = b.row(v);
+    const Eigen::MatrixXd Aa = FitScaleTranslation(A, B).Apply(A);
+    std::vector<double> d(A.rows());
+    for (int i = 0; i < A.rows(); ++i) d[i] = (Aa.row(i) - B.row(i)).norm();
+    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+    return d[d.size() / 2];
+  }
+  static GenericHead* head_;
+  static std::unique_ptr<PhotoPipeline> pipeline_;
+  static SubjectGenerator generator_;
+  static std::unique_ptr<OffscreenRenderer> renderer_;
+};
+GenericHead* PhotoPath::head_ = nullptr;
+std::unique_ptr<PhotoPipeline> PhotoPath::pipeline_;
+SubjectGenerator PhotoPath::generator_;
+std::unique_ptr<OffscreenRenderer> PhotoPath::renderer_;
+
+TEST_F(PhotoPath, OptionDefaultsPassTheirCheck) {
+  EXPECT_TRUE(PhotoPipelineOptions().Check().ok());
+}
+
+TEST_F(PhotoPath, PhotosOfTheGenericHeadGiveTheGenericHeadBack) {
+  SubjectPhotos photos;
+  ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(), head_->mesh, 1024, &photos).ok());
+  PhotoHead r;
+  ASSERT_TRUE(pipeline_->Run(photos.front, photos.side, &r).ok());
+  EXPECT_LT(MedianError(r.mesh.V, head_->mesh.V), 0.3);  // mm
+}
+
+TEST_F(PhotoPath, ClonesComeCloserToKnownSubjectsThanTheGenericHead) {
+  double fitted = 0, generic = 0;
+  for (unsigned seed : {1u, 2u, 4u, 5u}) {
+    RandomSubject subject;
+    ASSERT_TRUE(generator_.Make(seed, {}, &subject).ok());
+    SubjectPhotos photos;
+    ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(), subject.mesh, 1024, &photos).ok());
+    PhotoHead r;
+    Status s = pipeline_->Run(photos.front, photos.side, &r);
+    ASSERT_TRUE(s.ok()) << s.message();
+    EXPECT_TRUE(r.points3d.side_used);
+    fitted += MedianError(r.mesh.V, subject.mesh.V);
+    generic += MedianError(head_->mesh.V, subject.mesh.V);
+  }
+  EXPECT_LT(fitted, 0.85 * generic)
+      << "fitted " << fitted / 4 << " mm, generic " << generic / 4 << " mm";
+}
+
+TEST_F(PhotoPath, MirroredSideAndFrontOnlyPhotosWork) {
+  RandomSubject subject;
+  ASSERT_TRUE(generator_.Make(2, {}, &subject).ok());
+  SubjectPhotos photos;
+  ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(), subject.mesh, 768, &photos).ok());
+  Image mirrored = photos.side;
+  for (int y = 0; y < mirrored.height; ++y)
+    for (int x = 0; x < mirrored.width; ++x)
+      for (int c = 0; c < 3; ++c)
+        mirrored.at(x, y, c) = photos.side.at(photos.side.width - 1 - x, y, c);
+  PhotoHead r;
+  ASSERT_TRUE(pipeline_->Run(photos.front, mirrored, &r).ok());
+  EXPECT_TRUE(r.photos.side_frame.mirrored);
+  PhotoHead front_only;
+  ASSERT_TRUE(pipeline_->Run(photos.front, Image(), &front_only).ok());
+  EXPECT_FALSE(front_only.points3d.side_used);
+  EXPECT_FALSE(front_only.warnings.empty());
+}
+
+TEST_F(PhotoPath, PhotosWithoutAFaceOrProfileAreRefused) {
+  PhotoHead r;
+  Status s = pipeline_->Run(Image(512, 512, 3, 0.9f), Image(), &r);
+  EXPECT_EQ(s.code(), StatusCode::kInputError);
+  EXPECT_NE(s.message().find("no face"), std::string::npos);
+  SubjectPhotos photos;
+  ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(), head_->mesh, 768, &photos).ok());
+  s = pipeline_->Run(photos.front, photos.front, &r);  // a front photo given as the profile
+  EXPECT_EQ(s.code(), StatusCode::kInputError) << s.message();
+  EXPECT_NE(s.message().find("side photo"), std::string::npos);
+}
+
+TEST_F(PhotoPath, RunsOnTheLpsRenders) {
+  const std::string data = testing::SharedDataDir();
+  if (data.empty()) GTEST_SKIP() << "../shared/data is absent: LPS renders not tried";
+  Image front, side;
+  ASSERT_TRUE(ReadImage(data + "/bench/lps/front.png", &front).ok());
+  ASSERT_TRUE(ReadImage(data + "/bench/lps/side.png", &side).ok());
+  PhotoHead r;
+  Status s = pipeline_->Run(front, side, &r);
+  ASSERT_TRUE(s.ok()) << s.message();
+  EXPECT_TRUE(r.points3d.side_used);
+  EXPECT_FALSE(r.photos.side_frame.mirrored);  // the LPS side render faces left
+  EXPECT_LT(std::abs(r.photos.front_m.roll_degrees), 2.0);
+}
+
+}  // namespace
+}  // namespace headclone
