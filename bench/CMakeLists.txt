@@ -7,3 +7,8 @@ target_link_libraries(io_render_bench PRIVATE headclone_core headclone_render nl
 #   build/bench/dffd_bench --repeat 5
 add_executable(dffd_bench dffd_bench.cc)
 target_link_libraries(dffd_bench PRIVATE headclone_deform nlohmann_json::nlohmann_json)
+
+#   build/bench/photo_bench [--data ../shared/data]     (accuracy and speed on the LPS renders)
+add_executable(photo_bench photo_bench.cc)
+target_compile_definitions(photo_bench PRIVATE HEADCLONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(photo_bench PRIVATE headclone_pipeline nlohmann_json::nlohmann_json)

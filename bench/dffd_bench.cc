@@ -40,7 +40,8 @@ int main(int argc, char** argv) {
   for (int r = 0; r < repeat; ++r) {
     const auto a = std::chrono::steady_clock::now();
     s = DirichletFfd::Precompute(C, V, bound, DirichletFfdOptions(), &ffd, &summary);
-    pre.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count());
+    pre.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count());
     if (!s.ok()) {
       std::fprintf(stderr, "%s\n", s.message().c_str());
       return 4;
@@ -51,7 +52,8 @@ int main(int argc, char** argv) {
   for (int r = 0; r < 50 * repeat; ++r) {
     const auto a = std::chrono::steady_clock::now();
     out = ffd.Apply(D);
-    apply.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - a).count());
+    apply.push_back(
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - a).count());
   }
   nlohmann::json j{{"vertices", V.rows()},
                    {"controls", summary.controls},
