@@ -11,6 +11,7 @@
 
 #include "core/generic_head.h"
 #include "deform/dirichlet_ffd.h"
+#include "deform/head_fitter.h"
 #include "features/photo_features.h"
 #include "normalize/photo_normalize.h"
 #include "points/feature_points_3d.h"
@@ -33,21 +34,6 @@ struct PhotoHead {
   Similarity to_generic;
   std::map<std::string, double> seconds;  ///< per stage
   std::vector<std::string> warnings;
-};
-
-/// The DFFD of the generic head on its feature points, precomputed; Fit moves the feature points.
-class HeadFitter {
- public:
-  static Status Create(const GenericHead& head, const DirichletFfdOptions& options,
-                       HeadFitter* fitter);
-  /// `targets`: #points by 3 feature positions in the generic head's space.
-  Mesh Fit(const Eigen::MatrixXd& targets) const;
-
- private:
-  const GenericHead* head_ = nullptr;
-  DirichletFfd ffd_;
-  Eigen::MatrixXd controls_;
-  std::vector<std::vector<int>> rigid_groups_;  ///< eyes, teeth
 };
 
 /// Creation also photographs the generic head (offscreen) and runs the detection on it, to

@@ -3,8 +3,6 @@
 #include <cmath>
 #include <random>
 
-#include "deform/restore_parts.h"
-
 namespace headclone {
 
 Status RandomSubjectOptions::Check() const {
@@ -17,14 +15,7 @@ Status RandomSubjectOptions::Check() const {
 
 Status SubjectGenerator::Create(const GenericHead& head, SubjectGenerator* g) {
   g->head_ = &head;
-  const Eigen::MatrixXd& V = head.mesh.V;
-  g->controls_.resize(head.points.size(), 3);
-  std::vector<int> bound(V.rows(), -1);
-  for (size_t i = 0; i < head.points.size(); ++i) {
-    g->controls_.row(i) = V.row(head.points[i].vertex);
-    bound[head.points[i].vertex] = static_cast<int>(i);
-  }
-  return DirichletFfd::Precompute(g->controls_, V, bound, DirichletFfdOptions(), &g->ffd_);
+  return HeadFitter::Create(head, DirichletFfdOptions(), &g->fitter_);
 }
 
 Status SubjectGenerator::Make(unsigned seed, const RandomSubjectOptions& options,
@@ -32,6 +23,7 @@ Status SubjectGenerator::Make(unsigned seed, const RandomSubjectOptions& options
   Status s = options.Check();
   if (!s.ok()) return s;
   const GenericHead& head = *head_;
+  const Eigen::MatrixXd& controls = fitter_.controls();
   std::mt19937 rng(seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   RandomSubject subject;
@@ -59,7 +51,7 @@ Status SubjectGenerator::Make(unsigned seed, const RandomSubjectOptions& options
   Eigen::MatrixXd D(n, 3);
   for (int i = 0; i < n; ++i) {
     const FeaturePoint& p = head.points[i];
-    const Eigen::Vector3d g = controls_.row(i).transpose();
+    const Eigen::Vector3d g = controls.row(i).transpose();
     Eigen::Vector3d q = g;
     q.x() *= 1 + width;
     if (g.y() < y_nasion) q.y() = y_nasion + (g.y() - y_nasion) * (1 + face_length);
@@ -79,28 +71,9 @@ Status SubjectGenerator::Make(unsigned seed, const RandomSubjectOptions& options
   // Asymmetry: a smooth field that shifts the subject's left side against the right (independent
   // noise per point would tear neighbouring points apart, e.g. the two lips).
   const Eigen::RowVector3d tilt(normal(rng), normal(rng), normal(rng));
-  for (int i = 0; i < n; ++i) D.row(i) += options.asymmetry_mm * (controls_(i, 0) / 70.0) * tilt;
+  for (int i = 0; i < n; ++i) D.row(i) += options.asymmetry_mm * (controls(i, 0) / 70.0) * tilt;
 
-  subject.mesh = head.mesh;
-  subject.mesh.V = ffd_.Apply(D);
-  // Eyes and teeth keep their shape (paper 2.3.1); the two tooth rows move as one so that their
-  // bite stays closed.
-  const std::vector<std::vector<const char*>> rigid = {
-      {"eye_l"}, {"eye_r"}, {"teeth_upper", "teeth_lower"}};
-  for (const auto& group : rigid) {
-    std::vector<int> vertices;
-    std::vector<char> seen(head.mesh.num_vertices(), 0);
-    for (const char* part : group) {
-      const int pi = head.mesh.FindPart(part);
-      for (int f = 0; f < head.mesh.num_faces(); ++f) {
-        if (head.mesh.face_part[f] != pi) continue;
-        for (int k = 0; k < 3; ++k)
-          if (!seen[head.mesh.F(f, k)])
-            seen[head.mesh.F(f, k)] = 1, vertices.push_back(head.mesh.F(f, k));
-      }
-    }
-    RestorePartShape(head.mesh.V, vertices, &subject.mesh.V);
-  }
+  subject.mesh = fitter_.Fit(controls + D);  // eyes and teeth keep their shape
   subject.feature_points.resize(n, 3);
   for (int i = 0; i < n; ++i)
     subject.feature_points.row(i) = subject.mesh.V.row(head.points[i].vertex);

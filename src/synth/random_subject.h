@@ -8,7 +8,7 @@
 #include <string>
 
 #include "core/generic_head.h"
-#include "deform/dirichlet_ffd.h"
+#include "deform/head_fitter.h"
 
 namespace headclone {
 
@@ -37,8 +37,7 @@ class SubjectGenerator {
 
  private:
   const GenericHead* head_ = nullptr;
-  DirichletFfd ffd_;
-  Eigen::MatrixXd controls_;
+  HeadFitter fitter_;
 };
 
 }  // namespace headclone
