@@ -228,9 +228,20 @@ Status PhotoNormalizer::Normalize(const GenericHead& head, const Image& front_in
     // The chin is the most protruding point between a mouth-height start and the neck.
     for (int y = nose_y + (last - nose_y) / 6; y < search_end; ++y)
       if (left[y] >= 0 && left[y] <= left[pogonion]) pogonion = y;
-    int chin_y = pogonion;
+    int silhouette_chin = pogonion;
     const double half = 0.5 * (left[pogonion] + neck);
-    while (chin_y < last && left[chin_y] >= 0 && left[chin_y] < half) ++chin_y;
+    while (silhouette_chin < last && left[silhouette_chin] >= 0 && left[silhouette_chin] < half) ++silhouette_chin;
+    // The chin's height from the front photo's proportions: top of the head and nose tip are
+    // sure in a profile, the chin's lower edge is not (shoulders and collars confuse it), and
+    // (chin - nose) / (chin - top) is the same in both views.
+    const double rho = (chin_row - L[30].y()) / (chin_row - r.front_m.top_row);
+    int chin_y = static_cast<int>(std::lround((nose_y + 0.5 - rho * top) / (1.0 - rho)));
+    chin_y = std::clamp(chin_y, nose_y + 1, last);
+    if (std::abs(chin_y - silhouette_chin) > 0.08 * hh) {
+      r.warnings.push_back("side photo: the chin seen in the silhouette (row " + std::to_string(silhouette_chin) +
+                           ") disagrees with the front photo's proportions (row " + std::to_string(chin_y) + ")");
+    }
+    while (left[chin_y] < 0 && chin_y > nose_y) --chin_y;
     r.side_m.nose_tip = {left[nose_y] + 0.5, nose_y + 0.5};
     r.side_m.chin = {left[chin_y] + 0.5, chin_y + 0.5};
     const double h_side = chin_y - top;
