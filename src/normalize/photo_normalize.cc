@@ -150,7 +150,7 @@ Status PhotoNormalizer::Normalize(const GenericHead& head, const Image& front_in
   r.front_m.roll_degrees = std::atan2(eye_l.y() - eye_r.y(), eye_l.x() - eye_r.x()) * 180 / M_PI;
   if (std::abs(r.front_m.roll_degrees) > 3) {
     r.warnings.push_back("front photo: head rolled by " + std::to_string(r.front_m.roll_degrees) +
-                         " degrees; not corrected yet");
+                         " degrees; not corrected");
   }
   // Front frame: the generic head's top-to-chin height over the photo's, origin at the face's
   // midline, y0 at the chin.

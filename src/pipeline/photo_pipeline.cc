@@ -54,8 +54,10 @@ Status PhotoPipeline::Run(const Image& front, const Image& side, PhotoHead* out)
   if (!(s = DetectPhotoFeatures(*head_, r.photos, &r.features)).ok()) return s;
   r.seconds["features"] = Since(t);
   t = std::chrono::steady_clock::now();
-  s = BuildFeaturePoints3d(*head_, r.features.Observations(r.photos, &calibration_),
-                           options_.points, &r.points3d);
+  // Head roll is measured (report.json) but not corrected: the eye line's angle mixes the head's
+  // roll with the face's own asymmetry, and levelling the points alone made clones worse.
+  const std::vector<FeatureObservation> obs = r.features.Observations(r.photos, &calibration_);
+  s = BuildFeaturePoints3d(*head_, obs, options_.points, &r.points3d);
   if (!s.ok()) return s;
   // Global scale and translation into the generic head's space (paper 2.3).
   Eigen::MatrixXd G(head_->points.size(), 3);

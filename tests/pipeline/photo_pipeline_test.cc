@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <set>
 
 #include "support/fixtures.h"
@@ -101,6 +102,31 @@ TEST_F(PhotoPath, MirroredSideAndFrontOnlyPhotosWork) {
   ASSERT_TRUE(pipeline_->Run(photos.front, Image(), &front_only).ok());
   EXPECT_FALSE(front_only.points3d.side_used);
   EXPECT_FALSE(front_only.warnings.empty());
+}
+
+TEST_F(PhotoPath, AHeadRolledInTheFrontPhotoIsMeasuredAndReported) {
+  RandomSubject subject;
+  ASSERT_TRUE(generator_.Make(4, {}, &subject).ok());
+  SubjectPhotos photos;
+  ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(), subject.mesh, 1024, &photos).ok());
+  PhotoHead upright;
+  ASSERT_TRUE(pipeline_->Run(photos.front, photos.side, &upright).ok());
+  // The same head turned 6 degrees about the viewing axis (toward the subject's left shoulder).
+  Mesh rolled = subject.mesh;
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(6.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  rolled.V = (subject.mesh.V * R.transpose()).eval();
+  SubjectPhotos tilted;
+  ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(), rolled, 1024, &tilted).ok());
+  PhotoHead r;
+  ASSERT_TRUE(pipeline_->Run(tilted.front, photos.side, &r).ok());
+  EXPECT_NEAR(r.photos.front_m.roll_degrees - upright.photos.front_m.roll_degrees, -6.0, 1.0);
+  bool warned = false;
+  for (const auto& w : r.warnings) warned |= w.find("rolled") != std::string::npos;
+  EXPECT_TRUE(warned);
+  // Not corrected yet: the clone suffers, but stays a head of the subject's shape.
+  EXPECT_LT(MedianError(r.mesh.V, subject.mesh.V),
+            MedianError(upright.mesh.V, subject.mesh.V) + 1.5);
 }
 
 TEST_F(PhotoPath, PhotosWithoutAFaceOrProfileAreRefused) {
