@@ -8,7 +8,7 @@ namespace headclone::cli {
 
 namespace {
 struct PhotosArgs {
-  std::string front, side, out;
+  std::string front, side, out, features;
 };
 }  // namespace
 
@@ -20,11 +20,16 @@ void RegisterPhotos(CLI::App& app, Context& ctx) {
       "Example:\n  headclone photos --front front.jpg --side side.jpg --out clone/\n\n"
       "Writes head.glb, head.wrl, features.json, report.json and preview.png into the folder.\n"
       "Without --side the depth comes from the typical-face relation (report.json warns).\n"
+      "Semi-automatic: edit DIR/features.json (move a point, set its \"source\" to \"operator\"),\n"
+      "then rerun with --features DIR/features.json: only the later stages run again.\n"
       "The head is untextured for now (texture mosaic: issue #5).");
   cmd->add_option("--front", args->front, "Front photo (JPEG, PNG, TIFF)")->required();
   cmd->add_option("--side", args->side,
                   "Profile photo, either side (mirrored when it faces right)");
   cmd->add_option("--out", args->out, "Output folder")->required();
+  cmd->add_option("--features", args->features,
+                  "Reuse a features.json (edited: set a moved point's \"source\" to \"operator\"); "
+                  "detection is skipped");
   cmd->callback([&ctx, args]() {
     ctx.run = [&ctx, args]() {
       GenericHead head;
@@ -37,7 +42,13 @@ void RegisterPhotos(CLI::App& app, Context& ctx) {
       if (!(s = PhotoPipeline::Create(head, PhotoPipelineOptions(), &pipeline)).ok())
         return Fail(ctx, s);
       PhotoHead result;
-      s = pipeline->Run(front, side, &result);
+      if (!args->features.empty()) {
+        DetectedFeatures given;
+        if (!(s = ReadFeaturesJson(args->features, head, &given)).ok()) return Fail(ctx, s);
+        s = pipeline->RunWithFeatures(front, side, given, &result);
+      } else {
+        s = pipeline->Run(front, side, &result);
+      }
       if (!s.ok()) {
         const std::string which =
             s.message().find("side photo") != std::string::npos ? args->side : args->front;

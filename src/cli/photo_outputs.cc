@@ -130,11 +130,12 @@ Status WritePhotoOutputs(const std::string& folder, const GenericHead& head, con
   report["side_used"] = r.points3d.side_used;
   report["side_mirrored"] = r.photos.side_frame.mirrored;
   report["front_roll_degrees"] = r.photos.front_m.roll_degrees;
-  report["frames"] = {{"front_mm_per_pixel", r.photos.front_frame.mm_per_pixel},
-                      {"side_mm_per_pixel", r.photos.has_side ? r.photos.side_frame.mm_per_pixel : 0.0},
-                      {"side_chin_px", Px(r.photos.side_m.chin)},
-                      {"side_nose_tip_px", Px(r.photos.side_m.nose_tip)},
-                      {"front_chin_px", Px(r.photos.front_m.landmarks[8])}};
+  report["frames"] = {
+      {"front_mm_per_pixel", r.photos.front_frame.mm_per_pixel},
+      {"side_mm_per_pixel", r.photos.has_side ? r.photos.side_frame.mm_per_pixel : 0.0},
+      {"side_chin_px", Px(r.photos.side_m.chin)},
+      {"side_nose_tip_px", Px(r.photos.side_m.nose_tip)},
+      {"front_chin_px", Px(r.photos.front_m.landmarks[8])}};
   int landmarks = 0, silhouette = 0, profile = 0, wireframe = 0;
   for (const auto& d : r.features.points) {
     landmarks += d.front_source == "landmark";

@@ -1,6 +1,8 @@
 #include "features/photo_features.h"
 
+#include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 
 namespace headclone {
 
@@ -73,15 +75,18 @@ std::vector<FeatureObservation> DetectedFeatures::Observations(
   const bool use = cal && !cal->empty() && cal->front.size() == points.size();
   for (size_t i = 0; i < points.size(); ++i) {
     const DetectedPoint& d = points[i];
+    // An operator's point is placed by the generic head's own definition: no calibration.
     if (d.in_front && d.front_source != "wireframe") {
       obs[i].in_front = true;
-      obs[i].front =
-          photos.front_frame.ToModel(d.front_px) - (use ? cal->front[i] : Eigen::Vector2d::Zero());
+      const bool correct = use && d.front_source != "operator";
+      obs[i].front = photos.front_frame.ToModel(d.front_px) -
+                     (correct ? cal->front[i] : Eigen::Vector2d::Zero());
     }
     if (d.in_side && d.side_source != "wireframe") {
       obs[i].in_side = true;
+      const bool correct = use && d.side_source != "operator";
       obs[i].side =
-          photos.side_frame.ToModel(d.side_px) - (use ? cal->side[i] : Eigen::Vector2d::Zero());
+          photos.side_frame.ToModel(d.side_px) - (correct ? cal->side[i] : Eigen::Vector2d::Zero());
     }
   }
   return obs;
@@ -236,6 +241,59 @@ Status DetectPhotoFeatures(const GenericHead& head, const NormalizedPhotos& phot
       }
     }
   }
+  *out = std::move(r);
+  return Status::Ok();
+}
+
+Status ReadFeaturesJson(const std::string& path, const GenericHead& head, DetectedFeatures* out) {
+  std::ifstream in(path);
+  if (!in) return Status::InputError(path + ": cannot open");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    return Status::InputError(path + ": malformed JSON: " + e.what());
+  }
+  DetectedFeatures r;
+  r.points.assign(head.points.size(), {});
+  std::vector<char> seen(head.points.size(), 0);
+  try {
+    for (const auto& p : j.at("points")) {
+      const std::string name = p.at("name");
+      const int i = head.FindPoint(name);
+      if (i < 0) return Status::InputError(path + ": unknown feature point '" + name + "'");
+      if (seen[i]) return Status::InputError(path + ": feature point '" + name + "' appears twice");
+      seen[i] = 1;
+      DetectedPoint& d = r.points[i];
+      auto view = [&](const char* key, bool* in_view, Eigen::Vector2d* px, double* conf,
+                      bool* anchored, std::string* source) -> Status {
+        if (!p.contains(key)) return Status::Ok();
+        const auto& v = p.at(key);
+        const double x = v.at("px").at(0), y = v.at("px").at(1);
+        if (!std::isfinite(x) || !std::isfinite(y)) {
+          return Status::InputError(path + ": point '" + name + "' has a non-finite " + key +
+                                    " position");
+        }
+        *in_view = true;
+        *px = {x, y};
+        *conf = v.value("confidence", 1.0);
+        *anchored = v.value("anchored", false);
+        *source = v.value("source", std::string("operator"));
+        return Status::Ok();
+      };
+      Status s = view("front", &d.in_front, &d.front_px, &d.front_confidence, &d.front_anchored,
+                      &d.front_source);
+      if (s.ok())
+        s = view("side", &d.in_side, &d.side_px, &d.side_confidence, &d.side_anchored,
+                 &d.side_source);
+      if (!s.ok()) return s;
+    }
+  } catch (const nlohmann::json::exception& e) {
+    return Status::InputError(path + ": not a headclone features file: " + e.what());
+  }
+  for (size_t i = 0; i < seen.size(); ++i)
+    if (!seen[i])
+      return Status::InputError(path + ": feature point '" + head.points[i].name + "' is missing");
   *out = std::move(r);
   return Status::Ok();
 }

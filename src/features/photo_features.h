@@ -47,4 +47,9 @@ DetectionCalibration CalibrateDetection(const GenericHead& head, const Normalize
 Status DetectPhotoFeatures(const GenericHead& head, const NormalizedPhotos& photos,
                            DetectedFeatures* out);
 
+/// Reads the "points" of a features.json written by `headclone photos` (possibly edited: a point
+/// an operator placed carries "source": "operator" and is used as given, without calibration).
+/// Every generic feature point must appear once; errors name the file and the point.
+Status ReadFeaturesJson(const std::string& path, const GenericHead& head, DetectedFeatures* out);
+
 }  // namespace headclone

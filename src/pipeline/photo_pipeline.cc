@@ -53,11 +53,31 @@ Status PhotoPipeline::Run(const Image& front, const Image& side, PhotoHead* out)
   t = std::chrono::steady_clock::now();
   if (!(s = DetectPhotoFeatures(*head_, r.photos, &r.features)).ok()) return s;
   r.seconds["features"] = Since(t);
-  t = std::chrono::steady_clock::now();
+  if (!(s = Finish(&r)).ok()) return s;
+  *out = std::move(r);
+  return Status::Ok();
+}
+
+Status PhotoPipeline::RunWithFeatures(const Image& front, const Image& side,
+                                      const DetectedFeatures& features, PhotoHead* out) const {
+  PhotoHead r;
+  const auto t = std::chrono::steady_clock::now();
+  Status s = normalizer_->Normalize(*head_, front, side, &r.photos);
+  if (!s.ok()) return s;
+  r.seconds["normalize"] = Since(t);
+  r.features = features;
+  if (!(s = Finish(&r)).ok()) return s;
+  *out = std::move(r);
+  return Status::Ok();
+}
+
+Status PhotoPipeline::Finish(PhotoHead* result) const {
+  PhotoHead& r = *result;
+  auto t = std::chrono::steady_clock::now();
   // Head roll is measured (report.json) but not corrected: the eye line's angle mixes the head's
   // roll with the face's own asymmetry, and levelling the points alone made clones worse.
   const std::vector<FeatureObservation> obs = r.features.Observations(r.photos, &calibration_);
-  s = BuildFeaturePoints3d(*head_, obs, options_.points, &r.points3d);
+  Status s = BuildFeaturePoints3d(*head_, obs, options_.points, &r.points3d);
   if (!s.ok()) return s;
   // Global scale and translation into the generic head's space (paper 2.3).
   Eigen::MatrixXd G(head_->points.size(), 3);
@@ -71,7 +91,6 @@ Status PhotoPipeline::Run(const Image& front, const Image& side, PhotoHead* out)
   r.seconds["deform"] = Since(t);
   r.warnings = r.photos.warnings;
   for (const auto& w : r.points3d.warnings) r.warnings.push_back(w);
-  *out = std::move(r);
   return Status::Ok();
 }
 

@@ -44,9 +44,14 @@ class PhotoPipeline {
                        std::unique_ptr<PhotoPipeline>* pipeline);
   /// `side` may be empty (front only: depth from the typical-face relation, with a warning).
   Status Run(const Image& front, const Image& side, PhotoHead* result) const;
+  /// As Run, with the feature points given (an edited features.json) instead of detected: only
+  /// normalization (for the frames) and the later stages run.
+  Status RunWithFeatures(const Image& front, const Image& side, const DetectedFeatures& features,
+                         PhotoHead* result) const;
   const GenericHead& head() const { return *head_; }
 
  private:
+  Status Finish(PhotoHead* r) const;  // 3D points, similarity, DFFD
   const GenericHead* head_ = nullptr;
   PhotoPipelineOptions options_;
   std::unique_ptr<PhotoNormalizer> normalizer_;
