@@ -194,6 +194,9 @@ Status DetectPhotoFeatures(const GenericHead& head, const NormalizedPhotos& phot
           if ((c - d.front_px).squaredNorm() < best) best = (c - d.front_px).squaredNorm(), q = c;
         }
         if (q.x() < 0) continue;
+        // A silhouette far from the prediction is something else (shoulders, a collar, hair
+        // standing out): keep the prediction then.
+        if ((q - d.front_px).norm() * ff.mm_per_pixel > 12.0) continue;
         d.front_px = q;
       }
       d.front_confidence = 0.7;
