@@ -4,23 +4,14 @@
 
 #include <cmath>
 
+#include "support/generic_head_suite.h"
 #include "synth/random_subject.h"
 
 namespace headclone {
 namespace {
 
-class Points3d : public ::testing::Test {
+class Points3d : public testing::GenericHeadSuite {
  protected:
-  static void SetUpTestSuite() {
-    head_ = new GenericHead;
-    ASSERT_TRUE(LoadGenericHead(DefaultGenericModelsFolder(), head_).ok());
-    generator_ = new SubjectGenerator;
-    ASSERT_TRUE(SubjectGenerator::Create(*head_, generator_).ok());
-  }
-  static void TearDownTestSuite() {
-    delete generator_;
-    delete head_;
-  }
   // What perfect detectors would report on photos of `truth` normalized into view frames with
   // scale `s` and offsets: the front sees front/both points, the side the subject's left side.
   static std::vector<FeatureObservation> Observe(const Eigen::MatrixXd& truth, double s,
@@ -40,11 +31,7 @@ class Points3d : public ::testing::Test {
     }
     return obs;
   }
-  static GenericHead* head_;
-  static SubjectGenerator* generator_;
 };
-GenericHead* Points3d::head_ = nullptr;
-SubjectGenerator* Points3d::generator_ = nullptr;
 
 TEST_F(Points3d, PointsSeenInBothViewsAreRecoveredExactly) {
   RandomSubject subject;

@@ -1,4 +1,5 @@
 #include "synth/random_subject.h"
+#include "support/generic_head_suite.h"
 
 #include <gtest/gtest.h>
 
@@ -6,27 +7,12 @@
 
 #include "core/mesh_checks.h"
 #include "points/feature_points_3d.h"
+#include "support/generic_head_suite.h"
 
 namespace headclone {
 namespace {
 
-class Subjects : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    head_ = new GenericHead;
-    ASSERT_TRUE(LoadGenericHead(DefaultGenericModelsFolder(), head_).ok());
-    generator_ = new SubjectGenerator;
-    ASSERT_TRUE(SubjectGenerator::Create(*head_, generator_).ok());
-  }
-  static void TearDownTestSuite() {
-    delete generator_;
-    delete head_;
-  }
-  static GenericHead* head_;
-  static SubjectGenerator* generator_;
-};
-GenericHead* Subjects::head_ = nullptr;
-SubjectGenerator* Subjects::generator_ = nullptr;
+class Subjects : public testing::GenericHeadSuite {};
 
 TEST_F(Subjects, OptionDefaultsPassTheirCheck) { EXPECT_TRUE(RandomSubjectOptions().Check().ok()); }
 
