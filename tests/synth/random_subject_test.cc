@@ -1,5 +1,4 @@
 #include "synth/random_subject.h"
-#include "support/generic_head_suite.h"
 
 #include <gtest/gtest.h>
 
