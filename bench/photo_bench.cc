@@ -17,7 +17,6 @@
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <set>
 #include <string>
 
 #include "core/mesh_io.h"
@@ -69,17 +68,15 @@ struct Surface {  // the skin and hair of a head, with vertex one-rings for clos
   std::vector<int> verts;
   Surface(const GenericHead& head, const Eigen::MatrixXd& positions) : V(positions) {
     ring.resize(V.rows());
-    std::set<int> used;
     for (int f = 0; f < head.mesh.num_faces(); ++f) {
       const std::string& part = head.mesh.parts[head.mesh.face_part[f]].name;
       if (part != "skin" && part != "hair") continue;
       for (int k = 0; k < 3; ++k) {
         ring[head.mesh.F(f, k)].push_back(static_cast<int>(F.size()));
-        used.insert(head.mesh.F(f, k));
       }
       F.emplace_back(head.mesh.F.row(f));
     }
-    verts.assign(used.begin(), used.end());
+    verts = PartVertices(head.mesh, {"skin", "hair"});
   }
   double Closest(const Eigen::Vector3d& p, Eigen::Vector3d* q) const {
     int best = verts[0];

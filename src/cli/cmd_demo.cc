@@ -75,8 +75,8 @@ void RegisterDemo(CLI::App& app, Context& ctx) {
                                           {"source", d.front_source}};
       }
       std::sort(errs.begin(), errs.end());
-      const nlohmann::json fitted = ShapeError(head, result.mesh.V, subject.mesh.V);
-      const nlohmann::json generic = ShapeError(head, head.mesh.V, subject.mesh.V);
+      const nlohmann::json fitted = ShapeErrorJson(head, result.mesh.V, subject.mesh.V);
+      const nlohmann::json generic = ShapeErrorJson(head, head.mesh.V, subject.mesh.V);
       nlohmann::json extra{{"demo", {{"seed", args->seed}, {"modes", subject.modes}}},
                            {"front_detection_error_px",
                             {{"median", errs.empty() ? 0.0 : errs[errs.size() / 2]},

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <set>
 
 #include "core/atomic_file.h"
 #include "core/mesh_io.h"
@@ -23,26 +22,10 @@ Image Fit512(const Image& img) {
 }
 }  // namespace
 
-nlohmann::json ShapeError(const GenericHead& head, const Eigen::MatrixXd& a,
-                          const Eigen::MatrixXd& b) {
-  std::set<int> surface;
-  for (int f = 0; f < head.mesh.num_faces(); ++f) {
-    const std::string& part = head.mesh.parts[head.mesh.face_part[f]].name;
-    if (part == "skin" || part == "hair")
-      for (int k = 0; k < 3; ++k) surface.insert(head.mesh.F(f, k));
-  }
-  Eigen::MatrixXd A(surface.size(), 3), B(surface.size(), 3);
-  int k = 0;
-  for (int v : surface) {
-    A.row(k) = a.row(v);
-    B.row(k++) = b.row(v);
-  }
-  const Similarity s = FitScaleTranslation(A, B);
-  std::vector<double> d(A.rows());
-  const Eigen::MatrixXd Aa = s.Apply(A);
-  for (int i = 0; i < A.rows(); ++i) d[i] = (Aa.row(i) - B.row(i)).norm();
-  std::sort(d.begin(), d.end());
-  return {{"median", d[d.size() / 2]}, {"p90", d[d.size() * 9 / 10]}, {"max", d.back()}};
+nlohmann::json ShapeErrorJson(const GenericHead& head, const Eigen::MatrixXd& a,
+                              const Eigen::MatrixXd& b) {
+  const ShapeError e = MeasureShapeError(head, a, b);
+  return {{"median", e.median}, {"p90", e.p90}, {"max", e.max}};
 }
 
 Status WritePhotoOutputs(const std::string& folder, const GenericHead& head, const PhotoHead& r,

@@ -7,6 +7,7 @@
 
 #include "pipeline/photo_pipeline.h"
 #include "render/offscreen_renderer.h"
+#include "synth/shape_error.h"
 
 namespace headclone::cli {
 
@@ -15,9 +16,8 @@ Status WritePhotoOutputs(const std::string& folder, const GenericHead& head,
                          const PhotoHead& result, OffscreenRenderer* renderer,
                          const nlohmann::json& report_extra, nlohmann::json* report);
 
-/// Per-vertex distances between two meshes of the generic topology over the skin and hair, after
-/// the scale and translation that align them best: median, p90, max (in b's units).
-nlohmann::json ShapeError(const GenericHead& head, const Eigen::MatrixXd& a,
-                          const Eigen::MatrixXd& b);
+/// MeasureShapeError (synth/shape_error.h) as {"median", "p90", "max"}.
+nlohmann::json ShapeErrorJson(const GenericHead& head, const Eigen::MatrixXd& a,
+                              const Eigen::MatrixXd& b);
 
 }  // namespace headclone::cli

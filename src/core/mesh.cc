@@ -106,6 +106,22 @@ Status ValidateMesh(const Mesh& m, const std::string& what) {
   return Status::Ok();
 }
 
+std::vector<int> PartVertices(const Mesh& mesh, const std::vector<std::string>& part_names) {
+  std::vector<char> wanted(mesh.parts.size(), 0);
+  for (const auto& n : part_names) {
+    const int p = mesh.FindPart(n);
+    if (p >= 0) wanted[p] = 1;
+  }
+  std::vector<char> used(mesh.V.rows(), 0);
+  for (int f = 0; f < mesh.F.rows(); ++f)
+    if (wanted[mesh.face_part[f]])
+      for (int k = 0; k < 3; ++k) used[mesh.F(f, k)] = 1;
+  std::vector<int> out;
+  for (int v = 0; v < static_cast<int>(used.size()); ++v)
+    if (used[v]) out.push_back(v);
+  return out;
+}
+
 void MergeParts(Mesh* mesh) {
   int material = -1;
   for (const auto& p : mesh->parts) {

@@ -84,6 +84,9 @@ Status ValidateMesh(const Mesh& mesh, const std::string& what);
 /// Collapses all parts into one named "merged" that keeps the first textured (or first) material.
 void MergeParts(Mesh* mesh);
 
+/// Vertices used by the faces of the named parts, ascending and unique (unknown names add none).
+std::vector<int> PartVertices(const Mesh& mesh, const std::vector<std::string>& part_names);
+
 /// Makes sure every face belongs to a part: adds a part "default" when there are none.
 void EnsureParts(Mesh* mesh);
 

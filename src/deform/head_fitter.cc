@@ -15,23 +15,8 @@ Status HeadFitter::Create(const GenericHead& head, const DirichletFfdOptions& op
     bound[head.points[i].vertex] = static_cast<int>(i);
   }
   // The two tooth rows move as one so that their bite stays closed.
-  f->rigid_groups_.clear();
-  for (const std::vector<const char*>& group : std::vector<std::vector<const char*>>{
-           {"eye_l"}, {"eye_r"}, {"teeth_upper", "teeth_lower"}}) {
-    std::vector<char> seen(V.rows(), 0);
-    std::vector<int> vertices;
-    for (const char* part : group) {
-      const int p = head.mesh.FindPart(part);
-      for (int fi = 0; fi < head.mesh.num_faces(); ++fi) {
-        if (head.mesh.face_part[fi] != p) continue;
-        for (int k = 0; k < 3; ++k) {
-          const int v = head.mesh.F(fi, k);
-          if (!seen[v]) seen[v] = 1, vertices.push_back(v);
-        }
-      }
-    }
-    f->rigid_groups_.push_back(vertices);
-  }
+  f->rigid_groups_ = {PartVertices(head.mesh, {"eye_l"}), PartVertices(head.mesh, {"eye_r"}),
+                      PartVertices(head.mesh, {"teeth_upper", "teeth_lower"})};
   return DirichletFfd::Precompute(f->controls_, V, bound, options, &f->ffd_);
 }
 

@@ -4,7 +4,6 @@
 
 #include <cstdio>
 #include <random>
-#include <set>
 
 #include "core/generic_head.h"
 #include "deform/restore_parts.h"
@@ -146,12 +145,7 @@ TEST(DirichletFfd, RecoversASmoothDeformationOfTheGenericHeadFromItsFeaturePoint
     bound[head.points[i].vertex] = static_cast<int>(i);
   }
   // Every vertex of the skin-and-hair surface.
-  std::set<int> surface;
-  for (int f = 0; f < head.mesh.num_faces(); ++f) {
-    const std::string& part = head.mesh.parts[head.mesh.face_part[f]].name;
-    if (part == "skin" || part == "hair")
-      for (int k = 0; k < 3; ++k) surface.insert(head.mesh.F(f, k));
-  }
+  const std::vector<int> surface = PartVertices(head.mesh, {"skin", "hair"});
   auto rms = [&](bool box_centre, Eigen::MatrixXd* moved, double* rms_motion) {
     DirichletFfdOptions options;
     options.box_centre = box_centre;

@@ -5,10 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
-#include <set>
 
 #include "support/fixtures.h"
 #include "synth/random_subject.h"
+#include "synth/shape_error.h"
 #include "synth/subject_photos.h"
 
 namespace headclone {
@@ -28,22 +28,8 @@ class PhotoPath : public ::testing::Test {
     renderer_.reset();
     delete head_;
   }
-  // Median distance over the skin after the best scale and translation.
   static double MedianError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
-    std::set<int> surface;
-    for (int f = 0; f < head_->mesh.num_faces(); ++f) {
-      const std::string& part = head_->mesh.parts[head_->mesh.face_part[f]].name;
-      if (part == "skin" || part == "hair")
-        for (int k = 0; k < 3; ++k) surface.insert(head_->mesh.F(f, k));
-    }
-    Eigen::MatrixXd A(surface.size(), 3), B(surface.size(), 3);
-    int k = 0;
-    for (int v : surface) A.row(k) = a.row(v), B.row(k++) = b.row(v);
-    const Eigen::MatrixXd Aa = FitScaleTranslation(A, B).Apply(A);
-    std::vector<double> d(A.rows());
-    for (int i = 0; i < A.rows(); ++i) d[i] = (Aa.row(i) - B.row(i)).norm();
-    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-    return d[d.size() / 2];
+    return MeasureShapeError(*head_, a, b).median;
   }
   static GenericHead* head_;
   static std::unique_ptr<PhotoPipeline> pipeline_;

@@ -2,8 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <set>
-
 #include "core/mesh_checks.h"
 #include "points/feature_points_3d.h"
 #include "support/generic_head_suite.h"
@@ -50,11 +48,7 @@ TEST_F(Subjects, SubjectsStayCleanHeadsWithTheirFeaturePointsOnTheMesh) {
       EXPECT_EQ(s.feature_points.row(i), s.mesh.V.row(head_->points[i].vertex));
     // The eyes keep their generic shape: an exact scaled and translated copy.
     for (const char* part : {"eye_l", "teeth_lower"}) {
-      const int pi = s.mesh.FindPart(part);
-      std::set<int> unique;
-      for (int f = 0; f < s.mesh.num_faces(); ++f)
-        if (s.mesh.face_part[f] == pi)
-          for (int k = 0; k < 3; ++k) unique.insert(s.mesh.F(f, k));
+      const std::vector<int> unique = PartVertices(s.mesh, {part});
       Eigen::MatrixXd G(unique.size(), 3), S(unique.size(), 3);
       int k = 0;
       for (int v : unique) {
