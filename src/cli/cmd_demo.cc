@@ -46,19 +46,18 @@ void RegisterDemo(CLI::App& app, Context& ctx) {
       RandomSubject subject;
       if (!(s = generator.Make(args->seed, RandomSubjectOptions(), &subject)).ok())
         return Fail(ctx, s);
-      std::unique_ptr<OffscreenRenderer> renderer;
-      if (!(s = OffscreenRenderer::Create(&renderer)).ok()) return Fail(ctx, s);
+      std::unique_ptr<PhotoPipeline> pipeline;
+      if (!(s = PhotoPipeline::Create(head, PhotoPipelineOptions(), &pipeline)).ok())
+        return Fail(ctx, s);
+      OffscreenRenderer* renderer = pipeline->renderer();
       SubjectPhotos photos;
-      if (!(s = RenderSubjectPhotos(renderer.get(), subject.mesh, args->size, &photos)).ok())
+      if (!(s = RenderSubjectPhotos(renderer, subject.mesh, args->size, &photos)).ok())
         return Fail(ctx, s);
       std::error_code ec;
       std::filesystem::create_directories(args->out, ec);
       if (!(s = WriteImage(args->out + "/subject_front.png", photos.front)).ok())
         return Fail(ctx, s);
       if (!(s = WriteImage(args->out + "/subject_side.png", photos.side)).ok()) return Fail(ctx, s);
-      std::unique_ptr<PhotoPipeline> pipeline;
-      if (!(s = PhotoPipeline::Create(head, PhotoPipelineOptions(), &pipeline)).ok())
-        return Fail(ctx, s);
       PhotoHead result;
       if (!(s = pipeline->Run(photos.front, photos.side, &result)).ok()) return Fail(ctx, s);
       // Front detection against the truth: the subject's feature points through the camera.
@@ -84,7 +83,7 @@ void RegisterDemo(CLI::App& app, Context& ctx) {
                              {"points", detection}}},
                            {"shape_error_mm", {{"fitted", fitted}, {"generic_head", generic}}}};
       nlohmann::json report;
-      s = WritePhotoOutputs(args->out, head, result, renderer.get(), extra, &report);
+      s = WritePhotoOutputs(args->out, head, result, renderer, extra, &report);
       if (!s.ok()) return Fail(ctx, s);
       if (!ctx.flags.json) {
         std::cout << fmt::format(

@@ -55,10 +55,8 @@ void RegisterPhotos(CLI::App& app, Context& ctx) {
         return Fail(ctx, Status(s.code(), which + ": " + s.message()));
       }
       for (const auto& w : result.warnings) spdlog::warn("{}", w);
-      std::unique_ptr<OffscreenRenderer> renderer;
-      if (!(s = OffscreenRenderer::Create(&renderer)).ok()) return Fail(ctx, s);
       nlohmann::json report;
-      s = WritePhotoOutputs(args->out, head, result, renderer.get(),
+      s = WritePhotoOutputs(args->out, head, result, pipeline->renderer(),
                             {{"front", args->front}, {"side", args->side}}, &report);
       if (!s.ok()) return Fail(ctx, s);
       spdlog::info("wrote {} (head.glb, head.wrl, features.json, report.json, preview.png)",

@@ -29,10 +29,9 @@ Status PhotoPipeline::Create(const GenericHead& head, const PhotoPipelineOptions
   if (!(s = PhotoNormalizer::Create(options.normalize, &p->normalizer_)).ok()) return s;
   if (!(s = HeadFitter::Create(head, options.dffd, &p->fitter_)).ok()) return s;
   // Calibration on the generic head's own photos (the studio set-up of synth/subject_photos).
-  std::unique_ptr<OffscreenRenderer> renderer;
-  if (!(s = OffscreenRenderer::Create(&renderer)).ok()) return s;
+  if (!(s = OffscreenRenderer::Create(&p->renderer_)).ok()) return s;
   SubjectPhotos photos;
-  if (!(s = RenderSubjectPhotos(renderer.get(), head.mesh, 1024, &photos)).ok()) return s;
+  if (!(s = RenderSubjectPhotos(p->renderer_.get(), head.mesh, 1024, &photos)).ok()) return s;
   NormalizedPhotos normalized;
   if (!(s = p->normalizer_->Normalize(head, photos.front, photos.side, &normalized)).ok()) {
     return Status::ProcessingError("calibration on the generic head failed: " + s.message());

@@ -15,6 +15,7 @@
 #include "features/photo_features.h"
 #include "normalize/photo_normalize.h"
 #include "points/feature_points_3d.h"
+#include "render/offscreen_renderer.h"
 
 namespace headclone {
 
@@ -49,6 +50,9 @@ class PhotoPipeline {
   Status RunWithFeatures(const Image& front, const Image& side, const DetectedFeatures& features,
                          PhotoHead* result) const;
   const GenericHead& head() const { return *head_; }
+  /// The offscreen renderer the pipeline made for its calibration; callers reuse it for previews
+  /// instead of creating another EGL context.
+  OffscreenRenderer* renderer() const { return renderer_.get(); }
 
  private:
   Status Finish(PhotoHead* r) const;  // 3D points, similarity, DFFD
@@ -57,6 +61,7 @@ class PhotoPipeline {
   std::unique_ptr<PhotoNormalizer> normalizer_;
   HeadFitter fitter_;
   DetectionCalibration calibration_;
+  std::unique_ptr<OffscreenRenderer> renderer_;
 };
 
 }  // namespace headclone
