@@ -539,7 +539,8 @@ void AddTeethRow(double y_top, double y_bottom, double z_front, double depth, bo
     V->push_back({c.x(), y_bottom, c.y()});
     V->push_back({in.x(), y_bottom, in.y()});
     V->push_back({in.x(), y_top, in.y()});
-    // Outer face in the upper half of the texture (gum edge at the root side), inner faces below.
+    // Outer face in the upper half of the texture (where the tooth boundaries are), inner faces
+    // in the plain lower half.
     UV->push_back({u, upper ? 1.0 : 0.5});
     UV->push_back({u, upper ? 0.5 : 1.0});
     UV->push_back({u, 0.02});
@@ -609,8 +610,6 @@ Image MakeTeethTexture() {
         double gap = 1.0;
         for (double e : edges) gap = std::min(gap, std::abs(u - e));
         c *= 0.55 + 0.45 * Smoothstep(0.0, 0.006, gap);
-        const double root = std::abs(v - 0.5) < 0.5 ? 0.0 : 0.0;
-        (void)root;
       } else {
         c *= 0.8;
       }
