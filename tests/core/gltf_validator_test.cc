@@ -30,8 +30,10 @@ nlohmann::json Validate(const std::string& glb) {
 class GltfValidator : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (std::system("node --version > /dev/null 2>&1") != 0) GTEST_SKIP() << "node is not installed";
-    if (!fs::exists(std::string(HEADCLONE_SOURCE_DIR) + "/tools/gltf_validator/node_modules/gltf-validator")) {
+    if (std::system("node --version > /dev/null 2>&1") != 0)
+      GTEST_SKIP() << "node is not installed";
+    if (!fs::exists(std::string(HEADCLONE_SOURCE_DIR) +
+                    "/tools/gltf_validator/node_modules/gltf-validator")) {
       GTEST_SKIP() << "gltf-validator is not installed (cd tools/gltf_validator && npm ci)";
     }
   }
@@ -40,16 +42,7 @@ class GltfValidator : public ::testing::Test {
 TEST_F(GltfValidator, TexturedMeshWithMorphTargetsAndAnimationHasNoErrors) {
   testing::TempDir dir;
   Mesh mesh = testing::MakeTwoPartTexturedMesh();
-  MorphTarget a{"raise", Eigen::MatrixXd::Zero(mesh.V.rows(), 3)};
-  a.dV.col(1).setConstant(2.0);
-  MorphTarget b{"inflate", 0.05 * mesh.V};
-  mesh.morph_targets = {a, b};
-  MorphAnimation clip;
-  clip.name = "clip";
-  clip.times = Eigen::Vector3d(0, 0.5, 1);
-  clip.weights.resize(3, 2);
-  clip.weights << 0, 0, 1, 0.5, 0, 1;
-  mesh.animations = {clip};
+  testing::AddTestMorphAnimation(&mesh);
   ASSERT_TRUE(WriteMesh(dir.path("m.glb"), mesh).ok());
   const nlohmann::json r = Validate(dir.path("m.glb"));
   ASSERT_TRUE(r.is_object()) << "validator output is not JSON";

@@ -74,16 +74,9 @@ TEST(MeshIo, WritingIsDeterministic) {
 TEST(MeshIo, GlbKeepsNamedMorphTargetsAndWeightAnimations) {
   testing::TempDir dir;
   Mesh mesh = testing::MakeUvSphere(10, 8, 12);
-  MorphTarget up{"raise", Eigen::MatrixXd::Zero(mesh.V.rows(), 3)};
-  up.dV.col(1).setConstant(2.0);
-  MorphTarget out{"inflate", 0.1 * mesh.V};
-  mesh.morph_targets = {up, out};
-  MorphAnimation anim;
-  anim.name = "clip";
-  anim.times = Eigen::Vector3d(0, 0.5, 1.0);
-  anim.weights.resize(3, 2);
-  anim.weights << 0, 0, 1, 0.25, 0, 1;
-  mesh.animations = {anim};
+  testing::AddTestMorphAnimation(&mesh);
+  const MorphTarget out = mesh.morph_targets[1];
+  const MorphAnimation anim = mesh.animations[0];
   const std::string path = dir.path("m.glb");
   ASSERT_TRUE(WriteMesh(path, mesh).ok());
   Mesh back;

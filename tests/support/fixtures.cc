@@ -124,6 +124,19 @@ Mesh MakeTwoPartTexturedMesh() {
   return skin;
 }
 
+void AddTestMorphAnimation(Mesh* mesh) {
+  MorphTarget up{"raise", Eigen::MatrixXd::Zero(mesh->V.rows(), 3)};
+  up.dV.col(1).setConstant(2.0);
+  MorphTarget out{"inflate", 0.1 * mesh->V};
+  mesh->morph_targets = {up, out};
+  MorphAnimation anim;
+  anim.name = "clip";
+  anim.times = Eigen::Vector3d(0, 0.5, 1.0);
+  anim.weights.resize(3, 2);
+  anim.weights << 0, 0, 1, 0.25, 0, 1;
+  mesh->animations = {anim};
+}
+
 TempDir::TempDir() {
   static int counter = 0;
   std::random_device rd;

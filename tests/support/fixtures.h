@@ -28,6 +28,10 @@ Image MakeChecker(int width, int height, int cells, const Eigen::Vector3f& a = {
 /// blue material).
 Mesh MakeTwoPartTexturedMesh();
 
+/// Gives `mesh` two named morph targets, "raise" (every vertex 2 units up) and "inflate" (0.1 of
+/// each position), and a 3-key weight clip "clip" at 0, 0.5 and 1 s.
+void AddTestMorphAnimation(Mesh* mesh);
+
 /// A fresh empty folder below the system temp folder, removed by the destructor.
 class TempDir {
  public:
