@@ -41,3 +41,6 @@ target_link_libraries(features_test PRIVATE headclone_features)
 
 headclone_test(pipeline_test pipeline/photo_pipeline_test.cc)
 target_link_libraries(pipeline_test PRIVATE headclone_pipeline headclone_synth)
+
+headclone_test(texture_test texture/photo_texture_test.cc)
+target_link_libraries(texture_test PRIVATE headclone_pipeline headclone_texture headclone_synth)

@@ -83,7 +83,8 @@ void RegisterDemo(CLI::App& app, Context& ctx) {
                              {"points", detection}}},
                            {"shape_error_mm", {{"fitted", fitted}, {"generic_head", generic}}}};
       nlohmann::json report;
-      s = WritePhotoOutputs(args->out, head, result, renderer, extra, &report);
+      s = WritePhotoOutputs(args->out, head, result, renderer, PhotoOutputOptions(), extra,
+                            &report);
       if (!s.ok()) return Fail(ctx, s);
       if (!ctx.flags.json) {
         std::cout << fmt::format(

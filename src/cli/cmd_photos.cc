@@ -1,4 +1,5 @@
 // headclone photos --front F --side S --out DIR: two photos of one person -> their head.
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include "cli/command.h"
@@ -9,6 +10,8 @@ namespace headclone::cli {
 namespace {
 struct PhotosArgs {
   std::string front, side, out, features;
+  PhotoPipelineOptions pipeline;
+  PhotoOutputOptions output;
 };
 }  // namespace
 
@@ -18,11 +21,11 @@ void RegisterPhotos(CLI::App& app, Context& ctx) {
       "photos", "Make a head from a front photo and (optionally) a profile photo");
   cmd->footer(
       "Example:\n  headclone photos --front front.jpg --side side.jpg --out clone/\n\n"
-      "Writes head.glb, head.wrl, features.json, report.json and preview.png into the folder.\n"
+      "Writes head.glb (texture embedded), head.wrl, head.iv, head.obj + head.mtl (referencing\n"
+      "texture.jpg beside them), features.json, report.json and preview.png into the folder.\n"
       "Without --side the depth comes from the typical-face relation (report.json warns).\n"
       "Semi-automatic: edit DIR/features.json (move a point, set its \"source\" to \"operator\"),\n"
-      "then rerun with --features DIR/features.json: only the later stages run again.\n"
-      "The head is untextured for now (texture mosaic: issue #5).");
+      "then rerun with --features DIR/features.json: only the later stages run again.");
   cmd->add_option("--front", args->front, "Front photo (JPEG, PNG, TIFF)")->required();
   cmd->add_option("--side", args->side,
                   "Profile photo, either side (mirrored when it faces right)");
@@ -30,6 +33,13 @@ void RegisterPhotos(CLI::App& app, Context& ctx) {
   cmd->add_option("--features", args->features,
                   "Reuse a features.json (edited: set a moved point's \"source\" to \"operator\"); "
                   "detection is skipped");
+  cmd->add_option("--texture-size", args->pipeline.texture.size,
+                  "Width and height of texture.jpg in pixels")
+      ->check(CLI::Range(256, 8192))
+      ->capture_default_str();
+  cmd->add_option("--texture-quality", args->output.jpeg_quality, "JPEG quality of texture.jpg")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
   cmd->callback([&ctx, args]() {
     ctx.run = [&ctx, args]() {
       GenericHead head;
@@ -39,7 +49,7 @@ void RegisterPhotos(CLI::App& app, Context& ctx) {
       if (!(s = ReadImage(args->front, &front)).ok()) return Fail(ctx, s);
       if (!args->side.empty() && !(s = ReadImage(args->side, &side)).ok()) return Fail(ctx, s);
       std::unique_ptr<PhotoPipeline> pipeline;
-      if (!(s = PhotoPipeline::Create(head, PhotoPipelineOptions(), &pipeline)).ok())
+      if (!(s = PhotoPipeline::Create(head, args->pipeline, &pipeline)).ok())
         return Fail(ctx, s);
       PhotoHead result;
       if (!args->features.empty()) {
@@ -56,11 +66,10 @@ void RegisterPhotos(CLI::App& app, Context& ctx) {
       }
       for (const auto& w : result.warnings) spdlog::warn("{}", w);
       nlohmann::json report;
-      s = WritePhotoOutputs(args->out, head, result, pipeline->renderer(),
+      s = WritePhotoOutputs(args->out, head, result, pipeline->renderer(), args->output,
                             {{"front", args->front}, {"side", args->side}}, &report);
       if (!s.ok()) return Fail(ctx, s);
-      spdlog::info("wrote {} (head.glb, head.wrl, features.json, report.json, preview.png)",
-                   args->out);
+      spdlog::info("wrote {} ({})", args->out, fmt::join(kPhotoOutputFiles, ", "));
       PrintJson(ctx, report);
       return static_cast<int>(kExitOk);
     };

@@ -28,16 +28,26 @@ nlohmann::json ShapeErrorJson(const GenericHead& head, const Eigen::MatrixXd& a,
   return {{"median", e.median}, {"p90", e.p90}, {"max", e.max}};
 }
 
+const std::vector<std::string> kPhotoOutputFiles = {
+    "head.glb", "head.wrl", "head.iv", "head.obj", "head.mtl", "texture.jpg",
+    "features.json", "report.json", "preview.png"};
+
 Status WritePhotoOutputs(const std::string& folder, const GenericHead& head, const PhotoHead& r,
-                         OffscreenRenderer* renderer, const nlohmann::json& extra,
-                         nlohmann::json* report_out) {
+                         OffscreenRenderer* renderer, const PhotoOutputOptions& options,
+                         const nlohmann::json& extra, nlohmann::json* report_out) {
   std::error_code ec;
   fs::create_directories(folder, ec);
   if (ec) return Status::OutputError(folder + ": cannot create the output folder: " + ec.message());
   const fs::path dir(folder);
+  if (options.jpeg_quality < 1 || options.jpeg_quality > 100)
+    return Status::InvalidArgument("texture quality must be in 1..100");
+  // Every model references (or embeds) one texture.jpg and the generic eye and teeth textures.
   MeshWriteOptions wo;
-  Status s = WriteMesh((dir / "head.glb").string(), r.mesh, wo);
-  if (s.ok()) s = WriteMesh((dir / "head.wrl").string(), r.mesh, wo);
+  wo.texture_names_from_materials = true;
+  wo.jpeg_quality = options.jpeg_quality;
+  Status s;
+  for (const char* name : {"head.glb", "head.wrl", "head.iv", "head.obj"})
+    if (s.ok()) s = WriteMesh((dir / name).string(), r.mesh, wo);
   if (!s.ok()) return s;
 
   // features.json: every point, both views, with where it came from; and the 3D points.
@@ -88,15 +98,30 @@ Status WritePhotoOutputs(const std::string& folder, const GenericHead& head, con
   };
   tiles.push_back(draw(r.photos.front, false));
   if (r.photos.has_side) tiles.push_back(draw(r.photos.side, true));
+  // Second row: the textured head from four sides (lit as the photos are: texture only), and the
+  // mosaic with its feature lines.
+  const int th = tiles[0].height;
+  std::vector<Image> renders;
   const BoundingBox box = ComputeBoundingBox(r.mesh.V);
-  for (View v : {View::kFront, View::kSide, View::kThreeQuarter}) {
+  RenderOptions ro;
+  ro.ambient = 1.f, ro.diffuse = 0.f;
+  for (View v : {View::kFront, View::kSide, View::kThreeQuarter, View::kBack}) {
     RenderResult rr;
-    s = renderer->Render(r.mesh, FrameBox(box, v, tiles[0].height, tiles[0].height, 1.1),
-                         RenderOptions(), &rr);
+    s = renderer->Render(r.mesh, FrameBox(box, v, th, th, 1.1), ro, &rr);
     if (!s.ok()) return s;
-    tiles.push_back(rr.color);
+    renders.push_back(rr.color);
   }
-  s = WriteImage((dir / "preview.png").string(), HorizontalConcat(tiles, {1, 1, 1}));
+  Image mosaic = r.texture.image;
+  for (const auto& seam : r.texture.seams)
+    for (size_t i = 1; i < seam.size(); i += 4)
+      DrawLine(&mosaic, seam[i - 1], seam[std::min(i + 3, seam.size() - 1)],
+               std::max(2.0, mosaic.width / 512.0), {0.1f, 0.9f, 0.2f});
+  while (mosaic.height > th + th / 2) mosaic = Reduce(mosaic);
+  renders.push_back(mosaic);
+  s = WriteImage((dir / "preview.png").string(),
+                 VerticalConcat({HorizontalConcat(tiles, {1, 1, 1}),
+                                 HorizontalConcat(renders, {1, 1, 1})},
+                                {1, 1, 1}));
   if (!s.ok()) return s;
 
   nlohmann::json report = extra;
@@ -106,8 +131,13 @@ Status WritePhotoOutputs(const std::string& folder, const GenericHead& head, con
     report["stages"][k] = {{"status", "ok"}, {"seconds", v}};
     total += v;
   }
-  report["stages"]["texture"] = {
-      {"status", "not built yet: the head is written untextured (issue #5)"}};
+  const PhotoTextureResult& t = r.texture;
+  report["texture"] = {{"size", t.image.width},
+                       {"photo_coverage", t.photo_coverage},
+                       {"sampled_texels", t.sampled_texels},
+                       {"faces_front_left_right", t.faces_per_piece},
+                       {"seam_gradient_ratio", t.seam_gradient_ratio},
+                       {"mosaic_mm", {{"s", {t.s_min, t.s_max}}, {"t", {t.t_min, t.t_max}}}}};
   report["seconds_total"] = total;
   report["warnings"] = r.warnings;
   report["side_used"] = r.points3d.side_used;
@@ -132,7 +162,7 @@ Status WritePhotoOutputs(const std::string& folder, const GenericHead& head, con
                               {"front_wireframe", wireframe},
                               {"side_profile", profile}};
   report["mesh"] = {{"vertices", r.mesh.num_vertices()}, {"triangles", r.mesh.num_faces()}};
-  report["outputs"] = {"head.glb", "head.wrl", "features.json", "report.json", "preview.png"};
+  report["outputs"] = kPhotoOutputFiles;
   s = WriteTextFileAtomically((dir / "report.json").string(), report.dump(2) + "\n");
   if (report_out) *report_out = report;
   return s;

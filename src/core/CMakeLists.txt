@@ -15,7 +15,7 @@ add_library(headclone_core
 target_include_directories(headclone_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(headclone_core
   PUBLIC Eigen3::Eigen
-  PRIVATE PkgConfig::OIIO Coin::Coin TinyGLTF::TinyGLTF spdlog::spdlog fmt::fmt
+  PRIVATE PkgConfig::OIIO Coin::Coin TinyGLTF::TinyGLTF spdlog::spdlog fmt::fmt TBB::tbb
           nlohmann_json::nlohmann_json)
 target_compile_definitions(headclone_core PRIVATE
   HEADCLONE_GENERIC_MODELS_DIR="${PROJECT_SOURCE_DIR}/generic_models")

@@ -12,6 +12,7 @@
 
 #include "core/atomic_file.h"
 #include "core/mesh_io.h"
+#include "core/texture_files.h"
 
 namespace headclone {
 namespace fs = std::filesystem;
@@ -175,11 +176,12 @@ Status WriteGlb(const std::string& path, const Mesh& mesh, const MeshWriteOption
       std::vector<uint8_t> bytes;
       ImageWriteOptions wo;
       wo.jpeg_quality = options.jpeg_quality;
-      s = EncodeImage(m.texture, options.texture_format, &bytes, wo);
+      const std::string format = TextureFormatOf(m, options);
+      s = EncodeImage(m.texture, format, &bytes, wo);
       if (!s.ok()) return Status::OutputError(path + ": " + s.message());
       tinygltf::Image image;
       image.name = m.name;
-      image.mimeType = options.texture_format == "jpeg" ? "image/jpeg" : "image/png";
+      image.mimeType = format == "jpeg" ? "image/jpeg" : "image/png";
       image.bufferView = bin.AddView(bytes.data(), bytes.size(), 0);
       model.images.push_back(image);
       if (model.samplers.empty()) {

@@ -63,18 +63,38 @@ Status ResolveTextureReference(const std::string& model_path, const std::string&
   return Status::Ok();
 }
 
+std::string TextureFormatOf(const Material& material, const MeshWriteOptions& options) {
+  if (options.texture_names_from_materials) {
+    std::string ext = fs::path(material.texture_name).extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (ext == ".jpg" || ext == ".jpeg") return "jpeg";
+    if (ext == ".png") return "png";
+  }
+  return options.texture_format;
+}
+
 Status WriteTexturesBeside(const std::string& model_path, const Mesh& mesh,
                            const MeshWriteOptions& options, TextureFiles* files) {
   files->file_of_material.assign(mesh.materials.size(), "");
   const fs::path model(model_path);
-  const std::string ext = options.texture_format == "jpeg" ? ".jpg" : ".png";
+  auto safe = [](const std::string& n) {
+    std::string out;
+    for (char c : n)
+      out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') ? c
+                                                                                             : '_';
+    return out;
+  };
   for (size_t i = 0; i < mesh.materials.size(); ++i) {
     const Material& m = mesh.materials[i];
     if (m.texture.empty()) continue;
-    std::string safe;
-    for (char c : m.name.empty() ? "material" + std::to_string(i) : m.name)
-      safe += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
-    const std::string name = model.stem().string() + "_" + safe + ext;
+    const std::string ext = TextureFormatOf(m, options) == "jpeg" ? ".jpg" : ".png";
+    std::string name;
+    if (options.texture_names_from_materials && !m.texture_name.empty()) {
+      name = safe(fs::path(m.texture_name).stem().string()) + ext;
+    } else {
+      name = model.stem().string() + "_" +
+             safe(m.name.empty() ? "material" + std::to_string(i) : m.name) + ext;
+    }
     const std::string full = (model.parent_path() / name).string();
     ImageWriteOptions wo;
     wo.jpeg_quality = options.jpeg_quality;

@@ -29,6 +29,10 @@ struct MeshWriteOptions {
   /// Texture files written beside .wrl/.iv/.obj outputs and embedded in .glb: "png" or "jpeg".
   std::string texture_format = "png";
   int jpeg_quality = 92;
+  /// Name texture files after each material's texture_name (PNG or JPEG by its extension)
+  /// instead of "<stem>_<material>.<ext>", so that several models written into one folder share
+  /// one texture file; .glb embeds by the same format rule.
+  bool texture_names_from_materials = false;
   /// Write comments with the program name (off for byte-stable test fixtures it never matters).
   std::string generator = "headclone";
 };

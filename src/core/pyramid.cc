@@ -1,5 +1,7 @@
 #include "core/pyramid.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 
 namespace headclone {
@@ -14,29 +16,57 @@ inline int Reflect(int i, int n) {
 
 // Separable pass along x (horizontal) or y, producing `out_n` samples along that axis.
 // reduce: out[i] = sum_m k[m] in[2i + m]; expand: out[i] = 2 sum_m k[m] in[(i - m) / 2] (integer).
+// The taps of every output index are listed once; the inner loops then run over contiguous
+// memory (a whole row along y, the channels along x).
 Image Pass(const Image& in, bool along_x, bool reduce, int out_n, const std::array<float, 5>& k) {
   const int w = along_x ? out_n : in.width, h = along_x ? in.height : out_n;
   const int n_in = along_x ? in.width : in.height;
-  Image out(w, h, in.channels);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const int i = along_x ? x : y;
-      for (int c = 0; c < in.channels; ++c) {
-        float acc = 0;
-        for (int m = -2; m <= 2; ++m) {
-          int src;
-          if (reduce) {
-            src = 2 * i + m;
-          } else {
-            if ((i - m) % 2 != 0) continue;
-            src = (i - m) / 2;
-          }
-          src = Reflect(src, n_in);
-          acc += k[m + 2] * (along_x ? in.at(src, y, c) : in.at(x, src, c));
-        }
-        out.at(x, y, c) = reduce ? acc : 2.f * acc;
+  const int ch = in.channels;
+  struct Taps {
+    int n = 0;
+    int src[5];
+    float weight[5];
+  };
+  std::vector<Taps> taps(out_n);
+  for (int i = 0; i < out_n; ++i) {
+    for (int m = -2; m <= 2; ++m) {
+      int src;
+      if (reduce) {
+        src = 2 * i + m;
+      } else {
+        if ((i - m) % 2 != 0) continue;
+        src = (i - m) / 2;
       }
+      Taps& t = taps[i];
+      t.src[t.n] = Reflect(src, n_in);
+      t.weight[t.n] = reduce ? k[m + 2] : 2.f * k[m + 2];
+      ++t.n;
     }
+  }
+  Image out(w, h, ch);
+  if (along_x) {
+    tbb::parallel_for(0, h, [&](int y) {
+      const float* row = in.pixels.data() + static_cast<size_t>(y) * in.width * ch;
+      float* o = out.pixels.data() + static_cast<size_t>(y) * w * ch;
+      for (int i = 0; i < w; ++i) {
+        const Taps& t = taps[i];
+        for (int j = 0; j < t.n; ++j) {
+          const float* s = row + static_cast<size_t>(t.src[j]) * ch;
+          for (int c = 0; c < ch; ++c) o[i * ch + c] += t.weight[j] * s[c];
+        }
+      }
+    });
+  } else {
+    const size_t stride = static_cast<size_t>(w) * ch;
+    tbb::parallel_for(0, h, [&](int i) {
+      float* o = out.pixels.data() + i * stride;
+      const Taps& t = taps[i];
+      for (int j = 0; j < t.n; ++j) {
+        const float* s = in.pixels.data() + static_cast<size_t>(t.src[j]) * stride;
+        const float wt = t.weight[j];
+        for (size_t q = 0; q < stride; ++q) o[q] += wt * s[q];
+      }
+    });
   }
   return out;
 }

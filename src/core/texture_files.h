@@ -15,6 +15,10 @@ struct TextureFiles {
   std::vector<std::string> written;           ///< full paths written (removed again on failure)
 };
 
+/// "png" or "jpeg" for a material's texture under `options` (texture_names_from_materials picks
+/// by the texture_name's extension).
+std::string TextureFormatOf(const Material& material, const MeshWriteOptions& options);
+
 /// Writes every material texture beside `model_path` as "<stem>_<material>.<ext>".
 Status WriteTexturesBeside(const std::string& model_path, const Mesh& mesh,
                            const MeshWriteOptions& options, TextureFiles* files);

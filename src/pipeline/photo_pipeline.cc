@@ -16,6 +16,7 @@ Status PhotoPipelineOptions::Check() const {
   Status s = normalize.Check();
   if (s.ok()) s = points.Check();
   if (s.ok()) s = dffd.Check();
+  if (s.ok()) s = texture.Check();
   return s;
 }
 
@@ -28,6 +29,7 @@ Status PhotoPipeline::Create(const GenericHead& head, const PhotoPipelineOptions
   p->options_ = options;
   if (!(s = PhotoNormalizer::Create(options.normalize, &p->normalizer_)).ok()) return s;
   if (!(s = HeadFitter::Create(head, options.dffd, &p->fitter_)).ok()) return s;
+  if (!(s = PhotoTexturer::Create(head, options.texture, &p->texturer_)).ok()) return s;
   // Calibration on the generic head's own photos (the studio set-up of synth/subject_photos).
   if (!(s = OffscreenRenderer::Create(&p->renderer_)).ok()) return s;
   SubjectPhotos photos;
@@ -88,6 +90,12 @@ Status PhotoPipeline::Finish(PhotoHead* result) const {
   t = std::chrono::steady_clock::now();
   r.mesh = fitter_.Fit(r.fitted_points);
   r.seconds["deform"] = Since(t);
+  t = std::chrono::steady_clock::now();
+  if (!(s = texturer_.Apply(r.photos, r.points3d.points, r.mesh, r.to_generic, &r.texture)).ok())
+    return s;
+  r.mesh = std::move(r.texture.mesh);
+  r.texture.mesh = Mesh();
+  r.seconds["texture"] = Since(t);
   r.warnings = r.photos.warnings;
   for (const auto& w : r.points3d.warnings) r.warnings.push_back(w);
   return Status::Ok();

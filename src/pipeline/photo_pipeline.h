@@ -1,7 +1,8 @@
 #pragma once
 // The photo path end to end (paper 2.1-2.3.1): normalize the two photos, detect the feature
 // points, build the 3D points, bring them into the generic head's space by scale and
-// translation, and deform the generic head by the Dirichlet FFD (eyes and teeth restored).
+// translation, deform the generic head by the Dirichlet FFD (eyes and teeth restored), and
+// texture it with the mosaic of the two photos (paper 2.4).
 // Models (landmarks, Sibson weights) are prepared once and reused for every photo pair.
 
 #include <map>
@@ -16,6 +17,7 @@
 #include "normalize/photo_normalize.h"
 #include "points/feature_points_3d.h"
 #include "render/offscreen_renderer.h"
+#include "texture/photo_texture.h"
 
 namespace headclone {
 
@@ -23,16 +25,18 @@ struct PhotoPipelineOptions {
   NormalizeOptions normalize;
   FeaturePoints3dOptions points;
   DirichletFfdOptions dffd;
+  PhotoTextureOptions texture;
   Status Check() const;
 };
 
 struct PhotoHead {
-  Mesh mesh;  ///< the deformed generic head (untextured), generic mm space
+  Mesh mesh;  ///< the deformed generic head, textured from the photos, generic mm space
   NormalizedPhotos photos;
   DetectedFeatures features;
   FeaturePoints3dResult points3d;  ///< in the photos' frames
   Eigen::MatrixXd fitted_points;   ///< #points by 3 in the generic head's space
   Similarity to_generic;
+  PhotoTextureResult texture;  ///< the mosaic and its figures (texture.mesh is moved to mesh)
   std::map<std::string, double> seconds;  ///< per stage
   std::vector<std::string> warnings;
 };
@@ -55,11 +59,12 @@ class PhotoPipeline {
   OffscreenRenderer* renderer() const { return renderer_.get(); }
 
  private:
-  Status Finish(PhotoHead* r) const;  // 3D points, similarity, DFFD
+  Status Finish(PhotoHead* r) const;  // 3D points, similarity, DFFD, texture
   const GenericHead* head_ = nullptr;
   PhotoPipelineOptions options_;
   std::unique_ptr<PhotoNormalizer> normalizer_;
   HeadFitter fitter_;
+  PhotoTexturer texturer_;
   DetectionCalibration calibration_;
   std::unique_ptr<OffscreenRenderer> renderer_;
 };

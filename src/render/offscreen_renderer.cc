@@ -413,4 +413,25 @@ Image HorizontalConcat(const std::vector<Image>& images, const Eigen::Vector3f& 
   return out;
 }
 
+Image VerticalConcat(const std::vector<Image>& images, const Eigen::Vector3f& bg) {
+  int w = 0, h = 0;
+  for (const auto& im : images) {
+    h += im.height;
+    w = std::max(w, im.width);
+  }
+  Image out(w, h, 3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c) out.at(x, y, c) = bg[c];
+  int y0 = 0;
+  for (const auto& im : images) {
+    const Image rgb = ToRgb(im);
+    for (int y = 0; y < rgb.height; ++y)
+      for (int x = 0; x < rgb.width; ++x)
+        for (int c = 0; c < 3; ++c) out.at(x, y0 + y, c) = rgb.at(x, y, c);
+    y0 += im.height;
+  }
+  return out;
+}
+
 }  // namespace headclone

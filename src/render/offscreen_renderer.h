@@ -60,5 +60,7 @@ void DrawLine(Image* image, const Eigen::Vector2d& a, const Eigen::Vector2d& b, 
               const Eigen::Vector3f& color);
 /// Pastes images side by side (same height: smaller ones are padded with `background`).
 Image HorizontalConcat(const std::vector<Image>& images, const Eigen::Vector3f& background);
+/// Stacks images top to bottom (narrower ones are padded on the right with `background`).
+Image VerticalConcat(const std::vector<Image>& images, const Eigen::Vector3f& background);
 
 }  // namespace headclone
