@@ -49,8 +49,7 @@ void RegisterPhotos(CLI::App& app, Context& ctx) {
       if (!(s = ReadImage(args->front, &front)).ok()) return Fail(ctx, s);
       if (!args->side.empty() && !(s = ReadImage(args->side, &side)).ok()) return Fail(ctx, s);
       std::unique_ptr<PhotoPipeline> pipeline;
-      if (!(s = PhotoPipeline::Create(head, args->pipeline, &pipeline)).ok())
-        return Fail(ctx, s);
+      if (!(s = PhotoPipeline::Create(head, args->pipeline, &pipeline)).ok()) return Fail(ctx, s);
       PhotoHead result;
       if (!args->features.empty()) {
         DetectedFeatures given;

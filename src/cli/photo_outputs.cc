@@ -28,9 +28,9 @@ nlohmann::json ShapeErrorJson(const GenericHead& head, const Eigen::MatrixXd& a,
   return {{"median", e.median}, {"p90", e.p90}, {"max", e.max}};
 }
 
-const std::vector<std::string> kPhotoOutputFiles = {
-    "head.glb", "head.wrl", "head.iv", "head.obj", "head.mtl", "texture.jpg",
-    "features.json", "report.json", "preview.png"};
+const std::vector<std::string> kPhotoOutputFiles = {"head.glb",      "head.wrl",    "head.iv",
+                                                    "head.obj",      "head.mtl",    "texture.jpg",
+                                                    "features.json", "report.json", "preview.png"};
 
 Status WritePhotoOutputs(const std::string& folder, const GenericHead& head, const PhotoHead& r,
                          OffscreenRenderer* renderer, const PhotoOutputOptions& options,
@@ -118,10 +118,10 @@ Status WritePhotoOutputs(const std::string& folder, const GenericHead& head, con
                std::max(2.0, mosaic.width / 512.0), {0.1f, 0.9f, 0.2f});
   while (mosaic.height > th + th / 2) mosaic = Reduce(mosaic);
   renders.push_back(mosaic);
-  s = WriteImage((dir / "preview.png").string(),
-                 VerticalConcat({HorizontalConcat(tiles, {1, 1, 1}),
-                                 HorizontalConcat(renders, {1, 1, 1})},
-                                {1, 1, 1}));
+  s = WriteImage(
+      (dir / "preview.png").string(),
+      VerticalConcat({HorizontalConcat(tiles, {1, 1, 1}), HorizontalConcat(renders, {1, 1, 1})},
+                     {1, 1, 1}));
   if (!s.ok()) return s;
 
   nlohmann::json report = extra;

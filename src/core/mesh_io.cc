@@ -80,8 +80,9 @@ Status WriteTexturesBeside(const std::string& model_path, const Mesh& mesh,
   auto safe = [](const std::string& n) {
     std::string out;
     for (char c : n)
-      out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') ? c
-                                                                                             : '_';
+      out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.')
+                 ? c
+                 : '_';
     return out;
   };
   for (size_t i = 0; i < mesh.materials.size(); ++i) {

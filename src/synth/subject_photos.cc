@@ -2,13 +2,17 @@
 
 namespace headclone {
 
-Status RenderSubjectPhotos(OffscreenRenderer* renderer, const Mesh& mesh, int size,
-                           SubjectPhotos* photos) {
-  if (size < 128 || size > 4096) return Status::InvalidArgument("photo size must be in 128..4096");
-  const BoundingBox box = ComputeBoundingBox(mesh.V);
+RenderOptions StudioLighting() {
   RenderOptions o;
   o.background = {0.93f, 0.93f, 0.91f};
   o.light_direction = {-0.4f, 0.45f, 0.8f};
+  return o;
+}
+
+Status RenderSubjectPhotos(OffscreenRenderer* renderer, const Mesh& mesh, int size,
+                           SubjectPhotos* photos, const RenderOptions& o) {
+  if (size < 128 || size > 4096) return Status::InvalidArgument("photo size must be in 128..4096");
+  const BoundingBox box = ComputeBoundingBox(mesh.V);
   SubjectPhotos p;
   p.front_camera = FrameBox(box, View::kFront, size, size, 1.12);
   p.side_camera = FrameBox(box, View::kSide, size, size, 1.12);

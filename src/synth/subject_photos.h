@@ -11,8 +11,12 @@ struct SubjectPhotos {
   Camera front_camera, side_camera;
 };
 
-/// Renders `mesh` at `size` x `size` from the front and the subject's left.
+/// The studio lighting: one directional light (from the upper left of each camera) plus ambient.
+RenderOptions StudioLighting();
+
+/// Renders `mesh` at `size` x `size` from the front and the subject's left, lit by `lighting`
+/// (its background is the backdrop).
 Status RenderSubjectPhotos(OffscreenRenderer* renderer, const Mesh& mesh, int size,
-                           SubjectPhotos* photos);
+                           SubjectPhotos* photos, const RenderOptions& lighting = StudioLighting());
 
 }  // namespace headclone

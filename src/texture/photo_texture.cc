@@ -14,12 +14,12 @@
 namespace headclone {
 
 const std::vector<std::string> kFeatureLinePoints = {
-    "head_top",           "hair_silhouette_2_l", "hairline_temple_l", "face_temple_l",
-    "face_cheekbone_l",   "face_nose_level_l",   "face_mouth_level_l", "jaw_angle_l",
-    "neck_top_l",         "neck_bottom_l"};
+    "head_top",           "hair_silhouette_2_l", "hairline_corner_l", "brow_outer_l", "cheekbone_l",
+    "face_mouth_level_l", "jaw_angle_l",         "neck_top_l",        "neck_bottom_l"};
 
 Status PhotoTextureOptions::Check() const {
-  if (size < 256 || size > 8192) return Status::InvalidArgument("texture size must be in 256..8192");
+  if (size < 256 || size > 8192)
+    return Status::InvalidArgument("texture size must be in 256..8192");
   if (!(silhouette_erosion_px >= 0 && silhouette_erosion_px <= 20))
     return Status::InvalidArgument("silhouette erosion must be in 0..20 pixels");
   if (!(min_view_cosine >= 0 && min_view_cosine < 1))
@@ -38,8 +38,9 @@ struct Line {
   std::vector<double> y, x, z;  // y decreasing
   void Build(const std::vector<Eigen::Vector3d>& pts) {
     std::vector<Eigen::Vector3d> p = pts;
-    std::stable_sort(p.begin(), p.end(),
-                     [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a.y() > b.y(); });
+    std::stable_sort(p.begin(), p.end(), [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+      return a.y() > b.y();
+    });
     for (const auto& q : p) {
       if (!y.empty() && q.y() > y.back() - 1e-6) continue;  // keep heights strictly decreasing
       y.push_back(q.y());
@@ -86,9 +87,10 @@ int ChoosePiece(const Eigen::Vector3d& c, const std::array<Line, 2>& lines) {
 
 // The seams the mosaic is cut along, one point per 2 mm of height on each side: x is the widest
 // |x| of the front piece's vertices there and z the most forward z of the side piece's, both
-// dilated over 7 bins, then averaged over 7 bins. The front piece then never reaches past x in the mosaic, and the side
-// piece (s = x + z - z_vertex) never comes inside it: every texel belongs to one piece. On the
-// boundary between the pieces both give nearly the same s, so the mosaic is continuous there.
+// dilated over 7 bins, then averaged over 7 bins. The front piece then never reaches past x in the
+// mosaic, and the side piece (s = x + z - z_vertex) never comes inside it: every texel belongs to
+// one piece. On the boundary between the pieces both give nearly the same s, so the mosaic is
+// continuous there.
 std::array<Line, 2> PieceSeams(const Eigen::MatrixXd& P, const Eigen::MatrixXi& F,
                                const std::vector<int>& faces, const std::vector<int>& piece,
                                const std::array<Line, 2>& feature) {
@@ -105,8 +107,10 @@ std::array<Line, 2> PieceSeams(const Eigen::MatrixXd& P, const Eigen::MatrixXi& 
         if (p.y() > top || p.y() < bottom) continue;
         if (piece[i] == kFrontPiece && (k == 0) != (p.x() > 0)) continue;
         const int b = std::min(bins - 1, static_cast<int>((top - p.y()) / bin));
-        if (piece[i] == kFrontPiece) front_x[b] = std::max(front_x[b], std::abs(p.x()));
-        else side_z[b] = std::max(side_z[b], p.z());
+        if (piece[i] == kFrontPiece)
+          front_x[b] = std::max(front_x[b], std::abs(p.x()));
+        else
+          side_z[b] = std::max(side_z[b], p.z());
       }
     }
     const int w = 3;
@@ -136,7 +140,8 @@ std::array<Line, 2> PieceSeams(const Eigen::MatrixXd& P, const Eigen::MatrixXi& 
 }
 
 // Silhouette mask of a photo from per-row extents, eroded by `erosion` pixels.
-Image RowMask(int w, int h, const std::vector<int>& lo, const std::vector<int>& hi, double erosion) {
+Image RowMask(int w, int h, const std::vector<int>& lo, const std::vector<int>& hi,
+              double erosion) {
   Image m(w, h, 1, 0.f);
   const int e = static_cast<int>(std::ceil(erosion));
   const int rows = std::min({h, static_cast<int>(lo.size()), static_cast<int>(hi.size())});
@@ -213,8 +218,7 @@ void FillFromNeighbours(Image* image, const Image& weight) {
   tbb::parallel_for(0, image->height, [&](int y) {
     for (int x = 0; x < image->width; ++x) {
       if (weight.at(x, y, 0) > 0.5f) continue;
-      for (int c = 0; c < ch; ++c)
-        image->at(x, y, c) = C.Sample((x + 0.5) / f, (y + 0.5) / f, c);
+      for (int c = 0; c < ch; ++c) image->at(x, y, c) = C.Sample((x + 0.5) / f, (y + 0.5) / f, c);
     }
   });
 }
@@ -241,13 +245,16 @@ inline void SampleRgb(const Image& im, double x, double y, float* out) {
 // Calls fn(x, y) for every texel whose centre lies inside the triangle q (texel units).
 template <class Fn>
 void RasterizeTriangle(const std::array<Eigen::Vector2d, 3>& q, int n, Fn&& fn) {
-  const double area =
-      (q[1] - q[0]).x() * (q[2] - q[0]).y() - (q[1] - q[0]).y() * (q[2] - q[0]).x();
+  const double area = (q[1] - q[0]).x() * (q[2] - q[0]).y() - (q[1] - q[0]).y() * (q[2] - q[0]).x();
   if (std::abs(area) < 1e-12) return;
-  const int x0 = std::max(0, static_cast<int>(std::floor(std::min({q[0].x(), q[1].x(), q[2].x()}))));
-  const int x1 = std::min(n - 1, static_cast<int>(std::ceil(std::max({q[0].x(), q[1].x(), q[2].x()}))));
-  const int y0 = std::max(0, static_cast<int>(std::floor(std::min({q[0].y(), q[1].y(), q[2].y()}))));
-  const int y1 = std::min(n - 1, static_cast<int>(std::ceil(std::max({q[0].y(), q[1].y(), q[2].y()}))));
+  const int x0 =
+      std::max(0, static_cast<int>(std::floor(std::min({q[0].x(), q[1].x(), q[2].x()}))));
+  const int x1 =
+      std::min(n - 1, static_cast<int>(std::ceil(std::max({q[0].x(), q[1].x(), q[2].x()}))));
+  const int y0 =
+      std::max(0, static_cast<int>(std::floor(std::min({q[0].y(), q[1].y(), q[2].y()}))));
+  const int y1 =
+      std::min(n - 1, static_cast<int>(std::ceil(std::max({q[0].y(), q[1].y(), q[2].y()}))));
   for (int y = y0; y <= y1; ++y) {
     for (int x = x0; x <= x1; ++x) {
       const Eigen::Vector2d c(x + 0.5, y + 0.5);
@@ -535,7 +542,9 @@ Status PhotoTexturer::Apply(const NormalizedPhotos& photos, const Eigen::MatrixX
       r.seams[k].emplace_back(x, j + 0.5);
       const int c = static_cast<int>(x);
       if (c < 10 || c + 10 >= N) continue;
-      auto grad = [&](int cc) { return std::abs(Luma(r.image, cc + 1, j) - Luma(r.image, cc - 1, j)) / 2; };
+      auto grad = [&](int cc) {
+        return std::abs(Luma(r.image, cc + 1, j) - Luma(r.image, cc - 1, j)) / 2;
+      };
       across += grad(c);
       ++n_across;
       beside += grad(c - 8) + grad(c + 8);
@@ -560,7 +569,8 @@ ImageFidelity CompareImages(const Image& a, const Image& b, const Image& mask) {
     for (int x = 0; x < a.width; ++x) {
       if (mask.at(x, y, 0) <= 0.5f) continue;
       for (int c = 0; c < 3; ++c) {
-        const double d = a.at(x, y, std::min(c, a.channels - 1)) - b.at(x, y, std::min(c, b.channels - 1));
+        const double d =
+            a.at(x, y, std::min(c, a.channels - 1)) - b.at(x, y, std::min(c, b.channels - 1));
         se += d * d;
       }
       ++n;

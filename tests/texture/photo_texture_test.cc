@@ -2,7 +2,6 @@
 // pattern is photographed, cloned, and every surface point of the clone must show, through its
 // texture coordinates, the colour the photos recorded at the same point of the subject.
 #include "texture/photo_texture.h"
-#include "core/image.h"
 
 #include <gtest/gtest.h>
 
@@ -30,16 +29,20 @@ class PhotoTextureTest : public testing::GenericHeadSuite {
     GenericHeadSuite::TearDownTestSuite();
   }
 
-  // A subject whose skin carries a smooth 3D colour pattern (period ~40 mm), so that a texture
+  // A subject whose skin carries a smooth 3D colour pattern (periods 70-90 mm), so that a texture
   // registered to the wrong place shows.
+  // seed 0: the generic head itself.
   static RandomSubject PatternedSubject(unsigned seed) {
     RandomSubject s;
-    EXPECT_TRUE(generator_->Make(seed, {}, &s).ok());
+    if (seed == 0)
+      s.mesh = head_->mesh;
+    else
+      EXPECT_TRUE(generator_->Make(seed, {}, &s).ok());
     s.mesh.C.resize(s.mesh.num_vertices(), 3);
     for (int v = 0; v < s.mesh.num_vertices(); ++v) {
       const Eigen::Vector3d p = s.mesh.V.row(v).transpose();
-      const double a = 0.5 + 0.5 * std::sin(p.x() / 7.0) * std::cos(p.y() / 6.0);
-      const double b = 0.5 + 0.5 * std::sin((p.z() + p.y()) / 8.0);
+      const double a = 0.5 + 0.5 * std::cos(p.x() / 12.0) * std::cos(p.y() / 11.0);
+      const double b = 0.5 + 0.5 * std::sin((p.z() + p.y()) / 14.0);
       s.mesh.C.row(v) << 0.55 + 0.35 * a, 0.4 + 0.3 * b, 0.35 + 0.2 * a * b;
     }
     for (Material& m : s.mesh.materials) m.base_color = {1, 1, 1};
@@ -49,12 +52,68 @@ class PhotoTextureTest : public testing::GenericHeadSuite {
   static inline std::unique_ptr<PhotoPipeline> pipeline_;
 };
 
-// Colour of a mesh's texture at corner j of face f.
-Eigen::Vector3f TextureAt(const Mesh& m, int f, int j) {
-  const Image& tex = m.materials[m.parts[m.face_part(f)].material].texture;
-  const Eigen::Vector2d uv = m.UV.row(m.FUV(f, j)).transpose();
-  const double x = uv.x() * tex.width, y = (1 - uv.y()) * tex.height;
-  return {tex.Sample(x, y, 0), tex.Sample(x, y, 1), tex.Sample(x, y, 2)};
+// The camera of a normalized view (ViewFrame): orthographic, the photo's size and scale, looking
+// at the photo's centre; meshes go into the photo frame first (ToPhotoFrame).
+Camera FrameCamera(const ViewFrame& fr, View view) {
+  Camera cam;
+  cam.width = fr.width, cam.height = fr.height;
+  cam.rotation = ViewRotation(view);
+  cam.pixels_per_unit = 1 / fr.mm_per_pixel;
+  const Eigen::Vector2d c = fr.ToModel({fr.width / 2.0, fr.height / 2.0});
+  cam.center =
+      view == View::kFront ? Eigen::Vector3d(c.x(), c.y(), 0) : Eigen::Vector3d(0, c.y(), c.x());
+  return cam;
+}
+
+Mesh ToPhotoFrame(const PhotoHead& r) {
+  Mesh m = r.mesh;
+  m.V = (m.V.rowwise() - r.to_generic.translation.transpose()) / r.to_generic.scale;
+  return m;
+}
+
+// Pixels of the clone's skin (not eyes or teeth, whose textures are the generic head's) that
+// face the camera (a lit render brighter than the ambient term), eroded by 2 pixels.
+Image SkinMask(OffscreenRenderer* renderer, const Mesh& m, const Camera& cam) {
+  Mesh skin_only = m;
+  for (Material& mat : skin_only.materials) {
+    mat.texture = Image();
+    mat.base_color = {0, 0, 0};
+  }
+  skin_only.materials[skin_only.parts[skin_only.FindPart("skin")].material].base_color = {1, 1, 1};
+  RenderOptions head_on;
+  head_on.ambient = 0, head_on.diffuse = 1, head_on.light_direction = {0, 0, 1};
+  head_on.background = {0, 0, 0};
+  RenderResult rr;
+  EXPECT_TRUE(renderer->Render(skin_only, cam, head_on, &rr).ok());
+  Image mask(rr.width, rr.height, 1, 0.f);
+  for (int y = 2; y + 2 < rr.height; ++y) {
+    for (int x = 2; x + 2 < rr.width; ++x) {
+      bool in = true;
+      for (int dy = -2; dy <= 2 && in; ++dy)
+        for (int dx = -2; dx <= 2 && in; ++dx) in = rr.color.at(x + dx, y + dy, 1) > 0.35f;
+      mask.at(x, y, 0) = in ? 1.f : 0.f;
+    }
+  }
+  return mask;
+}
+
+// Photos of `subject` under one light fixed in the world in the midplane (the studio light
+// follows each camera): for a left-right symmetric pattern both photos then record the same
+// colour for each surface point and the mirrored side photo is right for the other side, so one
+// texture can agree with both photos everywhere.
+SubjectPhotos WorldLitPhotos(OffscreenRenderer* renderer, const Mesh& subject) {
+  SubjectPhotos photos;
+  EXPECT_TRUE(RenderSubjectPhotos(renderer, subject, 1024, &photos).ok());
+  RenderOptions light = StudioLighting();
+  const Eigen::Vector3d l = Eigen::Vector3d(0, 0.45, 0.8).normalized();
+  RenderResult rendered;
+  for (View v : {View::kFront, View::kSide}) {
+    light.light_direction = (ViewRotation(v) * l).cast<float>();
+    const Camera& cam = v == View::kFront ? photos.front_camera : photos.side_camera;
+    EXPECT_TRUE(renderer->Render(subject, cam, light, &rendered).ok());
+    (v == View::kFront ? photos.front : photos.side) = rendered.color;
+  }
+  return photos;
 }
 
 TEST_F(PhotoTextureTest, OptionChecksRefuseNonsense) {
@@ -67,64 +126,36 @@ TEST_F(PhotoTextureTest, OptionChecksRefuseNonsense) {
   EXPECT_FALSE(o.Check().ok());
 }
 
-TEST_F(PhotoTextureTest, KnownSubjectComesBackWithItsAppearance) {
-  const RandomSubject subject = PatternedSubject(2);
-  SubjectPhotos photos;
-  ASSERT_TRUE(RenderSubjectPhotos(pipeline_->renderer(), subject.mesh, 1024, &photos).ok());
-  PhotoHead r;
-  ASSERT_TRUE(pipeline_->Run(photos.front, photos.side, &r).ok());
-  const Mesh& clone = r.mesh;
-  ASSERT_TRUE(clone.has_uvs());
-  ASSERT_TRUE(clone.has_texture());
-
-  // Visibility of the subject's vertices in each photo (depth test against its own render).
-  RenderResult front_depth, side_depth;
-  RenderOptions ro;
-  ASSERT_TRUE(
-      pipeline_->renderer()->Render(subject.mesh, photos.front_camera, ro, &front_depth).ok());
-  ASSERT_TRUE(pipeline_->renderer()->Render(subject.mesh, photos.side_camera, ro, &side_depth).ok());
-  const Eigen::MatrixXd N = ComputeVertexNormals(subject.mesh.V, subject.mesh.F);
-  const int skin = clone.FindPart("skin");
-  double se[2] = {0, 0};
-  int n[2] = {0, 0};
-  for (int f = 0; f < clone.num_faces(); ++f) {
-    if (clone.face_part(f) != skin) continue;
-    for (int j = 0; j < 3; ++j) {
-      const int v = clone.F(f, j);
-      const Eigen::Vector3d p = subject.mesh.V.row(v).transpose();
-      // Front photo for points facing the front camera, side photo for the subject's left.
-      for (int view = 0; view < 2; ++view) {
-        const Camera& cam = view == 0 ? photos.front_camera : photos.side_camera;
-        const RenderResult& depth = view == 0 ? front_depth : side_depth;
-        const Image& photo = view == 0 ? photos.front : photos.side;
-        const double facing = view == 0 ? N(v, 2) : N(v, 0);
-        if (facing < 0.7) continue;
-        const Eigen::Vector2d px = cam.Project(p);
-        const int x = static_cast<int>(px.x()), y = static_cast<int>(px.y());
-        if (x < 0 || y < 0 || x >= depth.width || y >= depth.height) continue;
-        if (std::abs(depth.DepthAt(x, y) - cam.Depth(p)) > 1.0) continue;  // hidden
-        const Eigen::Vector3f want(photo.Sample(px.x(), px.y(), 0), photo.Sample(px.x(), px.y(), 1),
-                                   photo.Sample(px.x(), px.y(), 2));
-        se[view] += (TextureAt(clone, f, j) - want).squaredNorm() / 3;
-        ++n[view];
-      }
+// Re-rendered with the cameras the normalization recovered (unlit: texture only), the clone must
+// show the photos again over its skin: the texture coordinates, the side warp and the mosaic are
+// all in play, the shape error is not (the texture was projected from these cameras).
+TEST_F(PhotoTextureTest, RerenderedWithThePhotoCamerasTheCloneShowsThePhotos) {
+  for (unsigned seed : {0u, 4u}) {
+    const RandomSubject subject = PatternedSubject(seed);
+    const SubjectPhotos photos = WorldLitPhotos(pipeline_->renderer(), subject.mesh);
+    PhotoHead r;
+    ASSERT_TRUE(pipeline_->Run(photos.front, photos.side, &r).ok());
+    const Mesh m = ToPhotoFrame(r);
+    RenderOptions flat;
+    flat.ambient = 1, flat.diffuse = 0;
+    for (View v : {View::kFront, View::kSide}) {
+      const bool front = v == View::kFront;
+      const Camera cam = FrameCamera(front ? r.photos.front_frame : r.photos.side_frame, v);
+      RenderResult rr;
+      ASSERT_TRUE(pipeline_->renderer()->Render(m, cam, flat, &rr).ok());
+      const Image mask = SkinMask(pipeline_->renderer(), m, cam);
+      const ImageFidelity fid =
+          CompareImages(rr.color, front ? r.photos.front : r.photos.side, mask);
+      ASSERT_GT(fid.pixels, 50000) << "seed " << seed;
+      // Measured: front 33.4 / 34.2 dB (SSIM 0.994), side 32.0 / 32.7 dB (SSIM 0.981) for
+      // seeds 0 / 4. What remains is resampling (photo -> mosaic -> render) and, in the side
+      // view, the face part that comes from the front photo at a slant. Thresholds keep ~3 dB.
+      EXPECT_GT(fid.psnr_db, front ? 30.0 : 29.0) << "seed " << seed << " " << ViewName(v);
+      EXPECT_GT(fid.ssim, front ? 0.97 : 0.95) << "seed " << seed << " " << ViewName(v);
     }
+    EXPECT_GT(r.texture.photo_coverage, 0.85);
+    EXPECT_LT(r.texture.seam_gradient_ratio, 1.5);
   }
-  ASSERT_GT(n[0], 2000);
-  ASSERT_GT(n[1], 1000);
-  const double psnr_front = 10 * std::log10(n[0] / se[0]);
-  const double psnr_side = 10 * std::log10(n[1] / se[1]);
-  // The clone's shape is off by about 2 mm (median) and the pattern changes by up to ~0.1 per mm,
-  // so a perfectly registered texture still differs by a few hundredths: ~25 dB. A texture taken
-  // from the wrong place (a mirrored side, a shifted piece, a swapped axis) falls below 15 dB.
-  EXPECT_GT(psnr_front, 22.0);
-  EXPECT_GT(psnr_side, 20.0);
-  RecordProperty("psnr_front_db", std::to_string(psnr_front));
-  RecordProperty("psnr_side_db", std::to_string(psnr_side));
-
-  // Coverage and seam figures of the stage itself.
-  EXPECT_GT(r.texture.photo_coverage, 0.85);
-  EXPECT_LT(r.texture.seam_gradient_ratio, 1.5);
 }
 
 TEST_F(PhotoTextureTest, NoFaceTakesCoordinatesFromTwoPieces) {
@@ -160,41 +191,6 @@ TEST_F(PhotoTextureTest, NoFaceTakesCoordinatesFromTwoPieces) {
     ASSERT_GE(p, 0);
     EXPECT_FALSE(m.materials[m.parts[p].material].texture.empty()) << part;
   }
-}
-
-TEST_F(PhotoTextureTest, RerenderWithThePhotoCameraReproducesTheFrontPhoto) {
-  const RandomSubject subject = PatternedSubject(4);
-  SubjectPhotos photos;
-  ASSERT_TRUE(RenderSubjectPhotos(pipeline_->renderer(), subject.mesh, 1024, &photos).ok());
-  PhotoHead r;
-  ASSERT_TRUE(pipeline_->Run(photos.front, photos.side, &r).ok());
-  // The clone in the photo's frame, seen by the normalization's camera, unlit.
-  Mesh m = r.mesh;
-  m.V = (m.V.rowwise() - r.to_generic.translation.transpose()) / r.to_generic.scale;
-  const ViewFrame& fr = r.photos.front_frame;
-  Camera cam;
-  cam.width = fr.width, cam.height = fr.height;
-  cam.pixels_per_unit = 1 / fr.mm_per_pixel;
-  const Eigen::Vector2d c = fr.ToModel({fr.width / 2.0, fr.height / 2.0});
-  cam.center = {c.x(), c.y(), 0};
-  RenderOptions flat;
-  flat.ambient = 1, flat.diffuse = 0;
-  RenderResult rr;
-  ASSERT_TRUE(pipeline_->renderer()->Render(m, cam, flat, &rr).ok());
-  // Face region: skin faces inside the outer eye corners' width and between brows and chin.
-  Image mask(rr.width, rr.height, 1, 0.f);
-  const auto& lm = r.photos.front_m.landmarks;
-  for (int y = static_cast<int>(lm[19].y()); y < static_cast<int>(lm[8].y()); ++y)
-    for (int x = static_cast<int>(lm[36].x()); x < static_cast<int>(lm[45].x()); ++x)
-      if (x >= 0 && y >= 0 && x < rr.width && y < rr.height && rr.Covered(x, y))
-        mask.at(x, y, 0) = 1;
-  const ImageFidelity fid = CompareImages(rr.color, r.photos.front, mask);
-  { Mesh mm = r.mesh; RenderResult r2; Camera sc = photos.side_camera; pipeline_->renderer()->Render(mm, FrameBox(ComputeBoundingBox(mm.V), View::kSide, 1024,1024,1.12), flat, &r2); WriteImage("/tmp/dbg_side_rr.png", r2.color); WriteImage("/tmp/dbg_side_ph.png", photos.side);}
-  WriteImage("/tmp/dbg_rr.png", rr.color); WriteImage("/tmp/dbg_ph.png", r.photos.front); WriteImage("/tmp/dbg_mask.png", mask); WriteImage("/tmp/dbg_tex.png", r.texture.image);
-  ASSERT_GT(fid.pixels, 10000);
-  EXPECT_GT(fid.psnr_db, 30.0);
-  EXPECT_GT(fid.ssim, 0.85);
-  RecordProperty("front_psnr_db", std::to_string(fid.psnr_db));
 }
 
 }  // namespace
