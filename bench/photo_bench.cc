@@ -8,8 +8,12 @@
 // scan-to-mesh distances, face median and p90 and whole-head median (scan points within 130 mm
 // of the nose tip), in mm and in eye-corner units; the same for the unfitted generic head.
 // Speed: cold (models loaded, calibration) and warm per-stage times, peak memory.
+// Texture (issue #5): PSNR/SSIM of the unlit re-render with the recovered cameras against the
+// photos over the face, the seam gradient ratio and the photo coverage of the mosaic.
 //
 // Usage: photo_bench [--data DIR]
+
+#include <malloc.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -230,6 +234,43 @@ int Run(const std::string& data) {
                   {"peak_memory_mb", PeakMemoryMb()},
                   {"photo_size", {front.width, front.height}}};
   for (const auto& [k, v] : r.seconds) out["speed"]["warm_stage_seconds"][k] = v;
+
+  // Texture fidelity (issue #5): the textured head re-rendered unlit with the cameras the
+  // normalization recovered, against the input photos, over the face: skin facing the camera,
+  // between the hairline and the chin, and (side) from the nose tip back to the tragus.
+  const Mesh in_frame = HeadInPhotoFrame(r);
+  RenderOptions flat;
+  flat.ambient = 1, flat.diffuse = 0;
+  for (View v : {View::kFront, View::kSide}) {
+    const bool is_front = v == View::kFront;
+    const Camera pc = PhotoCamera(r, v);
+    RenderResult rr;
+    Image mask;
+    st = pipeline->renderer()->Render(in_frame, pc, flat, &rr);
+    if (st.ok()) st = SkinFacingMask(pipeline->renderer(), in_frame, pc, 2, &mask);
+    if (!st.ok()) {
+      std::fprintf(stderr, "%s\n", st.message().c_str());
+      return 4;
+    }
+    auto px = [&](const char* name) {
+      return pc.Project(r.points3d.points.row(head.FindPoint(name)).transpose());
+    };
+    const double top = px("hairline_mid").y(), bottom = px("chin_bottom").y();
+    double left = px("face_cheekbone_r").x(), right = px("face_cheekbone_l").x();
+    if (!is_front) left = px("nose_tip").x(), right = px("tragus_l").x();
+    for (int y = 0; y < mask.height; ++y)
+      for (int x = 0; x < mask.width; ++x)
+        if (y < top || y > bottom || x < std::min(left, right) || x > std::max(left, right))
+          mask.at(x, y, 0) = 0;
+    const ImageFidelity fid =
+        CompareImages(rr.color, is_front ? r.photos.front : r.photos.side, mask);
+    out["texture"][is_front ? "front" : "side"] = {
+        {"psnr_db", fid.psnr_db}, {"ssim", fid.ssim}, {"pixels", fid.pixels}};
+  }
+  out["texture"]["seam_gradient_ratio"] = r.texture.seam_gradient_ratio;
+  out["texture"]["photo_coverage"] = r.texture.photo_coverage;
+  out["texture"]["size"] = r.texture.image.width;
+  out["texture"]["seconds"] = r.seconds["texture"];
   std::printf("%s\n", out.dump(2).c_str());
   return 0;
 }
@@ -238,6 +279,8 @@ int Run(const std::string& data) {
 }  // namespace headclone
 
 int main(int argc, char** argv) {
+  mallopt(M_MMAP_MAX, 0);  // as the CLI does: large images reuse heap memory (no page faults)
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   std::string data = std::string(HEADCLONE_SOURCE_DIR) + "/../shared/data";
   if (argc == 3 && std::string(argv[1]) == "--data") data = argv[2];
   return headclone::Run(data);

@@ -101,4 +101,55 @@ Status PhotoPipeline::Finish(PhotoHead* result) const {
   return Status::Ok();
 }
 
+Mesh HeadInPhotoFrame(const PhotoHead& r) {
+  Mesh m = r.mesh;
+  m.V = (m.V.rowwise() - r.to_generic.translation.transpose()) / r.to_generic.scale;
+  return m;
+}
+
+Camera PhotoCamera(const PhotoHead& r, View view) {
+  const ViewFrame& fr = view == View::kFront ? r.photos.front_frame : r.photos.side_frame;
+  Camera cam;
+  cam.width = fr.width, cam.height = fr.height;
+  cam.rotation = ViewRotation(view);
+  cam.pixels_per_unit = 1 / fr.mm_per_pixel;
+  const Eigen::Vector2d c = fr.ToModel({fr.width / 2.0, fr.height / 2.0});
+  cam.center =
+      view == View::kFront ? Eigen::Vector3d(c.x(), c.y(), 0) : Eigen::Vector3d(0, c.y(), c.x());
+  return cam;
+}
+
+Status SkinFacingMask(OffscreenRenderer* renderer, const Mesh& head, const Camera& camera,
+                      int erosion, Image* mask) {
+  const int skin = head.FindPart("skin");
+  if (skin < 0) return Status::InvalidArgument("the head has no skin part");
+  Mesh m = head;
+  m.C.resize(0, 3);
+  m.materials.assign(1, Material());
+  m.materials[0].base_color = {0, 0, 0};
+  Material white;
+  white.name = "skin";
+  white.base_color = {1, 1, 1};
+  m.materials.push_back(white);
+  for (size_t p = 0; p < m.parts.size(); ++p) m.parts[p].material = static_cast<int>(p) == skin;
+  RenderOptions head_on;
+  head_on.ambient = 0, head_on.diffuse = 1, head_on.light_direction = {0, 0, 1};
+  head_on.background = {0, 0, 0};
+  RenderResult rr;
+  Status s = renderer->Render(m, camera, head_on, &rr);
+  if (!s.ok()) return s;
+  Image out(rr.width, rr.height, 1, 0.f);
+  for (int y = erosion; y + erosion < rr.height; ++y) {
+    for (int x = erosion; x + erosion < rr.width; ++x) {
+      bool in = true;
+      for (int dy = -erosion; dy <= erosion && in; ++dy)
+        for (int dx = -erosion; dx <= erosion && in; ++dx)
+          in = rr.color.at(x + dx, y + dy, 1) > 0.35f;
+      out.at(x, y, 0) = in ? 1.f : 0.f;
+    }
+  }
+  *mask = std::move(out);
+  return Status::Ok();
+}
+
 }  // namespace headclone

@@ -69,4 +69,15 @@ class PhotoPipeline {
   std::unique_ptr<OffscreenRenderer> renderer_;
 };
 
+/// Re-rendering a result the way its photos saw it (texture fidelity, previews): the head moved
+/// back into the photos' frame, and the orthographic camera of a normalized view (its size and
+/// scale, centred like the photo). `view` is kFront or kSide.
+Mesh HeadInPhotoFrame(const PhotoHead& result);
+Camera PhotoCamera(const PhotoHead& result, View view);
+
+/// Pixels (one channel, 0/1) where `head`'s skin faces `camera` (cosine > 0.35; eyes, teeth and
+/// hair excluded), eroded by `erosion` pixels: the region texture fidelity is measured over.
+Status SkinFacingMask(OffscreenRenderer* renderer, const Mesh& head, const Camera& camera,
+                      int erosion, Image* mask);
+
 }  // namespace headclone

@@ -307,6 +307,9 @@ Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera,
                        GL_UNSIGNED_BYTE, px.data());
           glGenerateMipmap(GL_TEXTURE_2D);
           glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+          // Texture atlases are scaled differently along u and v (the photo mosaic): without
+          // anisotropic filtering the coarser mip level of the two blurs the other direction.
+          glTexParameterf(GL_TEXTURE_2D, 0x84FE /* GL_TEXTURE_MAX_ANISOTROPY */, 8.f);
           glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
           glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
           glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);

@@ -52,51 +52,6 @@ class PhotoTextureTest : public testing::GenericHeadSuite {
   static inline std::unique_ptr<PhotoPipeline> pipeline_;
 };
 
-// The camera of a normalized view (ViewFrame): orthographic, the photo's size and scale, looking
-// at the photo's centre; meshes go into the photo frame first (ToPhotoFrame).
-Camera FrameCamera(const ViewFrame& fr, View view) {
-  Camera cam;
-  cam.width = fr.width, cam.height = fr.height;
-  cam.rotation = ViewRotation(view);
-  cam.pixels_per_unit = 1 / fr.mm_per_pixel;
-  const Eigen::Vector2d c = fr.ToModel({fr.width / 2.0, fr.height / 2.0});
-  cam.center =
-      view == View::kFront ? Eigen::Vector3d(c.x(), c.y(), 0) : Eigen::Vector3d(0, c.y(), c.x());
-  return cam;
-}
-
-Mesh ToPhotoFrame(const PhotoHead& r) {
-  Mesh m = r.mesh;
-  m.V = (m.V.rowwise() - r.to_generic.translation.transpose()) / r.to_generic.scale;
-  return m;
-}
-
-// Pixels of the clone's skin (not eyes or teeth, whose textures are the generic head's) that
-// face the camera (a lit render brighter than the ambient term), eroded by 2 pixels.
-Image SkinMask(OffscreenRenderer* renderer, const Mesh& m, const Camera& cam) {
-  Mesh skin_only = m;
-  for (Material& mat : skin_only.materials) {
-    mat.texture = Image();
-    mat.base_color = {0, 0, 0};
-  }
-  skin_only.materials[skin_only.parts[skin_only.FindPart("skin")].material].base_color = {1, 1, 1};
-  RenderOptions head_on;
-  head_on.ambient = 0, head_on.diffuse = 1, head_on.light_direction = {0, 0, 1};
-  head_on.background = {0, 0, 0};
-  RenderResult rr;
-  EXPECT_TRUE(renderer->Render(skin_only, cam, head_on, &rr).ok());
-  Image mask(rr.width, rr.height, 1, 0.f);
-  for (int y = 2; y + 2 < rr.height; ++y) {
-    for (int x = 2; x + 2 < rr.width; ++x) {
-      bool in = true;
-      for (int dy = -2; dy <= 2 && in; ++dy)
-        for (int dx = -2; dx <= 2 && in; ++dx) in = rr.color.at(x + dx, y + dy, 1) > 0.35f;
-      mask.at(x, y, 0) = in ? 1.f : 0.f;
-    }
-  }
-  return mask;
-}
-
 // Photos of `subject` under one light fixed in the world in the midplane (the studio light
 // follows each camera): for a left-right symmetric pattern both photos then record the same
 // colour for each surface point and the mirrored side photo is right for the other side, so one
@@ -135,15 +90,16 @@ TEST_F(PhotoTextureTest, RerenderedWithThePhotoCamerasTheCloneShowsThePhotos) {
     const SubjectPhotos photos = WorldLitPhotos(pipeline_->renderer(), subject.mesh);
     PhotoHead r;
     ASSERT_TRUE(pipeline_->Run(photos.front, photos.side, &r).ok());
-    const Mesh m = ToPhotoFrame(r);
+    const Mesh m = HeadInPhotoFrame(r);
     RenderOptions flat;
     flat.ambient = 1, flat.diffuse = 0;
     for (View v : {View::kFront, View::kSide}) {
       const bool front = v == View::kFront;
-      const Camera cam = FrameCamera(front ? r.photos.front_frame : r.photos.side_frame, v);
+      const Camera cam = PhotoCamera(r, v);
       RenderResult rr;
       ASSERT_TRUE(pipeline_->renderer()->Render(m, cam, flat, &rr).ok());
-      const Image mask = SkinMask(pipeline_->renderer(), m, cam);
+      Image mask;
+      ASSERT_TRUE(SkinFacingMask(pipeline_->renderer(), m, cam, 2, &mask).ok());
       const ImageFidelity fid =
           CompareImages(rr.color, front ? r.photos.front : r.photos.side, mask);
       ASSERT_GT(fid.pixels, 50000) << "seed " << seed;
