@@ -104,14 +104,34 @@ TEST(Cli, PhotosWritesEveryOutputAndRefusesFacelessPhotos) {
   for (const char* f :
        {"head.glb", "head.wrl", "features.json", "report.json", "preview.png", "subject_front.png"})
     EXPECT_TRUE(fs::exists(dir.path("demo/") + f)) << f;
-  RunResult r =
-      Headclone("--json photos --front " + dir.path("demo/subject_front.png") + " --side " +
-                dir.path("demo/subject_side.png") + " --out " + dir.path("clone"));
+  RunResult r = Headclone("--json photos --front " + dir.path("demo/subject_front.png") +
+                          " --side " + dir.path("demo/subject_side.png") + " --out " +
+                          dir.path("clone") + " --texture-size 512 --texture-quality 80");
   ASSERT_EQ(r.code, 0);
-  EXPECT_TRUE(nlohmann::json::parse(r.out)["side_used"].get<bool>());
-  Mesh head;
-  ASSERT_TRUE(ReadMesh(dir.path("clone/head.glb"), &head).ok());
-  EXPECT_EQ(head.num_faces(), 9556);
+  const nlohmann::json report = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(report["side_used"].get<bool>());
+  EXPECT_EQ(report["texture"]["size"].get<int>(), 512);
+  for (const auto& f : report["outputs"])
+    EXPECT_TRUE(fs::exists(dir.path("clone/") + f.get<std::string>())) << f;
+  Image texture;
+  ASSERT_TRUE(ReadImage(dir.path("clone/texture.jpg"), &texture).ok());
+  EXPECT_EQ(texture.width, 512);
+  // Every model format comes back textured, the text formats through texture.jpg beside them.
+  for (const char* f : {"head.glb", "head.wrl", "head.iv", "head.obj"}) {
+    Mesh head;
+    ASSERT_TRUE(ReadMesh(dir.path("clone/") + f, &head).ok()) << f;
+    EXPECT_EQ(head.num_faces(), 9556) << f;
+    ASSERT_TRUE(head.has_uvs()) << f;
+    const int skin = head.FindPart("skin");
+    ASSERT_GE(skin, 0) << f;
+    const Material& m = head.materials[head.parts[skin].material];
+    EXPECT_EQ(m.texture.width, 512) << f;
+    if (std::string(f) != "head.glb") EXPECT_EQ(m.texture_name, "texture.jpg") << f;
+  }
+  EXPECT_EQ(Headclone("photos --front " + dir.path("demo/subject_front.png") + " --out " +
+                      dir.path("bad") + " --texture-size 100")
+                .code,
+            2);
   ASSERT_TRUE(WriteImage(dir.path("blank.png"), Image(256, 256, 3, 0.8f)).ok());
   r = Headclone("--json photos --front " + dir.path("blank.png") + " --out " + dir.path("none"));
   EXPECT_EQ(r.code, 3);
