@@ -238,16 +238,11 @@ int Run(const std::string& data) {
   // Texture fidelity (issue #5): the textured head re-rendered unlit with the cameras the
   // normalization recovered, against the input photos, over the face: skin facing the camera,
   // between the hairline and the chin, and (side) from the nose tip back to the tragus.
-  const Mesh in_frame = HeadInPhotoFrame(r);
-  RenderOptions flat;
-  flat.ambient = 1, flat.diffuse = 0;
   for (View v : {View::kFront, View::kSide}) {
     const bool is_front = v == View::kFront;
     const Camera pc = PhotoCamera(r, v);
-    RenderResult rr;
-    Image mask;
-    st = pipeline->renderer()->Render(in_frame, pc, flat, &rr);
-    if (st.ok()) st = SkinFacingMask(pipeline->renderer(), in_frame, pc, 2, &mask);
+    Image render, mask;
+    st = RerenderInPhotoView(pipeline->renderer(), r, v, &render, &mask);
     if (!st.ok()) {
       std::fprintf(stderr, "%s\n", st.message().c_str());
       return 4;
@@ -263,7 +258,7 @@ int Run(const std::string& data) {
         if (y < top || y > bottom || x < std::min(left, right) || x > std::max(left, right))
           mask.at(x, y, 0) = 0;
     const ImageFidelity fid =
-        CompareImages(rr.color, is_front ? r.photos.front : r.photos.side, mask);
+        CompareImages(render, is_front ? r.photos.front : r.photos.side, mask);
     out["texture"][is_front ? "front" : "side"] = {
         {"psnr_db", fid.psnr_db}, {"ssim", fid.ssim}, {"pixels", fid.pixels}};
   }

@@ -119,6 +119,19 @@ Camera PhotoCamera(const PhotoHead& r, View view) {
   return cam;
 }
 
+Status RerenderInPhotoView(OffscreenRenderer* renderer, const PhotoHead& result, View view,
+                           Image* render, Image* skin_mask) {
+  const Mesh m = HeadInPhotoFrame(result);
+  const Camera cam = PhotoCamera(result, view);
+  RenderOptions flat;
+  flat.ambient = 1, flat.diffuse = 0;
+  RenderResult rr;
+  Status s = renderer->Render(m, cam, flat, &rr);
+  if (!s.ok()) return s;
+  *render = std::move(rr.color);
+  return SkinFacingMask(renderer, m, cam, 2, skin_mask);
+}
+
 Status SkinFacingMask(OffscreenRenderer* renderer, const Mesh& head, const Camera& camera,
                       int erosion, Image* mask) {
   const int skin = head.FindPart("skin");

@@ -75,6 +75,12 @@ class PhotoPipeline {
 Mesh HeadInPhotoFrame(const PhotoHead& result);
 Camera PhotoCamera(const PhotoHead& result, View view);
 
+/// The result re-rendered unlit (texture only) by PhotoCamera(result, view), and the mask of its
+/// skin facing the camera (SkinFacingMask, eroded by 2 pixels): what texture fidelity compares
+/// with the normalized photo of that view.
+Status RerenderInPhotoView(OffscreenRenderer* renderer, const PhotoHead& result, View view,
+                           Image* render, Image* skin_mask);
+
 /// Pixels (one channel, 0/1) where `head`'s skin faces `camera` (cosine > 0.35; eyes, teeth and
 /// hair excluded), eroded by `erosion` pixels: the region texture fidelity is measured over.
 Status SkinFacingMask(OffscreenRenderer* renderer, const Mesh& head, const Camera& camera,

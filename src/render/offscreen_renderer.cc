@@ -395,46 +395,37 @@ void DrawLine(Image* image, const Eigen::Vector2d& a, const Eigen::Vector2d& b, 
     DrawDisc(image, a + (b - a) * (double(i) / steps), 0.5 * width, color);
 }
 
-Image HorizontalConcat(const std::vector<Image>& images, const Eigen::Vector3f& bg) {
+namespace {
+Image Concat(const std::vector<Image>& images, const Eigen::Vector3f& bg, bool horizontal) {
   int w = 0, h = 0;
   for (const auto& im : images) {
-    w += im.width;
-    h = std::max(h, im.height);
+    (horizontal ? w : h) += horizontal ? im.width : im.height;
+    int& other = horizontal ? h : w;
+    other = std::max(other, horizontal ? im.height : im.width);
   }
   Image out(w, h, 3);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
       for (int c = 0; c < 3; ++c) out.at(x, y, c) = bg[c];
-  int x0 = 0;
+  int offset = 0;
   for (const auto& im : images) {
     const Image rgb = ToRgb(im);
+    const int x0 = horizontal ? offset : 0, y0 = horizontal ? 0 : offset;
     for (int y = 0; y < rgb.height; ++y)
       for (int x = 0; x < rgb.width; ++x)
-        for (int c = 0; c < 3; ++c) out.at(x0 + x, y, c) = rgb.at(x, y, c);
-    x0 += im.width;
+        for (int c = 0; c < 3; ++c) out.at(x0 + x, y0 + y, c) = rgb.at(x, y, c);
+    offset += horizontal ? im.width : im.height;
   }
   return out;
 }
+}  // namespace
+
+Image HorizontalConcat(const std::vector<Image>& images, const Eigen::Vector3f& bg) {
+  return Concat(images, bg, true);
+}
 
 Image VerticalConcat(const std::vector<Image>& images, const Eigen::Vector3f& bg) {
-  int w = 0, h = 0;
-  for (const auto& im : images) {
-    h += im.height;
-    w = std::max(w, im.width);
-  }
-  Image out(w, h, 3);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      for (int c = 0; c < 3; ++c) out.at(x, y, c) = bg[c];
-  int y0 = 0;
-  for (const auto& im : images) {
-    const Image rgb = ToRgb(im);
-    for (int y = 0; y < rgb.height; ++y)
-      for (int x = 0; x < rgb.width; ++x)
-        for (int c = 0; c < 3; ++c) out.at(x, y0 + y, c) = rgb.at(x, y, c);
-    y0 += im.height;
-  }
-  return out;
+  return Concat(images, bg, false);
 }
 
 }  // namespace headclone

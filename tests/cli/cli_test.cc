@@ -126,7 +126,9 @@ TEST(Cli, PhotosWritesEveryOutputAndRefusesFacelessPhotos) {
     ASSERT_GE(skin, 0) << f;
     const Material& m = head.materials[head.parts[skin].material];
     EXPECT_EQ(m.texture.width, 512) << f;
-    if (std::string(f) != "head.glb") EXPECT_EQ(m.texture_name, "texture.jpg") << f;
+    if (std::string(f) != "head.glb") {
+      EXPECT_EQ(m.texture_name, "texture.jpg") << f;
+    }
   }
   EXPECT_EQ(Headclone("photos --front " + dir.path("demo/subject_front.png") + " --out " +
                       dir.path("bad") + " --texture-size 100")

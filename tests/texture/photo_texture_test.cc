@@ -90,18 +90,11 @@ TEST_F(PhotoTextureTest, RerenderedWithThePhotoCamerasTheCloneShowsThePhotos) {
     const SubjectPhotos photos = WorldLitPhotos(pipeline_->renderer(), subject.mesh);
     PhotoHead r;
     ASSERT_TRUE(pipeline_->Run(photos.front, photos.side, &r).ok());
-    const Mesh m = HeadInPhotoFrame(r);
-    RenderOptions flat;
-    flat.ambient = 1, flat.diffuse = 0;
     for (View v : {View::kFront, View::kSide}) {
       const bool front = v == View::kFront;
-      const Camera cam = PhotoCamera(r, v);
-      RenderResult rr;
-      ASSERT_TRUE(pipeline_->renderer()->Render(m, cam, flat, &rr).ok());
-      Image mask;
-      ASSERT_TRUE(SkinFacingMask(pipeline_->renderer(), m, cam, 2, &mask).ok());
-      const ImageFidelity fid =
-          CompareImages(rr.color, front ? r.photos.front : r.photos.side, mask);
+      Image render, mask;
+      ASSERT_TRUE(RerenderInPhotoView(pipeline_->renderer(), r, v, &render, &mask).ok());
+      const ImageFidelity fid = CompareImages(render, front ? r.photos.front : r.photos.side, mask);
       ASSERT_GT(fid.pixels, 50000) << "seed " << seed;
       // Measured: front 33.4 / 34.2 dB (SSIM 0.994), side 32.0 / 32.7 dB (SSIM 0.981) for
       // seeds 0 / 4. What remains is resampling (photo -> mosaic -> render) and, in the side
