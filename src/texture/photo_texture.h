@@ -37,6 +37,9 @@ struct PhotoTextureOptions {
   /// Surface a photo sees more obliquely than this (cosine between the surface normal and the
   /// view direction) is filled from its neighbours instead of stretched from the photo.
   double min_view_cosine = 0.3;
+  /// Match the side photo's colour to the front photo's along the seams, row by row (the two
+  /// photos are rarely lit alike).
+  bool match_side_colour = true;
   /// Levels of the multiresolution spline; 0 picks the number that reaches about 16 pixels.
   int levels = 0;
   Status Check() const;
