@@ -33,6 +33,8 @@ headclone_require(OpenGL "libgl-dev and libegl-dev" COMPONENTS OpenGL EGL)
 headclone_require(CGAL libcgal-dev)
 headclone_require(dlib libdlib-dev)
 headclone_require(TBB libtbb-dev CONFIG)
+# OpenCV: only the components used (video files for `headclone animate --video`).
+headclone_require(OpenCV libopencv-dev COMPONENTS core imgproc videoio)
 if(HEADCLONE_BUILD_TESTS)
   headclone_require(GTest libgtest-dev)
 endif()

@@ -45,5 +45,6 @@ void RegisterConvert(CLI::App& app, Context& ctx);
 void RegisterRender(CLI::App& app, Context& ctx);
 void RegisterPhotos(CLI::App& app, Context& ctx);
 void RegisterDemo(CLI::App& app, Context& ctx);
+void RegisterAnimate(CLI::App& app, Context& ctx);
 
 }  // namespace headclone::cli

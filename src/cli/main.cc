@@ -78,6 +78,7 @@ int main(int argc, char** argv) {
   RegisterRender(app, ctx);
   RegisterPhotos(app, ctx);
   RegisterDemo(app, ctx);
+  RegisterAnimate(app, ctx);
 
   try {
     app.parse(argc, argv);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "animation/animation.h"
 #include "core/atomic_file.h"
 #include "core/mesh_io.h"
 #include "core/pyramid.h"
@@ -45,8 +46,14 @@ Status WritePhotoOutputs(const std::string& folder, const GenericHead& head, con
   MeshWriteOptions wo;
   wo.texture_names_from_materials = true;
   wo.jpeg_quality = options.jpeg_quality;
-  Status s;
-  for (const char* name : {"head.glb", "head.wrl", "head.iv", "head.obj"})
+  // head.glb also carries one morph target per MPA (the head plays in any glTF viewer).
+  MpaRig rig;
+  Status s = MpaRig::Create(head, r.mesh, &rig);
+  if (!s.ok()) return s;
+  Mesh with_targets = r.mesh;
+  with_targets.morph_targets = rig.MorphTargets();
+  s = WriteMesh((dir / "head.glb").string(), with_targets, wo);
+  for (const char* name : {"head.wrl", "head.iv", "head.obj"})
     if (s.ok()) s = WriteMesh((dir / name).string(), r.mesh, wo);
   if (!s.ok()) return s;
 

@@ -1,0 +1,141 @@
+#pragma once
+// Animation of any head with the generic head's topology (paper section 3): the pseudo-muscle
+// Minimum Perceptible Actions of the generic head carried over to the head, MPEG-4 FAP streams
+// mapped onto them, named expressions and visemes, and a timed script format. Precompute once per
+// head (MpaRig), then evaluate per frame. docs/animation.md describes the units and formats.
+
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/generic_head.h"
+
+namespace headclone {
+
+/// The MPA structure of one head. Displacement actions move their region by per-vertex offsets
+/// (the generic head's, scaled by the head's FAPU ratio for the action); rotation actions (jaw,
+/// lids, eyeballs) turn weighted vertices about pivots carried to the head. Actions combine:
+/// displacements add, then rotations apply.
+class MpaRig {
+ public:
+  /// `head` has the generic topology (a clone, a fitted scan, or the generic head itself).
+  static Status Create(const GenericHead& generic, const Mesh& head, MpaRig* rig);
+  /// A head read back from a glb with one morph target per MPA (named as the MPAs): the actions
+  /// are the morph targets, linear in the intensity (rotations linearized at intensity 1).
+  static Status FromMorphTargets(const GenericHead& generic, const Mesh& head, MpaRig* rig);
+
+  int num_mpas() const { return static_cast<int>(names_.size()); }
+  const std::vector<std::string>& names() const { return names_; }
+  int FindMpa(const std::string& name) const;
+  double min(int i) const { return range_[i].first; }
+  double max(int i) const { return range_[i].second; }
+  const Eigen::MatrixXd& neutral() const { return neutral_; }
+
+  /// Vertex positions for one set of intensities (num_mpas(), clamped to each range). Only the
+  /// vertices some action moves are written after the first call with `V`.
+  void Evaluate(const Eigen::VectorXd& intensities, Eigen::MatrixXd* V) const;
+  /// The head at intensity 1 of action `i` minus the neutral head (a glTF morph target).
+  Eigen::MatrixXd MorphTarget(int i) const;
+  /// Named morph targets for every action (what head.glb carries).
+  std::vector<headclone::MorphTarget> MorphTargets() const;
+
+ private:
+  struct Rotation {
+    Eigen::Vector3d pivot, axis;
+    double angle_radians = 0;
+    std::vector<int> vertices;
+    std::vector<double> weights;
+  };
+  struct Action {
+    std::vector<int> vertices;
+    std::vector<Eigen::Vector3d> displacements;
+    std::vector<Rotation> rotations;
+  };
+  std::vector<std::string> names_;
+  std::vector<std::pair<double, double>> range_;
+  std::vector<Action> actions_;
+  std::vector<int> touched_;  // every vertex some action moves
+  Eigen::MatrixXd neutral_;
+};
+
+/// The head's FAPU in mm (ES, IRISD, ENS, MNS, MW) measured from its feature points the way the
+/// generic head's FAPU0 relate to its own points.
+std::map<std::string, double> MeasureFapu(const GenericHead& generic, const Mesh& head);
+
+/// An MPEG-4 FAP text stream (ISO 14496-2 FAP file, as Xface writes): a header line
+/// "2.1 NAME FPS FRAMES", then per frame a line of 68 mask bits and a line with the frame number
+/// and the values of the FAPs the mask sets (FAP 1, viseme, takes 4 values and FAP 2, expression,
+/// 6).
+struct FapStream {
+  std::string name;
+  double fps = 25;
+  /// frames by 69: column f is FAP f (columns 0..2 unused); NaN where the mask does not set it.
+  Eigen::MatrixXd values;
+  /// Per frame: FAP 2 (expression_select1, intensity1, select2, intensity2), or -1 when unset.
+  std::vector<std::array<int, 4>> expression;
+  int num_frames() const { return static_cast<int>(values.rows()); }
+};
+
+/// Reads a .fap file. Errors name the file and the line.
+Status ReadFapStream(const std::string& path, FapStream* stream);
+/// As ReadFapStream, from text (`what` names it in errors).
+Status ParseFapStream(const std::string& text, const std::string& what, FapStream* stream);
+
+/// FAP values -> MPA intensities through the generic head's FapMapping table: a FAP moves its point
+/// by FAP * FAPU (FAPU = FAPU0 / 1024, angles in 1e-5 rad); intensity = weight * that / g with g
+/// the action's motion of the point at intensity 1 on the generic head (the head's own actions
+/// scale with its FAPU, so the intensities hold for any head). FAP 2 adds the expression table.
+class FapMapper {
+ public:
+  static Status Create(const GenericHead& generic, FapMapper* mapper);
+  /// One frame of a stream to intensities (num MPAs); unset FAPs contribute nothing.
+  void Intensities(const FapStream& stream, int frame, Eigen::VectorXd* intensities) const;
+
+ private:
+  struct Term {
+    int fap, mpa;
+    double gain;  // intensity per FAP unit
+  };
+  std::vector<Term> terms_;
+  int num_mpas_ = 0;
+  const GenericHead* generic_ = nullptr;
+};
+
+/// Named expressions and visemes as MPA intensities (docs/animation.md lists them).
+struct NamedPose {
+  std::string name;
+  std::vector<std::pair<std::string, double>> intensities;
+};
+const std::vector<NamedPose>& Expressions();  ///< neutral, joy, sadness, anger, fear, disgust, surprise
+const std::vector<NamedPose>& Visemes();      ///< MPEG-4's 15 visemes, "viseme_pbm" ...
+/// MPA intensities of a named expression or viseme; false when unknown.
+bool PoseIntensities(const GenericHead& generic, const std::string& name, Eigen::VectorXd* out);
+
+/// A timed animation script (docs/animation.md): lines "START DURATION TARGET INTENSITY [EASING]",
+/// TARGET an expression, a viseme or an MPA name, EASING linear | ease-in | ease-out | ease-in-out
+/// (default). Each key rises from 0 over the first third of its duration (at most 0.3 s), holds and
+/// falls back over the last third; keys add. '#' starts a comment.
+struct ScriptKey {
+  double start = 0, duration = 1;
+  std::string target;
+  double intensity = 1;
+  std::string easing = "ease-in-out";
+  Eigen::VectorXd pose;  ///< the target's MPA intensities at intensity 1
+};
+struct AnimationScript {
+  std::vector<ScriptKey> keys;
+  double length = 0;  ///< seconds: the end of the last key
+  /// MPA intensities at time t (seconds).
+  void Evaluate(double t, Eigen::VectorXd* intensities) const;
+};
+Status ParseAnimationScript(const GenericHead& generic, const std::string& text,
+                            const std::string& what, AnimationScript* script);
+Status ReadAnimationScript(const GenericHead& generic, const std::string& path,
+                           AnimationScript* script);
+
+/// Intensities over time of a FAP stream or a script, sampled at `fps`: frames by MPAs.
+Eigen::MatrixXd SampleFapStream(const FapMapper& mapper, const FapStream& stream);
+Eigen::MatrixXd SampleScript(const AnimationScript& script, double fps, int num_mpas);
+
+}  // namespace headclone

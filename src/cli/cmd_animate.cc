@@ -1,0 +1,201 @@
+// headclone animate HEAD --fap FILE | --script FILE -o DIR: expression playback, rendered offscreen
+// to PNG frames (and a video), plus a glb with the clip.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <opencv2/core.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "animation/animation.h"
+#include "cli/command.h"
+#include "core/atomic_file.h"
+#include "core/mesh_io.h"
+#include "render/offscreen_renderer.h"
+
+namespace headclone::cli {
+namespace fs = std::filesystem;
+
+namespace {
+struct AnimateArgs {
+  std::string head, fap, script, out, video, view = "front";
+  int size = 512;
+  double fps = 0;
+};
+
+// A head folder (its head.wrl: the generic vertex order), a model file of the generic topology,
+// or a glb with one morph target per MPA.
+Status LoadAnimatableHead(const GenericHead& generic, const std::string& path, Mesh* mesh,
+                          MpaRig* rig) {
+  std::error_code ec;
+  std::string file = path;
+  if (fs::is_directory(path, ec)) {
+    file = (fs::path(path) / "head.wrl").string();
+    if (!fs::exists(file, ec))
+      return Status::InputError(path + ": a head folder holds head.wrl (as photos writes)");
+  }
+  Status s = ReadMesh(file, mesh);
+  if (!s.ok()) return s;
+  if (!mesh->morph_targets.empty()) {
+    s = MpaRig::FromMorphTargets(generic, *mesh, rig);
+    return s.ok() ? s : Status::InputError(file + ": " + s.message());
+  }
+  if (mesh->num_vertices() != generic.mesh.num_vertices())
+    return Status::InputError(file + ": " + std::to_string(mesh->num_vertices()) +
+                              " vertices: not a head of the generic topology and no MPA morph "
+                              "targets");
+  return MpaRig::Create(generic, *mesh, rig);
+}
+
+Status WriteVideo(const std::string& path, const std::vector<Image>& frames, double fps) {
+  const fs::path p(path);
+  const std::string ext = p.extension().string();
+  if (ext != ".mp4" && ext != ".avi")
+    return Status::InvalidArgument(path + ": the video must be .mp4 or .avi");
+  const fs::path tmp = p.parent_path() / ("." + p.stem().string() + ".partial" + ext);
+  const int fourcc = ext == ".mp4" ? cv::VideoWriter::fourcc('m', 'p', '4', 'v')
+                                   : cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
+  cv::VideoWriter writer(tmp.string(), fourcc, fps, cv::Size(frames[0].width, frames[0].height));
+  if (!writer.isOpened()) return Status::OutputError(path + ": cannot open a video writer");
+  for (const Image& im : frames) {
+    cv::Mat bgr(im.height, im.width, CV_8UC3);
+    for (int y = 0; y < im.height; ++y)
+      for (int x = 0; x < im.width; ++x)
+        for (int c = 0; c < 3; ++c)
+          bgr.at<cv::Vec3b>(y, x)[2 - c] =
+              static_cast<unsigned char>(std::lround(255 * std::clamp(im.at(x, y, c), 0.f, 1.f)));
+    writer.write(bgr);
+  }
+  writer.release();
+  std::error_code ec;
+  fs::rename(tmp, p, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    return Status::OutputError(path + ": cannot be written");
+  }
+  return Status::Ok();
+}
+}  // namespace
+
+void RegisterAnimate(CLI::App& app, Context& ctx) {
+  auto args = std::make_shared<AnimateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "animate", "Play an MPEG-4 FAP stream or an expression script on a head, offscreen");
+  cmd->footer(
+      "Examples:\n"
+      "  headclone animate clone/ --fap joy.fap -o joy/ --video joy/joy.mp4\n"
+      "  headclone animate clone/head.glb --script smile.txt -o smile/ --view three-quarter\n\n"
+      "HEAD: a folder written by photos (its head.wrl), a model of the generic topology, or a\n"
+      "glb carrying one morph target per MPA. Writes frame_0000.png ... into the folder, and\n"
+      "animation.glb: the head with its MPA morph targets and the clip of their weights.\n"
+      "Script lines: START DURATION TARGET INTENSITY [EASING] (docs/animation.md).");
+  cmd->add_option("head", args->head, "Head folder or model file")->required();
+  auto* fap = cmd->add_option("--fap", args->fap, "MPEG-4 FAP text stream (.fap)");
+  auto* script = cmd->add_option("--script", args->script, "Timed expression script");
+  fap->excludes(script);
+  cmd->add_option("-o,--out", args->out, "Output folder")->required();
+  cmd->add_option("--size", args->size, "Frame width and height in pixels")
+      ->check(CLI::Range(64, 4096))
+      ->capture_default_str();
+  cmd->add_option("--view", args->view, "front, side, right, three-quarter or back")
+      ->capture_default_str();
+  cmd->add_option("--fps", args->fps,
+                  "Frames per second (default: the stream's own rate; scripts 25)")
+      ->check(CLI::Range(1.0, 240.0));
+  cmd->add_option("--video", args->video, "Also write the frames as a video (.mp4 or .avi)");
+  cmd->callback([&ctx, args]() {
+    ctx.run = [&ctx, args]() {
+      if (args->fap.empty() == args->script.empty())
+        return Fail(ctx, Status::InvalidArgument("give --fap FILE or --script FILE"));
+      View view;
+      if (!ParseView(args->view, &view))
+        return Fail(ctx, Status::InvalidArgument("unknown view '" + args->view + "'"));
+      GenericHead generic;
+      Status s = LoadGenericHead(DefaultGenericModelsFolder(), &generic);
+      if (!s.ok()) return Fail(ctx, s);
+      Mesh head;
+      MpaRig rig;
+      if (!(s = LoadAnimatableHead(generic, args->head, &head, &rig)).ok()) return Fail(ctx, s);
+      Eigen::MatrixXd weights;
+      double fps = args->fps;
+      std::string source;
+      if (!args->fap.empty()) {
+        FapStream stream;
+        if (!(s = ReadFapStream(args->fap, &stream)).ok()) return Fail(ctx, s);
+        FapMapper mapper;
+        if (!(s = FapMapper::Create(generic, &mapper)).ok()) return Fail(ctx, s);
+        weights = SampleFapStream(mapper, stream);
+        if (fps <= 0) fps = stream.fps;
+        source = args->fap;
+        if (fps != stream.fps) {  // resample the stream's frames to the requested rate
+          const int n = std::max(1, static_cast<int>(weights.rows() / stream.fps * fps));
+          Eigen::MatrixXd r(n, weights.cols());
+          for (int i = 0; i < n; ++i)
+            r.row(i) = weights.row(
+                std::min<int>(weights.rows() - 1, static_cast<int>(i * stream.fps / fps)));
+          weights = r;
+        }
+      } else {
+        AnimationScript sc;
+        if (!(s = ReadAnimationScript(generic, args->script, &sc)).ok()) return Fail(ctx, s);
+        if (fps <= 0) fps = 25;
+        weights = SampleScript(sc, fps, rig.num_mpas());
+        source = args->script;
+      }
+      for (int i = 0; i < weights.rows(); ++i)
+        for (int j = 0; j < weights.cols(); ++j)
+          weights(i, j) = std::clamp(weights(i, j), rig.min(j), rig.max(j));
+
+      std::error_code ec;
+      fs::create_directories(args->out, ec);
+      if (ec) return Fail(ctx, Status::OutputError(args->out + ": cannot create the folder"));
+      std::unique_ptr<OffscreenRenderer> renderer;
+      if (!(s = OffscreenRenderer::Create(&renderer)).ok()) return Fail(ctx, s);
+      const Camera cam =
+          FrameBox(ComputeBoundingBox(head.V), view, args->size, args->size, 1.1);
+      Mesh frame = head;
+      frame.morph_targets.clear();
+      std::vector<Image> frames;
+      for (int f = 0; f < weights.rows(); ++f) {
+        rig.Evaluate(weights.row(f).transpose(), &frame.V);
+        frame.N.resize(0, 3);
+        RenderResult rr;
+        if (!(s = renderer->Render(frame, cam, RenderOptions(), &rr)).ok()) return Fail(ctx, s);
+        const std::string name = fmt::format("frame_{:04d}.png", f);
+        if (!(s = WriteImage((fs::path(args->out) / name).string(), rr.color)).ok())
+          return Fail(ctx, s);
+        if (!args->video.empty()) frames.push_back(std::move(rr.color));
+      }
+      if (!args->video.empty() && !(s = WriteVideo(args->video, frames, fps)).ok())
+        return Fail(ctx, s);
+      // The head with one morph target per MPA and the clip of their weights.
+      Mesh clip = head;
+      if (clip.morph_targets.empty()) clip.morph_targets = rig.MorphTargets();
+      MorphAnimation anim;
+      anim.name = fs::path(source).stem().string();
+      anim.times.resize(weights.rows());
+      for (int f = 0; f < weights.rows(); ++f) anim.times[f] = f / fps;
+      anim.weights.resize(weights.rows(), clip.morph_targets.size());
+      for (size_t t = 0; t < clip.morph_targets.size(); ++t) {
+        const int i = rig.FindMpa(clip.morph_targets[t].name);
+        anim.weights.col(t) = i >= 0 ? Eigen::VectorXd(weights.col(i)) : Eigen::VectorXd::Zero(weights.rows());
+      }
+      clip.animations = {anim};
+      MeshWriteOptions wo;
+      wo.texture_names_from_materials = true;
+      if (!(s = WriteMesh((fs::path(args->out) / "animation.glb").string(), clip, wo)).ok())
+        return Fail(ctx, s);
+      spdlog::info("wrote {} frames ({:.1f} s at {} fps) and animation.glb into {}",
+                   weights.rows(), weights.rows() / fps, fps, args->out);
+      PrintJson(ctx, {{"frames", weights.rows()},
+                      {"fps", fps},
+                      {"seconds", weights.rows() / fps},
+                      {"mpas", rig.num_mpas()},
+                      {"outputs", {"frame_0000.png ...", "animation.glb"}},
+                      {"video", args->video}});
+      return static_cast<int>(kExitOk);
+    };
+  });
+}
+
+}  // namespace headclone::cli
