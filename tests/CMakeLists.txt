@@ -7,7 +7,8 @@ target_include_directories(headclone_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_compile_definitions(headclone_test_support PUBLIC
   HEADCLONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HEADCLONE_BINARY="$<TARGET_FILE:headclone>")
-target_link_libraries(headclone_test_support PUBLIC headclone_core GTest::gtest GTest::gtest_main)
+target_link_libraries(headclone_test_support PUBLIC headclone_core GTest::gtest GTest::gtest_main
+                      nlohmann_json::nlohmann_json)
 
 function(headclone_test name)
   add_executable(${name} ${ARGN})
@@ -44,3 +45,6 @@ target_link_libraries(pipeline_test PRIVATE headclone_pipeline headclone_synth)
 
 headclone_test(texture_test texture/photo_texture_test.cc)
 target_link_libraries(texture_test PRIVATE headclone_pipeline headclone_texture headclone_synth)
+
+headclone_test(animation_test animation/animation_test.cc)
+target_link_libraries(animation_test PRIVATE headclone_animation headclone_render headclone_synth)

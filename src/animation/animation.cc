@@ -25,7 +25,7 @@ std::string FapuOfMpa(const GenericHead& g, const std::string& mpa) {
 Eigen::Vector3d AxisDirection(const std::string& axis) {
   const double s = axis[0] == '-' ? -1 : 1;
   const char c = axis.back();
-  return s * (c == 'x' ? Eigen::Vector3d::UnitX()
+  return s * (c == 'x'   ? Eigen::Vector3d::UnitX()
               : c == 'y' ? Eigen::Vector3d::UnitY()
                          : Eigen::Vector3d::UnitZ());
 }
@@ -58,10 +58,9 @@ std::map<std::string, double> MeasureFapu(const GenericHead& g, const Mesh& head
 
 Status MpaRig::Create(const GenericHead& g, const Mesh& head, MpaRig* rig) {
   if (head.num_vertices() != g.mesh.num_vertices())
-    return Status::InvalidArgument("animation: the head has " +
-                                   std::to_string(head.num_vertices()) +
-                                   " vertices, not the generic head's " +
-                                   std::to_string(g.mesh.num_vertices()));
+    return Status::InvalidArgument(
+        "animation: the head has " + std::to_string(head.num_vertices()) +
+        " vertices, not the generic head's " + std::to_string(g.mesh.num_vertices()));
   MpaRig r;
   r.neutral_ = head.V;
   const std::map<std::string, double> fapu = MeasureFapu(g, head);
@@ -77,13 +76,22 @@ Status MpaRig::Create(const GenericHead& g, const Mesh& head, MpaRig* rig) {
     for (const auto& d : m.displacements) a.displacements.push_back(scale * d);
     for (const MpaRotation& rot : m.rotations) {
       Rotation q;
-      Eigen::Vector3d shift = Eigen::Vector3d::Zero();
-      double wsum = 0;
-      for (size_t i = 0; i < rot.vertices.size(); ++i) {
-        shift += rot.weights[i] * offset.row(rot.vertices[i]).transpose();
-        wsum += rot.weights[i];
+      // The pivot moves with the region: the affine map (least squares) that takes the region's
+      // generic vertices to the head's, applied to the generic pivot.
+      const int n = static_cast<int>(rot.vertices.size());
+      Eigen::MatrixXd A(n, 4), B(n, 3);
+      for (int i = 0; i < n; ++i) {
+        A.row(i) << g.mesh.V.row(rot.vertices[i]), 1.0;
+        B.row(i) = head.V.row(rot.vertices[i]);
       }
-      q.pivot = rot.pivot + (wsum > 0 ? Eigen::Vector3d(shift / wsum) : Eigen::Vector3d::Zero());
+      if (n >= 4) {
+        const Eigen::MatrixXd X = A.colPivHouseholderQr().solve(B);  // 4 x 3
+        q.pivot =
+            (Eigen::RowVector4d(rot.pivot.x(), rot.pivot.y(), rot.pivot.z(), 1.0) * X).transpose();
+      } else {
+        q.pivot = rot.pivot + (n > 0 ? Eigen::Vector3d(offset.row(rot.vertices[0]).transpose())
+                                     : Eigen::Vector3d::Zero());
+      }
       q.axis = rot.axis.normalized();
       q.angle_radians = rot.angle_degrees * M_PI / 180;
       q.vertices = rot.vertices;
@@ -106,8 +114,9 @@ Status MpaRig::FromMorphTargets(const GenericHead& g, const Mesh& head, MpaRig* 
   r.neutral_ = head.V;
   std::vector<bool> touched(head.num_vertices(), false);
   for (const Mpa& m : g.mpas) {
-    const auto t = std::find_if(head.morph_targets.begin(), head.morph_targets.end(),
-                                [&](const headclone::MorphTarget& mt) { return mt.name == m.name; });
+    const auto t =
+        std::find_if(head.morph_targets.begin(), head.morph_targets.end(),
+                     [&](const headclone::MorphTarget& mt) { return mt.name == m.name; });
     if (t == head.morph_targets.end())
       return Status::InputError("the head has no morph target '" + m.name +
                                 "' (heads written by headclone carry one per MPA)");
@@ -189,7 +198,8 @@ Status ParseFapStream(const std::string& text, const std::string& what, FapStrea
   auto next_line = [&](std::string* l) {
     while (std::getline(in, *l)) {
       ++line_no;
-      if (l->find_first_not_of(" \t\r") != std::string::npos && (*l)[l->find_first_not_of(" \t")] != '#')
+      if (l->find_first_not_of(" \t\r") != std::string::npos &&
+          (*l)[l->find_first_not_of(" \t")] != '#')
         return true;
     }
     return false;
@@ -203,9 +213,11 @@ Status ParseFapStream(const std::string& text, const std::string& what, FapStrea
     if (tok.size() < 4) return fail("header needs version, name, frame rate and frame count");
     char* end = nullptr;
     s.fps = std::strtod(tok[tok.size() - 2].c_str(), &end);
-    if (*end != 0 || !(s.fps > 0 && s.fps <= 1000)) return fail("frame rate is not a number in 0..1000");
+    if (*end != 0 || !(s.fps > 0 && s.fps <= 1000))
+      return fail("frame rate is not a number in 0..1000");
     const long frames = std::strtol(tok.back().c_str(), &end, 10);
-    if (*end != 0 || frames < 1 || frames > 1000000) return fail("frame count is not a positive integer");
+    if (*end != 0 || frames < 1 || frames > 1000000)
+      return fail("frame count is not a positive integer");
     s.name = tok[1];
     for (size_t i = 2; i + 2 < tok.size(); ++i) s.name += " " + tok[i];  // names with spaces
     s.values = Eigen::MatrixXd::Constant(frames, 69, std::numeric_limits<double>::quiet_NaN());
@@ -222,7 +234,8 @@ Status ParseFapStream(const std::string& text, const std::string& what, FapStrea
       mask.push_back(b);
     }
     if (!m.eof()) return fail("mask line has a non-number");
-    if (mask.size() != 68) return fail("mask line has " + std::to_string(mask.size()) + " bits, not 68");
+    if (mask.size() != 68)
+      return fail("mask line has " + std::to_string(mask.size()) + " bits, not 68");
     if (!next_line(&line)) return fail("frame " + std::to_string(f) + " has a mask but no values");
     std::istringstream v(line);
     std::vector<double> vals;
@@ -269,11 +282,13 @@ Status FapMapper::Create(const GenericHead& g, FapMapper* mapper) {
   if (!s.ok()) return s;
   for (const FapMapping& f : g.fap_mappings) {
     const int mpa = rig.FindMpa(f.mpa), p = g.FindPoint(f.point);
-    if (mpa < 0 || p < 0) return Status::InvalidArgument("FAP mapping " + f.fap_name + " is dangling");
+    if (mpa < 0 || p < 0)
+      return Status::InvalidArgument("FAP mapping " + f.fap_name + " is dangling");
     double gain;
     if (f.axis == "angle") {
       double angle = 0;
-      for (const MpaRotation& r : g.mpas[mpa].rotations) angle = std::max(angle, std::abs(r.angle_degrees));
+      for (const MpaRotation& r : g.mpas[mpa].rotations)
+        angle = std::max(angle, std::abs(r.angle_degrees));
       if (angle <= 0) continue;
       gain = f.weight * 1e-5 / (angle * M_PI / 180);
     } else {
@@ -295,7 +310,8 @@ void FapMapper::Intensities(const FapStream& stream, int frame, Eigen::VectorXd*
     if (!std::isnan(v)) (*w)[t.mpa] += t.gain * v;
   }
   const auto& e = stream.expression[frame];
-  static const char* kNames[] = {"neutral", "joy", "sadness", "anger", "fear", "disgust", "surprise"};
+  static const char* kNames[] = {"neutral", "joy",     "sadness", "anger",
+                                 "fear",    "disgust", "surprise"};
   for (int k = 0; k < 2; ++k) {
     const int sel = e[2 * k], intensity = e[2 * k + 1];
     if (sel < 1 || sel > 6 || intensity <= 0) continue;
@@ -322,28 +338,60 @@ const std::vector<NamedPose>& Expressions() {
   static const std::vector<NamedPose> kPoses = {
       {"neutral", {}},
       {"joy",
-       {{"raise_cornerlip_l", 0.9}, {"raise_cornerlip_r", 0.9}, {"stretch_cornerlip_l", 0.5},
-        {"stretch_cornerlip_r", 0.5}, {"puff_cheek_l", 0.3}, {"puff_cheek_r", 0.3},
-        {"close_lower_lid_l", 0.3}, {"close_lower_lid_r", 0.3}, {"open_jaw", 0.1}}},
+       {{"raise_cornerlip_l", 0.9},
+        {"raise_cornerlip_r", 0.9},
+        {"stretch_cornerlip_l", 0.5},
+        {"stretch_cornerlip_r", 0.5},
+        {"puff_cheek_l", 0.3},
+        {"puff_cheek_r", 0.3},
+        {"close_lower_lid_l", 0.3},
+        {"close_lower_lid_r", 0.3},
+        {"open_jaw", 0.1}}},
       {"sadness",
-       {{"raise_inner_brow_l", 0.8}, {"raise_inner_brow_r", 0.8}, {"raise_outer_brow_l", -0.3},
-        {"raise_outer_brow_r", -0.3}, {"raise_cornerlip_l", -0.6}, {"raise_cornerlip_r", -0.6},
-        {"close_upper_lid_l", 0.35}, {"close_upper_lid_r", 0.35}, {"look_down", 0.3}}},
+       {{"raise_inner_brow_l", 0.8},
+        {"raise_inner_brow_r", 0.8},
+        {"raise_outer_brow_l", -0.3},
+        {"raise_outer_brow_r", -0.3},
+        {"raise_cornerlip_l", -0.6},
+        {"raise_cornerlip_r", -0.6},
+        {"close_upper_lid_l", 0.35},
+        {"close_upper_lid_r", 0.35},
+        {"look_down", 0.3}}},
       {"anger",
-       {{"squeeze_brows", 0.9}, {"raise_inner_brow_l", -0.6}, {"raise_inner_brow_r", -0.6},
-        {"press_lips", 0.7}, {"wrinkle_nose", 0.3}, {"close_lower_lid_l", 0.3},
-        {"close_lower_lid_r", 0.3}, {"stretch_cornerlip_l", -0.2}, {"stretch_cornerlip_r", -0.2}}},
+       {{"squeeze_brows", 0.9},
+        {"raise_inner_brow_l", -0.6},
+        {"raise_inner_brow_r", -0.6},
+        {"press_lips", 0.7},
+        {"wrinkle_nose", 0.3},
+        {"close_lower_lid_l", 0.3},
+        {"close_lower_lid_r", 0.3},
+        {"stretch_cornerlip_l", -0.2},
+        {"stretch_cornerlip_r", -0.2}}},
       {"fear",
-       {{"raise_inner_brow_l", 0.9}, {"raise_inner_brow_r", 0.9}, {"raise_outer_brow_l", 0.5},
-        {"raise_outer_brow_r", 0.5}, {"squeeze_brows", 0.4}, {"stretch_cornerlip_l", 0.6},
-        {"stretch_cornerlip_r", 0.6}, {"open_jaw", 0.3}, {"lower_lower_lip", 0.4}}},
+       {{"raise_inner_brow_l", 0.9},
+        {"raise_inner_brow_r", 0.9},
+        {"raise_outer_brow_l", 0.5},
+        {"raise_outer_brow_r", 0.5},
+        {"squeeze_brows", 0.4},
+        {"stretch_cornerlip_l", 0.6},
+        {"stretch_cornerlip_r", 0.6},
+        {"open_jaw", 0.3},
+        {"lower_lower_lip", 0.4}}},
       {"disgust",
-       {{"wrinkle_nose", 0.9}, {"raise_upper_lip", 0.7}, {"raise_cornerlip_l", -0.3},
-        {"raise_cornerlip_r", -0.3}, {"squeeze_brows", 0.4}, {"close_lower_lid_l", 0.4},
+       {{"wrinkle_nose", 0.9},
+        {"raise_upper_lip", 0.7},
+        {"raise_cornerlip_l", -0.3},
+        {"raise_cornerlip_r", -0.3},
+        {"squeeze_brows", 0.4},
+        {"close_lower_lid_l", 0.4},
         {"close_lower_lid_r", 0.4}}},
       {"surprise",
-       {{"raise_inner_brow_l", 1.0}, {"raise_inner_brow_r", 1.0}, {"raise_outer_brow_l", 1.0},
-        {"raise_outer_brow_r", 1.0}, {"open_jaw", 0.6}, {"lower_lower_lip", 0.3}}},
+       {{"raise_inner_brow_l", 1.0},
+        {"raise_inner_brow_r", 1.0},
+        {"raise_outer_brow_l", 1.0},
+        {"raise_outer_brow_r", 1.0},
+        {"open_jaw", 0.6},
+        {"lower_lower_lip", 0.3}}},
   };
   return kPoses;
 }
@@ -353,11 +401,14 @@ const std::vector<NamedPose>& Visemes() {
       {"viseme_none", {}},
       {"viseme_pbm", {{"press_lips", 0.9}}},
       {"viseme_fv", {{"lower_lower_lip", -0.5}, {"raise_upper_lip", 0.3}, {"open_jaw", 0.05}}},
-      {"viseme_th", {{"open_jaw", 0.2}, {"stretch_cornerlip_l", 0.2}, {"stretch_cornerlip_r", 0.2}}},
-      {"viseme_td", {{"open_jaw", 0.15}, {"stretch_cornerlip_l", 0.2}, {"stretch_cornerlip_r", 0.2}}},
+      {"viseme_th",
+       {{"open_jaw", 0.2}, {"stretch_cornerlip_l", 0.2}, {"stretch_cornerlip_r", 0.2}}},
+      {"viseme_td",
+       {{"open_jaw", 0.15}, {"stretch_cornerlip_l", 0.2}, {"stretch_cornerlip_r", 0.2}}},
       {"viseme_kg", {{"open_jaw", 0.25}}},
       {"viseme_chjsh", {{"pucker_lips", 0.5}, {"open_jaw", 0.15}}},
-      {"viseme_sz", {{"open_jaw", 0.08}, {"stretch_cornerlip_l", 0.35}, {"stretch_cornerlip_r", 0.35}}},
+      {"viseme_sz",
+       {{"open_jaw", 0.08}, {"stretch_cornerlip_l", 0.35}, {"stretch_cornerlip_r", 0.35}}},
       {"viseme_nl", {{"open_jaw", 0.2}}},
       {"viseme_r", {{"pucker_lips", 0.4}, {"open_jaw", 0.15}}},
       {"viseme_aa", {{"open_jaw", 0.7}, {"lower_lower_lip", 0.3}}},
@@ -427,7 +478,8 @@ Status ParseAnimationScript(const GenericHead& g, const std::string& text, const
     ScriptKey k;
     char* end = nullptr;
     k.start = std::strtod(tok[0].c_str(), &end);
-    if (*end != 0 || !(k.start >= 0 && k.start < 1e6)) return fail("START is not a time in seconds");
+    if (*end != 0 || !(k.start >= 0 && k.start < 1e6))
+      return fail("START is not a time in seconds");
     k.duration = std::strtod(tok[1].c_str(), &end);
     if (*end != 0 || !(k.duration > 0 && k.duration < 1e6)) return fail("DURATION must be > 0 s");
     k.target = tok[2];

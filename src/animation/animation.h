@@ -107,8 +107,9 @@ struct NamedPose {
   std::string name;
   std::vector<std::pair<std::string, double>> intensities;
 };
-const std::vector<NamedPose>& Expressions();  ///< neutral, joy, sadness, anger, fear, disgust, surprise
-const std::vector<NamedPose>& Visemes();      ///< MPEG-4's 15 visemes, "viseme_pbm" ...
+const std::vector<NamedPose>&
+Expressions();                            ///< neutral, joy, sadness, anger, fear, disgust, surprise
+const std::vector<NamedPose>& Visemes();  ///< MPEG-4's 15 visemes, "viseme_pbm" ...
 /// MPA intensities of a named expression or viseme; false when unknown.
 bool PoseIntensities(const GenericHead& generic, const std::string& name, Eigen::VectorXd* out);
 

@@ -151,8 +151,7 @@ void RegisterAnimate(CLI::App& app, Context& ctx) {
       if (ec) return Fail(ctx, Status::OutputError(args->out + ": cannot create the folder"));
       std::unique_ptr<OffscreenRenderer> renderer;
       if (!(s = OffscreenRenderer::Create(&renderer)).ok()) return Fail(ctx, s);
-      const Camera cam =
-          FrameBox(ComputeBoundingBox(head.V), view, args->size, args->size, 1.1);
+      const Camera cam = FrameBox(ComputeBoundingBox(head.V), view, args->size, args->size, 1.1);
       Mesh frame = head;
       frame.morph_targets.clear();
       std::vector<Image> frames;
@@ -178,15 +177,16 @@ void RegisterAnimate(CLI::App& app, Context& ctx) {
       anim.weights.resize(weights.rows(), clip.morph_targets.size());
       for (size_t t = 0; t < clip.morph_targets.size(); ++t) {
         const int i = rig.FindMpa(clip.morph_targets[t].name);
-        anim.weights.col(t) = i >= 0 ? Eigen::VectorXd(weights.col(i)) : Eigen::VectorXd::Zero(weights.rows());
+        anim.weights.col(t) =
+            i >= 0 ? Eigen::VectorXd(weights.col(i)) : Eigen::VectorXd::Zero(weights.rows());
       }
       clip.animations = {anim};
       MeshWriteOptions wo;
       wo.texture_names_from_materials = true;
       if (!(s = WriteMesh((fs::path(args->out) / "animation.glb").string(), clip, wo)).ok())
         return Fail(ctx, s);
-      spdlog::info("wrote {} frames ({:.1f} s at {} fps) and animation.glb into {}",
-                   weights.rows(), weights.rows() / fps, fps, args->out);
+      spdlog::info("wrote {} frames ({:.1f} s at {} fps) and animation.glb into {}", weights.rows(),
+                   weights.rows() / fps, fps, args->out);
       PrintJson(ctx, {{"frames", weights.rows()},
                       {"fps", fps},
                       {"seconds", weights.rows() / fps},

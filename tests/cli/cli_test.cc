@@ -4,8 +4,10 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "core/generic_head.h"
 #include "core/mesh_io.h"
 #include "support/fixtures.h"
 
@@ -142,6 +144,40 @@ TEST(Cli, PhotosWritesEveryOutputAndRefusesFacelessPhotos) {
   EXPECT_FALSE(fs::exists(dir.path("none/head.glb")));
   EXPECT_EQ(Headclone("photos --front " + dir.path("missing.jpg") + " --out " + dir.path("x")).code,
             3);
+}
+
+TEST(Cli, AnimatePlaysAScriptOnTheGenericHead) {
+  testing::TempDir dir;
+  std::ofstream(dir.path("s.txt")) << "# smile, then surprise\n0 0.4 joy 1\n0.3 0.3 surprise 0.8\n";
+  const std::string head = DefaultGenericModelsFolder() + "/generic_head.wrl";
+  RunResult r = Headclone("--json animate " + head + " --script " + dir.path("s.txt") + " -o " +
+                          dir.path("out") + " --size 96 --fps 10 --video " + dir.path("out/s.avi"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["frames"].get<int>(), 7);  // 0.6 s at 10 fps, both ends
+  for (const char* f : {"frame_0000.png", "frame_0006.png", "animation.glb", "s.avi"})
+    EXPECT_TRUE(fs::exists(dir.path("out/") + f)) << f;
+  Image first, middle;
+  ASSERT_TRUE(ReadImage(dir.path("out/frame_0000.png"), &first).ok());
+  ASSERT_TRUE(ReadImage(dir.path("out/frame_0003.png"), &middle).ok());
+  EXPECT_GT(testing::MaxAbsDifference(first, middle), 0.1);
+  Mesh clip;
+  ASSERT_TRUE(ReadMesh(dir.path("out/animation.glb"), &clip).ok());
+  EXPECT_EQ(clip.morph_targets.size(), 25u);
+  ASSERT_EQ(clip.animations.size(), 1u);
+  // The glb plays again: morph targets instead of the rig.
+  r = Headclone("animate " + dir.path("out/animation.glb") + " --script " + dir.path("s.txt") +
+                " -o " + dir.path("again") + " --size 64");
+  EXPECT_EQ(r.code, 0) << r.out;
+  // Bad inputs: a script error names the line (exit 3); no source at all is a usage error.
+  std::ofstream(dir.path("bad.txt")) << "0 1 joy 1\n0 1 grin 1\n";
+  r = Headclone("--json animate " + head + " --script " + dir.path("bad.txt") + " -o " +
+                dir.path("b"));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(nlohmann::json::parse(r.out)["error"].get<std::string>().find("bad.txt:2"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(Headclone("animate " + head + " -o " + dir.path("c")).code, 2);
 }
 
 }  // namespace

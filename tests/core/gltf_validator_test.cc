@@ -15,27 +15,10 @@ namespace headclone {
 namespace {
 namespace fs = std::filesystem;
 
-nlohmann::json Validate(const std::string& glb) {
-  const std::string dir = std::string(HEADCLONE_SOURCE_DIR) + "/tools/gltf_validator";
-  const std::string cmd = "node " + dir + "/validate.mjs " + glb + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
-  pclose(pipe);
-  return nlohmann::json::parse(out, nullptr, false);
-}
-
 class GltfValidator : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (std::system("node --version > /dev/null 2>&1") != 0)
-      GTEST_SKIP() << "node is not installed";
-    if (!fs::exists(std::string(HEADCLONE_SOURCE_DIR) +
-                    "/tools/gltf_validator/node_modules/gltf-validator")) {
-      GTEST_SKIP() << "gltf-validator is not installed (cd tools/gltf_validator && npm ci)";
-    }
+    if (const std::string why = testing::GltfValidatorMissing(); !why.empty()) GTEST_SKIP() << why;
   }
 };
 
@@ -44,7 +27,7 @@ TEST_F(GltfValidator, TexturedMeshWithMorphTargetsAndAnimationHasNoErrors) {
   Mesh mesh = testing::MakeTwoPartTexturedMesh();
   testing::AddTestMorphAnimation(&mesh);
   ASSERT_TRUE(WriteMesh(dir.path("m.glb"), mesh).ok());
-  const nlohmann::json r = Validate(dir.path("m.glb"));
+  const nlohmann::json r = testing::ValidateGlb(dir.path("m.glb"));
   ASSERT_TRUE(r.is_object()) << "validator output is not JSON";
   EXPECT_EQ(r["errors"], 0) << r["messages"].dump(1);
 }
@@ -54,7 +37,7 @@ TEST_F(GltfValidator, TheGenericHeadAsGlbHasNoErrors) {
   GenericHead head;
   ASSERT_TRUE(LoadGenericHead(DefaultGenericModelsFolder(), &head).ok());
   ASSERT_TRUE(WriteMesh(dir.path("generic.glb"), head.mesh).ok());
-  const nlohmann::json r = Validate(dir.path("generic.glb"));
+  const nlohmann::json r = testing::ValidateGlb(dir.path("generic.glb"));
   ASSERT_TRUE(r.is_object());
   EXPECT_EQ(r["errors"], 0) << r["messages"].dump(1);
   EXPECT_EQ(r["warnings"], 0) << r["messages"].dump(1);

@@ -2,7 +2,10 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -171,6 +174,26 @@ float MaxAbsDifference(const Image& a, const Image& b) {
   float m = 0;
   for (size_t i = 0; i < a.pixels.size(); ++i) m = std::max(m, std::abs(a.pixels[i] - b.pixels[i]));
   return m;
+}
+
+std::string GltfValidatorMissing() {
+  if (std::system("node --version > /dev/null 2>&1") != 0) return "node is not installed";
+  if (!std::filesystem::exists(std::string(HEADCLONE_SOURCE_DIR) +
+                               "/tools/gltf_validator/node_modules/gltf-validator"))
+    return "gltf-validator is not installed (cd tools/gltf_validator && npm ci)";
+  return "";
+}
+
+nlohmann::json ValidateGlb(const std::string& glb) {
+  const std::string dir = std::string(HEADCLONE_SOURCE_DIR) + "/tools/gltf_validator";
+  const std::string cmd = "node " + dir + "/validate.mjs " + glb + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
+  pclose(pipe);
+  return nlohmann::json::parse(out, nullptr, false);
 }
 
 }  // namespace headclone::testing

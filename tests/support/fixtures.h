@@ -2,6 +2,7 @@
 // Synthetic meshes and images with known answers for the tests.
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "core/mesh.h"
@@ -50,6 +51,12 @@ std::string ReadText(const std::string& path);
 
 /// ../shared/data from the source tree, or "" when it is absent (tests then skip).
 std::string SharedDataDir();
+
+/// "" when the Khronos glTF validator (tools/gltf_validator) can run, else why not.
+std::string GltfValidatorMissing();
+/// Runs the validator on a .glb: {"errors", "warnings", "messages"}, or a discarded JSON value
+/// when its output is not JSON.
+nlohmann::json ValidateGlb(const std::string& glb);
 
 /// Largest absolute difference between two images of equal size (or +inf).
 float MaxAbsDifference(const Image& a, const Image& b);
