@@ -12,3 +12,9 @@ target_link_libraries(dffd_bench PRIVATE headclone_deform nlohmann_json::nlohman
 add_executable(photo_bench photo_bench.cc)
 target_compile_definitions(photo_bench PRIVATE HEADCLONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(photo_bench PRIVATE headclone_pipeline nlohmann_json::nlohmann_json)
+
+#   build/bench/animation_bench [--data ../shared/data] [--repeat 20]   (per-frame playback cost)
+add_executable(animation_bench animation_bench.cc)
+target_compile_definitions(animation_bench PRIVATE HEADCLONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(animation_bench PRIVATE headclone_animation headclone_render
+                      nlohmann_json::nlohmann_json)

@@ -65,7 +65,6 @@ Status MpaRig::Create(const GenericHead& g, const Mesh& head, MpaRig* rig) {
   r.neutral_ = head.V;
   const std::map<std::string, double> fapu = MeasureFapu(g, head);
   const Eigen::MatrixXd offset = head.V - g.mesh.V;
-  std::vector<bool> touched(head.num_vertices(), false);
   for (const Mpa& m : g.mpas) {
     r.names_.push_back(m.name);
     r.range_.emplace_back(m.min, m.max);
@@ -98,13 +97,9 @@ Status MpaRig::Create(const GenericHead& g, const Mesh& head, MpaRig* rig) {
       q.weights = rot.weights;
       a.rotations.push_back(std::move(q));
     }
-    for (int v : a.vertices) touched[v] = true;
-    for (const auto& q : a.rotations)
-      for (int v : q.vertices) touched[v] = true;
     r.actions_.push_back(std::move(a));
   }
-  for (int v = 0; v < head.num_vertices(); ++v)
-    if (touched[v]) r.touched_.push_back(v);
+  r.BuildPlayback();
   *rig = std::move(r);
   return Status::Ok();
 }
@@ -112,7 +107,6 @@ Status MpaRig::Create(const GenericHead& g, const Mesh& head, MpaRig* rig) {
 Status MpaRig::FromMorphTargets(const GenericHead& g, const Mesh& head, MpaRig* rig) {
   MpaRig r;
   r.neutral_ = head.V;
-  std::vector<bool> touched(head.num_vertices(), false);
   for (const Mpa& m : g.mpas) {
     const auto t =
         std::find_if(head.morph_targets.begin(), head.morph_targets.end(),
@@ -128,12 +122,10 @@ Status MpaRig::FromMorphTargets(const GenericHead& g, const Mesh& head, MpaRig* 
       if (d.squaredNorm() == 0) continue;
       a.vertices.push_back(v);
       a.displacements.push_back(d);
-      touched[v] = true;
     }
     r.actions_.push_back(std::move(a));
   }
-  for (int v = 0; v < head.num_vertices(); ++v)
-    if (touched[v]) r.touched_.push_back(v);
+  r.BuildPlayback();
   *rig = std::move(r);
   return Status::Ok();
 }
@@ -143,31 +135,84 @@ int MpaRig::FindMpa(const std::string& name) const {
   return it == names_.end() ? -1 : static_cast<int>(it - names_.begin());
 }
 
-void MpaRig::Evaluate(const Eigen::VectorXd& intensities, Eigen::MatrixXd* V) const {
-  if (V->rows() != neutral_.rows() || V->cols() != 3) {
-    *V = neutral_;
-  } else {
-    for (int v : touched_) V->row(v) = neutral_.row(v);
-  }
-  const int n = std::min<int>(num_mpas(), static_cast<int>(intensities.size()));
-  for (int i = 0; i < n; ++i) {
-    const double w = std::clamp(intensities[i], range_[i].first, range_[i].second);
-    if (w == 0) continue;
+void MpaRig::BuildPlayback() {
+  const int nv = static_cast<int>(neutral_.rows());
+  std::vector<int> local(nv, -1);
+  touched_.clear();
+  auto touch = [&](int v) {
+    if (local[v] < 0) local[v] = static_cast<int>(touched_.size()), touched_.push_back(v);
+    return local[v];
+  };
+  disp_local_.assign(actions_.size(), {});
+  disp_.assign(actions_.size(), {});
+  groups_.clear();
+  for (int i = 0; i < static_cast<int>(actions_.size()); ++i) {
     const Action& a = actions_[i];
-    for (size_t k = 0; k < a.vertices.size(); ++k)
-      V->row(a.vertices[k]) += w * a.displacements[k].transpose();
-  }
-  for (int i = 0; i < n; ++i) {
-    const double w = std::clamp(intensities[i], range_[i].first, range_[i].second);
-    if (w == 0) continue;
-    for (const Rotation& q : actions_[i].rotations) {
-      for (size_t k = 0; k < q.vertices.size(); ++k) {
-        const Eigen::Matrix3d R =
-            Eigen::AngleAxisd(w * q.weights[k] * q.angle_radians, q.axis).toRotationMatrix();
-        const Eigen::Vector3d p = V->row(q.vertices[k]).transpose();
-        V->row(q.vertices[k]) = (q.pivot + R * (p - q.pivot)).transpose();
-      }
+    for (size_t k = 0; k < a.vertices.size(); ++k) {
+      disp_local_[i].push_back(touch(a.vertices[k]));
+      disp_[i].push_back(a.displacements[k].cast<float>());
     }
+    for (const Rotation& q : a.rotations) {
+      Group grp{i, q.pivot, q.axis, q.angle_radians, q.weights, {}, {}};
+      std::sort(grp.levels.begin(), grp.levels.end());
+      grp.levels.erase(std::unique(grp.levels.begin(), grp.levels.end()), grp.levels.end());
+      for (size_t k = 0; k < q.vertices.size(); ++k) {
+        grp.local.push_back(touch(q.vertices[k]));
+        grp.level.push_back(
+            static_cast<int>(std::lower_bound(grp.levels.begin(), grp.levels.end(), q.weights[k]) -
+                             grp.levels.begin()));
+      }
+      groups_.push_back(std::move(grp));
+    }
+  }
+  touched_neutral_.resize(touched_.size(), 3);
+  for (size_t t = 0; t < touched_.size(); ++t) touched_neutral_.row(t) = neutral_.row(touched_[t]);
+  scratch_ = touched_neutral_;
+  w_.assign(actions_.size(), 0);
+}
+
+void MpaRig::Evaluate(const Eigen::VectorXd& intensities, Eigen::MatrixXd* V) const {
+  if (V->rows() != neutral_.rows() || V->cols() != 3) *V = neutral_;
+  const int n = std::min<int>(num_mpas(), static_cast<int>(intensities.size()));
+  for (int i = 0; i < num_mpas(); ++i)
+    w_[i] = i < n ? std::clamp(intensities[i], range_[i].first, range_[i].second) : 0.0;
+  scratch_ = touched_neutral_;
+  double* s = scratch_.data();
+  for (int i = 0; i < num_mpas(); ++i) {
+    const float w = static_cast<float>(w_[i]);
+    if (w == 0) continue;
+    const std::vector<int>& idx = disp_local_[i];
+    const std::vector<Eigen::Vector3f>& d = disp_[i];
+    for (size_t k = 0; k < idx.size(); ++k) {
+      double* p = s + 3 * idx[k];
+      p[0] += w * d[k].x(), p[1] += w * d[k].y(), p[2] += w * d[k].z();
+    }
+  }
+  for (const Group& g : groups_) {
+    const double a = w_[g.action] * g.angle_radians;
+    if (a == 0) continue;
+    cos_.resize(g.levels.size());
+    sin_.resize(g.levels.size());
+    for (size_t l = 0; l < g.levels.size(); ++l) {
+      cos_[l] = std::cos(a * g.levels[l]);
+      sin_[l] = std::sin(a * g.levels[l]);
+    }
+    for (size_t k = 0; k < g.local.size(); ++k) {
+      // Rodrigues: p' = c q + s (k x q) + (1 - c)(k . q) k, q = p - pivot.
+      double* p = s + 3 * g.local[k];
+      const Eigen::Vector3d q = Eigen::Vector3d(p[0], p[1], p[2]) - g.pivot;
+      const double c = cos_[g.level[k]], sn = sin_[g.level[k]];
+      const Eigen::Vector3d r =
+          g.pivot + c * q + sn * g.axis.cross(q) + (1 - c) * g.axis.dot(q) * g.axis;
+      p[0] = r.x(), p[1] = r.y(), p[2] = r.z();
+    }
+  }
+  double* x = V->col(0).data();
+  double* y = V->col(1).data();
+  double* z = V->col(2).data();
+  for (size_t t = 0; t < touched_.size(); ++t) {
+    const int v = touched_[t];
+    x[v] = s[3 * t], y[v] = s[3 * t + 1], z[v] = s[3 * t + 2];
   }
 }
 

@@ -52,11 +52,31 @@ class MpaRig {
     std::vector<Eigen::Vector3d> displacements;
     std::vector<Rotation> rotations;
   };
+  void BuildPlayback();  // the vertex-major tables below, from actions_
+
   std::vector<std::string> names_;
   std::vector<std::pair<double, double>> range_;
   std::vector<Action> actions_;
-  std::vector<int> touched_;  // every vertex some action moves
   Eigen::MatrixXd neutral_;
+  // Playback tables over the moved ("touched") vertices only, by local index: per action its
+  // displacement entries (contiguous), per rotation group its vertices with an index into the
+  // group's distinct weights, so that a frame computes one sine and cosine per distinct weight.
+  // Inactive actions cost nothing; a frame copies the touched neutral positions into a scratch
+  // buffer, adds the active displacements, applies the active rotations and writes back.
+  struct Group {
+    int action;
+    Eigen::Vector3d pivot, axis;
+    double angle_radians;
+    std::vector<double> levels;  // distinct weights
+    std::vector<int> local, level;
+  };
+  std::vector<int> touched_;  // mesh vertex of each local index
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> touched_neutral_;
+  std::vector<std::vector<int>> disp_local_;        // per action: local indices
+  std::vector<std::vector<Eigen::Vector3f>> disp_;  // per action: offsets (float: half the traffic)
+  std::vector<Group> groups_;
+  mutable Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> scratch_;
+  mutable std::vector<double> w_, cos_, sin_;
 };
 
 /// The head's FAPU in mm (ES, IRISD, ENS, MNS, MW) measured from its feature points the way the
