@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # README command 1: sets up, builds and runs headclone's main job on its built-in default input:
 # `headclone demo` makes a known synthetic subject, photographs it, clones it from the photos and
-# reports the shape error against the truth. The generic head is also converted and rendered.
+# reports the shape error against the truth, then plays examples/expressions.txt on the clone.
+# The generic head is also converted and rendered.
 # Outputs go to out/ (or the folder given as the first argument).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -10,8 +11,11 @@ out="${1:-out}"
 mkdir -p "$out"
 hc=./build/headclone
 $hc demo --out "$out/demo"
+$hc animate "$out/demo" --script examples/expressions.txt -o "$out/demo_animation" \
+  --size 384 --view three-quarter --video "$out/demo_animation/expressions.mp4"
 $hc convert generic_models/generic_head.wrl "$out/generic_head.glb"
 for view in front side three-quarter; do
   $hc render "$out/generic_head.glb" -o "$out/generic_head_$view.png" --view "$view" --size 768
 done
-echo "main job: outputs in $out/ (demo/preview.png shows the photos, the points and the clone)"
+echo "main job: outputs in $out/ (demo/preview.png shows the photos, the points and the clone;"
+echo "          demo_animation/ has the clone's expression frames, a video and animation.glb)"
