@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace headclone {
@@ -95,11 +96,21 @@ struct OffscreenRenderer::Impl {
   GLuint program = 0;
   GLuint white_texture = 0;
   std::string name;
+  // Uploaded textures by content (expression frames render the same textures many times): the
+  // image's size and a checksum of its pixels. Evicted oldest first beyond kMaxCached.
+  struct CachedTexture {
+    int width, height, channels;
+    uint64_t checksum;
+    GLuint id;
+  };
+  static constexpr size_t kMaxCached = 8;
+  std::vector<CachedTexture> cache;
 
   ~Impl() {
     if (display != EGL_NO_DISPLAY) {
       if (context != EGL_NO_CONTEXT) {
         eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context);
+        for (const auto& c : cache) glDeleteTextures(1, &c.id);
         if (program) glDeleteProgram(program);
         if (white_texture) glDeleteTextures(1, &white_texture);
         eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
@@ -292,27 +303,47 @@ Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera,
       base = m.base_color;
       if (options.use_textures && uv && !m.texture.empty()) {
         if (!textures[mi]) {
-          const Image rgb = ToRgb(m.texture);
-          std::vector<unsigned char> px(static_cast<size_t>(rgb.width) * rgb.height * 3);
-          // OpenGL's first row is v = 0, the bottom of the image.
-          for (int y = 0; y < rgb.height; ++y)
-            for (int x = 0; x < rgb.width; ++x)
-              for (int c = 0; c < 3; ++c)
-                px[(static_cast<size_t>(rgb.height - 1 - y) * rgb.width + x) * 3 + c] =
-                    static_cast<unsigned char>(std::lround(255.f * rgb.at(x, y, c)));
-          glGenTextures(1, &textures[mi]);
-          glBindTexture(GL_TEXTURE_2D, textures[mi]);
-          glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-          glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, rgb.width, rgb.height, 0, GL_RGB,
-                       GL_UNSIGNED_BYTE, px.data());
-          glGenerateMipmap(GL_TEXTURE_2D);
-          glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-          // Texture atlases are scaled differently along u and v (the photo mosaic): without
-          // anisotropic filtering the coarser mip level of the two blurs the other direction.
-          glTexParameterf(GL_TEXTURE_2D, 0x84FE /* GL_TEXTURE_MAX_ANISOTROPY */, 8.f);
-          glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-          glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-          glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+          // FNV-1a over the raw float bits of every pixel: cheap next to the upload it saves.
+          uint64_t sum = 1469598103934665603ull;
+          const auto* bytes = reinterpret_cast<const uint32_t*>(m.texture.pixels.data());
+          for (size_t i = 0; i < m.texture.pixels.size(); ++i)
+            sum = (sum ^ bytes[i]) * 1099511628211ull;
+          for (const auto& c : impl_->cache)
+            if (c.width == m.texture.width && c.height == m.texture.height &&
+                c.channels == m.texture.channels && c.checksum == sum)
+              textures[mi] = c.id;
+          if (!textures[mi]) {
+            const Image rgb = ToRgb(m.texture);
+            std::vector<unsigned char> px(static_cast<size_t>(rgb.width) * rgb.height * 3);
+            // OpenGL's first row is v = 0, the bottom of the image.
+            for (int y = 0; y < rgb.height; ++y)
+              for (int x = 0; x < rgb.width; ++x)
+                for (int c = 0; c < 3; ++c)
+                  px[(static_cast<size_t>(rgb.height - 1 - y) * rgb.width + x) * 3 + c] =
+                      static_cast<unsigned char>(std::lround(255.f * rgb.at(x, y, c)));
+            glGenTextures(1, &textures[mi]);
+            glBindTexture(GL_TEXTURE_2D, textures[mi]);
+            glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+            glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, rgb.width, rgb.height, 0, GL_RGB,
+                         GL_UNSIGNED_BYTE, px.data());
+            glGenerateMipmap(GL_TEXTURE_2D);
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+            // Texture atlases are scaled differently along u and v (the photo mosaic): without
+            // anisotropic filtering the coarser mip level of the two blurs the other direction.
+            glTexParameterf(GL_TEXTURE_2D, 0x84FE /* GL_TEXTURE_MAX_ANISOTROPY */, 8.f);
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+            if (impl_->cache.size() >= Impl::kMaxCached) {
+              const GLuint old = impl_->cache.front().id;
+              for (GLuint& t : textures)
+                if (t == old) t = 0;  // a material of this mesh used it: upload again if needed
+              glDeleteTextures(1, &old);
+              impl_->cache.erase(impl_->cache.begin());
+            }
+            impl_->cache.push_back(
+                {m.texture.width, m.texture.height, m.texture.channels, sum, textures[mi]});
+          }
         }
         glBindTexture(GL_TEXTURE_2D, textures[mi]);
         use_map = true;
@@ -337,7 +368,7 @@ Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera,
   glReadPixels(0, 0, W, H, GL_DEPTH_COMPONENT, GL_FLOAT, zbuf.data());
   const GLenum err = glGetError();
 
-  glDeleteTextures(static_cast<GLsizei>(textures.size()), textures.data());
+  // Textures stay uploaded in the cache (deleted with the renderer).
   glDeleteBuffers(1, &vbo);
   glDeleteVertexArrays(1, &vao);
   glDeleteFramebuffers(2, fbo);
