@@ -1,5 +1,7 @@
 #include "render/offscreen_renderer.h"
 
+#include "render/mesh_drawer.h"
+
 #define EGL_EGLEXT_PROTOTYPES
 #define GL_GLEXT_PROTOTYPES
 #include <EGL/egl.h>
@@ -16,65 +18,10 @@ namespace headclone {
 
 namespace {
 
-const char* kVertexShader = R"(#version 330 core
-layout(location = 0) in vec3 position;
-layout(location = 1) in vec3 normal;
-layout(location = 2) in vec2 uv;
-layout(location = 3) in vec3 color;
-uniform mat4 view;
-uniform mat4 projection;
-out vec3 v_normal;
-out vec2 v_uv;
-out vec3 v_color;
-void main() {
-  v_normal = mat3(view) * normal;
-  v_uv = uv;
-  v_color = color;
-  gl_Position = projection * view * vec4(position, 1.0);
-}
-)";
-
-const char* kFragmentShader = R"(#version 330 core
-in vec3 v_normal;
-in vec2 v_uv;
-in vec3 v_color;
-uniform sampler2D albedo_map;
-uniform int use_map;
-uniform vec3 base_color;
-uniform vec3 light_dir;
-uniform float ambient;
-uniform float diffuse;
-out vec4 frag;
-void main() {
-  vec3 n = normalize(v_normal);
-  if (!gl_FrontFacing) n = -n;  // lit from both sides: open scans and eye openings
-  vec3 albedo = base_color * v_color;
-  if (use_map == 1) albedo *= texture(albedo_map, v_uv).rgb;
-  float lambert = max(dot(n, normalize(light_dir)), 0.0);
-  frag = vec4(clamp(albedo * (ambient + diffuse * lambert), 0.0, 1.0), 1.0);
-}
-)";
-
 std::string EglError(const char* what) {
   char buf[64];
   snprintf(buf, sizeof(buf), " (EGL error 0x%x)", eglGetError());
   return std::string(what) + buf;
-}
-
-GLuint Compile(GLenum type, const char* src, std::string* log) {
-  GLuint s = glCreateShader(type);
-  glShaderSource(s, 1, &src, nullptr);
-  glCompileShader(s);
-  GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char buf[2048];
-    glGetShaderInfoLog(s, sizeof(buf), nullptr, buf);
-    *log = buf;
-    glDeleteShader(s);
-    return 0;
-  }
-  return s;
 }
 
 }  // namespace
@@ -93,26 +40,14 @@ bool RenderResult::Covered(int x, int y) const { return std::isfinite(DepthAt(x,
 struct OffscreenRenderer::Impl {
   EGLDisplay display = EGL_NO_DISPLAY;
   EGLContext context = EGL_NO_CONTEXT;
-  GLuint program = 0;
-  GLuint white_texture = 0;
+  std::unique_ptr<MeshDrawer> drawer;
   std::string name;
-  // Uploaded textures by content (expression frames render the same textures many times): the
-  // image's size and a checksum of its pixels. Evicted oldest first beyond kMaxCached.
-  struct CachedTexture {
-    int width, height, channels;
-    uint64_t checksum;
-    GLuint id;
-  };
-  static constexpr size_t kMaxCached = 8;
-  std::vector<CachedTexture> cache;
 
   ~Impl() {
     if (display != EGL_NO_DISPLAY) {
       if (context != EGL_NO_CONTEXT) {
         eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context);
-        for (const auto& c : cache) glDeleteTextures(1, &c.id);
-        if (program) glDeleteProgram(program);
-        if (white_texture) glDeleteTextures(1, &white_texture);
+        drawer.reset();  // its GL objects belong to this context
         eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
         eglDestroyContext(display, context);
       }
@@ -160,23 +95,8 @@ Status OffscreenRenderer::Create(std::unique_ptr<OffscreenRenderer>* renderer) {
     return Status::ProcessingError(EglError("cannot make the OpenGL context current"));
   }
   impl->name = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-  std::string log;
-  GLuint vs = Compile(GL_VERTEX_SHADER, kVertexShader, &log);
-  GLuint fs = vs ? Compile(GL_FRAGMENT_SHADER, kFragmentShader, &log) : 0;
-  if (!vs || !fs) return Status::ProcessingError("shader compilation failed: " + log);
-  impl->program = glCreateProgram();
-  glAttachShader(impl->program, vs);
-  glAttachShader(impl->program, fs);
-  glLinkProgram(impl->program);
-  glDeleteShader(vs);
-  glDeleteShader(fs);
-  GLint ok = 0;
-  glGetProgramiv(impl->program, GL_LINK_STATUS, &ok);
-  if (!ok) return Status::ProcessingError("shader link failed");
-  glGenTextures(1, &impl->white_texture);
-  glBindTexture(GL_TEXTURE_2D, impl->white_texture);
-  const unsigned char white[4] = {255, 255, 255, 255};
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, white);
+  Status s = MeshDrawer::Create(&impl->drawer);
+  if (!s.ok()) return s;
   renderer->reset(new OffscreenRenderer(std::move(impl)));
   return Status::Ok();
 }
@@ -191,32 +111,6 @@ Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera,
   }
   if (!eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, impl_->context)) {
     return Status::ProcessingError(EglError("cannot make the OpenGL context current"));
-  }
-
-  // Unindexed corner arrays sorted by part: every corner has its own UV (seams need no splitting).
-  const Eigen::MatrixXd N =
-      mesh.N.rows() == mesh.V.rows() ? mesh.N : ComputeVertexNormals(mesh.V, mesh.F);
-  const bool uv = mesh.has_uvs();
-  const bool colors = mesh.C.rows() == mesh.V.rows() && mesh.C.rows() > 0;
-  const size_t nf = mesh.F.rows();
-  std::vector<float> data;
-  data.reserve(nf * 3 * 11);
-  std::vector<std::pair<int, int>> ranges(mesh.parts.size(), {0, 0});  // first corner, count
-  for (size_t p = 0; p < mesh.parts.size(); ++p) {
-    ranges[p].first = static_cast<int>(data.size() / 11);
-    for (size_t f = 0; f < nf; ++f) {
-      if (mesh.face_part.size() == static_cast<int>(nf) && mesh.face_part[f] != static_cast<int>(p))
-        continue;
-      for (int k = 0; k < 3; ++k) {
-        const int v = mesh.F(f, k);
-        for (int c = 0; c < 3; ++c) data.push_back(static_cast<float>(mesh.V(v, c)));
-        for (int c = 0; c < 3; ++c) data.push_back(static_cast<float>(N(v, c)));
-        data.push_back(uv ? static_cast<float>(mesh.UV(mesh.FUV(f, k), 0)) : 0.f);
-        data.push_back(uv ? static_cast<float>(mesh.UV(mesh.FUV(f, k), 1)) : 0.f);
-        for (int c = 0; c < 3; ++c) data.push_back(colors ? mesh.C(v, c) : 1.f);
-      }
-    }
-    ranges[p].second = static_cast<int>(data.size() / 11) - ranges[p].first;
   }
 
   // Framebuffers: a multisampled one to draw into, a single-sample one to read back.
@@ -250,110 +144,8 @@ Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera,
   glDepthFunc(GL_LESS);
   glDisable(GL_CULL_FACE);
 
-  // Near/far planes that enclose the mesh.
-  double zmin = std::numeric_limits<double>::infinity(), zmax = -zmin;
-  for (int v = 0; v < mesh.V.rows(); ++v) {
-    const double d = camera.Depth(mesh.V.row(v).transpose());
-    zmin = std::min(zmin, d);
-    zmax = std::max(zmax, d);
-  }
-  if (!std::isfinite(zmin)) zmin = 1, zmax = 2;
-  const double pad = 0.01 * (zmax - zmin) + 1e-3;
-  double near_plane = zmin - pad, far_plane = zmax + pad;
-  if (!camera.orthographic) near_plane = std::max(near_plane, 1e-3 * far_plane);
-
-  GLuint vao, vbo;
-  glGenVertexArrays(1, &vao);
-  glBindVertexArray(vao);
-  glGenBuffers(1, &vbo);
-  glBindBuffer(GL_ARRAY_BUFFER, vbo);
-  glBufferData(GL_ARRAY_BUFFER, data.size() * sizeof(float), data.data(), GL_STREAM_DRAW);
-  const GLsizei stride = 11 * sizeof(float);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(0));
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride,
-                        reinterpret_cast<void*>(3 * sizeof(float)));
-  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride,
-                        reinterpret_cast<void*>(6 * sizeof(float)));
-  glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, stride,
-                        reinterpret_cast<void*>(8 * sizeof(float)));
-  for (int i = 0; i < 4; ++i) glEnableVertexAttribArray(i);
-
-  glUseProgram(impl_->program);
-  const Eigen::Matrix4f view = camera.ViewMatrix();
-  const Eigen::Matrix4f proj = camera.ProjectionMatrix(near_plane, far_plane);
-  glUniformMatrix4fv(glGetUniformLocation(impl_->program, "view"), 1, GL_FALSE, view.data());
-  glUniformMatrix4fv(glGetUniformLocation(impl_->program, "projection"), 1, GL_FALSE, proj.data());
-  const Eigen::Vector3f l = options.light_direction.normalized();
-  glUniform3f(glGetUniformLocation(impl_->program, "light_dir"), l.x(), l.y(), l.z());
-  glUniform1f(glGetUniformLocation(impl_->program, "ambient"), options.ambient);
-  glUniform1f(glGetUniformLocation(impl_->program, "diffuse"), options.diffuse);
-  glUniform1i(glGetUniformLocation(impl_->program, "albedo_map"), 0);
-  const GLint loc_use_map = glGetUniformLocation(impl_->program, "use_map");
-  const GLint loc_base = glGetUniformLocation(impl_->program, "base_color");
-
-  std::vector<GLuint> textures(mesh.materials.size(), 0);
-  glActiveTexture(GL_TEXTURE0);
-  for (size_t p = 0; p < mesh.parts.size(); ++p) {
-    if (ranges[p].second == 0) continue;
-    const int mi = mesh.parts[p].material;
-    Eigen::Vector3f base(0.8f, 0.8f, 0.8f);
-    bool use_map = false;
-    if (mi >= 0) {
-      const Material& m = mesh.materials[mi];
-      base = m.base_color;
-      if (options.use_textures && uv && !m.texture.empty()) {
-        if (!textures[mi]) {
-          // FNV-1a over the raw float bits of every pixel: cheap next to the upload it saves.
-          uint64_t sum = 1469598103934665603ull;
-          const auto* bytes = reinterpret_cast<const uint32_t*>(m.texture.pixels.data());
-          for (size_t i = 0; i < m.texture.pixels.size(); ++i)
-            sum = (sum ^ bytes[i]) * 1099511628211ull;
-          for (const auto& c : impl_->cache)
-            if (c.width == m.texture.width && c.height == m.texture.height &&
-                c.channels == m.texture.channels && c.checksum == sum)
-              textures[mi] = c.id;
-          if (!textures[mi]) {
-            const Image rgb = ToRgb(m.texture);
-            std::vector<unsigned char> px(static_cast<size_t>(rgb.width) * rgb.height * 3);
-            // OpenGL's first row is v = 0, the bottom of the image.
-            for (int y = 0; y < rgb.height; ++y)
-              for (int x = 0; x < rgb.width; ++x)
-                for (int c = 0; c < 3; ++c)
-                  px[(static_cast<size_t>(rgb.height - 1 - y) * rgb.width + x) * 3 + c] =
-                      static_cast<unsigned char>(std::lround(255.f * rgb.at(x, y, c)));
-            glGenTextures(1, &textures[mi]);
-            glBindTexture(GL_TEXTURE_2D, textures[mi]);
-            glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-            glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, rgb.width, rgb.height, 0, GL_RGB,
-                         GL_UNSIGNED_BYTE, px.data());
-            glGenerateMipmap(GL_TEXTURE_2D);
-            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-            // Texture atlases are scaled differently along u and v (the photo mosaic): without
-            // anisotropic filtering the coarser mip level of the two blurs the other direction.
-            glTexParameterf(GL_TEXTURE_2D, 0x84FE /* GL_TEXTURE_MAX_ANISOTROPY */, 8.f);
-            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-            if (impl_->cache.size() >= Impl::kMaxCached) {
-              const GLuint old = impl_->cache.front().id;
-              for (GLuint& t : textures)
-                if (t == old) t = 0;  // a material of this mesh used it: upload again if needed
-              glDeleteTextures(1, &old);
-              impl_->cache.erase(impl_->cache.begin());
-            }
-            impl_->cache.push_back(
-                {m.texture.width, m.texture.height, m.texture.channels, sum, textures[mi]});
-          }
-        }
-        glBindTexture(GL_TEXTURE_2D, textures[mi]);
-        use_map = true;
-      }
-    }
-    if (!use_map) glBindTexture(GL_TEXTURE_2D, impl_->white_texture);
-    glUniform1i(loc_use_map, use_map ? 1 : 0);
-    glUniform3f(loc_base, base.x(), base.y(), base.z());
-    glDrawArrays(GL_TRIANGLES, ranges[p].first, ranges[p].second);
-  }
+  double near_plane = 0, far_plane = 1;
+  impl_->drawer->Draw(mesh, camera, options, &near_plane, &far_plane);
 
   // Resolve and read back.
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo[0]);
@@ -368,9 +160,6 @@ Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera,
   glReadPixels(0, 0, W, H, GL_DEPTH_COMPONENT, GL_FLOAT, zbuf.data());
   const GLenum err = glGetError();
 
-  // Textures stay uploaded in the cache (deleted with the renderer).
-  glDeleteBuffers(1, &vbo);
-  glDeleteVertexArrays(1, &vao);
   glDeleteFramebuffers(2, fbo);
   glDeleteRenderbuffers(2, color_rb);
   glDeleteRenderbuffers(2, depth_rb);

@@ -1,0 +1,241 @@
+#include "render/mesh_drawer.h"
+
+#define GL_GLEXT_PROTOTYPES
+#include <GL/gl.h>
+#include <GL/glext.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace headclone {
+
+namespace {
+
+const char* kVertexShader = R"(#version 330 core
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec3 normal;
+layout(location = 2) in vec2 uv;
+layout(location = 3) in vec3 color;
+uniform mat4 view;
+uniform mat4 projection;
+out vec3 v_normal;
+out vec2 v_uv;
+out vec3 v_color;
+void main() {
+  v_normal = mat3(view) * normal;
+  v_uv = uv;
+  v_color = color;
+  gl_Position = projection * view * vec4(position, 1.0);
+}
+)";
+
+const char* kFragmentShader = R"(#version 330 core
+in vec3 v_normal;
+in vec2 v_uv;
+in vec3 v_color;
+uniform sampler2D albedo_map;
+uniform int use_map;
+uniform vec3 base_color;
+uniform vec3 light_dir;
+uniform float ambient;
+uniform float diffuse;
+out vec4 frag;
+void main() {
+  vec3 n = normalize(v_normal);
+  if (!gl_FrontFacing) n = -n;  // lit from both sides: open scans and eye openings
+  vec3 albedo = base_color * v_color;
+  if (use_map == 1) albedo *= texture(albedo_map, v_uv).rgb;
+  float lambert = max(dot(n, normalize(light_dir)), 0.0);
+  frag = vec4(clamp(albedo * (ambient + diffuse * lambert), 0.0, 1.0), 1.0);
+}
+)";
+
+GLuint Compile(GLenum type, const char* src, std::string* log) {
+  GLuint s = glCreateShader(type);
+  glShaderSource(s, 1, &src, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char buf[2048];
+    glGetShaderInfoLog(s, sizeof(buf), nullptr, buf);
+    *log = buf;
+    glDeleteShader(s);
+    return 0;
+  }
+  return s;
+}
+
+}  // namespace
+
+Status MeshDrawer::Create(std::unique_ptr<MeshDrawer>* drawer) {
+  std::unique_ptr<MeshDrawer> d(new MeshDrawer);
+  std::string log;
+  GLuint vs = Compile(GL_VERTEX_SHADER, kVertexShader, &log);
+  GLuint fs = vs ? Compile(GL_FRAGMENT_SHADER, kFragmentShader, &log) : 0;
+  if (!vs || !fs) return Status::ProcessingError("shader compilation failed: " + log);
+  d->program_ = glCreateProgram();
+  glAttachShader(d->program_, vs);
+  glAttachShader(d->program_, fs);
+  glLinkProgram(d->program_);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint ok = 0;
+  glGetProgramiv(d->program_, GL_LINK_STATUS, &ok);
+  if (!ok) return Status::ProcessingError("shader link failed");
+  glGenTextures(1, &d->white_texture_);
+  glBindTexture(GL_TEXTURE_2D, d->white_texture_);
+  const unsigned char white[4] = {255, 255, 255, 255};
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, white);
+  *drawer = std::move(d);
+  return Status::Ok();
+}
+
+MeshDrawer::~MeshDrawer() {
+  for (const auto& c : cache_) glDeleteTextures(1, &c.id);
+  if (white_texture_) glDeleteTextures(1, &white_texture_);
+  if (program_) glDeleteProgram(program_);
+}
+
+void MeshDrawer::Draw(const Mesh& mesh, const Camera& camera, const RenderOptions& options,
+                      double* near_out, double* far_out) {
+  // Unindexed corner arrays sorted by part: every corner has its own UV (seams need no splitting).
+  const Eigen::MatrixXd N =
+      mesh.N.rows() == mesh.V.rows() ? mesh.N : ComputeVertexNormals(mesh.V, mesh.F);
+  const bool uv = mesh.has_uvs();
+  const bool colors = mesh.C.rows() == mesh.V.rows() && mesh.C.rows() > 0;
+  const size_t nf = mesh.F.rows();
+  std::vector<float> data;
+  data.reserve(nf * 3 * 11);
+  std::vector<std::pair<int, int>> ranges(mesh.parts.size(), {0, 0});  // first corner, count
+  for (size_t p = 0; p < mesh.parts.size(); ++p) {
+    ranges[p].first = static_cast<int>(data.size() / 11);
+    for (size_t f = 0; f < nf; ++f) {
+      if (mesh.face_part.size() == static_cast<int>(nf) && mesh.face_part[f] != static_cast<int>(p))
+        continue;
+      for (int k = 0; k < 3; ++k) {
+        const int v = mesh.F(f, k);
+        for (int c = 0; c < 3; ++c) data.push_back(static_cast<float>(mesh.V(v, c)));
+        for (int c = 0; c < 3; ++c) data.push_back(static_cast<float>(N(v, c)));
+        data.push_back(uv ? static_cast<float>(mesh.UV(mesh.FUV(f, k), 0)) : 0.f);
+        data.push_back(uv ? static_cast<float>(mesh.UV(mesh.FUV(f, k), 1)) : 0.f);
+        for (int c = 0; c < 3; ++c) data.push_back(colors ? mesh.C(v, c) : 1.f);
+      }
+    }
+    ranges[p].second = static_cast<int>(data.size() / 11) - ranges[p].first;
+  }
+
+  // Near/far planes that enclose the mesh.
+  double zmin = std::numeric_limits<double>::infinity(), zmax = -zmin;
+  for (int v = 0; v < mesh.V.rows(); ++v) {
+    const double d = camera.Depth(mesh.V.row(v).transpose());
+    zmin = std::min(zmin, d);
+    zmax = std::max(zmax, d);
+  }
+  if (!std::isfinite(zmin)) zmin = 1, zmax = 2;
+  const double pad = 0.01 * (zmax - zmin) + 1e-3;
+  double near_plane = zmin - pad, far_plane = zmax + pad;
+  if (!camera.orthographic) near_plane = std::max(near_plane, 1e-3 * far_plane);
+
+  GLuint vao, vbo;
+  glGenVertexArrays(1, &vao);
+  glBindVertexArray(vao);
+  glGenBuffers(1, &vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo);
+  glBufferData(GL_ARRAY_BUFFER, data.size() * sizeof(float), data.data(), GL_STREAM_DRAW);
+  const GLsizei stride = 11 * sizeof(float);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(0));
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride,
+                        reinterpret_cast<void*>(3 * sizeof(float)));
+  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride,
+                        reinterpret_cast<void*>(6 * sizeof(float)));
+  glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, stride,
+                        reinterpret_cast<void*>(8 * sizeof(float)));
+  for (int i = 0; i < 4; ++i) glEnableVertexAttribArray(i);
+
+  glUseProgram(program_);
+  const Eigen::Matrix4f view = camera.ViewMatrix();
+  const Eigen::Matrix4f proj = camera.ProjectionMatrix(near_plane, far_plane);
+  glUniformMatrix4fv(glGetUniformLocation(program_, "view"), 1, GL_FALSE, view.data());
+  glUniformMatrix4fv(glGetUniformLocation(program_, "projection"), 1, GL_FALSE, proj.data());
+  const Eigen::Vector3f l = options.light_direction.normalized();
+  glUniform3f(glGetUniformLocation(program_, "light_dir"), l.x(), l.y(), l.z());
+  glUniform1f(glGetUniformLocation(program_, "ambient"), options.ambient);
+  glUniform1f(glGetUniformLocation(program_, "diffuse"), options.diffuse);
+  glUniform1i(glGetUniformLocation(program_, "albedo_map"), 0);
+  const GLint loc_use_map = glGetUniformLocation(program_, "use_map");
+  const GLint loc_base = glGetUniformLocation(program_, "base_color");
+
+  std::vector<GLuint> textures(mesh.materials.size(), 0);
+  glActiveTexture(GL_TEXTURE0);
+  for (size_t p = 0; p < mesh.parts.size(); ++p) {
+    if (ranges[p].second == 0) continue;
+    const int mi = mesh.parts[p].material;
+    Eigen::Vector3f base(0.8f, 0.8f, 0.8f);
+    bool use_map = false;
+    if (mi >= 0) {
+      const Material& m = mesh.materials[mi];
+      base = m.base_color;
+      if (options.use_textures && uv && !m.texture.empty()) {
+        if (!textures[mi]) {
+          // FNV-1a over the raw float bits of every pixel: cheap next to the upload it saves.
+          uint64_t sum = 1469598103934665603ull;
+          const auto* bytes = reinterpret_cast<const uint32_t*>(m.texture.pixels.data());
+          for (size_t i = 0; i < m.texture.pixels.size(); ++i)
+            sum = (sum ^ bytes[i]) * 1099511628211ull;
+          for (const auto& c : cache_)
+            if (c.width == m.texture.width && c.height == m.texture.height &&
+                c.channels == m.texture.channels && c.checksum == sum)
+              textures[mi] = c.id;
+          if (!textures[mi]) {
+            const Image rgb = ToRgb(m.texture);
+            std::vector<unsigned char> px(static_cast<size_t>(rgb.width) * rgb.height * 3);
+            // OpenGL's first row is v = 0, the bottom of the image.
+            for (int y = 0; y < rgb.height; ++y)
+              for (int x = 0; x < rgb.width; ++x)
+                for (int c = 0; c < 3; ++c)
+                  px[(static_cast<size_t>(rgb.height - 1 - y) * rgb.width + x) * 3 + c] =
+                      static_cast<unsigned char>(std::lround(255.f * rgb.at(x, y, c)));
+            glGenTextures(1, &textures[mi]);
+            glBindTexture(GL_TEXTURE_2D, textures[mi]);
+            glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+            glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, rgb.width, rgb.height, 0, GL_RGB,
+                         GL_UNSIGNED_BYTE, px.data());
+            glGenerateMipmap(GL_TEXTURE_2D);
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+            // Texture atlases are scaled differently along u and v (the photo mosaic): without
+            // anisotropic filtering the coarser mip level of the two blurs the other direction.
+            glTexParameterf(GL_TEXTURE_2D, 0x84FE /* GL_TEXTURE_MAX_ANISOTROPY */, 8.f);
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+            if (cache_.size() >= kMaxCached) {
+              const GLuint old = cache_.front().id;
+              for (GLuint& t : textures)
+                if (t == old) t = 0;  // a material of this mesh used it: upload again if needed
+              glDeleteTextures(1, &old);
+              cache_.erase(cache_.begin());
+            }
+            cache_.push_back(
+                {m.texture.width, m.texture.height, m.texture.channels, sum, textures[mi]});
+          }
+        }
+        glBindTexture(GL_TEXTURE_2D, textures[mi]);
+        use_map = true;
+      }
+    }
+    if (!use_map) glBindTexture(GL_TEXTURE_2D, white_texture_);
+    glUniform1i(loc_use_map, use_map ? 1 : 0);
+    glUniform3f(loc_base, base.x(), base.y(), base.z());
+    glDrawArrays(GL_TRIANGLES, ranges[p].first, ranges[p].second);
+  }
+
+  glDeleteBuffers(1, &vbo);
+  glDeleteVertexArrays(1, &vao);
+  *near_out = near_plane;
+  *far_out = far_plane;
+}
+
+}  // namespace headclone

@@ -1,0 +1,44 @@
+#pragma once
+// Draws meshes with OpenGL 3.3 core into whatever framebuffer is bound in the current context:
+// the offscreen renderer's (EGL) and the viewer's window (GLFW) share it. Textured, vertex-coloured
+// or plain materials, Lambert + ambient lighting, lit from both sides.
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "core/mesh.h"
+#include "render/camera.h"
+#include "render/offscreen_renderer.h"
+
+namespace headclone {
+
+class MeshDrawer {
+ public:
+  /// Compiles the shaders in the current context. Destroy the drawer with that context current.
+  static Status Create(std::unique_ptr<MeshDrawer>* drawer);
+  ~MeshDrawer();
+  MeshDrawer(const MeshDrawer&) = delete;
+  MeshDrawer& operator=(const MeshDrawer&) = delete;
+
+  /// Draws `mesh` seen by `camera` into the bound framebuffer (the caller sets the viewport and
+  /// clears). Returns the near and far planes it used (for depth read-back).
+  void Draw(const Mesh& mesh, const Camera& camera, const RenderOptions& options,
+            double* near_plane, double* far_plane);
+
+ private:
+  MeshDrawer() = default;
+  unsigned program_ = 0;
+  unsigned white_texture_ = 0;
+  // Uploaded textures by content: size plus a checksum of every pixel, so that frames of an
+  // animation do not upload the same texture again. Evicted oldest first beyond kMaxCached.
+  struct CachedTexture {
+    int width, height, channels;
+    uint64_t checksum;
+    unsigned id;
+  };
+  static constexpr size_t kMaxCached = 8;
+  std::vector<CachedTexture> cache_;
+};
+
+}  // namespace headclone
