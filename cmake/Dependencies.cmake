@@ -33,6 +33,12 @@ headclone_require(OpenGL "libgl-dev and libegl-dev" COMPONENTS OpenGL EGL)
 headclone_require(CGAL libcgal-dev)
 headclone_require(dlib libdlib-dev)
 headclone_require(TBB libtbb-dev CONFIG)
+headclone_require(glfw3 libglfw3-dev)
+pkg_check_modules(IMGUI QUIET IMPORTED_TARGET imgui)
+if(NOT IMGUI_FOUND OR NOT EXISTS /usr/share/doc/libimgui-dev/examples/backends/imgui_impl_glfw.cpp)
+  message(FATAL_ERROR "headclone: Dear ImGui was not found. Install the Debian package "
+                      "'libimgui-dev' (tools/setup.sh installs every package the project needs).")
+endif()
 # OpenCV: only the components used (video files for `headclone animate --video`).
 headclone_require(OpenCV libopencv-dev COMPONENTS core imgproc videoio)
 if(HEADCLONE_BUILD_TESTS)

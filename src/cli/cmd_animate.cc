@@ -7,7 +7,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "animation/animation.h"
+#include "cli/animation_input.h"
 #include "cli/command.h"
 #include "core/atomic_file.h"
 #include "core/mesh_io.h"
@@ -22,30 +22,6 @@ struct AnimateArgs {
   int size = 512;
   double fps = 0;
 };
-
-// A head folder (its head.wrl: the generic vertex order), a model file of the generic topology,
-// or a glb with one morph target per MPA.
-Status LoadAnimatableHead(const GenericHead& generic, const std::string& path, Mesh* mesh,
-                          MpaRig* rig) {
-  std::error_code ec;
-  std::string file = path;
-  if (fs::is_directory(path, ec)) {
-    file = (fs::path(path) / "head.wrl").string();
-    if (!fs::exists(file, ec))
-      return Status::InputError(path + ": a head folder holds head.wrl (as photos writes)");
-  }
-  Status s = ReadMesh(file, mesh);
-  if (!s.ok()) return s;
-  if (!mesh->morph_targets.empty()) {
-    s = MpaRig::FromMorphTargets(generic, *mesh, rig);
-    return s.ok() ? s : Status::InputError(file + ": " + s.message());
-  }
-  if (mesh->num_vertices() != generic.mesh.num_vertices())
-    return Status::InputError(file + ": " + std::to_string(mesh->num_vertices()) +
-                              " vertices: not a head of the generic topology and no MPA morph "
-                              "targets");
-  return MpaRig::Create(generic, *mesh, rig);
-}
 
 Status WriteVideo(const std::string& path, const std::vector<Image>& frames, double fps) {
   const fs::path p(path);
@@ -110,42 +86,14 @@ void RegisterAnimate(CLI::App& app, Context& ctx) {
       View view;
       if (!ParseView(args->view, &view))
         return Fail(ctx, Status::InvalidArgument("unknown view '" + args->view + "'"));
-      GenericHead generic;
-      Status s = LoadGenericHead(DefaultGenericModelsFolder(), &generic);
+      AnimationInput in;
+      Status s = LoadAnimationInput(args->head, args->fap, args->script, args->fps, &in);
       if (!s.ok()) return Fail(ctx, s);
-      Mesh head;
-      MpaRig rig;
-      if (!(s = LoadAnimatableHead(generic, args->head, &head, &rig)).ok()) return Fail(ctx, s);
-      Eigen::MatrixXd weights;
-      double fps = args->fps;
-      std::string source;
-      if (!args->fap.empty()) {
-        FapStream stream;
-        if (!(s = ReadFapStream(args->fap, &stream)).ok()) return Fail(ctx, s);
-        FapMapper mapper;
-        if (!(s = FapMapper::Create(generic, &mapper)).ok()) return Fail(ctx, s);
-        weights = SampleFapStream(mapper, stream);
-        if (fps <= 0) fps = stream.fps;
-        source = args->fap;
-        if (fps != stream.fps) {  // resample the stream's frames to the requested rate
-          const int n = std::max(1, static_cast<int>(weights.rows() / stream.fps * fps));
-          Eigen::MatrixXd r(n, weights.cols());
-          for (int i = 0; i < n; ++i)
-            r.row(i) = weights.row(
-                std::min<int>(weights.rows() - 1, static_cast<int>(i * stream.fps / fps)));
-          weights = r;
-        }
-      } else {
-        AnimationScript sc;
-        if (!(s = ReadAnimationScript(generic, args->script, &sc)).ok()) return Fail(ctx, s);
-        if (fps <= 0) fps = 25;
-        weights = SampleScript(sc, fps, rig.num_mpas());
-        source = args->script;
-      }
-      for (int i = 0; i < weights.rows(); ++i)
-        for (int j = 0; j < weights.cols(); ++j)
-          weights(i, j) = std::clamp(weights(i, j), rig.min(j), rig.max(j));
-
+      const Mesh& head = in.head;
+      const MpaRig& rig = in.rig;
+      const Eigen::MatrixXd& weights = in.weights;
+      const double fps = in.fps;
+      const std::string& source = in.source;
       std::error_code ec;
       fs::create_directories(args->out, ec);
       if (ec) return Fail(ctx, Status::OutputError(args->out + ": cannot create the folder"));

@@ -46,5 +46,6 @@ void RegisterRender(CLI::App& app, Context& ctx);
 void RegisterPhotos(CLI::App& app, Context& ctx);
 void RegisterDemo(CLI::App& app, Context& ctx);
 void RegisterAnimate(CLI::App& app, Context& ctx);
+void RegisterView(CLI::App& app, Context& ctx);
 
 }  // namespace headclone::cli

@@ -79,6 +79,7 @@ int main(int argc, char** argv) {
   RegisterPhotos(app, ctx);
   RegisterDemo(app, ctx);
   RegisterAnimate(app, ctx);
+  RegisterView(app, ctx);
 
   try {
     app.parse(argc, argv);

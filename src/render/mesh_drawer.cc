@@ -180,10 +180,14 @@ void MeshDrawer::Draw(const Mesh& mesh, const Camera& camera, const RenderOption
       base = m.base_color;
       if (options.use_textures && uv && !m.texture.empty()) {
         if (!textures[mi]) {
-          // FNV-1a over the raw float bits of every pixel: cheap next to the upload it saves.
+          // FNV-1a over the buffer's address and the raw float bits of every 61st value (a
+          // prime stride: every channel and row is sampled): cheap enough for every frame of
+          // the viewer. A texture edited in place only at unsampled values would be missed;
+          // headclone replaces textures, it does not edit them.
           uint64_t sum = 1469598103934665603ull;
           const auto* bytes = reinterpret_cast<const uint32_t*>(m.texture.pixels.data());
-          for (size_t i = 0; i < m.texture.pixels.size(); ++i)
+          sum = (sum ^ reinterpret_cast<uintptr_t>(bytes)) * 1099511628211ull;
+          for (size_t i = 0; i < m.texture.pixels.size(); i += 61)
             sum = (sum ^ bytes[i]) * 1099511628211ull;
           for (const auto& c : cache_)
             if (c.width == m.texture.width && c.height == m.texture.height &&
@@ -205,9 +209,6 @@ void MeshDrawer::Draw(const Mesh& mesh, const Camera& camera, const RenderOption
                          GL_UNSIGNED_BYTE, px.data());
             glGenerateMipmap(GL_TEXTURE_2D);
             glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-            // Texture atlases are scaled differently along u and v (the photo mosaic): without
-            // anisotropic filtering the coarser mip level of the two blurs the other direction.
-            glTexParameterf(GL_TEXTURE_2D, 0x84FE /* GL_TEXTURE_MAX_ANISOTROPY */, 8.f);
             glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
             glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
             glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
@@ -223,6 +224,10 @@ void MeshDrawer::Draw(const Mesh& mesh, const Camera& camera, const RenderOption
           }
         }
         glBindTexture(GL_TEXTURE_2D, textures[mi]);
+        // Texture atlases are scaled differently along u and v (the photo mosaic): without
+        // anisotropic filtering the coarser mip level of the two blurs the other direction.
+        glTexParameterf(GL_TEXTURE_2D, 0x84FE /* GL_TEXTURE_MAX_ANISOTROPY */,
+                        static_cast<float>(options.max_anisotropy));
         use_map = true;
       }
     }

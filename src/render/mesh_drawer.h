@@ -30,8 +30,8 @@ class MeshDrawer {
   MeshDrawer() = default;
   unsigned program_ = 0;
   unsigned white_texture_ = 0;
-  // Uploaded textures by content: size plus a checksum of every pixel, so that frames of an
-  // animation do not upload the same texture again. Evicted oldest first beyond kMaxCached.
+  // Uploaded textures by content: size plus a sampled checksum of the pixels, so that frames of
+  // an animation do not upload the same texture again. Evicted oldest first beyond kMaxCached.
   struct CachedTexture {
     int width, height, channels;
     uint64_t checksum;

@@ -29,6 +29,8 @@ std::string EglError(const char* what) {
 Status RenderOptions::Check() const {
   if (samples < 1 || samples > 16)
     return Status::InvalidArgument("render samples must be in 1..16");
+  if (max_anisotropy < 1 || max_anisotropy > 16)
+    return Status::InvalidArgument("anisotropy must be in 1..16");
   if (ambient < 0 || diffuse < 0) return Status::InvalidArgument("light strengths must be >= 0");
   if (light_direction.norm() == 0)
     return Status::InvalidArgument("light direction must be non-zero");

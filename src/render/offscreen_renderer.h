@@ -19,6 +19,9 @@ struct RenderOptions {
   Eigen::Vector3f light_direction{-0.55f, 0.5f, 0.8f};
   bool use_textures = true;  ///< false: draw every material in its base colour
   int samples = 4;           ///< MSAA samples (1 disables anti-aliasing)
+  /// Anisotropic texture filtering (1 = off). Sharper photo textures; costly on llvmpipe, so the
+  /// interactive viewer turns it down.
+  int max_anisotropy = 8;
 
   Status Check() const;
 };

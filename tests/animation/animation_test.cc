@@ -1,5 +1,6 @@
 // MPAs, FAP streams, expressions and scripts on the generic head and on synthetic subjects.
 #include "animation/animation.h"
+#include "viewer/viewer.h"
 
 #include <gtest/gtest.h>
 
@@ -288,6 +289,27 @@ TEST_F(Animation, TheGenericHeadWithMpaTargetsAndAFapClipValidates) {
   EXPECT_EQ(back.morph_targets[0].name, head_->mpas[0].name);
   ASSERT_EQ(back.animations.size(), 1u);
   EXPECT_EQ(back.animations[0].weights.rows(), w.rows());
+}
+
+TEST(Playback, AdvancesLoopsScrubsAndFallsBackToTheSliders) {
+  Playback p;
+  p.manual = Eigen::VectorXd::Constant(2, 0.25);
+  EXPECT_EQ(p.Current(), p.manual);  // no clip: the sliders
+  p.clip.resize(3, 2);
+  p.clip << 0, 0, 1, 2, 0, 0;
+  p.fps = 10;
+  EXPECT_DOUBLE_EQ(p.length(), 0.2);
+  p.time = 0.05;
+  EXPECT_NEAR((p.Current() - Eigen::Vector2d(0.5, 1.0)).norm(), 0, 1e-12);  // between frames
+  p.Advance(1.0);
+  EXPECT_DOUBLE_EQ(p.time, 0.05);  // paused: no motion
+  p.playing = true;
+  p.Advance(0.2);
+  EXPECT_NEAR(p.time, 0.05, 1e-12);  // looped once around
+  p.loop = false;
+  p.Advance(1.0);
+  EXPECT_DOUBLE_EQ(p.time, 0.2);
+  EXPECT_FALSE(p.playing);  // stopped at the end
 }
 
 }  // namespace

@@ -180,5 +180,36 @@ TEST(Cli, AnimatePlaysAScriptOnTheGenericHead) {
   EXPECT_EQ(Headclone("animate " + head + " -o " + dir.path("c")).code, 2);
 }
 
+TEST(Cli, ViewRunsTheRealWindowUnderXvfbAndSavesAScreenshot) {
+  if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0) GTEST_SKIP() << "no xvfb-run";
+  testing::TempDir dir;
+  std::ofstream(dir.path("s.txt")) << "0 1 surprise 1\n";
+  const std::string head = DefaultGenericModelsFolder() + "/generic_head.wrl";
+  const std::string cmd = "xvfb-run -a -s '-screen 0 1024x768x24' " +
+                          std::string(HEADCLONE_BINARY) + " --json view " + head + " --script " +
+                          dir.path("s.txt") +
+                          " --frames 20 --no-vsync --width 640 --height 480 --screenshot " +
+                          dir.path("shot.png") + " 2>/dev/null";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
+  ASSERT_EQ(pclose(pipe), 0) << out;
+  EXPECT_EQ(nlohmann::json::parse(out)["frames"].get<int>(), 20);
+  Image shot;
+  ASSERT_TRUE(ReadImage(dir.path("shot.png"), &shot).ok());
+  ASSERT_EQ(shot.width, 640);
+  // The head fills the middle of the window (skin-coloured, not the backdrop); the panel is
+  // drawn at the left (dark).
+  const float r = shot.at(400, 240, 0), g = shot.at(400, 240, 1), b = shot.at(400, 240, 2);
+  EXPECT_GT(r, g);
+  EXPECT_GT(g, b);
+  EXPECT_LT(shot.at(100, 100, 0), 0.4f);
+  // No display: a clear error, not a crash.
+  RunResult bare = Headclone("view " + head + " --frames 1");
+  if (std::getenv("DISPLAY") == nullptr) EXPECT_EQ(bare.code, 4);
+}
+
 }  // namespace
 }  // namespace headclone

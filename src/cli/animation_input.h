@@ -1,0 +1,24 @@
+#pragma once
+// What `animate` and `view` read: the head (a photos folder, a model of the generic topology, or
+// a glb with MPA morph targets) with its MPA rig, and optionally a FAP stream or a script sampled
+// into MPA intensities per frame.
+
+#include <string>
+
+#include "animation/animation.h"
+
+namespace headclone::cli {
+
+struct AnimationInput {
+  Mesh head;
+  MpaRig rig;
+  Eigen::MatrixXd weights;  ///< frames by MPAs (clamped to the MPA ranges); empty without a source
+  double fps = 25;
+  std::string source;  ///< the stream or script path
+};
+
+/// `fps` 0 keeps the stream's own rate (25 for scripts); otherwise the clip is resampled to it.
+Status LoadAnimationInput(const std::string& head, const std::string& fap,
+                          const std::string& script, double fps, AnimationInput* input);
+
+}  // namespace headclone::cli

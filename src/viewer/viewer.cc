@@ -1,0 +1,202 @@
+#include "viewer/viewer.h"
+
+#define GL_GLEXT_PROTOTYPES
+#include <GL/gl.h>
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include <Eigen/Geometry>
+#include <chrono>
+#include <cmath>
+
+#include "render/mesh_drawer.h"
+
+namespace headclone {
+
+void Playback::Advance(double dt) {
+  if (!playing || clip.rows() == 0) return;
+  time += dt;
+  if (time > length()) {
+    if (loop && length() > 0) {
+      time = std::fmod(time, length());
+    } else {
+      time = length();
+      playing = false;
+    }
+  }
+}
+
+Eigen::VectorXd Playback::Current() const {
+  if (clip.rows() == 0) return manual;
+  const double f = std::clamp(time * fps, 0.0, static_cast<double>(clip.rows() - 1));
+  const int a = static_cast<int>(f), b = std::min<int>(a + 1, clip.rows() - 1);
+  const double t = f - a;
+  return ((1 - t) * clip.row(a) + t * clip.row(b)).transpose();
+}
+
+namespace {
+
+struct Orbit {
+  double yaw = 0, pitch = 0, zoom = 1;
+  Camera CameraFor(const BoundingBox& box, int w, int h) const {
+    Camera c = FrameBox(box, View::kFront, w, h, 1.15);
+    const Eigen::Vector3d back(std::sin(yaw) * std::cos(pitch), std::sin(pitch),
+                               std::cos(yaw) * std::cos(pitch));
+    const Eigen::Vector3d right = Eigen::Vector3d::UnitY().cross(back).normalized();
+    const Eigen::Vector3d up = back.cross(right);
+    c.rotation.row(0) = right.transpose();
+    c.rotation.row(1) = up.transpose();
+    c.rotation.row(2) = back.transpose();
+    c.pixels_per_unit *= zoom;
+    return c;
+  }
+};
+
+Image ReadFramebuffer(int w, int h) {
+  std::vector<unsigned char> rgba(static_cast<size_t>(w) * h * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+  Image out(w, h, 3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c)
+        out.at(x, y, c) = rgba[(static_cast<size_t>(h - 1 - y) * w + x) * 4 + c] / 255.f;
+  return out;
+}
+
+}  // namespace
+
+Status RunViewer(const Mesh& head, const MpaRig& rig, Playback playback,
+                 const ViewerOptions& options, ViewerSummary* summary) {
+  if (!glfwInit())
+    return Status::ProcessingError(
+        "no display for the viewer window (run under X, or xvfb-run -a)");
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  GLFWwindow* window =
+      glfwCreateWindow(options.width, options.height, "headclone view", nullptr, nullptr);
+  if (!window) {
+    glfwTerminate();
+    return Status::ProcessingError("cannot open an OpenGL 3.3 window");
+  }
+  glfwMakeContextCurrent(window);
+  glfwSwapInterval(options.vsync ? 1 : 0);
+  Orbit orbit;
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini beside the user's files
+  ImGui_ImplGlfw_InitForOpenGL(window, true);
+  ImGui_ImplOpenGL3_Init("#version 330");
+  Status status;
+  {
+    std::unique_ptr<MeshDrawer> drawer;
+    status = MeshDrawer::Create(&drawer);
+    if (status.ok()) {
+      Mesh frame = head;
+      frame.morph_targets.clear();
+      const BoundingBox box = ComputeBoundingBox(head.V);
+      RenderOptions draw_options;
+      draw_options.max_anisotropy = 1;  // 44 instead of 27 fps at 1280 x 800 on llvmpipe
+      if (playback.manual.size() != rig.num_mpas())
+        playback.manual = Eigen::VectorXd::Zero(rig.num_mpas());
+      playback.playing = options.start_playing && playback.clip.rows() > 0;
+      const auto start = std::chrono::steady_clock::now();
+      auto last = start;
+      int frames = 0;
+      while (!glfwWindowShouldClose(window)) {
+        glfwPollEvents();
+        const auto now = std::chrono::steady_clock::now();
+        playback.Advance(std::chrono::duration<double>(now - last).count());
+        last = now;
+        ImGui_ImplOpenGL3_NewFrame();
+        ImGui_ImplGlfw_NewFrame();
+        ImGui::NewFrame();
+        ImGuiIO& io = ImGui::GetIO();
+        // Orbit with the left mouse button outside the panel; keys when the panel has no focus.
+        if (!io.WantCaptureMouse) {
+          if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+            orbit.yaw -= io.MouseDelta.x * 0.01;
+            orbit.pitch = std::clamp(orbit.pitch + io.MouseDelta.y * 0.01, -1.4, 1.4);
+          }
+          if (io.MouseWheel != 0)
+            orbit.zoom = std::clamp(orbit.zoom * std::pow(1.1, io.MouseWheel), 0.2, 8.0);
+        }
+        if (!io.WantCaptureKeyboard) {
+          if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Space)))
+            playback.playing = !playback.playing;
+          if (ImGui::IsKeyPressed(GLFW_KEY_R)) orbit = Orbit();
+          if (ImGui::IsKeyPressed(GLFW_KEY_Z)) playback.manual.setZero();
+        }
+        ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
+        ImGui::SetNextWindowSize(ImVec2(330, options.height - 20.f), ImGuiCond_FirstUseEver);
+        ImGui::Begin("headclone");
+        ImGui::Text("%.0f fps", io.Framerate);
+        if (playback.clip.rows() > 0) {
+          if (ImGui::Button(playback.playing ? "Pause" : "Play"))
+            playback.playing = !playback.playing;
+          ImGui::SameLine();
+          ImGui::Checkbox("loop", &playback.loop);
+          float t = static_cast<float>(playback.time);
+          if (ImGui::SliderFloat("time (s)", &t, 0.f, static_cast<float>(playback.length()))) {
+            playback.time = t;
+            playback.playing = false;
+          }
+        }
+        const bool clip_drives = playback.clip.rows() > 0;
+        const Eigen::VectorXd shown = playback.Current();
+        ImGui::Separator();
+        ImGui::TextUnformatted(clip_drives ? "MPAs (from the clip)" : "MPAs");
+        for (int i = 0; i < rig.num_mpas(); ++i) {
+          float v = static_cast<float>(clip_drives ? shown[i] : playback.manual[i]);
+          if (ImGui::SliderFloat(rig.names()[i].c_str(), &v, static_cast<float>(rig.min(i)),
+                                 static_cast<float>(rig.max(i))) &&
+              !clip_drives)
+            playback.manual[i] = v;
+        }
+        ImGui::Separator();
+        ImGui::TextWrapped(
+            "Drag: orbit. Wheel: zoom. Space: play/pause. R: reset the view. Z: zero the "
+            "sliders. Close the window to quit.");
+        ImGui::End();
+        ImGui::Render();
+
+        int w, h;
+        glfwGetFramebufferSize(window, &w, &h);
+        rig.Evaluate(playback.Current(), &frame.V);
+        frame.N.resize(0, 3);
+        glViewport(0, 0, w, h);
+        glClearColor(0.93f, 0.93f, 0.91f, 1.f);
+        glClearDepth(1.0);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        glEnable(GL_DEPTH_TEST);
+        glDepthFunc(GL_LESS);
+        glDisable(GL_CULL_FACE);
+        double near_plane, far_plane;
+        drawer->Draw(frame, orbit.CameraFor(box, w, h), draw_options, &near_plane, &far_plane);
+        ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+        ++frames;
+        const bool last_frame = options.max_frames > 0 && frames >= options.max_frames;
+        if (last_frame && !options.screenshot.empty()) {
+          status = WriteImage(options.screenshot, ReadFramebuffer(w, h));
+          if (!status.ok()) status = Status::OutputError(status.message());
+        }
+        glfwSwapBuffers(window);
+        if (last_frame) break;
+      }
+      summary->frames = frames;
+      summary->seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
+  }  // the drawer's GL objects go while the context is current
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+  glfwDestroyWindow(window);
+  glfwTerminate();
+  return status;
+}
+
+}  // namespace headclone
