@@ -13,7 +13,7 @@ hc=./build/headclone
 $hc demo --out "$out/demo"
 $hc animate "$out/demo" --script examples/expressions.txt -o "$out/demo_animation" \
   --size 384 --view three-quarter --video "$out/demo_animation/expressions.mp4"
-$hc convert generic_models/generic_head.wrl "$out/generic_head.glb"
+$hc convert generic_models/generic_head.wrl "$out/generic_head.glb" --mpa-targets
 for view in front side three-quarter; do
   $hc render "$out/generic_head.glb" -o "$out/generic_head_$view.png" --view "$view" --size 768
 done

@@ -178,6 +178,14 @@ TEST(Cli, AnimatePlaysAScriptOnTheGenericHead) {
             std::string::npos)
       << r.out;
   EXPECT_EQ(Headclone("animate " + head + " -o " + dir.path("c")).code, 2);
+  // The generic head as glb with its 25 MPA targets; a mesh of another topology is refused.
+  r = Headclone("--json convert " + head + " " + dir.path("g.glb") + " --mpa-targets");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["morph_targets"].get<int>(), 25);
+  EXPECT_EQ(Headclone("convert " + dir.path("out/frame_0000.png") + " " + dir.path("x.glb") +
+                      " --mpa-targets")
+                .code,
+            3);
 }
 
 TEST(Cli, ViewRunsTheRealWindowUnderXvfbAndSavesAScreenshot) {
