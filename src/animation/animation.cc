@@ -30,7 +30,76 @@ Eigen::Vector3d AxisDirection(const std::string& axis) {
                          : Eigen::Vector3d::UnitZ());
 }
 
+constexpr int kN = MuscleLattice::kDegree;
+constexpr int kControlPoints = (kN + 1) * (kN + 1) * (kN + 1);
+
+double Bernstein(int i, double t) {
+  static const double kBinom[] = {1, 3, 3, 1};
+  return kBinom[i] * std::pow(1 - t, kN - i) * std::pow(t, i);
+}
+
+// Tensor-product Bernstein basis at local coordinates stu, control point (i, j, k) at
+// (i * (n+1) + j) * (n+1) + k.
+Eigen::Matrix<double, 1, kControlPoints> Basis(const Eigen::Vector3d& stu) {
+  Eigen::Matrix<double, 1, kControlPoints> b;
+  for (int i = 0; i <= kN; ++i)
+    for (int j = 0; j <= kN; ++j)
+      for (int k = 0; k <= kN; ++k)
+        b[(i * (kN + 1) + j) * (kN + 1) + k] =
+            Bernstein(i, stu.x()) * Bernstein(j, stu.y()) * Bernstein(k, stu.z());
+  return b;
+}
+
+Eigen::Vector3d Local(const MuscleLattice& l, const Eigen::Vector3d& X) {
+  return (X - l.origin).cwiseQuotient(l.size);
+}
+
+Eigen::Vector3d ControlPoint(const MuscleLattice& l, int index) {
+  const int i = index / ((kN + 1) * (kN + 1)), j = (index / (kN + 1)) % (kN + 1),
+            k = index % (kN + 1);
+  return l.origin + Eigen::Vector3d(i, j, k).cwiseProduct(l.size) / kN;
+}
+
+// The region's box on a mesh, padded by 5 % (at least 1 mm) so that no vertex sits on a face.
+MuscleLattice RegionBox(const Eigen::MatrixXd& V, const std::vector<int>& region) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  for (int v : region) {
+    lo = lo.cwiseMin(V.row(v).transpose());
+    hi = hi.cwiseMax(V.row(v).transpose());
+  }
+  const Eigen::Vector3d pad = (0.05 * (hi - lo)).cwiseMax(1.0);
+  MuscleLattice l;
+  l.origin = lo - pad;
+  l.size = hi - lo + 2 * pad;
+  l.dP = Eigen::MatrixXd::Zero(kControlPoints, 3);
+  return l;
+}
+
+// Control-point displacements whose FFD reproduces `D` on the region of the generic head (ridge
+// least squares: the control points a region does not reach stay put).
+Eigen::MatrixXd FitControlPoints(const MuscleLattice& l, const Eigen::MatrixXd& V,
+                                 const std::vector<int>& region,
+                                 const std::vector<Eigen::Vector3d>& D) {
+  Eigen::MatrixXd B(region.size(), kControlPoints), R(region.size(), 3);
+  for (size_t r = 0; r < region.size(); ++r) {
+    B.row(r) = Basis(Local(l, V.row(region[r]).transpose()));
+    R.row(r) = D[r].transpose();
+  }
+  Eigen::MatrixXd A = B.transpose() * B;
+  const double lambda = 1e-6 * A.trace() / kControlPoints;
+  A.diagonal().array() += lambda;
+  return A.ldlt().solve(B.transpose() * R);
+}
+
 }  // namespace
+
+Eigen::Vector3d MuscleFfd(const MuscleLattice& l, const Eigen::Vector3d& X, double I) {
+  const auto b = Basis(Local(l, X));
+  Eigen::Vector3d out = Eigen::Vector3d::Zero();
+  for (int q = 0; q < kControlPoints; ++q)
+    out += b[q] * (ControlPoint(l, q) + I * l.dP.row(q).transpose());
+  return out;
+}
 
 std::map<std::string, double> MeasureFapu(const GenericHead& g, const Mesh& head) {
   auto measure = [&](const Mesh& m) {
@@ -72,7 +141,52 @@ Status MpaRig::Create(const GenericHead& g, const Mesh& head, MpaRig* rig) {
     const std::string unit = FapuOfMpa(g, m.name);
     const double scale = fapu.at(unit) / g.fapu0.at(unit + "0");
     a.vertices = m.vertices;
-    for (const auto& d : m.displacements) a.displacements.push_back(scale * d);
+    if (!m.vertices.empty()) {
+      // One muscle over the region; two (split by the sign of the dominant motion) when one
+      // smooth lattice cannot follow the table (relative error above 25 %).
+      std::vector<std::vector<int>> parts = {std::vector<int>(m.vertices.size())};
+      for (size_t k = 0; k < m.vertices.size(); ++k) parts[0][k] = static_cast<int>(k);
+      auto fit_error = [&](const std::vector<int>& part, Eigen::MatrixXd* dP) {
+        std::vector<int> verts;
+        std::vector<Eigen::Vector3d> D;
+        for (int k : part) verts.push_back(m.vertices[k]), D.push_back(m.displacements[k]);
+        const MuscleLattice box = RegionBox(g.mesh.V, verts);
+        *dP = FitControlPoints(box, g.mesh.V, verts, D);
+        double err = 0, norm = 0;
+        for (size_t r = 0; r < verts.size(); ++r) {
+          const Eigen::Vector3d got =
+              (Basis(Local(box, g.mesh.V.row(verts[r]).transpose())) * *dP).transpose();
+          err += (got - D[r]).squaredNorm();
+          norm += D[r].squaredNorm();
+        }
+        return norm > 0 ? std::sqrt(err / norm) : 0.0;
+      };
+      Eigen::MatrixXd dP;
+      if (fit_error(parts[0], &dP) > 0.25) {
+        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+        for (const auto& d : m.displacements) sum += d.cwiseAbs();
+        int axis;
+        sum.maxCoeff(&axis);
+        std::vector<int> pos, neg;
+        for (size_t k = 0; k < m.vertices.size(); ++k)
+          (m.displacements[k][axis] >= 0 ? pos : neg).push_back(static_cast<int>(k));
+        if (!pos.empty() && !neg.empty()) parts = {pos, neg};
+      }
+      a.muscle_of.assign(m.vertices.size(), 0);
+      for (size_t p = 0; p < parts.size(); ++p) {
+        fit_error(parts[p], &dP);
+        std::vector<int> verts;
+        for (int k : parts[p]) verts.push_back(m.vertices[k]), a.muscle_of[k] = static_cast<int>(p);
+        MuscleLattice l = RegionBox(head.V, verts);  // refitted to the region on this head
+        l.dP = scale * dP;
+        a.muscles.push_back(std::move(l));
+      }
+      for (size_t k = 0; k < m.vertices.size(); ++k) {
+        const MuscleLattice& l = a.muscles[a.muscle_of[k]];
+        const auto b = Basis(Local(l, head.V.row(m.vertices[k]).transpose()));
+        a.displacements.push_back((b * l.dP).transpose());  // X' - X at intensity 1
+      }
+    }
     for (const MpaRotation& rot : m.rotations) {
       Rotation q;
       // The pivot moves with the region: the affine map (least squares) that takes the region's

@@ -13,10 +13,27 @@
 
 namespace headclone {
 
-/// The MPA structure of one head. Displacement actions move their region by per-vertex offsets
-/// (the generic head's, scaled by the head's FAPU ratio for the action); rotation actions (jaw,
-/// lids, eyeballs) turn weighted vertices about pivots carried to the head. Actions combine:
-/// displacements add, then rotations apply.
+/// The FFD lattice of a pseudo-muscle (Kalra et al. 1992; ALGORITHMS.md 6.1): a box (origin,
+/// size) over the muscle's region with (degree+1)^3 Bernstein control points
+/// P_ijk = origin + (i, j, k) / degree * size. At intensity I the control points move by I * dP and
+/// a region point X goes to X' = sum P'_ijk B_ijk(s,t,u). The generic table's muscles act by
+/// displacing control points only: the RFFD weights stay 1, where the rational FFD is this FFD.
+struct MuscleLattice {
+  static constexpr int kDegree = 3;  ///< 4 x 4 x 4 control points
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero(), size = Eigen::Vector3d::Ones();
+  Eigen::MatrixXd dP;  ///< 64 by 3 control-point displacements at intensity 1 (mm)
+};
+/// The lattice's image of X at intensity I (direct evaluation of the formula above).
+Eigen::Vector3d MuscleFfd(const MuscleLattice& lattice, const Eigen::Vector3d& X, double I);
+
+/// The MPA structure of one head. Displacement actions are pseudo-muscles: FFD lattices
+/// over the action's region (one, or two when the table moves the region's parts in opposite
+/// directions, as press_lips does), refitted to their regions' boxes on this head, whose
+/// control-point displacements (scaled by the head's FAPU ratio for the action) are fitted once,
+/// by least squares, to the generic head's displacement table. Rotation actions (jaw, lids,
+/// eyeballs) turn weighted vertices about pivots carried to the head. Actions combine:
+/// displacements add, then rotations apply. Per vertex the FFD is precomputed (X' - X = I sum dP
+/// B), so a frame costs a few operations per moved vertex.
 class MpaRig {
  public:
   /// `head` has the generic topology (a clone, a fitted scan, or the generic head itself).
@@ -37,6 +54,10 @@ class MpaRig {
   void Evaluate(const Eigen::VectorXd& intensities, Eigen::MatrixXd* V) const;
   /// The head at intensity 1 of action `i` minus the neutral head (a glTF morph target).
   Eigen::MatrixXd MorphTarget(int i) const;
+  /// The pseudo-muscles of displacement action `i` on this head (one lattice each; none for
+  /// rotations), and which of them moves each region vertex.
+  const std::vector<MuscleLattice>& muscles(int i) const { return actions_[i].muscles; }
+  const std::vector<int>& muscle_of_vertex(int i) const { return actions_[i].muscle_of; }
   /// Named morph targets for every action (what head.glb carries).
   std::vector<headclone::MorphTarget> MorphTargets() const;
 
@@ -48,8 +69,10 @@ class MpaRig {
     std::vector<double> weights;
   };
   struct Action {
+    std::vector<MuscleLattice> muscles;
+    std::vector<int> muscle_of;  // per region vertex
     std::vector<int> vertices;
-    std::vector<Eigen::Vector3d> displacements;
+    std::vector<Eigen::Vector3d> displacements;  // per region vertex at intensity 1
     std::vector<Rotation> rotations;
   };
   void BuildPlayback();  // the vertex-major tables below, from actions_

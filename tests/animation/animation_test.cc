@@ -291,6 +291,32 @@ TEST_F(Animation, TheGenericHeadWithMpaTargetsAndAFapClipValidates) {
   EXPECT_EQ(back.animations[0].weights.rows(), w.rows());
 }
 
+TEST_F(Animation, PseudoMusclesAreFfdLatticesThatReproduceTheGenericTable) {
+  MpaRig rig;
+  ASSERT_TRUE(MpaRig::Create(*head_, head_->mesh, &rig).ok());
+  for (const Mpa& m : head_->mpas) {
+    if (m.kind != "displace") continue;
+    const int i = rig.FindMpa(m.name);
+    const Eigen::MatrixXd dV = rig.MorphTarget(i);
+    // Fit quality over the region, and at the driver point.
+    double err = 0, norm = 0;
+    for (size_t k = 0; k < m.vertices.size(); ++k) {
+      err += (dV.row(m.vertices[k]).transpose() - m.displacements[k]).squaredNorm();
+      norm += m.displacements[k].squaredNorm();
+    }
+    // Measured: 0.7 % (lower_lower_lip) to 18 % (wrinkle_nose); press_lips, whose lips move
+    // toward each other, gets two muscles.
+    EXPECT_LT(std::sqrt(err / norm), 0.25) << m.name;
+    // The rig's precomputed offsets are each muscle's FFD.
+    ASSERT_FALSE(rig.muscles(i).empty());
+    for (size_t k = 0; k < m.vertices.size(); k += 37) {
+      const MuscleLattice& l = rig.muscles(i)[rig.muscle_of_vertex(i)[k]];
+      const Eigen::Vector3d X = head_->mesh.V.row(m.vertices[k]).transpose();
+      EXPECT_LT((MuscleFfd(l, X, 1.0) - X - dV.row(m.vertices[k]).transpose()).norm(), 1e-4);
+    }
+  }
+}
+
 TEST(Playback, AdvancesLoopsScrubsAndFallsBackToTheSliders) {
   Playback p;
   p.manual = Eigen::VectorXd::Constant(2, 0.25);
