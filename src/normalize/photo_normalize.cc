@@ -1,5 +1,7 @@
 #include "normalize/photo_normalize.h"
 
+#include <ceres/ceres.h>
+
 #include <dlib/image_processing.h>
 #include <dlib/image_processing/frontal_face_detector.h>
 
@@ -13,6 +15,8 @@ Status NormalizeOptions::Check() const {
   if (!(background_threshold > 0 && background_threshold < 1)) {
     return Status::InvalidArgument("background_threshold must be in (0, 1)");
   }
+  if (!(roll_correction_degrees >= 0 && roll_correction_degrees <= 45))
+    return Status::InvalidArgument("roll_correction_degrees must be in 0..45");
   return Status::Ok();
 }
 
@@ -122,6 +126,55 @@ void RowExtents(const std::vector<char>& mask, int w, int h, std::vector<int>* l
   }
 }
 
+// Head roll in the front photo, from the landmark pairs that are level on an upright face (eye
+// corners, brow ends, nose wings, mouth corners, jaw points): the angle theta that levels them,
+// a robust (Huber, 2 px) least-squares fit with Ceres.
+struct LevelPair {
+  LevelPair(const Eigen::Vector2d& l, const Eigen::Vector2d& r) : d(l - r) {}
+  template <typename T>
+  bool operator()(const T* theta, T* residual) const {
+    // y of the pair's difference after turning the photo by -theta.
+    residual[0] = -sin(theta[0]) * T(d.x()) + cos(theta[0]) * T(d.y());
+    return true;
+  }
+  Eigen::Vector2d d;
+};
+
+double EstimateRollDegrees(const std::array<Eigen::Vector2d, 68>& L) {
+  const int pairs[][2] = {{45, 36}, {42, 39}, {26, 17}, {22, 21}, {24, 19}, {35, 31},
+                          {54, 48}, {16, 0},  {14, 2},  {12, 4},  {47, 40}, {43, 38}};
+  double theta =
+      std::atan2((L[42] + L[45] - L[36] - L[39]).y(), (L[42] + L[45] - L[36] - L[39]).x());
+  ceres::Problem problem;
+  for (const auto& p : pairs) {
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<LevelPair, 1, 1>(new LevelPair(L[p[0]], L[p[1]])),
+        new ceres::HuberLoss(2.0), &theta);
+  }
+  ceres::Solver::Options o;
+  o.max_num_iterations = 20;
+  o.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(o, &problem, &summary);
+  return theta * 180 / M_PI;
+}
+
+// The photo turned by -degrees about `center` (bilinear; outside pixels repeat the border, which
+// is backdrop in a head photo).
+Image Rotate(const Image& img, const Eigen::Vector2d& center, double degrees) {
+  const double a = degrees * M_PI / 180, c = std::cos(a), s = std::sin(a);
+  Image out(img.width, img.height, img.channels);
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 0; x < img.width; ++x) {
+      // Output pixel p comes from R(theta) (p - center) + center in the input.
+      const double dx = x + 0.5 - center.x(), dy = y + 0.5 - center.y();
+      const double sx = center.x() + c * dx - s * dy, sy = center.y() + s * dx + c * dy;
+      for (int ch = 0; ch < img.channels; ++ch) out.at(x, y, ch) = img.Sample(sx, sy, ch);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 Status PhotoNormalizer::Normalize(const GenericHead& head, const Image& front_in,
@@ -137,20 +190,37 @@ Status PhotoNormalizer::Normalize(const GenericHead& head, const Image& front_in
     return Status::InputError("the front photo shows " + std::to_string(faces.size()) +
                               " faces; headclone needs one person");
   }
-  const auto shape = impl_->predictor(dimg, faces[0]);
-  for (int i = 0; i < 68; ++i)
-    r.front_m.landmarks[i] = {shape.part(i).x() + 0.5, shape.part(i).y() + 0.5};
-  r.front_m.face_box = {static_cast<int>(faces[0].left()), static_cast<int>(faces[0].top()),
-                        static_cast<int>(faces[0].width()), static_cast<int>(faces[0].height())};
+  auto landmarks = [&](const dlib::array2d<dlib::rgb_pixel>& im, const dlib::rectangle& box) {
+    const auto shape = impl_->predictor(im, box);
+    for (int i = 0; i < 68; ++i)
+      r.front_m.landmarks[i] = {shape.part(i).x() + 0.5, shape.part(i).y() + 0.5};
+    r.front_m.face_box = {static_cast<int>(box.left()), static_cast<int>(box.top()),
+                          static_cast<int>(box.width()), static_cast<int>(box.height())};
+  };
+  landmarks(dimg, faces[0]);
+  // Head roll (paper 2.3: real pairs are never quite upright): measured with Ceres from the
+  // level landmark pairs; beyond the threshold the photo is turned upright about the face and
+  // the landmarks found again, so that every later stage sees a level head.
+  r.front_m.roll_degrees = EstimateRollDegrees(r.front_m.landmarks);
+  if (std::abs(r.front_m.roll_degrees) > options_.roll_correction_degrees) {
+    Eigen::Vector2d center = Eigen::Vector2d::Zero();
+    for (const auto& p : r.front_m.landmarks) center += p / 68.0;
+    r.front = Rotate(r.front, center, r.front_m.roll_degrees);
+    r.front_m.roll_corrected = true;
+    const auto upright = ToDlib(r.front);
+    std::vector<dlib::rectangle> again = impl_->detector(upright, 0);
+    if (again.empty()) again = impl_->detector(upright, 1);
+    if (again.size() != 1)
+      return Status::InputError("no single face found in the front photo once turned upright");
+    landmarks(upright, again[0]);
+  }
   const auto fmask = ForegroundMask(r.front, options_.background_threshold);
   RowExtents(fmask, r.front.width, r.front.height, &r.front_m.left_edge, &r.front_m.right_edge,
              &r.front_m.top_row);
   const auto& L = r.front_m.landmarks;
-  const Eigen::Vector2d eye_r = 0.5 * (L[36] + L[39]), eye_l = 0.5 * (L[42] + L[45]);
-  r.front_m.roll_degrees = std::atan2(eye_l.y() - eye_r.y(), eye_l.x() - eye_r.x()) * 180 / M_PI;
-  if (std::abs(r.front_m.roll_degrees) > 3) {
+  if (r.front_m.roll_corrected) {
     r.warnings.push_back("front photo: head rolled by " + std::to_string(r.front_m.roll_degrees) +
-                         " degrees; not corrected");
+                         " degrees; turned upright");
   }
   // Front frame: the generic head's top-to-chin height over the photo's, origin at the face's
   // midline, y0 at the chin.
@@ -230,7 +300,8 @@ Status PhotoNormalizer::Normalize(const GenericHead& head, const Image& front_in
       if (left[y] >= 0 && left[y] <= left[pogonion]) pogonion = y;
     int silhouette_chin = pogonion;
     const double half = 0.5 * (left[pogonion] + neck);
-    while (silhouette_chin < last && left[silhouette_chin] >= 0 && left[silhouette_chin] < half) ++silhouette_chin;
+    while (silhouette_chin < last && left[silhouette_chin] >= 0 && left[silhouette_chin] < half)
+      ++silhouette_chin;
     // The chin's height from the front photo's proportions: top of the head and nose tip are
     // sure in a profile, the chin's lower edge is not (shoulders and collars confuse it), and
     // (chin - nose) / (chin - top) is the same in both views.
@@ -238,8 +309,9 @@ Status PhotoNormalizer::Normalize(const GenericHead& head, const Image& front_in
     int chin_y = static_cast<int>(std::lround((nose_y + 0.5 - rho * top) / (1.0 - rho)));
     chin_y = std::clamp(chin_y, nose_y + 1, last);
     if (std::abs(chin_y - silhouette_chin) > 0.08 * hh) {
-      r.warnings.push_back("side photo: the chin seen in the silhouette (row " + std::to_string(silhouette_chin) +
-                           ") disagrees with the front photo's proportions (row " + std::to_string(chin_y) + ")");
+      r.warnings.push_back(
+          "side photo: the chin seen in the silhouette (row " + std::to_string(silhouette_chin) +
+          ") disagrees with the front photo's proportions (row " + std::to_string(chin_y) + ")");
     }
     while (left[chin_y] < 0 && chin_y > nose_y) --chin_y;
     r.side_m.nose_tip = {left[nose_y] + 0.5, nose_y + 0.5};

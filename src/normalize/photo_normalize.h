@@ -20,6 +20,9 @@ struct NormalizeOptions {
   std::string landmark_model = "/usr/share/dlib/shape_predictor_68_face_landmarks.dat";
   /// Colour distance (RGB, 0..1) from the backdrop above which a pixel belongs to the subject.
   double background_threshold = 0.12;
+  /// Front photos whose head roll (from the level landmark pairs) exceeds this are turned upright
+  /// before the landmarks are found again; smaller rolls are the face's own asymmetry.
+  double roll_correction_degrees = 2.0;
   Status Check() const;
 };
 
@@ -42,7 +45,8 @@ struct FrontMeasurements {
   Eigen::Vector4i face_box = Eigen::Vector4i::Zero();  ///< left, top, width, height
   std::vector<int> left_edge, right_edge;  ///< per image row: silhouette extent (-1: none)
   int top_row = 0;                         ///< top of the head (first silhouette row)
-  double roll_degrees = 0;                 ///< head tilt measured from the eye line
+  double roll_degrees = 0;      ///< head tilt measured from the level landmark pairs (Ceres)
+  bool roll_corrected = false;  ///< the photo was turned upright (front is the turned photo)
 };
 
 struct SideMeasurements {

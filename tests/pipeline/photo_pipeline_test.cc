@@ -90,7 +90,7 @@ TEST_F(PhotoPath, MirroredSideAndFrontOnlyPhotosWork) {
   EXPECT_FALSE(front_only.warnings.empty());
 }
 
-TEST_F(PhotoPath, AHeadRolledInTheFrontPhotoIsMeasuredAndReported) {
+TEST_F(PhotoPath, AHeadRolledInTheFrontPhotoIsMeasuredAndTurnedUpright) {
   RandomSubject subject;
   ASSERT_TRUE(generator_.Make(4, {}, &subject).ok());
   SubjectPhotos photos;
@@ -110,9 +110,12 @@ TEST_F(PhotoPath, AHeadRolledInTheFrontPhotoIsMeasuredAndReported) {
   bool warned = false;
   for (const auto& w : r.warnings) warned |= w.find("rolled") != std::string::npos;
   EXPECT_TRUE(warned);
-  // Not corrected yet: the clone suffers, but stays a head of the subject's shape.
+  EXPECT_TRUE(r.photos.front_m.roll_corrected);
+  EXPECT_FALSE(upright.photos.front_m.roll_corrected);
+  // Turned upright, the rolled photo clones as well as the upright one (measured: 1.59 mm rolled
+  // and corrected, 1.95 mm upright; 2.8 mm when the roll was left in).
   EXPECT_LT(MedianError(r.mesh.V, subject.mesh.V),
-            MedianError(upright.mesh.V, subject.mesh.V) + 1.5);
+            MedianError(upright.mesh.V, subject.mesh.V) + 0.3);
 }
 
 TEST_F(PhotoPath, PhotosWithoutAFaceOrProfileAreRefused) {
