@@ -498,11 +498,23 @@ Status PhotoTexturer::Apply(const NormalizedPhotos& photos, const Eigen::MatrixX
       }
     }
   });
+  if (!photos.has_side) {
+    // Front photo only: the sides show what the front photo knows between the seams, carried
+    // outward by the fill (the front photo's own view of the sides would land on the wrong
+    // surface points there).
+    Image inside = src[kFrontPiece], inside_valid = valid[kFrontPiece];
+    for (int j = 0; j < N; ++j)
+      for (int i = 0; i < N; ++i) {
+        const double s = texel_s(i);
+        if (s > line_x[0][j] || s < -line_x[1][j]) inside_valid.at(i, j, 0) = 0;
+      }
+    FillFromNeighbours(&inside, inside_valid);
+    src[kLeftPiece] = src[kRightPiece] = inside;
+  }
   tbb::parallel_for(0, 3, [&](int k) {
     if (k != kFrontPiece && !photos.has_side) return;
     FillFromNeighbours(&src[k], valid[k]);
   });
-  if (!photos.has_side) src[kLeftPiece] = src[kRightPiece] = src[kFrontPiece];
   if (photos.has_side && options_.match_side_colour)
     for (int k : {kLeftPiece, kRightPiece}) {
       const int l = k - 1;

@@ -107,6 +107,51 @@ TEST_F(PhotoTextureTest, RerenderedWithThePhotoCamerasTheCloneShowsThePhotos) {
   }
 }
 
+TEST_F(PhotoTextureTest, FrontOnlyClonesFillTheSidesInsteadOfReprojectingTheFront) {
+  const RandomSubject subject = PatternedSubject(0);
+  const SubjectPhotos photos = WorldLitPhotos(pipeline_->renderer(), subject.mesh);
+  PhotoHead r;
+  ASSERT_TRUE(pipeline_->Run(photos.front, Image(), &r).ok());
+  // The sides show no photo pixels (the front photo sees them at other surface points).
+  // Measured: 0.32 of the sampled texels show the photo, all of them in the front piece.
+  EXPECT_GT(r.texture.photo_coverage, 0.2);
+  EXPECT_LT(r.texture.photo_coverage, 0.6);
+  // Beyond the left seam the mosaic must not repeat the front photo's pixels at x = s (there
+  // the front photo shows other surface points: the ear on the cheek): those texels are filled.
+  const Image& t = r.texture.image;
+  const PhotoTextureResult& pt = r.texture;
+  double diff = 0;
+  int n = 0;
+  for (const Eigen::Vector2d& q : pt.seams[0]) {
+    const int y = static_cast<int>(q.y());
+    const double ts = pt.t_max - (y + 0.5) / t.height * (pt.t_max - pt.t_min);
+    for (int dx = 8; dx < 400; dx += 4) {
+      const int x = static_cast<int>(q.x()) + dx;
+      if (x >= t.width) break;
+      const double s = pt.s_min + (x + 0.5) / t.width * (pt.s_max - pt.s_min);
+      const Eigen::Vector2d px = r.photos.front_frame.ToPixel({s, ts});
+      if (px.x() < 0 || px.y() < 0 || px.x() >= r.photos.front.width ||
+          px.y() >= r.photos.front.height)
+        continue;
+      // Only where the front photo shows the subject (the ears stick out past the seam), not
+      // the backdrop.
+      const Eigen::Vector3f photo(r.photos.front.Sample(px.x(), px.y(), 0),
+                                  r.photos.front.Sample(px.x(), px.y(), 1),
+                                  r.photos.front.Sample(px.x(), px.y(), 2));
+      if ((photo - StudioLighting().background).norm() < 0.1f) continue;
+      for (int c = 0; c < 3; ++c) diff += std::abs(t.at(x, y, c) - photo[c]);
+      ++n;
+    }
+  }
+  ASSERT_GT(n, 100);
+  // Measured: 0.014 when the front photo was reprojected there (the old behaviour), 0.128
+  // filled.
+  EXPECT_GT(diff / (3 * n), 0.03);
+  Image render, mask;
+  ASSERT_TRUE(RerenderInPhotoView(pipeline_->renderer(), r, View::kFront, &render, &mask).ok());
+  EXPECT_GT(CompareImages(render, r.photos.front, mask).psnr_db, 30.0);
+}
+
 TEST_F(PhotoTextureTest, NoFaceTakesCoordinatesFromTwoPieces) {
   SubjectPhotos photos;
   ASSERT_TRUE(RenderSubjectPhotos(pipeline_->renderer(), head_->mesh, 768, &photos).ok());
