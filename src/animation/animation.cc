@@ -671,6 +671,17 @@ Status ReadAnimationScript(const GenericHead& g, const std::string& path, Animat
   return ParseAnimationScript(g, ss.str(), path, script);
 }
 
+MorphAnimation MpaClip(const MpaRig& rig, const Eigen::MatrixXd& weights, double fps,
+                       const std::vector<MorphTarget>& targets, const std::string& name) {
+  MorphAnimation anim;
+  anim.name = name;
+  anim.times = Eigen::VectorXd::LinSpaced(weights.rows(), 0, (weights.rows() - 1) / fps);
+  anim.weights = Eigen::MatrixXd::Zero(weights.rows(), targets.size());
+  for (size_t t = 0; t < targets.size(); ++t)
+    if (const int i = rig.FindMpa(targets[t].name); i >= 0) anim.weights.col(t) = weights.col(i);
+  return anim;
+}
+
 Eigen::MatrixXd SampleScript(const AnimationScript& script, double fps, int num_mpas) {
   const int frames = std::max(1, static_cast<int>(std::ceil(script.length * fps)) + 1);
   Eigen::MatrixXd out(frames, num_mpas);

@@ -178,6 +178,11 @@ Status ParseAnimationScript(const GenericHead& generic, const std::string& text,
 Status ReadAnimationScript(const GenericHead& generic, const std::string& path,
                            AnimationScript* script);
 
+/// A glTF clip of `weights` (frames by the rig's MPAs, at `fps`) for `targets`: morph targets
+/// named as MPAs, in any order (targets that name no MPA stay at 0).
+MorphAnimation MpaClip(const MpaRig& rig, const Eigen::MatrixXd& weights, double fps,
+                       const std::vector<MorphTarget>& targets, const std::string& name);
+
 /// Intensities over time of a FAP stream or a script, sampled at `fps`: frames by MPAs.
 Eigen::MatrixXd SampleFapStream(const FapMapper& mapper, const FapStream& stream);
 Eigen::MatrixXd SampleScript(const AnimationScript& script, double fps, int num_mpas);

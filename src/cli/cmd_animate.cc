@@ -118,17 +118,8 @@ void RegisterAnimate(CLI::App& app, Context& ctx) {
       // The head with one morph target per MPA and the clip of their weights.
       Mesh clip = head;
       if (clip.morph_targets.empty()) clip.morph_targets = rig.MorphTargets();
-      MorphAnimation anim;
-      anim.name = fs::path(source).stem().string();
-      anim.times.resize(weights.rows());
-      for (int f = 0; f < weights.rows(); ++f) anim.times[f] = f / fps;
-      anim.weights.resize(weights.rows(), clip.morph_targets.size());
-      for (size_t t = 0; t < clip.morph_targets.size(); ++t) {
-        const int i = rig.FindMpa(clip.morph_targets[t].name);
-        anim.weights.col(t) =
-            i >= 0 ? Eigen::VectorXd(weights.col(i)) : Eigen::VectorXd::Zero(weights.rows());
-      }
-      clip.animations = {anim};
+      clip.animations = {
+          MpaClip(rig, weights, fps, clip.morph_targets, fs::path(source).stem().string())};
       MeshWriteOptions wo;
       wo.texture_names_from_materials = true;
       if (!(s = WriteMesh((fs::path(args->out) / "animation.glb").string(), clip, wo)).ok())

@@ -64,7 +64,7 @@ const std::map<std::string, std::vector<int>>& LandmarkTable() {
 
 bool OnFrontSilhouette(const FeaturePoint& p) {
   return p.group == "hair_silhouette" || p.name == "head_top" ||
-         p.group == "neck" && p.view == FeatureView::kFront ||
+         (p.group == "neck" && p.view == FeatureView::kFront) ||
          p.name.rfind("ear_outermost", 0) == 0;
 }
 }  // namespace

@@ -103,7 +103,7 @@ Status PhotoPipeline::Finish(PhotoHead* result) const {
 
 Mesh HeadInPhotoFrame(const PhotoHead& r) {
   Mesh m = r.mesh;
-  m.V = (m.V.rowwise() - r.to_generic.translation.transpose()) / r.to_generic.scale;
+  m.V = r.to_generic.Invert(m.V);
   return m;
 }
 

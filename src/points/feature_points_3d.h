@@ -53,6 +53,10 @@ struct Similarity {
   Eigen::MatrixXd Apply(const Eigen::MatrixXd& P) const {
     return (scale * P).rowwise() + translation.transpose();
   }
+  /// The inverse map: points of the target space back into the source space.
+  Eigen::MatrixXd Invert(const Eigen::MatrixXd& P) const {
+    return (P.rowwise() - translation.transpose()) / scale;
+  }
 };
 Similarity FitScaleTranslation(const Eigen::MatrixXd& points, const Eigen::MatrixXd& target);
 

@@ -70,6 +70,18 @@ GLuint Compile(GLenum type, const char* src, std::string* log) {
 
 }  // namespace
 
+Image ReadFramebufferColor(int w, int h) {
+  std::vector<unsigned char> rgba(static_cast<size_t>(w) * h * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+  Image out(w, h, 3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c)
+        out.at(x, y, c) = rgba[(static_cast<size_t>(h - 1 - y) * w + x) * 4 + c] / 255.f;
+  return out;
+}
+
 Status MeshDrawer::Create(std::unique_ptr<MeshDrawer>* drawer) {
   std::unique_ptr<MeshDrawer> d(new MeshDrawer);
   std::string log;

@@ -13,6 +13,10 @@
 
 namespace headclone {
 
+/// The colour of the bound read framebuffer's lower-left w x h pixels as an RGB image, top row
+/// first (OpenGL's first row is the bottom one).
+Image ReadFramebufferColor(int w, int h);
+
 class MeshDrawer {
  public:
   /// Compiles the shaders in the current context. Destroy the drawer with that context current.

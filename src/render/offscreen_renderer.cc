@@ -155,10 +155,9 @@ Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera,
   glBlitFramebuffer(0, 0, W, H, 0, 0, W, H, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   glBlitFramebuffer(0, 0, W, H, 0, 0, W, H, GL_DEPTH_BUFFER_BIT, GL_NEAREST);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo[1]);
-  std::vector<unsigned char> rgba(static_cast<size_t>(W) * H * 4);
+  Image color = ReadFramebufferColor(W, H);
   std::vector<float> zbuf(static_cast<size_t>(W) * H);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, W, H, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
   glReadPixels(0, 0, W, H, GL_DEPTH_COMPONENT, GL_FLOAT, zbuf.data());
   const GLenum err = glGetError();
 
@@ -169,13 +168,12 @@ Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera,
 
   result->width = W;
   result->height = H;
-  result->color = Image(W, H, 3);
+  result->color = std::move(color);
   result->depth.assign(static_cast<size_t>(W) * H, std::numeric_limits<float>::infinity());
   for (int y = 0; y < H; ++y) {
     const int src_row = H - 1 - y;
     for (int x = 0; x < W; ++x) {
       const size_t si = static_cast<size_t>(src_row) * W + x;
-      for (int c = 0; c < 3; ++c) result->color.at(x, y, c) = rgba[si * 4 + c] / 255.f;
       const float d = zbuf[si];
       if (d < 1.f) {
         const double ndc = 2.0 * d - 1.0;

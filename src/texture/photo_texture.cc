@@ -382,8 +382,7 @@ Status PhotoTexturer::Apply(const NormalizedPhotos& photos, const Eigen::MatrixX
   const int N = options_.size;
 
   // The head in the photos' frame.
-  const Eigen::MatrixXd P =
-      (mesh.V.rowwise() - to_generic.translation.transpose()) / to_generic.scale;
+  const Eigen::MatrixXd P = to_generic.Invert(mesh.V);
   std::array<Line, 2> lines;
   for (int k = 0; k < 2; ++k) {
     std::vector<Eigen::Vector3d> pts;

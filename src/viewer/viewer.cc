@@ -54,18 +54,6 @@ struct Orbit {
   }
 };
 
-Image ReadFramebuffer(int w, int h) {
-  std::vector<unsigned char> rgba(static_cast<size_t>(w) * h * 4);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
-  Image out(w, h, 3);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      for (int c = 0; c < 3; ++c)
-        out.at(x, y, c) = rgba[(static_cast<size_t>(h - 1 - y) * w + x) * 4 + c] / 255.f;
-  return out;
-}
-
 }  // namespace
 
 Status RunViewer(const Mesh& head, const MpaRig& rig, Playback playback,
@@ -180,7 +168,7 @@ Status RunViewer(const Mesh& head, const MpaRig& rig, Playback playback,
         ++frames;
         const bool last_frame = options.max_frames > 0 && frames >= options.max_frames;
         if (last_frame && !options.screenshot.empty()) {
-          status = WriteImage(options.screenshot, ReadFramebuffer(w, h));
+          status = WriteImage(options.screenshot, ReadFramebufferColor(w, h));
           if (!status.ok()) status = Status::OutputError(status.message());
         }
         glfwSwapBuffers(window);

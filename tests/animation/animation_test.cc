@@ -273,11 +273,7 @@ TEST_F(Animation, TheGenericHeadWithMpaTargetsAndAFapClipValidates) {
   const Eigen::MatrixXd w = SampleScript(script, 25, rig.num_mpas());
   Mesh m = head_->mesh;
   m.morph_targets = rig.MorphTargets();
-  MorphAnimation clip;
-  clip.name = "s";
-  clip.times = Eigen::VectorXd::LinSpaced(w.rows(), 0, (w.rows() - 1) / 25.0);
-  clip.weights = w;
-  m.animations = {clip};
+  m.animations = {MpaClip(rig, w, 25, m.morph_targets, "s")};
   testing::TempDir dir;
   ASSERT_TRUE(WriteMesh(dir.path("a.glb"), m).ok());
   const nlohmann::json r = testing::ValidateGlb(dir.path("a.glb"));
