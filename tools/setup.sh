@@ -8,7 +8,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev
   libopencv-dev libopencv-contrib-dev opencv-data
-  libcgal-dev libceres-dev
+  libcgal-dev libceres-dev libnanoflann-dev
   libopenimageio-dev
   libgl-dev libegl-dev libgles-dev libosmesa6-dev libegl-mesa0 libgl1-mesa-dri libglfw3-dev
   xvfb xauth

@@ -47,5 +47,6 @@ void RegisterPhotos(CLI::App& app, Context& ctx);
 void RegisterDemo(CLI::App& app, Context& ctx);
 void RegisterAnimate(CLI::App& app, Context& ctx);
 void RegisterView(CLI::App& app, Context& ctx);
+void RegisterScan(CLI::App& app, Context& ctx);
 
 }  // namespace headclone::cli

@@ -58,6 +58,27 @@ Status PhotoNormalizer::Create(const NormalizeOptions& options,
 }
 
 namespace {
+dlib::array2d<dlib::rgb_pixel> ToDlib(const Image& img);
+}  // namespace
+
+std::vector<PhotoNormalizer::Face> PhotoNormalizer::FindFaces(const Image& image) const {
+  const dlib::array2d<dlib::rgb_pixel> d = ToDlib(image);
+  std::vector<dlib::rect_detection> dets;
+  impl_->detector(d, dets, 0.0);
+  std::vector<Face> out;
+  for (const auto& r : dets) {
+    Face f;
+    f.box = {static_cast<int>(r.rect.left()), static_cast<int>(r.rect.top()),
+             static_cast<int>(r.rect.width()), static_cast<int>(r.rect.height())};
+    f.confidence = r.detection_confidence;
+    out.push_back(f);
+  }
+  std::sort(out.begin(), out.end(),
+            [](const Face& a, const Face& b) { return a.confidence > b.confidence; });
+  return out;
+}
+
+namespace {
 
 dlib::array2d<dlib::rgb_pixel> ToDlib(const Image& img) {
   dlib::array2d<dlib::rgb_pixel> d(img.height, img.width);

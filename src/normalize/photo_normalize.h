@@ -62,6 +62,10 @@ struct NormalizedPhotos {
   FrontMeasurements front_m;
   SideMeasurements side_m;
   ViewFrame front_frame, side_frame;
+  /// Optional (one channel, same size as the photo): 1 where the photo shows the subject. Renders
+  /// of an open scan set it (holes show backdrop inside the silhouette); empty: the silhouette
+  /// rows alone decide.
+  Image front_coverage, side_coverage;
   std::vector<std::string> warnings;
 };
 
@@ -75,6 +79,13 @@ class PhotoNormalizer {
   /// profile silhouette.
   Status Normalize(const GenericHead& head, const Image& front, const Image& side,
                    NormalizedPhotos* out) const;
+  /// Frontal faces in `image` (dlib HOG, no upsampling): boxes (left, top, width, height) with
+  /// the detector's confidence, best first. For choosing among candidate views of a scan.
+  struct Face {
+    Eigen::Vector4i box = Eigen::Vector4i::Zero();
+    double confidence = 0;
+  };
+  std::vector<Face> FindFaces(const Image& image) const;
 
  private:
   struct Impl;

@@ -45,16 +45,22 @@ Status PhotoPipeline::Create(const GenericHead& head, const PhotoPipelineOptions
   return Status::Ok();
 }
 
+Status PhotoPipeline::Detect(const Image& front, const Image& side, PhotoHead* r) const {
+  auto t = std::chrono::steady_clock::now();
+  Status s = normalizer_->Normalize(*head_, front, side, &r->photos);
+  if (!s.ok()) return s;
+  r->seconds["normalize"] = Since(t);
+  t = std::chrono::steady_clock::now();
+  if (!(s = DetectPhotoFeatures(*head_, r->photos, &r->features)).ok()) return s;
+  r->seconds["features"] = Since(t);
+  return Status::Ok();
+}
+
 Status PhotoPipeline::Run(const Image& front, const Image& side, PhotoHead* out) const {
   PhotoHead r;
-  auto t = std::chrono::steady_clock::now();
-  Status s = normalizer_->Normalize(*head_, front, side, &r.photos);
+  Status s = Detect(front, side, &r);
+  if (s.ok()) s = Finish(&r);
   if (!s.ok()) return s;
-  r.seconds["normalize"] = Since(t);
-  t = std::chrono::steady_clock::now();
-  if (!(s = DetectPhotoFeatures(*head_, r.photos, &r.features)).ok()) return s;
-  r.seconds["features"] = Since(t);
-  if (!(s = Finish(&r)).ok()) return s;
   *out = std::move(r);
   return Status::Ok();
 }
@@ -90,14 +96,20 @@ Status PhotoPipeline::Finish(PhotoHead* result) const {
   t = std::chrono::steady_clock::now();
   r.mesh = fitter_.Fit(r.fitted_points);
   r.seconds["deform"] = Since(t);
-  t = std::chrono::steady_clock::now();
-  if (!(s = texturer_.Apply(r.photos, r.points3d.points, r.mesh, r.to_generic, &r.texture)).ok())
-    return s;
+  if (!(s = Texture(&r)).ok()) return s;
+  r.warnings = r.photos.warnings;
+  for (const auto& w : r.points3d.warnings) r.warnings.push_back(w);
+  return Status::Ok();
+}
+
+Status PhotoPipeline::Texture(PhotoHead* result) const {
+  PhotoHead& r = *result;
+  const auto t = std::chrono::steady_clock::now();
+  Status s = texturer_.Apply(r.photos, r.points3d.points, r.mesh, r.to_generic, &r.texture);
+  if (!s.ok()) return s;
   r.mesh = std::move(r.texture.mesh);
   r.texture.mesh = Mesh();
   r.seconds["texture"] = Since(t);
-  r.warnings = r.photos.warnings;
-  for (const auto& w : r.points3d.warnings) r.warnings.push_back(w);
   return Status::Ok();
 }
 

@@ -53,7 +53,16 @@ class PhotoPipeline {
   /// normalization (for the frames) and the later stages run.
   Status RunWithFeatures(const Image& front, const Image& side, const DetectedFeatures& features,
                          PhotoHead* result) const;
+  /// The first stages of Run: normalization and feature detection (result.photos, .features).
+  Status Detect(const Image& front, const Image& side, PhotoHead* result) const;
+  /// The last stage of Run: textures result->mesh from result->photos (result->points3d and
+  /// .to_generic set), replacing the mesh by the textured one.
+  Status Texture(PhotoHead* result) const;
   const GenericHead& head() const { return *head_; }
+  const PhotoPipelineOptions& options() const { return options_; }
+  const PhotoNormalizer& normalizer() const { return *normalizer_; }
+  const HeadFitter& fitter() const { return fitter_; }
+  const DetectionCalibration& calibration() const { return calibration_; }
   /// The offscreen renderer the pipeline made for its calibration; callers reuse it for previews
   /// instead of creating another EGL context.
   OffscreenRenderer* renderer() const { return renderer_.get(); }

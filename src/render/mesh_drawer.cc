@@ -167,6 +167,13 @@ void MeshDrawer::Draw(const Mesh& mesh, const Camera& camera, const RenderOption
                         reinterpret_cast<void*>(8 * sizeof(float)));
   for (int i = 0; i < 4; ++i) glEnableVertexAttribArray(i);
 
+  if (options.cull_back_faces) {
+    glEnable(GL_CULL_FACE);
+    glFrontFace(GL_CCW);
+    glCullFace(GL_BACK);
+  } else {
+    glDisable(GL_CULL_FACE);
+  }
   glUseProgram(program_);
   const Eigen::Matrix4f view = camera.ViewMatrix();
   const Eigen::Matrix4f proj = camera.ProjectionMatrix(near_plane, far_plane);

@@ -22,6 +22,9 @@ struct RenderOptions {
   /// Anisotropic texture filtering (1 = off). Sharper photo textures; costly on llvmpipe, so the
   /// interactive viewer turns it down.
   int max_anisotropy = 8;
+  /// Leave out triangles facing away from the camera (counter-clockwise seen from outside):
+  /// an open scan seen from the side then shows backdrop, not its own inside.
+  bool cull_back_faces = false;
 
   Status Check() const;
 };

@@ -161,6 +161,26 @@ Image RowMask(int w, int h, const std::vector<int>& lo, const std::vector<int>& 
   return m;
 }
 
+// Clears the mask where `coverage` (when given) does not show the subject within `erosion`
+// pixels.
+void IntersectCoverage(const Image& coverage, double erosion, Image* mask) {
+  if (coverage.empty() || coverage.width != mask->width || coverage.height != mask->height) return;
+  const int e = static_cast<int>(std::ceil(erosion));
+  const int w = mask->width, h = mask->height;
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      if (mask->at(u, v, 0) < 0.5f) continue;
+      bool shown = true;
+      for (int dv = -e; dv <= e && shown; ++dv)
+        for (int du = -e; du <= e && shown; ++du) {
+          const int x = std::clamp(u + du, 0, w - 1), y = std::clamp(v + dv, 0, h - 1);
+          shown = coverage.at(x, y, 0) >= 0.5f;
+        }
+      if (!shown) mask->at(u, v, 0) = 0.f;
+    }
+  }
+}
+
 // Pull-push: pixels with weight 0 get the colour of their neighbourhood from a masked Gaussian
 // pyramid (normalized convolution), finer levels winning where they have data. The filled
 // colours are smooth, so the pyramid starts at a quarter of the resolution (4x4 box averages)
@@ -452,13 +472,15 @@ Status PhotoTexturer::Apply(const NormalizedPhotos& photos, const Eigen::MatrixX
 
   // The three sources resampled onto the whole mosaic, each with its validity. Surface the
   // photo sees at a grazing angle counts as not shown (filled instead of stretched).
-  const Image front_mask =
-      RowMask(photos.front.width, photos.front.height, photos.front_m.left_edge,
-              photos.front_m.right_edge, options_.silhouette_erosion_px);
+  Image front_mask = RowMask(photos.front.width, photos.front.height, photos.front_m.left_edge,
+                             photos.front_m.right_edge, options_.silhouette_erosion_px);
+  IntersectCoverage(photos.front_coverage, options_.silhouette_erosion_px, &front_mask);
   Image side_mask;
-  if (photos.has_side)
+  if (photos.has_side) {
     side_mask = RowMask(photos.side.width, photos.side.height, photos.side_m.front_edge,
                         photos.side_m.back_edge, options_.silhouette_erosion_px);
+    IntersectCoverage(photos.side_coverage, options_.silhouette_erosion_px, &side_mask);
+  }
   std::array<Image, 3> src, valid;
   for (int k = 0; k < 3; ++k) {
     src[k] = Image(N, N, 3, 0.f);

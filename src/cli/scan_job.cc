@@ -1,0 +1,74 @@
+#include "cli/scan_job.h"
+
+#include <Eigen/Geometry>
+#include <chrono>
+
+#include "core/mesh_io.h"
+
+namespace headclone::cli {
+
+namespace {
+double Since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+}  // namespace
+
+Status ConvertScan(const ScanFitter& fitter, const GenericHead& head, const std::string& input,
+                   const std::string& folder, const PhotoOutputOptions& output,
+                   ScanJobResult* result) {
+  ScanJobResult jr;
+  auto t = std::chrono::steady_clock::now();
+  Mesh scan;
+  Status s = ReadMesh(input, &scan);
+  if (!s.ok()) return s;
+  jr.seconds["read"] = Since(t);
+  ScanHead r;
+  if (!(s = fitter.Run(scan, &r)).ok()) return Status(s.code(), input + ": " + s.message());
+  for (const auto& [k, v] : r.head.seconds) jr.seconds[k] = v;
+  jr.warnings = r.head.warnings;
+  // The similarity from the scan's own coordinates to the head's (a rotation, a uniform scale
+  // and a translation), fitted exactly on the scan's vertices.
+  const Eigen::Matrix4d T = Eigen::umeyama(scan.V.transpose(), r.scan_in_head.transpose(), true);
+  nlohmann::json to_head = nlohmann::json::array();
+  for (int i = 0; i < 4; ++i) to_head.push_back({T(i, 0), T(i, 1), T(i, 2), T(i, 3)});
+  const ScanFitSummary& sm = r.summary;
+  nlohmann::json orientation = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i)
+    orientation.push_back({sm.orientation(i, 0), sm.orientation(i, 1), sm.orientation(i, 2)});
+  const nlohmann::json extra{
+      {"input", input},
+      {"scan",
+       {{"vertices", scan.num_vertices()},
+        {"triangles", scan.num_faces()},
+        {"open_boundary", sm.open_scan},
+        {"textured", !scan.UV.size() ? false : true},
+        {"vertex_colours", scan.C.rows() > 0},
+        {"orientation", orientation},
+        {"orientation_searched", sm.orientation_searched},
+        {"face_confidence", sm.face_confidence},
+        {"roll_degrees_undone", sm.roll_degrees},
+        {"scan_to_head", to_head},
+        {"scale_mm_per_scan_unit", std::cbrt(T.topLeftCorner<3, 3>().determinant())}}},
+      {"range_features",
+       {{"front_depths_from_scan", sm.front_depths},
+        {"depth_neighbours", fitter.options().depth_neighbours},
+        {"side_points_dropped", sm.side_points_dropped}}},
+      {"fine_fit",
+       {{"reliable_points", sm.reliable_points},
+        {"triangles", sm.fine_triangles},
+        {"big_triangles", sm.fine_big_triangles},
+        {"vertices_projected", sm.fine_vertices}}},
+      {"refine",
+       {{"enabled", fitter.options().refine},
+        {"vertices_pulled", sm.refined_vertices},
+        {"rms_distance_mm", sm.refine_rms_mm}}}};
+  t = std::chrono::steady_clock::now();
+  if (!(s = WritePhotoOutputs(folder, head, r.head, fitter.renderer(), output, extra, &jr.report))
+           .ok())
+    return s;
+  jr.seconds["write"] = Since(t);
+  *result = std::move(jr);
+  return Status::Ok();
+}
+
+}  // namespace headclone::cli

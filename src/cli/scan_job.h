@@ -1,0 +1,25 @@
+#pragma once
+// One scan converted into an output folder: read, fit (rangefit), write the photo path's outputs
+// with the scan's figures in report.json. Shared by `headclone scan` and `headclone batch`.
+
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli/photo_outputs.h"
+#include "rangefit/range_fit.h"
+
+namespace headclone::cli {
+
+struct ScanJobResult {
+  nlohmann::json report;                  ///< what report.json holds
+  std::map<std::string, double> seconds;  ///< read, per fitting stage, write
+  std::vector<std::string> warnings;
+};
+
+/// Converts `input` into `folder` (created when missing). Errors name the input file.
+Status ConvertScan(const ScanFitter& fitter, const GenericHead& head, const std::string& input,
+                   const std::string& folder, const PhotoOutputOptions& output,
+                   ScanJobResult* result);
+
+}  // namespace headclone::cli
