@@ -24,141 +24,11 @@
 #include <string>
 
 #include "core/mesh_io.h"
+#include "head_accuracy.h"
 #include "pipeline/photo_pipeline.h"
 
 namespace headclone {
 namespace {
-
-double PeakMemoryMb() {
-  std::ifstream in("/proc/self/status");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
-  return 0;
-}
-
-double PointTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                     const Eigen::Vector3d& c, Eigen::Vector3d* closest) {
-  // Ericson, Real-Time Collision Detection 5.1.5.
-  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return (*closest = a, (p - a).norm());
-  const Eigen::Vector3d bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return (*closest = b, (p - b).norm());
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0)
-    return (*closest = a + d1 / (d1 - d3) * ab, (p - *closest).norm());
-  const Eigen::Vector3d cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return (*closest = c, (p - c).norm());
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0)
-    return (*closest = a + d2 / (d2 - d6) * ac, (p - *closest).norm());
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) {
-    *closest = b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
-    return (p - *closest).norm();
-  }
-  const double denom = 1.0 / (va + vb + vc);
-  *closest = a + ab * (vb * denom) + ac * (vc * denom);
-  return (p - *closest).norm();
-}
-
-struct Surface {  // the skin and hair of a head, with vertex one-rings for closest-point queries
-  Eigen::MatrixXd V;
-  std::vector<Eigen::Vector3i> F;
-  std::vector<std::vector<int>> ring;
-  std::vector<int> verts;
-  Surface(const GenericHead& head, const Eigen::MatrixXd& positions) : V(positions) {
-    ring.resize(V.rows());
-    for (int f = 0; f < head.mesh.num_faces(); ++f) {
-      const std::string& part = head.mesh.parts[head.mesh.face_part[f]].name;
-      if (part != "skin" && part != "hair") continue;
-      for (int k = 0; k < 3; ++k) {
-        ring[head.mesh.F(f, k)].push_back(static_cast<int>(F.size()));
-      }
-      F.emplace_back(head.mesh.F.row(f));
-    }
-    verts = PartVertices(head.mesh, {"skin", "hair"});
-  }
-  double Closest(const Eigen::Vector3d& p, Eigen::Vector3d* q) const {
-    int best = verts[0];
-    double bd = 1e300;
-    for (int v : verts) {
-      const double d = (V.row(v).transpose() - p).squaredNorm();
-      if (d < bd) bd = d, best = v;
-    }
-    double dist = std::sqrt(bd);
-    *q = V.row(best).transpose();
-    for (int f : ring[best]) {
-      Eigen::Vector3d c;
-      const double d = PointTriangle(p, V.row(F[f][0]), V.row(F[f][1]), V.row(F[f][2]), &c);
-      if (d < dist) dist = d, *q = c;
-    }
-    return dist;
-  }
-};
-
-nlohmann::json Accuracy(const GenericHead& head, const Eigen::MatrixXd& positions, const Mesh& scan,
-                        const std::vector<Eigen::Vector3d>& scan_marks,
-                        const std::vector<int>& head_marks, const Eigen::Vector3d& scan_nose,
-                        double mm_per_unit) {
-  Surface surface(head, positions);
-  // Initial similarity head -> scan from the marks.
-  Eigen::Matrix3Xd src(3, head_marks.size()), dst(3, head_marks.size());
-  for (size_t i = 0; i < head_marks.size(); ++i) {
-    src.col(i) = positions.row(head.points[head_marks[i]].vertex).transpose();
-    dst.col(i) = scan_marks[i];
-  }
-  Eigen::Matrix4d T = Eigen::umeyama(src, dst, true);
-  const double face_r = 95.0 / mm_per_unit, head_r = 130.0 / mm_per_unit;
-  std::vector<Eigen::Vector3d> face, whole;
-  for (int v = 0; v < scan.V.rows(); ++v) {
-    const Eigen::Vector3d p = scan.V.row(v).transpose();
-    if ((p - scan_nose).norm() < face_r) face.push_back(p);
-    if ((p - scan_nose).norm() < head_r) whole.push_back(p);
-  }
-  if (face.size() < 100) {
-    std::fprintf(stderr, "photo_bench: only %zu scan points near the nose tip (%g %g %g)\n",
-                 face.size(), scan_nose.x(), scan_nose.y(), scan_nose.z());
-    return {};
-  }
-  // ICP: scan face points against the transformed head (inverse transform the points instead).
-  for (int it = 0; it < 25; ++it) {
-    const Eigen::Matrix4d Ti = T.inverse();
-    Eigen::Matrix3Xd a(3, face.size()), b(3, face.size());
-    for (size_t i = 0; i < face.size(); ++i) {
-      const Eigen::Vector3d ph = (Ti * face[i].homogeneous()).hnormalized();
-      Eigen::Vector3d q;
-      surface.Closest(ph, &q);
-      a.col(i) = q;
-      b.col(i) = face[i];
-    }
-    T = Eigen::umeyama(a, b, true);
-  }
-  const double s = std::cbrt(T.topLeftCorner<3, 3>().determinant());
-  auto distances = [&](const std::vector<Eigen::Vector3d>& pts) {
-    const Eigen::Matrix4d Ti = T.inverse();
-    std::vector<double> d;
-    for (const auto& p : pts) {
-      Eigen::Vector3d q;
-      d.push_back(surface.Closest((Ti * p.homogeneous()).hnormalized(), &q) * s * mm_per_unit);
-    }
-    std::sort(d.begin(), d.end());
-    return d;
-  };
-  const auto df = distances(face), dw = distances(whole);
-  const double eye = 91.0;
-  return {{"face_median_mm", df[df.size() / 2]},
-          {"face_p90_mm", df[df.size() * 9 / 10]},
-          {"whole_head_median_mm", dw[dw.size() / 2]},
-          {"face_median_eye_units", df[df.size() / 2] / eye},
-          {"face_p90_eye_units", df[df.size() * 9 / 10] / eye},
-          {"whole_head_median_eye_units", dw[dw.size() / 2] / eye},
-          {"face_points", face.size()},
-          {"whole_head_points", whole.size()}};
-}
 
 int Run(const std::string& data) {
   const std::string lps = data + "/bench/lps",
@@ -225,9 +95,9 @@ int Run(const std::string& data) {
   const double mm_per_unit = 91.0 / eye_units;
   nlohmann::json out;
   out["accuracy"]["fitted"] =
-      Accuracy(head, r.mesh.V, scan, scan_marks, head_marks, scan_marks[2], mm_per_unit);
+      HeadAccuracy(head, r.mesh.V, scan, scan_marks, head_marks, scan_marks[2], mm_per_unit);
   out["accuracy"]["generic_head"] =
-      Accuracy(head, head.mesh.V, scan, scan_marks, head_marks, scan_marks[2], mm_per_unit);
+      HeadAccuracy(head, head.mesh.V, scan, scan_marks, head_marks, scan_marks[2], mm_per_unit);
   out["accuracy"]["mm_per_scan_unit"] = mm_per_unit;
   out["speed"] = {{"cold_seconds", cold_s},
                   {"warm_seconds_median", warm[warm.size() / 2]},

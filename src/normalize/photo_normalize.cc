@@ -199,13 +199,20 @@ Image Rotate(const Image& img, const Eigen::Vector2d& center, double degrees) {
 }  // namespace
 
 Status PhotoNormalizer::Normalize(const GenericHead& head, const Image& front_in,
-                                  const Image& side_in, NormalizedPhotos* out) const {
+                                  const Image& side_in, NormalizedPhotos* out,
+                                  const Eigen::Vector4i* face_box) const {
   NormalizedPhotos r;
   r.front = ToRgb(front_in);
   // Front: exactly one face.
   const auto dimg = ToDlib(r.front);
-  std::vector<dlib::rectangle> faces = impl_->detector(dimg, 0);
-  if (faces.empty()) faces = impl_->detector(dimg, 1);  // small faces: upsample once
+  std::vector<dlib::rectangle> faces;
+  if (face_box) {
+    faces.emplace_back((*face_box)[0], (*face_box)[1], (*face_box)[0] + (*face_box)[2] - 1,
+                       (*face_box)[1] + (*face_box)[3] - 1);
+  } else {
+    faces = impl_->detector(dimg, 0);
+    if (faces.empty()) faces = impl_->detector(dimg, 1);  // small faces: upsample once
+  }
   if (faces.empty()) return Status::InputError("no face found in the front photo");
   if (faces.size() > 1) {
     return Status::InputError("the front photo shows " + std::to_string(faces.size()) +

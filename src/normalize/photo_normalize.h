@@ -77,8 +77,10 @@ class PhotoNormalizer {
   ~PhotoNormalizer();
   /// `side` may be empty (front only). Errors: no face, several faces, a side photo without a
   /// profile silhouette.
+  /// `face_box` (left, top, width, height), when the caller knows where the one face is (a
+  /// rendered scan), replaces the face detector.
   Status Normalize(const GenericHead& head, const Image& front, const Image& side,
-                   NormalizedPhotos* out) const;
+                   NormalizedPhotos* out, const Eigen::Vector4i* face_box = nullptr) const;
   /// Frontal faces in `image` (dlib HOG, no upsampling): boxes (left, top, width, height) with
   /// the detector's confidence, best first. For choosing among candidate views of a scan.
   struct Face {

@@ -45,9 +45,10 @@ Status PhotoPipeline::Create(const GenericHead& head, const PhotoPipelineOptions
   return Status::Ok();
 }
 
-Status PhotoPipeline::Detect(const Image& front, const Image& side, PhotoHead* r) const {
+Status PhotoPipeline::Detect(const Image& front, const Image& side, PhotoHead* r,
+                             const Eigen::Vector4i* face_box) const {
   auto t = std::chrono::steady_clock::now();
-  Status s = normalizer_->Normalize(*head_, front, side, &r->photos);
+  Status s = normalizer_->Normalize(*head_, front, side, &r->photos, face_box);
   if (!s.ok()) return s;
   r->seconds["normalize"] = Since(t);
   t = std::chrono::steady_clock::now();

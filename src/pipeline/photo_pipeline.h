@@ -54,7 +54,8 @@ class PhotoPipeline {
   Status RunWithFeatures(const Image& front, const Image& side, const DetectedFeatures& features,
                          PhotoHead* result) const;
   /// The first stages of Run: normalization and feature detection (result.photos, .features).
-  Status Detect(const Image& front, const Image& side, PhotoHead* result) const;
+  Status Detect(const Image& front, const Image& side, PhotoHead* result,
+                const Eigen::Vector4i* face_box = nullptr) const;
   /// The last stage of Run: textures result->mesh from result->photos (result->points3d and
   /// .to_generic set), replacing the mesh by the textured one.
   Status Texture(PhotoHead* result) const;

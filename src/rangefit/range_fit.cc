@@ -78,6 +78,38 @@ class DataCost : public ceres::SizedCostFunction<4, 3> {
   double wp_;
 };
 
+// A scan point toward the point with barycentric coordinates `bary` on a head triangle:
+// point-to-plane along the scan normal plus a point-to-point share, times sqrt(weight).
+class ScanPointCost : public ceres::SizedCostFunction<4, 3, 3, 3> {
+ public:
+  struct Sample {
+    Eigen::Vector3d point, normal, bary;
+    Eigen::Vector3i face;
+  };
+  ScanPointCost(const Sample& s, double weight, double point_weight)
+      : s_(s), w_(std::sqrt(weight)), wp_(std::sqrt(point_weight)) {}
+  bool Evaluate(double const* const* x, double* r, double** J) const override {
+    Eigen::Vector3d q = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) q += s_.bary[k] * Eigen::Map<const Eigen::Vector3d>(x[k]);
+    const Eigen::Vector3d d = q - s_.point;
+    r[0] = w_ * s_.normal.dot(d);
+    for (int k = 0; k < 3; ++k) r[1 + k] = w_ * wp_ * d[k];
+    if (J) {
+      for (int k = 0; k < 3; ++k) {
+        if (!J[k]) continue;
+        Eigen::Map<Eigen::Matrix<double, 4, 3, Eigen::RowMajor>> j(J[k]);
+        j.row(0) = w_ * s_.bary[k] * s_.normal.transpose();
+        j.bottomRows<3>() = w_ * wp_ * s_.bary[k] * Eigen::Matrix3d::Identity();
+      }
+    }
+    return true;
+  }
+
+ private:
+  Sample s_;
+  double w_, wp_;
+};
+
 // sqrt(weight) * (x_i - mean_j x_j - delta): keeps the uniform Laplacian of the reference shape.
 class LaplacianCost : public ceres::CostFunction {
  public:
@@ -130,6 +162,7 @@ struct ScanFitter::Topology {
   std::vector<std::vector<int>> neighbours;  // one-ring of every vertex
   std::vector<char> skin, held;              // skin vertices; skin vertices kept at the DFFD
   std::vector<int> feature_of_vertex;        // feature point bound to a vertex, or -1
+  std::vector<double> point_normal_z;        // per feature point: z of the generic normal
   struct Follower {                          // a rigid part following skin vertices near it
     std::vector<int> part, skin_near;
   };
@@ -166,10 +199,12 @@ Status ScanFitter::Create(const GenericHead& head, const ScanFitOptions& options
   for (int v : PartVertices(m, {"skin"})) topo->skin[v] = 1;
   for (int v : PartVertices(m, {"hair", "eye_l", "eye_r", "teeth_upper", "teeth_lower"}))
     topo->skin[v] = 0;  // shared boundary vertices belong to the held parts
+  const Eigen::MatrixXd generic_normals = ComputeVertexNormals(m.V, m.F);
+  for (const auto& p : head.points) topo->point_normal_z.push_back(generic_normals(p.vertex, 2));
   topo->feature_of_vertex.assign(nv, -1);
   for (size_t i = 0; i < head.points.size(); ++i)
     topo->feature_of_vertex[head.points[i].vertex] = static_cast<int>(i);
-  // Held: the ears (skin within 18 mm of an ear point) and the back of the head (behind the ears).
+  // Held: the ears (skin within 12 mm of an ear point) and the back of the head (behind the ears).
   topo->held.assign(nv, 0);
   double ear_z = 0;
   int ears = 0;
@@ -178,7 +213,7 @@ Status ScanFitter::Create(const GenericHead& head, const ScanFitOptions& options
     const Eigen::Vector3d e = m.V.row(p.vertex).transpose();
     ear_z += e.z(), ++ears;
     for (int v = 0; v < nv; ++v)
-      if ((m.V.row(v).transpose() - e).norm() < 18.0) topo->held[v] = 1;
+      if ((m.V.row(v).transpose() - e).norm() < 12.0) topo->held[v] = 1;
   }
   if (ears) ear_z /= ears;
   for (int v = 0; v < nv; ++v)
@@ -320,7 +355,18 @@ Status ScanFitter::Run(const Mesh& scan_in, ScanHead* out) const {
   }
   if (!(s = Frame(scan, views.box, views.probe, &views)).ok()) return s;
   h.seconds["views"] = Since(t);
-  if (!(s = pipeline_->Detect(views.front_rr.color, views.side_rr.color, &h)).ok()) return s;
+  // The face the probe view found, in the front view (the detector need not run again).
+  auto box_in_front = [](const Views& v, const Eigen::Vector4i& b) {
+    const Eigen::Vector2d a = v.front.Project(Unproject(v.probe, Eigen::Vector2d(b[0], b[1])));
+    const Eigen::Vector2d c =
+        v.front.Project(Unproject(v.probe, Eigen::Vector2d(b[0] + b[2], b[1] + b[3])));
+    return Eigen::Vector4i(
+        static_cast<int>(std::lround(a.x())), static_cast<int>(std::lround(a.y())),
+        static_cast<int>(std::lround(c.x() - a.x())), static_cast<int>(std::lround(c.y() - a.y())));
+  };
+  Eigen::Vector4i front_box = box_in_front(views, views.box);
+  if (!(s = pipeline_->Detect(views.front_rr.color, views.side_rr.color, &h, &front_box)).ok())
+    return s;
   // A rolled head is turned upright about the view axis through the face, and looked at again.
   const double roll = h.photos.front_m.roll_degrees;
   if (std::abs(roll) > 1.5) {
@@ -329,11 +375,14 @@ Status ScanFitter::Run(const Mesh& scan_in, ScanHead* out) const {
     scan = Transformed(scan, Rz, views.face_center);
     R = Rz * R;
     sum.roll_degrees = roll;
-    const Eigen::Vector4i box = h.photos.front_m.face_box;
-    const Camera front = views.front;
-    if (!(s = Frame(scan, box, front, &views)).ok()) return s;
+    views.box = h.photos.front_m.face_box;
+    views.probe = views.front;
+    if (!(s = Frame(scan, views.box, views.probe, &views)).ok()) return s;
+    front_box = box_in_front(views, views.box);
     PhotoHead again;
-    if (!(s = pipeline_->Detect(views.front_rr.color, views.side_rr.color, &again)).ok()) return s;
+    if (!(s = pipeline_->Detect(views.front_rr.color, views.side_rr.color, &again, &front_box))
+             .ok())
+      return s;
     again.seconds["normalize"] += h.seconds["normalize"];
     again.seconds["features"] += h.seconds["features"];
     again.seconds["views"] = h.seconds["views"];
@@ -408,12 +457,29 @@ Status ScanFitter::Run(const Mesh& scan_in, ScanHead* out) const {
     side_tree.Build(zy);
     for (int v = 0; v < nv && !sum.open_scan; ++v)
       sum.open_scan = used[v] && boundary.BoundaryVertex(v);
-
+    // Does the scan cover the back of the head? A frontal range scan has almost no surface facing
+    // away from its camera.
+    const Eigen::MatrixXd SN = ComputeVertexNormals(scan.V, scan.F);
+    double toward = 0, away = 0;
+    for (int f = 0; f < scan.num_faces(); ++f) {
+      const Eigen::Vector3d a = scan.V.row(scan.F(f, 0)), b = scan.V.row(scan.F(f, 1)),
+                            c = scan.V.row(scan.F(f, 2));
+      const Eigen::Vector3d n = (b - a).cross(c - a);  // twice the area along the normal
+      const double l = n.norm();
+      if (l <= 0) continue;
+      if (n.z() > 0.3 * l) toward += l;
+      if (n.z() < -0.3 * l) away += l;
+    }
+    sum.covers_back = away > 0.25 * toward;
     std::vector<int> idx;
     std::vector<double> d2, z;
     for (size_t i = 0; i < obs.size(); ++i) {
       FeatureObservation& o = obs[i];
       const bool ear = head_->points[i].group == "ears";
+      if (o.in_side && !sum.covers_back && topology_->point_normal_z[i] < 0) {
+        o.in_side = false;  // the back of the head: the scan has none of it
+        ++sum.side_points_dropped;
+      }
       if (o.in_side) {
         side_tree.Find(o.side, 4, &idx, &d2);
         int on_boundary = 0;
@@ -428,7 +494,17 @@ Status ScanFitter::Run(const Mesh& scan_in, ScanHead* out) const {
       front_tree.Find(o.front, options_.depth_neighbours, &idx, &d2);
       if (idx.empty() || d2[0] > reach * reach) continue;
       z.clear();
-      for (int j : idx) z.push_back(Sf(visible[j], 2));
+      Eigen::Vector3d n = Eigen::Vector3d::Zero();
+      for (size_t k = 0; k < idx.size(); ++k) {
+        z.push_back(Sf(visible[idx[k]], 2));
+        n += SN.row(visible[idx[k]]).transpose() / std::max(d2[k], 1e-12);
+      }
+      // Where the surface turns away from the front view (the silhouette: face outline, top of
+      // the head) a front depth says little; the side view or the relation gives those.
+      if (n.normalized().z() < 0.5) {
+        ++sum.grazing_points;
+        continue;
+      }
       o.in_side = true;
       o.side = {InverseSquareDistance(d2, z), o.front.y()};
       ++sum.front_depths;
@@ -630,30 +706,28 @@ void ScanFitter::Refine(const SurfaceIndex& surface, Eigen::MatrixXd* V_out,
   std::vector<double> X(3 * static_cast<size_t>(nv));
   for (int v = 0; v < nv; ++v)
     for (int d = 0; d < 3; ++d) X[3 * v + d] = V(v, d);
-  std::vector<Correspondence> corr(nv);
-  ceres::Problem problem;
   std::vector<char> movable(nv, 0);
-  for (int v = 0; v < nv; ++v) movable[v] = topo.skin[v] && !topo.held[v];
+  int movable_count = 0;
+  for (int v = 0; v < nv; ++v) movable_count += movable[v] = topo.skin[v] && !topo.held[v];
+  // Faces of movable vertices only: the scan points pull on these.
+  std::vector<int> fit_faces;
+  for (int f = 0; f < m.num_faces(); ++f)
+    if (movable[m.F(f, 0)] && movable[m.F(f, 1)] && movable[m.F(f, 2)]) fit_faces.push_back(f);
+  Eigen::MatrixXi Ffit(fit_faces.size(), 3);
+  for (size_t i = 0; i < fit_faces.size(); ++i) Ffit.row(i) = m.F.row(fit_faces[i]);
+  // Scan samples (at most 20000, evenly strided), off the scan's boundary.
+  std::vector<int> samples;
+  const int stride = std::max<int>(1, static_cast<int>(surface.V().rows() / 20000));
+  for (int q = 0; q < surface.V().rows(); q += stride)
+    if (!surface.BoundaryVertex(q)) samples.push_back(q);
+  // The Laplacian of the shape the refinement starts from (its detail is kept).
+  std::vector<Eigen::Vector3d> delta(nv, Eigen::Vector3d::Zero());
   for (int v = 0; v < nv; ++v) {
-    if (!movable[v] || topo.neighbours[v].empty()) continue;
-    problem.AddResidualBlock(new DataCost(&corr[v], options_.refine_point_weight), nullptr,
-                             &X[3 * v]);
     const auto& nb = topo.neighbours[v];
+    if (!movable[v] || nb.empty()) continue;
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    std::vector<double*> blocks{&X[3 * v]};
-    for (int j : nb) {
-      mean += V.row(j).transpose();
-      blocks.push_back(&X[3 * j]);
-    }
-    mean /= nb.size();
-    problem.AddResidualBlock(
-        new LaplacianCost(static_cast<int>(nb.size()), V.row(v).transpose() - mean,
-                          options_.refine_smoothness),
-        nullptr, blocks);
-  }
-  for (int v = 0; v < nv; ++v) {
-    if (!movable[v] && problem.HasParameterBlock(&X[3 * v]))
-      problem.SetParameterBlockConstant(&X[3 * v]);
+    for (int j : nb) mean += V.row(j).transpose();
+    delta[v] = V.row(v).transpose() - mean / nb.size();
   }
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::CGNR;
@@ -664,19 +738,51 @@ void ScanFitter::Refine(const SurfaceIndex& surface, Eigen::MatrixXd* V_out,
   // large to bind) solves it.
   so.max_num_iterations = 1;
   so.initial_trust_region_radius = 1e16;
-  so.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
   so.num_threads = 1;
   so.logging_type = ceres::SILENT;
+  std::vector<Correspondence> corr(nv);
+  std::vector<ScanPointCost::Sample> pulls;
   Eigen::MatrixXd cur = V;
   for (int round = 0; round < options_.refine_rounds; ++round) {
+    ceres::Problem problem;
+    // Head vertices toward their closest scan points.
     const Eigen::MatrixXd normals = ComputeVertexNormals(cur, m.F);
     for (int v = 0; v < nv; ++v) {
-      if (!movable[v]) continue;
+      if (!movable[v] || topo.neighbours[v].empty()) continue;
       const SurfaceIndex::Hit hit = surface.Closest(cur.row(v).transpose());
       const bool pull = hit.distance < options_.refine_max_distance_mm && !hit.on_boundary &&
                         std::abs(hit.normal.dot(normals.row(v).transpose())) > 0.5;
       corr[v] = {hit.point, hit.normal, pull ? 1.0 : 0.0};
+      if (pull)
+        problem.AddResidualBlock(new DataCost(&corr[v], options_.refine_point_weight), nullptr,
+                                 &X[3 * v]);
+      std::vector<double*> blocks{&X[3 * v]};
+      for (int j : topo.neighbours[v]) blocks.push_back(&X[3 * j]);
+      problem.AddResidualBlock(new LaplacianCost(static_cast<int>(topo.neighbours[v].size()),
+                                                 delta[v], options_.refine_smoothness),
+                               nullptr, blocks);
     }
+    // Scan points toward their closest points on the head (the other direction: the head's
+    // triangles, not only its vertices, come to lie on the scan).
+    SurfaceIndex head_surface;
+    if (!fit_faces.empty() && SurfaceIndex::Build(cur, Ffit, &head_surface).ok()) {
+      pulls.clear();
+      for (int q : samples) {
+        const Eigen::Vector3d p = surface.V().row(q).transpose();
+        const SurfaceIndex::Hit hit = head_surface.Closest(p);
+        if (hit.distance > options_.refine_max_distance_mm || hit.on_boundary) continue;
+        const Eigen::Vector3d n = surface.N().row(q).transpose();
+        if (std::abs(n.dot(hit.normal)) < 0.5) continue;
+        pulls.push_back({p, n, hit.bary, Ffit.row(hit.face)});
+      }
+      const double w = pulls.empty() ? 0.0 : static_cast<double>(movable_count) / pulls.size();
+      for (const auto& pl : pulls)
+        problem.AddResidualBlock(new ScanPointCost(pl, w, options_.refine_point_weight), nullptr,
+                                 &X[3 * pl.face[0]], &X[3 * pl.face[1]], &X[3 * pl.face[2]]);
+    }
+    for (int v = 0; v < nv; ++v)
+      if (!movable[v] && problem.HasParameterBlock(&X[3 * v]))
+        problem.SetParameterBlockConstant(&X[3 * v]);
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
     for (int v = 0; v < nv; ++v)

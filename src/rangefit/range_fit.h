@@ -38,6 +38,9 @@
 namespace headclone {
 
 struct ScanFitOptions {
+  /// The texture defaults to 1024 x 1024: about the detail of a scan's own texture over the head
+  /// (the photo path's 2048 would resample it up at four times the cost).
+  ScanFitOptions() { pipeline.texture.size = 1024; }
   PhotoPipelineOptions pipeline;  ///< normalization, detection, DFFD and texture
   int render_size = 1024;         ///< pixels of the front and side views (256..4096)
   /// n of the inverse-squared-distance rule (front depths and fine-fit projections).
@@ -55,7 +58,7 @@ struct ScanFitOptions {
   bool refine = true;
   int refine_rounds = 4;
   double refine_max_distance_mm = 8.0;
-  double refine_smoothness = 2.0;    ///< weight of the Laplacian term (data weight is 1)
+  double refine_smoothness = 0.25;   ///< weight of the Laplacian term (data weight is 1)
   double refine_point_weight = 0.1;  ///< point-to-point share beside point-to-plane
   Status Check() const;
 };
@@ -66,7 +69,9 @@ struct ScanFitSummary {
   double face_confidence = 0;         ///< the face detector's score on the chosen front view
   double roll_degrees = 0;            ///< head roll undone in 3D
   int front_depths = 0;               ///< front points whose depth came from the scan
-  int side_points_dropped = 0;        ///< side points on the scan's open boundary
+  int grazing_points = 0;             ///< front points where the scan turns away (no front depth)
+  int side_points_dropped = 0;        ///< side points the scan lacks (open boundary, no back)
+  bool covers_back = false;           ///< the scan has the back of the head
   int reliable_points = 0;            ///< fine fit: feature points kept
   int fine_triangles = 0, fine_big_triangles = 0, fine_vertices = 0;
   int refined_vertices = 0;  ///< vertices with a data term in the last round

@@ -2,7 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <map>
+#include <cstdint>
 #include <nanoflann.hpp>
 
 namespace headclone {
@@ -133,27 +133,32 @@ Status SurfaceIndex::Build(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, S
   s.F_ = F;
   const int nv = static_cast<int>(V.rows());
   s.vertex_faces_.assign(nv, {});
-  std::map<std::pair<int, int>, int> edge_count;
+  // Edges as (min, max) keys with their face and slot, sorted: an edge seen once is open.
+  std::vector<std::pair<uint64_t, int>> edges;
+  edges.reserve(3 * F.rows());
   double edge_sum = 0;
   for (int f = 0; f < F.rows(); ++f) {
     for (int k = 0; k < 3; ++k) {
       const int a = F(f, k), b = F(f, (k + 1) % 3);
       s.vertex_faces_[a].push_back(f);
-      ++edge_count[{std::min(a, b), std::max(a, b)}];
+      const uint64_t key = (static_cast<uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
+      edges.emplace_back(key, 3 * f + k);
       edge_sum += (V.row(a) - V.row(b)).norm();
     }
   }
   s.mean_edge_ = edge_sum / (3.0 * F.rows());
+  std::sort(edges.begin(), edges.end());
   s.boundary_vertex_.assign(nv, 0);
   s.boundary_edge_.assign(F.rows(), {0, 0, 0});
-  for (int f = 0; f < F.rows(); ++f) {
-    for (int k = 0; k < 3; ++k) {
-      const int a = F(f, k), b = F(f, (k + 1) % 3);
-      if (edge_count[{std::min(a, b), std::max(a, b)}] == 1) {
-        s.boundary_edge_[f][k] = 1;
-        s.boundary_vertex_[a] = s.boundary_vertex_[b] = 1;
-      }
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i;
+    while (j < edges.size() && edges[j].first == edges[i].first) ++j;
+    if (j - i == 1) {
+      const int f = edges[i].second / 3, k = edges[i].second % 3;
+      s.boundary_edge_[f][k] = 1;
+      s.boundary_vertex_[F(f, k)] = s.boundary_vertex_[F(f, (k + 1) % 3)] = 1;
     }
+    i = j;
   }
   // Area-weighted vertex normals (orientation as the faces give it).
   s.N_ = Eigen::MatrixXd::Zero(nv, 3);
@@ -196,6 +201,7 @@ SurfaceIndex::Hit SurfaceIndex::Closest(const Eigen::Vector3d& p, int candidates
       hit.distance = d;
       hit.point = q;
       hit.face = f;
+      hit.bary = bary;
       Eigen::Vector3d n = Eigen::Vector3d::Zero();
       for (int k = 0; k < 3; ++k) n += bary[k] * N_.row(F_(f, k)).transpose();
       hit.normal = n.norm() > 0 ? n.normalized() : n;

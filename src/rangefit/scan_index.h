@@ -45,6 +45,7 @@ class SurfaceIndex {
     Eigen::Vector3d point = Eigen::Vector3d::Zero();
     Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< interpolated vertex normal (unit)
     int face = -1;
+    Eigen::Vector3d bary = Eigen::Vector3d::Zero();  ///< of `point` on `face`
     double distance = std::numeric_limits<double>::infinity();
     /// The closest point lies on an edge of the mesh's open boundary (the query is beyond the
     /// surface's extent there, not above it).
@@ -68,6 +69,8 @@ class SurfaceIndex {
   /// Whether vertex v lies on an open boundary edge.
   bool BoundaryVertex(int v) const { return boundary_vertex_[v]; }
   const Eigen::MatrixXd& V() const { return V_; }
+  /// #V by 3 area-weighted unit vertex normals (as the face winding orients them).
+  const Eigen::MatrixXd& N() const { return N_; }
   const Eigen::MatrixXi& F() const { return F_; }
   /// Mean edge length.
   double mean_edge() const { return mean_edge_; }

@@ -1,0 +1,211 @@
+// scan_bench: accuracy and speed of `headclone scan` on the Lee Perry-Smith scans, as JSON on
+// stdout.
+//
+// Accuracy (issue #7): the protocol of photo_bench (head_accuracy.h): marks are the fitted head's
+// outer eye corners, nose tip, chin and lip corners carried back into the scan's coordinates by
+// the fit's own scan -> head similarity; the scale takes the outer eye-corner distance as 91 mm;
+// then a similarity ICP of the scan's face points against the head. Also reported without the
+// ICP ("direct": the transform the fit produced), and for the coarse (DFFD) and fine-fit stages.
+// Speed: fit time per scan (warm median of --repeat runs; reading the file separately), for both
+// LPS scans and for the full scan subdivided twice (about 142k vertices).
+//
+// Usage: scan_bench [--data DIR] [--repeat N]
+
+#include <malloc.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/mesh_io.h"
+#include "head_accuracy.h"
+#include "rangefit/range_fit.h"
+
+namespace headclone {
+namespace {
+
+double Since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+// Midpoint subdivision (each triangle into four; positions and texture coordinates), for a dense
+// scan of the same shape.
+Mesh Subdivide(const Mesh& m) {
+  Mesh out = m;
+  std::map<std::pair<int, int>, int> mid, mid_uv;
+  std::vector<Eigen::RowVector3d> V;
+  std::vector<Eigen::RowVector2d> UV;
+  for (int i = 0; i < m.V.rows(); ++i) V.push_back(m.V.row(i));
+  for (int i = 0; i < m.UV.rows(); ++i) UV.push_back(m.UV.row(i));
+  auto split = [](std::map<std::pair<int, int>, int>& memo, auto& list, int a, int b) {
+    const auto key = std::make_pair(std::min(a, b), std::max(a, b));
+    auto it = memo.find(key);
+    if (it != memo.end()) return it->second;
+    list.push_back(0.5 * (list[a] + list[b]));
+    return memo[key] = static_cast<int>(list.size()) - 1;
+  };
+  const bool uv = m.FUV.rows() == m.F.rows() && m.UV.rows() > 0;
+  out.F.resize(4 * m.F.rows(), 3);
+  if (uv) out.FUV.resize(4 * m.F.rows(), 3);
+  out.face_part.resize(4 * m.F.rows());
+  for (int f = 0; f < m.F.rows(); ++f) {
+    const int a = m.F(f, 0), b = m.F(f, 1), c = m.F(f, 2);
+    const int ab = split(mid, V, a, b), bc = split(mid, V, b, c), ca = split(mid, V, c, a);
+    const int rows[4][3] = {{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {ab, bc, ca}};
+    for (int k = 0; k < 4; ++k) {
+      out.F.row(4 * f + k) << rows[k][0], rows[k][1], rows[k][2];
+      out.face_part[4 * f + k] = m.face_part[f];
+    }
+    if (uv) {
+      const int ta = m.FUV(f, 0), tb = m.FUV(f, 1), tc = m.FUV(f, 2);
+      const int tab = split(mid_uv, UV, ta, tb), tbc = split(mid_uv, UV, tb, tc),
+                tca = split(mid_uv, UV, tc, ta);
+      const int t[4][3] = {{ta, tab, tca}, {tab, tb, tbc}, {tca, tbc, tc}, {tab, tbc, tca}};
+      for (int k = 0; k < 4; ++k) out.FUV.row(4 * f + k) << t[k][0], t[k][1], t[k][2];
+    }
+  }
+  out.V.resize(V.size(), 3);
+  for (size_t i = 0; i < V.size(); ++i) out.V.row(i) = V[i];
+  out.UV.resize(UV.size(), 2);
+  for (size_t i = 0; i < UV.size(); ++i) out.UV.row(i) = UV[i];
+  out.N.resize(0, 3);
+  out.C.resize(0, 3);
+  return out;
+}
+
+struct Timed {
+  double read_seconds = 0, median_seconds = 0;
+  std::map<std::string, double> stages;
+};
+
+int Run(const std::string& data, int repeat, const ScanFitOptions& options) {
+  const std::string dir = data + "/scans/lee-perry-smith/";
+  GenericHead head;
+  Status st = LoadGenericHead(DefaultGenericModelsFolder(), &head);
+  if (!st.ok()) {
+    std::fprintf(stderr, "%s\n", st.message().c_str());
+    return 3;
+  }
+  auto t0 = std::chrono::steady_clock::now();
+  std::unique_ptr<ScanFitter> fitter;
+  st = ScanFitter::Create(head, options, &fitter);
+  if (!st.ok()) {
+    std::fprintf(stderr, "%s\n", st.message().c_str());
+    return 4;
+  }
+  nlohmann::json out;
+  out["setup_seconds"] = Since(t0);
+  const std::vector<std::string> marks = {"eye_outer_corner_l", "eye_outer_corner_r",
+                                          "nose_tip",           "chin_bottom",
+                                          "lip_corner_l",       "lip_corner_r"};
+  auto run = [&](const Mesh& scan, int n, ScanHead* r, Timed* timed) -> Status {
+    std::vector<double> secs;
+    for (int i = 0; i < n; ++i) {
+      const auto a = std::chrono::steady_clock::now();
+      Status s = fitter->Run(scan, r);
+      if (!s.ok()) return s;
+      secs.push_back(Since(a));
+    }
+    std::sort(secs.begin(), secs.end());
+    timed->median_seconds = secs[secs.size() / 2];
+    timed->stages = r->head.seconds;
+    return Status::Ok();
+  };
+  for (const std::string name : {"lps_front_scan", "lps_full_scan"}) {
+    Mesh scan;
+    const auto a = std::chrono::steady_clock::now();
+    if (!(st = ReadMesh(dir + name + ".wrl", &scan)).ok()) {
+      std::fprintf(stderr, "%s (pass --data)\n", st.message().c_str());
+      return 3;
+    }
+    Timed timed;
+    timed.read_seconds = Since(a);
+    ScanHead r;
+    if (!(st = run(scan, repeat, &r, &timed)).ok()) {
+      std::fprintf(stderr, "%s: %s\n", name.c_str(), st.message().c_str());
+      return 4;
+    }
+    // head -> scan, exactly the inverse of the fit's scan -> head similarity.
+    const Eigen::Matrix4d to_head =
+        Eigen::umeyama(scan.V.transpose(), r.scan_in_head.transpose(), true);
+    const Eigen::Matrix4d to_scan = to_head.inverse();
+    std::vector<Eigen::Vector3d> scan_marks;
+    std::vector<int> head_marks;
+    for (const auto& m : marks) {
+      const int i = head.FindPoint(m);
+      head_marks.push_back(i);
+      scan_marks.push_back(
+          (to_scan * r.head.mesh.V.row(head.points[i].vertex).transpose().homogeneous())
+              .hnormalized());
+    }
+    const double mm_per_unit = 91.0 / (scan_marks[0] - scan_marks[1]).head<2>().norm();
+    nlohmann::json& o = out["scans"][name];
+    o["vertices"] = scan.num_vertices();
+    o["mm_per_scan_unit"] = mm_per_unit;
+    AccuracyOptions direct;
+    direct.icp_iterations = 0;
+    direct.start = to_scan;
+    const Eigen::Vector3d nose = scan_marks[2];
+    o["accuracy"]["fitted"] =
+        HeadAccuracy(head, r.head.mesh.V, scan, scan_marks, head_marks, nose, mm_per_unit);
+    o["accuracy"]["fitted_direct"] =
+        HeadAccuracy(head, r.head.mesh.V, scan, scan_marks, head_marks, nose, mm_per_unit, direct);
+    o["accuracy"]["coarse_dffd"] =
+        HeadAccuracy(head, r.coarse, scan, scan_marks, head_marks, nose, mm_per_unit);
+    o["accuracy"]["fine_fit"] =
+        HeadAccuracy(head, r.fine, scan, scan_marks, head_marks, nose, mm_per_unit);
+    o["accuracy"]["generic_head"] =
+        HeadAccuracy(head, head.mesh.V, scan, scan_marks, head_marks, nose, mm_per_unit);
+    o["speed"] = {{"read_seconds", timed.read_seconds},
+                  {"fit_seconds_median", timed.median_seconds},
+                  {"stage_seconds", timed.stages}};
+    o["summary"] = {{"front_depths", r.summary.front_depths},
+                    {"grazing_points", r.summary.grazing_points},
+                    {"covers_back", r.summary.covers_back},
+                    {"side_points_dropped", r.summary.side_points_dropped},
+                    {"reliable_points", r.summary.reliable_points},
+                    {"fine_vertices", r.summary.fine_vertices},
+                    {"refined_vertices", r.summary.refined_vertices},
+                    {"refine_rms_mm", r.summary.refine_rms_mm}};
+    if (std::string(name) == "lps_full_scan") {
+      const Mesh dense = Subdivide(Subdivide(scan));
+      Timed td;
+      ScanHead rd;
+      if (!(st = run(dense, std::max(1, repeat / 2), &rd, &td)).ok()) {
+        std::fprintf(stderr, "dense: %s\n", st.message().c_str());
+        return 4;
+      }
+      out["scans"]["lps_full_scan_subdivided"] = {
+          {"vertices", dense.num_vertices()},
+          {"triangles", dense.num_faces()},
+          {"speed", {{"fit_seconds_median", td.median_seconds}, {"stage_seconds", td.stages}}}};
+    }
+  }
+  out["peak_memory_mb"] = PeakMemoryMb();
+  std::printf("%s\n", out.dump(2).c_str());
+  return 0;
+}
+
+}  // namespace
+}  // namespace headclone
+
+int main(int argc, char** argv) {
+  mallopt(M_MMAP_MAX, 0);  // as the CLI does
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  std::string data = std::string(HEADCLONE_SOURCE_DIR) + "/../shared/data";
+  int repeat = 5;
+  headclone::ScanFitOptions options;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i];
+    if (a == "--data") data = argv[i + 1];
+    if (a == "--repeat") repeat = std::max(1, std::atoi(argv[i + 1]));
+    if (a == "--smoothness") options.refine_smoothness = std::atof(argv[i + 1]);
+    if (a == "--rounds") options.refine_rounds = std::atoi(argv[i + 1]);
+    if (a == "--point-weight") options.refine_point_weight = std::atof(argv[i + 1]);
+  }
+  return headclone::Run(data, repeat, options);
+}
