@@ -48,5 +48,6 @@ void RegisterDemo(CLI::App& app, Context& ctx);
 void RegisterAnimate(CLI::App& app, Context& ctx);
 void RegisterView(CLI::App& app, Context& ctx);
 void RegisterScan(CLI::App& app, Context& ctx);
+void RegisterBatch(CLI::App& app, Context& ctx);
 
 }  // namespace headclone::cli

@@ -81,6 +81,7 @@ int main(int argc, char** argv) {
   RegisterAnimate(app, ctx);
   RegisterView(app, ctx);
   RegisterScan(app, ctx);
+  RegisterBatch(app, ctx);
 
   try {
     app.parse(argc, argv);

@@ -35,6 +35,14 @@ struct PhotoNormalizer::Impl {
 
 PhotoNormalizer::~PhotoNormalizer() = default;
 
+Status PhotoNormalizer::Clone(std::unique_ptr<PhotoNormalizer>* out) const {
+  std::unique_ptr<PhotoNormalizer> n(new PhotoNormalizer);
+  n->impl_ = std::make_unique<Impl>(*impl_);
+  n->options_ = options_;
+  *out = std::move(n);
+  return Status::Ok();
+}
+
 Status PhotoNormalizer::Create(const NormalizeOptions& options,
                                std::unique_ptr<PhotoNormalizer>* out) {
   Status s = options.Check();

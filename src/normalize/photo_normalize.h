@@ -75,6 +75,9 @@ class PhotoNormalizer {
   static Status Create(const NormalizeOptions& options,
                        std::unique_ptr<PhotoNormalizer>* normalizer);
   ~PhotoNormalizer();
+  /// Another normalizer with copies of the loaded models (dlib's detector is not to be shared
+  /// between threads; copying is much cheaper than loading).
+  Status Clone(std::unique_ptr<PhotoNormalizer>* normalizer) const;
   /// `side` may be empty (front only). Errors: no face, several faces, a side photo without a
   /// profile silhouette.
   /// `face_box` (left, top, width, height), when the caller knows where the one face is (a

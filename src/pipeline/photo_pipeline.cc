@@ -45,6 +45,20 @@ Status PhotoPipeline::Create(const GenericHead& head, const PhotoPipelineOptions
   return Status::Ok();
 }
 
+Status PhotoPipeline::Clone(std::unique_ptr<PhotoPipeline>* out) const {
+  std::unique_ptr<PhotoPipeline> p(new PhotoPipeline);
+  p->head_ = head_;
+  p->options_ = options_;
+  p->fitter_ = fitter_;
+  p->texturer_ = texturer_;
+  p->calibration_ = calibration_;
+  Status s = normalizer_->Clone(&p->normalizer_);
+  if (s.ok()) s = OffscreenRenderer::Create(&p->renderer_);
+  if (!s.ok()) return s;
+  *out = std::move(p);
+  return Status::Ok();
+}
+
 Status PhotoPipeline::Detect(const Image& front, const Image& side, PhotoHead* r,
                              const Eigen::Vector4i* face_box) const {
   auto t = std::chrono::steady_clock::now();

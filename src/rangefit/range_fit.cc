@@ -237,6 +237,17 @@ Status ScanFitter::Create(const GenericHead& head, const ScanFitOptions& options
   return Status::Ok();
 }
 
+Status ScanFitter::Clone(std::unique_ptr<ScanFitter>* out) const {
+  std::unique_ptr<ScanFitter> f(new ScanFitter);
+  f->head_ = head_;
+  f->options_ = options_;
+  f->topology_ = topology_;
+  Status s = pipeline_->Clone(&f->pipeline_);
+  if (!s.ok()) return s;
+  *out = std::move(f);
+  return Status::Ok();
+}
+
 struct ScanFitter::Views {
   Camera probe;  // the whole scan from the front, where the face was found
   Eigen::Vector4i box = Eigen::Vector4i::Zero();

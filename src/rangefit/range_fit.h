@@ -97,6 +97,9 @@ class ScanFitter {
  public:
   static Status Create(const GenericHead& head, const ScanFitOptions& options,
                        std::unique_ptr<ScanFitter>* fitter);
+  /// Another fitter for another thread (call it from that thread): its own renderer and
+  /// detector, the rest shared or copied.
+  Status Clone(std::unique_ptr<ScanFitter>* fitter) const;
   /// `scan` in any units; textured, vertex-coloured or plain.
   Status Run(const Mesh& scan, ScanHead* result) const;
   OffscreenRenderer* renderer() const { return pipeline_->renderer(); }

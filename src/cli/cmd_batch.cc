@@ -1,0 +1,307 @@
+// headclone batch INPUTS... --out DIR: many range scans, one output folder each, in parallel,
+// resumable and shardable.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "cli/command.h"
+#include "cli/scan_job.h"
+#include "core/atomic_file.h"
+
+namespace headclone::cli {
+
+void AddScanFitOptions(CLI::App* cmd, ScanFitOptions* fit, PhotoOutputOptions* output,
+                       bool* no_fine, bool* no_refine);
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct BatchArgs {
+  std::vector<std::string> inputs;
+  std::string out, shard;
+  int jobs = 1;
+  bool resume = false;
+  ScanFitOptions fit;
+  PhotoOutputOptions output;
+  bool no_fine = false, no_refine = false;
+};
+
+struct Item {
+  std::string input, name;
+  std::string status = "pending";  // ok, failed, skipped
+  std::string error;
+  int exit_code = 0;
+  double seconds = 0;
+  std::map<std::string, double> stages;
+};
+
+const std::vector<std::string> kScanExtensions = {".wrl", ".iv", ".obj", ".glb"};
+
+// Files named on the command line, and the scans directly inside named folders (sorted).
+std::vector<std::string> ExpandInputs(const std::vector<std::string>& inputs) {
+  std::vector<std::string> out;
+  for (const auto& in : inputs) {
+    std::error_code ec;
+    if (fs::is_directory(in, ec)) {
+      std::vector<std::string> found;
+      for (const auto& e : fs::directory_iterator(in, ec)) {
+        const std::string ext = LowerExtension(e.path().string());
+        if (e.is_regular_file(ec) &&
+            std::find(kScanExtensions.begin(), kScanExtensions.end(), ext) != kScanExtensions.end())
+          found.push_back(e.path().string());
+      }
+      std::sort(found.begin(), found.end());
+      out.insert(out.end(), found.begin(), found.end());
+    } else {
+      out.push_back(in);  // a missing file is reported as that input's failure
+    }
+  }
+  return out;
+}
+
+// Output folder names: the file's stem, "-2", "-3" ... for repeats (in input order).
+std::vector<std::string> FolderNames(const std::vector<std::string>& inputs) {
+  std::map<std::string, int> seen;
+  std::vector<std::string> out;
+  for (const auto& in : inputs) {
+    const std::string stem = fs::path(in).stem().string();
+    const int k = ++seen[stem];
+    out.push_back(k == 1 ? stem : fmt::format("{}-{}", stem, k));
+  }
+  return out;
+}
+
+bool ParseShard(const std::string& s, int* index, int* count) {
+  const auto slash = s.find('/');
+  if (slash == std::string::npos) return false;
+  try {
+    size_t a = 0, b = 0;
+    *index = std::stoi(s.substr(0, slash), &a);
+    *count = std::stoi(s.substr(slash + 1), &b);
+    if (a != slash || b != s.size() - slash - 1) return false;
+  } catch (const std::exception&) {
+    return false;
+  }
+  return *count >= 1 && *index >= 0 && *index < *count;
+}
+
+std::string Clock(double seconds) {
+  const int s = static_cast<int>(std::lround(seconds));
+  return s >= 3600 ? fmt::format("{}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60)
+                   : fmt::format("{}:{:02}", s / 60, s % 60);
+}
+
+class Progress {
+ public:
+  Progress(int total, bool quiet) : total_(total), quiet_(quiet), tty_(isatty(STDERR_FILENO)) {
+    start_ = std::chrono::steady_clock::now();
+  }
+  void Done(const Item& it) {
+    std::lock_guard<std::mutex> lock(mu_);
+    ++done_;
+    if (quiet_) return;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double eta = done_ ? elapsed / done_ * (total_ - done_) : 0;
+    const std::string what = it.status == "failed"
+                                 ? "failed: " + it.error
+                                 : fmt::format("{} ({:.1f} s)", it.status, it.seconds);
+    if (tty_) {
+      const int width = 30, fill = total_ ? width * done_ / total_ : width;
+      std::fprintf(stderr, "\r\033[K%s\n", fmt::format("{}: {}", it.name, what).c_str());
+      std::fprintf(stderr, "[%s%s] %d/%d  elapsed %s  ETA %s", std::string(fill, '#').c_str(),
+                   std::string(width - fill, '.').c_str(), done_, total_, Clock(elapsed).c_str(),
+                   Clock(eta).c_str());
+      if (done_ == total_) std::fprintf(stderr, "\n");
+    } else {
+      std::fprintf(stderr, "[%d/%d] %s: %s  (ETA %s)\n", done_, total_, it.name.c_str(),
+                   what.c_str(), Clock(eta).c_str());
+    }
+    std::fflush(stderr);
+  }
+
+ private:
+  int total_, done_ = 0;
+  bool quiet_, tty_;
+  std::chrono::steady_clock::time_point start_;
+  std::mutex mu_;
+};
+
+}  // namespace
+
+void RegisterBatch(CLI::App& app, Context& ctx) {
+  auto args = std::make_shared<BatchArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "batch", "Convert many range scans into animatable heads, one output folder each");
+  cmd->footer(
+      "Examples:\n"
+      "  headclone batch scans/ --out heads/ -j 2\n"
+      "  headclone batch a.wrl b.obj c.glb --out heads/ --resume\n"
+      "  headclone batch scans/ --out heads/ --shard "
+      "$SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT\n\n"
+      "Each input becomes DIR/<stem>/ with the files of `headclone scan`; a folder appears only\n"
+      "when complete. A scan that cannot be read or fitted is reported and the rest go on.\n"
+      "DIR/batch.json (batch-shard-I-of-N.json with --shard) lists every input's status,\n"
+      "error and timings. Exit code 0 when every input converted, else the highest exit code\n"
+      "among the failures. See docs/range_scans.md.");
+  cmd->add_option("INPUTS", args->inputs, "Scan files, or folders of them (.wrl .iv .obj .glb)")
+      ->required();
+  cmd->add_option("--out", args->out, "Output folder")->required();
+  cmd->add_option("-j,--jobs", args->jobs, "Scans converted at once")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  cmd->add_flag("--resume", args->resume,
+                "Skip inputs whose output folder is complete (partial ones are redone)");
+  cmd->add_option("--shard", args->shard,
+                  "I/N: convert only the inputs whose position modulo N is I (0-based)");
+  AddScanFitOptions(cmd, &args->fit, &args->output, &args->no_fine, &args->no_refine);
+  cmd->callback([&ctx, args]() {
+    ctx.run = [&ctx, args]() {
+      int shard = 0, shards = 1;
+      if (!args->shard.empty() && !ParseShard(args->shard, &shard, &shards))
+        return Fail(ctx, Status::InvalidArgument("--shard must be I/N with 0 <= I < N, got '" +
+                                                 args->shard + "'"));
+      const auto t0 = std::chrono::steady_clock::now();
+      const std::vector<std::string> all = ExpandInputs(args->inputs);
+      if (all.empty()) return Fail(ctx, Status::InputError("no scans found in the inputs"));
+      const std::vector<std::string> names = FolderNames(all);
+      std::vector<Item> items;
+      for (size_t i = 0; i < all.size(); ++i) {
+        if (static_cast<int>(i % shards) != shard) continue;
+        Item it;
+        it.input = all[i];
+        it.name = names[i];
+        items.push_back(std::move(it));
+      }
+      std::error_code ec;
+      fs::create_directories(args->out, ec);
+      if (ec)
+        return Fail(ctx, Status::OutputError(args->out +
+                                             ": cannot create the output folder: " + ec.message()));
+      // Finished outputs are skipped with --resume; leftovers of interrupted runs are removed.
+      std::vector<size_t> todo;
+      for (size_t i = 0; i < items.size(); ++i) {
+        const fs::path final_dir = fs::path(args->out) / items[i].name;
+        fs::remove_all(fs::path(args->out) / ("." + items[i].name + ".partial"), ec);
+        if (args->resume && fs::is_regular_file(final_dir / "report.json", ec)) {
+          items[i].status = "skipped";
+        } else {
+          todo.push_back(i);
+        }
+      }
+      GenericHead head;
+      Status s = LoadGenericHead(DefaultGenericModelsFolder(), &head);
+      if (!s.ok()) return Fail(ctx, s);
+      ScanFitOptions fit = args->fit;
+      fit.fine_fit = !args->no_fine;
+      fit.refine = !args->no_refine;
+      std::unique_ptr<ScanFitter> first;
+      if (!todo.empty() && !(s = ScanFitter::Create(head, fit, &first)).ok()) return Fail(ctx, s);
+      const int skipped = static_cast<int>(items.size() - todo.size());
+      if (!ctx.flags.quiet && skipped)
+        spdlog::info("{} of {} inputs already converted (--resume)", skipped, items.size());
+      Progress progress(static_cast<int>(todo.size()), ctx.flags.quiet);
+      std::atomic<size_t> next{0};
+      std::mutex first_mu;
+      auto work = [&](const ScanFitter* fitter) {
+        for (size_t k = next++; k < todo.size(); k = next++) {
+          Item& it = items[todo[k]];
+          const auto a = std::chrono::steady_clock::now();
+          const fs::path partial = fs::path(args->out) / ("." + it.name + ".partial");
+          const fs::path final_dir = fs::path(args->out) / it.name;
+          ScanJobResult jr;
+          Status st = ConvertScan(*fitter, head, it.input, partial.string(), args->output, &jr);
+          std::error_code e;
+          if (st.ok()) {
+            fs::remove_all(final_dir, e);
+            fs::rename(partial, final_dir, e);
+            if (e) st = Status::OutputError(final_dir.string() + ": " + e.message());
+          }
+          if (!st.ok()) fs::remove_all(partial, e);
+          it.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+          it.stages = jr.seconds;
+          it.status = st.ok() ? "ok" : "failed";
+          it.error = st.ok() ? "" : st.message();
+          it.exit_code = ExitCodeFor(st);
+          progress.Done(it);
+        }
+      };
+      std::vector<std::thread> threads;
+      std::vector<Status> thread_status(std::max(0, args->jobs - 1));
+      const int extra = std::min<int>(args->jobs, static_cast<int>(todo.size())) - 1;
+      for (int w = 0; w < extra; ++w) {
+        threads.emplace_back([&, w]() {
+          std::unique_ptr<ScanFitter> mine;
+          {
+            std::lock_guard<std::mutex> lock(first_mu);
+            thread_status[w] = first->Clone(&mine);
+          }
+          if (thread_status[w].ok()) work(mine.get());
+        });
+      }
+      if (!todo.empty()) work(first.get());
+      for (auto& t : threads) t.join();
+      for (const auto& ts : thread_status)
+        if (!ts.ok()) spdlog::warn("a worker could not start: {}", ts.message());
+
+      // batch.json and the summary table.
+      int ok = 0, failed = 0, worst = 0;
+      nlohmann::json list = nlohmann::json::array();
+      for (const auto& it : items) {
+        ok += it.status == "ok";
+        failed += it.status == "failed";
+        worst = std::max(worst, it.exit_code);
+        list.push_back({{"input", it.input},
+                        {"output", (fs::path(args->out) / it.name).string()},
+                        {"status", it.status},
+                        {"error", it.error},
+                        {"exit_code", it.exit_code},
+                        {"seconds", it.seconds},
+                        {"stage_seconds", it.stages}});
+      }
+      const double total =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const nlohmann::json summary{{"ok", failed == 0},
+                                   {"inputs", items.size()},
+                                   {"converted", ok},
+                                   {"failed", failed},
+                                   {"skipped", skipped},
+                                   {"jobs", args->jobs},
+                                   {"shard", fmt::format("{}/{}", shard, shards)},
+                                   {"seconds", total},
+                                   {"items", list}};
+      const std::string json_name =
+          shards == 1 ? "batch.json" : fmt::format("batch-shard-{}-of-{}.json", shard, shards);
+      s = WriteTextFileAtomically((fs::path(args->out) / json_name).string(),
+                                  summary.dump(2) + "\n");
+      if (!s.ok()) return Fail(ctx, s);
+      if (ctx.flags.json) {
+        PrintJson(ctx, summary);
+      } else if (!ctx.flags.quiet) {
+        size_t w = 5;
+        for (const auto& it : items) w = std::max(w, it.name.size());
+        std::cout << fmt::format("{:<{}}  {:<8}  {:>8}  {}\n", "input", w, "status", "seconds",
+                                 "error");
+        for (const auto& it : items)
+          std::cout << fmt::format("{:<{}}  {:<8}  {:>8.2f}  {}\n", it.name, w, it.status,
+                                   it.seconds, it.error);
+        std::cout << fmt::format("{} converted, {} failed, {} skipped in {:.1f} s; {}\n", ok,
+                                 failed, skipped, total,
+                                 (fs::path(args->out) / json_name).string());
+      }
+      return worst;
+    };
+  });
+}
+
+}  // namespace headclone::cli
