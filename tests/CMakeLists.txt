@@ -49,3 +49,6 @@ target_link_libraries(texture_test PRIVATE headclone_pipeline headclone_texture 
 headclone_test(animation_test animation/animation_test.cc)
 target_link_libraries(animation_test PRIVATE headclone_animation headclone_viewer headclone_render
                       headclone_synth)
+
+headclone_test(rangefit_test rangefit/range_fit_test.cc)
+target_link_libraries(rangefit_test PRIVATE headclone_rangefit headclone_synth)

@@ -382,7 +382,7 @@ Status ScanFitter::Run(const Mesh& scan_in, ScanHead* out) const {
   const double roll = h.photos.front_m.roll_degrees;
   if (std::abs(roll) > 1.5) {
     const Eigen::Matrix3d Rz =
-        Eigen::AngleAxisd(-roll * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        Eigen::AngleAxisd(roll * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     scan = Transformed(scan, Rz, views.face_center);
     R = Rz * R;
     sum.roll_degrees = roll;
