@@ -220,7 +220,12 @@ void RegisterBatch(CLI::App& app, Context& ctx) {
           const fs::path partial = fs::path(args->out) / ("." + it.name + ".partial");
           const fs::path final_dir = fs::path(args->out) / it.name;
           ScanJobResult jr;
-          Status st = ConvertScan(*fitter, head, it.input, partial.string(), args->output, &jr);
+          Mesh scan;
+          Status st = ReadScan(it.input, &scan);
+          jr.seconds["read"] =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+          if (st.ok())
+            st = ConvertScan(*fitter, head, it.input, scan, partial.string(), args->output, &jr);
           std::error_code e;
           if (st.ok()) {
             fs::remove_all(final_dir, e);

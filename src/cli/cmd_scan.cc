@@ -54,16 +54,18 @@ void RegisterScan(CLI::App& app, Context& ctx) {
   AddScanFitOptions(cmd, &args->fit, &args->output, &args->no_fine, &args->no_refine);
   cmd->callback([&ctx, args]() {
     ctx.run = [&ctx, args]() {
-      GenericHead head;
-      Status s = LoadGenericHead(DefaultGenericModelsFolder(), &head);
+      Mesh scan;  // read first: a bad file is refused before the models load
+      Status s = ReadScan(args->input, &scan);
       if (!s.ok()) return Fail(ctx, s);
+      GenericHead head;
+      if (!(s = LoadGenericHead(DefaultGenericModelsFolder(), &head)).ok()) return Fail(ctx, s);
       ScanFitOptions fit = args->fit;
       fit.fine_fit = !args->no_fine;
       fit.refine = !args->no_refine;
       std::unique_ptr<ScanFitter> fitter;
       if (!(s = ScanFitter::Create(head, fit, &fitter)).ok()) return Fail(ctx, s);
       ScanJobResult jr;
-      if (!(s = ConvertScan(*fitter, head, args->input, args->out, args->output, &jr)).ok())
+      if (!(s = ConvertScan(*fitter, head, args->input, scan, args->out, args->output, &jr)).ok())
         return Fail(ctx, s);
       for (const auto& w : jr.warnings) spdlog::warn("{}", w);
       spdlog::info("wrote {} ({})", args->out, fmt::join(kPhotoOutputFiles, ", "));

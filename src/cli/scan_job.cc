@@ -13,17 +13,21 @@ double Since(std::chrono::steady_clock::time_point t) {
 }
 }  // namespace
 
+Status ReadScan(const std::string& input, Mesh* scan) {
+  Status s = ReadMesh(input, scan);
+  if (!s.ok()) return s;
+  if (scan->num_faces() == 0) return Status::InputError(input + ": the scan has no faces");
+  return Status::Ok();
+}
+
 Status ConvertScan(const ScanFitter& fitter, const GenericHead& head, const std::string& input,
-                   const std::string& folder, const PhotoOutputOptions& output,
+                   const Mesh& scan, const std::string& folder, const PhotoOutputOptions& output,
                    ScanJobResult* result) {
   ScanJobResult jr;
-  auto t = std::chrono::steady_clock::now();
-  Mesh scan;
-  Status s = ReadMesh(input, &scan);
-  if (!s.ok()) return s;
-  jr.seconds["read"] = Since(t);
   ScanHead r;
-  if (!(s = fitter.Run(scan, &r)).ok()) return Status(s.code(), input + ": " + s.message());
+  Status s = fitter.Run(scan, &r);
+  if (!s.ok()) return Status(s.code(), input + ": " + s.message());
+  auto t = std::chrono::steady_clock::now();
   for (const auto& [k, v] : r.head.seconds) jr.seconds[k] = v;
   jr.warnings = r.head.warnings;
   // The similarity from the scan's own coordinates to the head's (a rotation, a uniform scale

@@ -17,9 +17,13 @@ struct ScanJobResult {
   std::vector<std::string> warnings;
 };
 
-/// Converts `input` into `folder` (created when missing). Errors name the input file.
+/// Reads a scan (any mesh format) and checks that it has faces. Errors name the file.
+Status ReadScan(const std::string& input, Mesh* scan);
+
+/// Fits `scan` (read from `input`) and writes the outputs into `folder` (created when missing).
+/// Errors name the input file.
 Status ConvertScan(const ScanFitter& fitter, const GenericHead& head, const std::string& input,
-                   const std::string& folder, const PhotoOutputOptions& output,
+                   const Mesh& scan, const std::string& folder, const PhotoOutputOptions& output,
                    ScanJobResult* result);
 
 }  // namespace headclone::cli

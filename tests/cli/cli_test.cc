@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "core/generic_head.h"
@@ -216,7 +217,152 @@ TEST(Cli, ViewRunsTheRealWindowUnderXvfbAndSavesAScreenshot) {
   EXPECT_LT(shot.at(100, 100, 0), 0.4f);
   // No display: a clear error, not a crash.
   RunResult bare = Headclone("view " + head + " --frames 1");
-  if (std::getenv("DISPLAY") == nullptr) EXPECT_EQ(bare.code, 4);
+  if (std::getenv("DISPLAY") == nullptr) {
+    EXPECT_EQ(bare.code, 4);
+  }
+}
+
+// A "scan" for the scan and batch commands: the generic head in centimetres (not its own mm),
+// as OBJ with its textures beside it.
+std::string WriteGenericScan(const testing::TempDir& dir, const std::string& name) {
+  Mesh m;
+  EXPECT_TRUE(ReadMesh(DefaultGenericModelsFolder() + "/generic_head.wrl", &m).ok());
+  m.V *= 0.1;
+  fs::create_directories(fs::path(dir.path(name)).parent_path());
+  EXPECT_TRUE(WriteMesh(dir.path(name), m).ok());
+  return dir.path(name);
+}
+
+TEST(Cli, ScanMakesAnAnimatableHeadWithThePhotoOutputs) {
+  testing::TempDir dir;
+  const std::string scan = WriteGenericScan(dir, "g.obj");
+  RunResult r =
+      Headclone("--json scan " + scan + " --out " + dir.path("out") + " --texture-size 512");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* f : {"head.glb", "head.wrl", "head.iv", "head.obj", "head.mtl", "texture.jpg",
+                        "features.json", "report.json", "preview.png"})
+    EXPECT_TRUE(fs::exists(dir.path("out/") + f)) << f;
+  // The scan was in centimetres of the generic head: about 10 mm per unit came back.
+  EXPECT_NEAR(j["scan"]["scale_mm_per_scan_unit"].get<double>(), 10.0, 1.0);
+  EXPECT_FALSE(j["scan"]["orientation_searched"].get<bool>());
+  EXPECT_GT(j["fine_fit"]["vertices_projected"].get<int>(), 100);
+  EXPECT_LT(j["refine"]["rms_distance_mm"].get<double>(), 1.0);
+  EXPECT_EQ(j["texture"]["size"].get<int>(), 512);
+  Mesh head;
+  ASSERT_TRUE(ReadMesh(dir.path("out/head.glb"), &head).ok());
+  EXPECT_EQ(head.morph_targets.size(), 25u);
+  // It animates like a photo clone.
+  std::ofstream(dir.path("s.txt")) << "0 0.3 joy 1\n";
+  r = Headclone("animate " + dir.path("out") + " --script " + dir.path("s.txt") + " -o " +
+                dir.path("anim") + " --size 64 --fps 10");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(fs::exists(dir.path("anim/frame_0003.png")));
+}
+
+TEST(Cli, ScanRefusesMalformedScansAndWritesNothing) {
+  testing::TempDir dir;
+  const std::string header = "#VRML V2.0 utf8\n";
+  const std::map<std::string, std::string> bad = {
+      {"empty.wrl", ""},
+      {"nofaces.wrl", header + "Shape { geometry IndexedFaceSet { coord Coordinate { point [0 0 0, "
+                               "1 0 0, 0 1 0] } coordIndex [] } }\n"},
+      {"nan.wrl", header + "Shape { geometry IndexedFaceSet { coord Coordinate { point [0 0 0, "
+                           "1 nan 0, 0 1 0] } coordIndex [0 1 2 -1] } }\n"},
+      {"range.wrl", header + "Shape { geometry IndexedFaceSet { coord Coordinate { point [0 0 0, "
+                             "1 0 0, 0 1 0] } coordIndex [0 1 7 -1] } }\n"},
+      {"notexture.wrl",
+       header + "Shape { appearance Appearance { texture ImageTexture { url \"missing.jpg\" } } "
+                "geometry IndexedFaceSet { coord Coordinate { point [0 0 0, 1 0 0, 0 1 0] } "
+                "coordIndex [0 1 2 -1] } }\n"},
+      {"outside.wrl",
+       header + "Shape { appearance Appearance { texture ImageTexture { url \"../x.jpg\" } } "
+                "geometry IndexedFaceSet { coord Coordinate { point [0 0 0, 1 0 0, 0 1 0] } "
+                "coordIndex [0 1 2 -1] } }\n"},
+  };
+  for (const auto& [name, text] : bad) {
+    testing::WriteText(dir.path(name), text);
+    const RunResult r = Headclone("--json scan " + dir.path(name) + " --out " + dir.path("o"));
+    EXPECT_EQ(r.code, 3) << name << ": " << r.out;
+    const auto j = nlohmann::json::parse(r.out, nullptr, false);
+    ASSERT_TRUE(j.is_object()) << name << ": " << r.out;
+    EXPECT_NE(j["error"].get<std::string>().find(name), std::string::npos) << j["error"];
+    EXPECT_FALSE(fs::exists(dir.path("o"))) << name;
+  }
+  // Read, but not a head.
+  ASSERT_TRUE(WriteMesh(dir.path("box.obj"), testing::MakeTwoPartTexturedMesh()).ok());
+  const RunResult r = Headclone("--json scan " + dir.path("box.obj") + " --out " + dir.path("o"));
+  EXPECT_EQ(r.code, 4) << r.out;
+  EXPECT_FALSE(fs::exists(dir.path("o")));
+}
+
+// The files of an output folder that do not record timings, byte for byte.
+std::map<std::string, std::string> Deterministic(const std::string& folder) {
+  std::map<std::string, std::string> out;
+  for (const char* f : {"head.glb", "head.obj", "head.wrl", "texture.jpg", "features.json"})
+    out[f] = testing::ReadText(folder + "/" + f);
+  return out;
+}
+
+TEST(Cli, BatchConvertsGoodScansReportsBadOnesResumesAndShards) {
+  testing::TempDir dir;
+  WriteGenericScan(dir, "in/a.obj");
+  WriteGenericScan(dir, "in/b.obj");
+  testing::WriteText(dir.path("in/bad.wrl"), "#VRML V2.0 utf8\nShape { geometry IndexedFace");
+  RunResult r = Headclone("--json batch " + dir.path("in") + " --out " + dir.path("all") +
+                          " -j 2 --texture-size 256");
+  EXPECT_EQ(r.code, 3) << r.out;  // one input was malformed; the others went on
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["converted"], 2);
+  EXPECT_EQ(j["failed"], 1);
+  const nlohmann::json file = nlohmann::json::parse(testing::ReadText(dir.path("all/batch.json")));
+  ASSERT_EQ(file["items"].size(), 3u);
+  for (const auto& it : file["items"]) {
+    const bool bad = it["input"].get<std::string>().find("bad.wrl") != std::string::npos;
+    EXPECT_EQ(it["status"], bad ? "failed" : "ok") << it;
+    EXPECT_EQ(it["exit_code"], bad ? 3 : 0);
+    EXPECT_EQ(fs::exists(it["output"].get<std::string>() + "/report.json"), !bad);
+    if (bad) {
+      EXPECT_NE(it["error"].get<std::string>().find("bad.wrl"), std::string::npos);
+    } else {
+      EXPECT_GT(it["stage_seconds"]["refine"].get<double>(), 0);
+    }
+  }
+  for (const auto& e : fs::directory_iterator(dir.path("all")))
+    EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos) << e.path();
+
+  // Interrupted after a: b left half-written. --resume skips a, redoes b, and b comes out as in
+  // the uninterrupted batch.
+  r = Headclone("batch " + dir.path("in/a.obj") + " --out " + dir.path("resumed") +
+                " --texture-size 256");
+  ASSERT_EQ(r.code, 0);
+  fs::create_directories(dir.path("resumed/.b.partial"));
+  testing::WriteText(dir.path("resumed/.b.partial/head.glb"), "half");
+  const std::string a_before = testing::ReadText(dir.path("resumed/a/report.json"));
+  r = Headclone("--json batch " + dir.path("in/a.obj") + " " + dir.path("in/b.obj") + " --out " +
+                dir.path("resumed") + " --resume --texture-size 256");
+  ASSERT_EQ(r.code, 0) << r.out;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["skipped"], 1);
+  EXPECT_EQ(j["converted"], 1);
+  EXPECT_EQ(testing::ReadText(dir.path("resumed/a/report.json")), a_before);  // not redone
+  EXPECT_FALSE(fs::exists(dir.path("resumed/.b.partial")));
+  EXPECT_EQ(Deterministic(dir.path("resumed/b")), Deterministic(dir.path("all/b")));
+
+  // Shards: a deterministic share each, together everything once.
+  std::vector<std::string> seen;
+  for (int i = 0; i < 2; ++i) {
+    r = Headclone("--json batch " + dir.path("in") + " --out " + dir.path("all") +
+                  " --resume --shard " + std::to_string(i) + "/2");
+    const auto js = nlohmann::json::parse(r.out);
+    for (const auto& it : js["items"]) seen.push_back(it["input"]);
+    EXPECT_TRUE(fs::exists(dir.path("all/batch-shard-" + std::to_string(i) + "-of-2.json")));
+  }
+  std::sort(seen.begin(), seen.end());
+  EXPECT_EQ(seen, (std::vector<std::string>{dir.path("in/a.obj"), dir.path("in/b.obj"),
+                                            dir.path("in/bad.wrl")}));
+  EXPECT_EQ(Headclone("batch " + dir.path("in") + " --out " + dir.path("x") + " --shard 2/2").code,
+            2);
 }
 
 }  // namespace
