@@ -295,7 +295,9 @@ Status ScanFitter::Orient(const Mesh& scan, Eigen::Matrix3d* R_out, Views* views
     const Mesh m = c == 0 ? scan : Transformed(scan, candidates[c], about);
     const Camera probe = FrameBox(ComputeBoundingBox(m.V), View::kFront, 512, 512, 1.05);
     RenderResult rr;
-    Status s = renderer()->Render(m, probe, StudioLighting(), &rr);
+    RenderOptions lit = StudioLighting();
+    lit.samples = 1;  // enough to find a face
+    Status s = renderer()->Render(m, probe, lit, &rr);
     if (!s.ok()) return s;
     const auto faces = pipeline_->normalizer().FindFaces(rr.color);
     if (!faces.empty() && faces[0].confidence > best) {
@@ -364,6 +366,7 @@ Status ScanFitter::Run(const Mesh& scan_in, ScanHead* out) const {
     if (scan.FUV.rows()) scan.FUV.col(1).swap(scan.FUV.col(2));
     views.winding = 1;
   }
+  scan.N = ComputeVertexNormals(scan.V, scan.F);  // once, for every view rendered below
   if (!(s = Frame(scan, views.box, views.probe, &views)).ok()) return s;
   h.seconds["views"] = Since(t);
   // The face the probe view found, in the front view (the detector need not run again).
@@ -384,6 +387,7 @@ Status ScanFitter::Run(const Mesh& scan_in, ScanHead* out) const {
     const Eigen::Matrix3d Rz =
         Eigen::AngleAxisd(roll * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     scan = Transformed(scan, Rz, views.face_center);
+    scan.N = ComputeVertexNormals(scan.V, scan.F);
     R = Rz * R;
     sum.roll_degrees = roll;
     views.box = h.photos.front_m.face_box;
