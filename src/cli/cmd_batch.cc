@@ -45,7 +45,7 @@ struct Item {
   std::map<std::string, double> stages;
 };
 
-const std::vector<std::string> kScanExtensions = {".wrl", ".iv", ".obj", ".glb"};
+const std::vector<std::string> kScanExtensions = {".wrl", ".iv", ".obj", ".glb", ".ply"};
 
 // Files named on the command line, and the scans directly inside named folders (sorted).
 std::vector<std::string> ExpandInputs(const std::vector<std::string>& inputs) {
@@ -154,7 +154,8 @@ void RegisterBatch(CLI::App& app, Context& ctx) {
       "DIR/batch.json (batch-shard-I-of-N.json with --shard) lists every input's status,\n"
       "error and timings. Exit code 0 when every input converted, else the highest exit code\n"
       "among the failures. See docs/range_scans.md.");
-  cmd->add_option("INPUTS", args->inputs, "Scan files, or folders of them (.wrl .iv .obj .glb)")
+  cmd->add_option("INPUTS", args->inputs,
+                  "Scan files, or folders of them (.wrl .iv .obj .glb .ply)")
       ->required();
   cmd->add_option("--out", args->out, "Output folder")->required();
   cmd->add_option("-j,--jobs", args->jobs, "Scans converted at once")

@@ -44,7 +44,8 @@ void RegisterScan(CLI::App& app, Context& ctx) {
   cmd->footer(
       "Example:\n  headclone scan ../shared/data/scans/lee-perry-smith/lps_front_scan.wrl "
       "--out lps/\n\n"
-      "SCAN is .wrl, .iv, .obj or .glb (textured, vertex-coloured or plain; partial or full;\n"
+      "SCAN is .wrl, .iv, .obj, .glb or .ply (textured, vertex-coloured or plain; partial or "
+      "full;\n"
       "any units; reoriented when it is not y-up facing +z). Writes the same files as\n"
       "`headclone photos` (head.glb with MPA morph targets, head.wrl/.iv/.obj, texture.jpg,\n"
       "features.json, report.json, preview.png); report.json adds the scan-to-head transform\n"

@@ -6,6 +6,7 @@ add_library(headclone_core
   mesh.cc
   mesh_io.cc
   obj_io.cc
+  ply_io.cc
   gltf_io.cc
   vrml_io.cc
   generic_head.cc

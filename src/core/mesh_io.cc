@@ -19,9 +19,11 @@ Status ReadMesh(const std::string& path, Mesh* mesh, const MeshReadOptions& opti
     s = ReadObj(path, mesh, options);
   } else if (ext == ".glb") {
     s = ReadGlb(path, mesh, options);
+  } else if (ext == ".ply") {
+    s = ReadPly(path, mesh, options);
   } else {
     return Status::InputError(path + ": unsupported mesh format '" + ext +
-                              "' (readable: .wrl, .iv, .obj, .glb)");
+                              "' (readable: .wrl, .iv, .obj, .glb, .ply)");
   }
   return s;
 }

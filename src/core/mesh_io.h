@@ -21,8 +21,8 @@ struct MeshReadOptions {
   ImageReadOptions image;  ///< limits for texture images
 };
 
-/// Reads .wrl (VRML97), .iv (Inventor), .obj or .glb by extension. Errors name the file and, where
-/// the format has lines, the line.
+/// Reads .wrl (VRML97), .iv (Inventor), .obj, .glb or .ply (read only) by extension. Errors name
+/// the file and, where the format has lines, the line.
 Status ReadMesh(const std::string& path, Mesh* mesh, const MeshReadOptions& options = {});
 
 struct MeshWriteOptions {
@@ -52,6 +52,8 @@ Status ResolveTextureReference(const std::string& model_path, const std::string&
 Status ReadInventorOrVrml(const std::string& path, Mesh* mesh, const MeshReadOptions& options);
 Status ReadObj(const std::string& path, Mesh* mesh, const MeshReadOptions& options);
 Status ReadGlb(const std::string& path, Mesh* mesh, const MeshReadOptions& options);
+/// Stanford PLY, read only (ascii and binary; see ply_io.cc for the properties understood).
+Status ReadPly(const std::string& path, Mesh* mesh, const MeshReadOptions& options);
 Status WriteVrml(const std::string& path, const Mesh& mesh, const MeshWriteOptions& options);
 Status WriteInventor(const std::string& path, const Mesh& mesh, const MeshWriteOptions& options);
 Status WriteObj(const std::string& path, const Mesh& mesh, const MeshWriteOptions& options);

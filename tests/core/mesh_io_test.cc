@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <filesystem>
 
 #include "support/fixtures.h"
@@ -240,6 +242,99 @@ TEST_F(SharedData, ScanGlbReads) {
   EXPECT_EQ(m.num_vertices(), 9279);
   EXPECT_EQ(m.num_faces(), 17684);
   EXPECT_TRUE(m.has_uvs());
+}
+
+}  // namespace
+}  // namespace headclone
+
+namespace headclone {
+namespace {
+
+TEST(Ply, AsciiWithColoursAndAQuadIsReadAndTriangulated) {
+  testing::TempDir dir;
+  testing::WriteText(dir.path("q.ply"),
+                     "ply\nformat ascii 1.0\ncomment made by hand\nelement vertex 4\n"
+                     "property float x\nproperty float y\nproperty float z\n"
+                     "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+                     "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                     "0 0 0 255 0 0\n1 0 0 0 255 0\n1 1 0 0 0 255\n0 1 0.5 255 255 255\n"
+                     "4 0 1 2 3\n");
+  Mesh m;
+  Status s = ReadMesh(dir.path("q.ply"), &m);
+  ASSERT_TRUE(s.ok()) << s.message();
+  EXPECT_EQ(m.num_vertices(), 4);
+  EXPECT_EQ(m.num_faces(), 2);
+  EXPECT_DOUBLE_EQ(m.V(3, 2), 0.5);
+  ASSERT_EQ(m.C.rows(), 4);
+  EXPECT_FLOAT_EQ(m.C(1, 1), 1.f);
+  EXPECT_FLOAT_EQ(m.C(1, 0), 0.f);
+  EXPECT_EQ(m.F.row(1), Eigen::RowVector3i(0, 2, 3));
+}
+
+TEST(Ply, BinaryLittleEndianWithTextureCoordinatesAndTexture) {
+  testing::TempDir dir;
+  ASSERT_TRUE(WriteImage(dir.path("t.png"), Image(4, 4, 3, 0.5f)).ok());
+  std::string bytes =
+      "ply\nformat binary_little_endian 1.0\ncomment TextureFile t.png\nelement vertex 3\n"
+      "property float x\nproperty float y\nproperty float z\nproperty float s\n"
+      "property float t\nelement face 1\nproperty list uchar int vertex_indices\n"
+      "element extra 1\nproperty double w\nend_header\n";
+  auto put = [&](const void* p, size_t n) { bytes.append(static_cast<const char*>(p), n); };
+  const float v[3][5] = {{0, 0, 0, 0, 0}, {2, 0, 0, 1, 0}, {0, 3, 0, 0, 1}};
+  put(v, sizeof(v));
+  const unsigned char three = 3;
+  const int idx[3] = {0, 1, 2};
+  put(&three, 1);
+  put(idx, sizeof(idx));
+  const double w = 7;
+  put(&w, 8);
+  {
+    std::ofstream out(dir.path("b.ply"), std::ios::binary);
+    out << bytes;
+  }
+  Mesh m;
+  Status s = ReadMesh(dir.path("b.ply"), &m);
+  ASSERT_TRUE(s.ok()) << s.message();
+  EXPECT_EQ(m.num_faces(), 1);
+  EXPECT_DOUBLE_EQ(m.V(2, 1), 3);
+  ASSERT_TRUE(m.has_uvs());
+  EXPECT_DOUBLE_EQ(m.UV(m.FUV(0, 1), 0), 1);
+  ASSERT_EQ(m.materials.size(), 1u);
+  EXPECT_EQ(m.materials[0].texture.width, 4);
+  // Cut short: the reader says so instead of reading past the end.
+  {
+    std::ofstream out(dir.path("short.ply"), std::ios::binary);
+    out << bytes.substr(0, bytes.size() - 10);
+  }
+  s = ReadMesh(dir.path("short.ply"), &m);
+  EXPECT_EQ(s.code(), StatusCode::kInputError);
+  EXPECT_NE(s.message().find("ends early"), std::string::npos) << s.message();
+}
+
+TEST(Ply, MalformedFilesNameTheFileAndTheProblem) {
+  testing::TempDir dir;
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"notply.ply", "solid x\n"},
+      {"range.ply", head + "0 0 0\n1 0 0\n0 1 0\n3 0 1 9\n"},
+      {"nan.ply", head + "0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n"},
+      {"word.ply", head + "0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n"},
+      {"format.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n"},
+      {"outside.ply",
+       "ply\nformat ascii 1.0\ncomment TextureFile ../t.png\nelement vertex 3\n"
+       "property float x\nproperty float y\nproperty float z\nproperty float u\n"
+       "property float v\nelement face 1\nproperty list uchar int vertex_indices\n"
+       "end_header\n0 0 0 0 0\n1 0 0 1 0\n0 1 0 0 1\n3 0 1 2\n"},
+  };
+  for (const auto& [name, text] : bad) {
+    testing::WriteText(dir.path(name), text);
+    Mesh m;
+    const Status s = ReadMesh(dir.path(name), &m);
+    EXPECT_EQ(s.code(), StatusCode::kInputError) << name;
+    EXPECT_NE(s.message().find(name), std::string::npos) << s.message();
+  }
 }
 
 }  // namespace

@@ -1,0 +1,332 @@
+// Stanford PLY (ascii, binary little- and big-endian), as range scanners and MeshLab write it:
+// vertex x y z, optional normals, colours (red green blue [alpha], 0..255 integers or 0..1
+// floats) and per-vertex texture coordinates (u v, s t or texture_u texture_v); faces as a list
+// property vertex_indices (or vertex_index), polygons triangulated, optional per-corner
+// texcoord lists; the texture named by a "comment TextureFile NAME" header line (MeshLab's
+// convention). Other elements and properties are read past.
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "core/mesh_io.h"
+#include "core/texture_files.h"
+
+namespace headclone {
+
+namespace {
+
+enum class Type { kInt8, kUint8, kInt16, kUint16, kInt32, kUint32, kFloat32, kFloat64 };
+
+bool ParseType(const std::string& s, Type* t) {
+  static const std::pair<const char*, Type> names[] = {
+      {"char", Type::kInt8},      {"int8", Type::kInt8},       {"uchar", Type::kUint8},
+      {"uint8", Type::kUint8},    {"short", Type::kInt16},     {"int16", Type::kInt16},
+      {"ushort", Type::kUint16},  {"uint16", Type::kUint16},   {"int", Type::kInt32},
+      {"int32", Type::kInt32},    {"uint", Type::kUint32},     {"uint32", Type::kUint32},
+      {"float", Type::kFloat32},  {"float32", Type::kFloat32}, {"double", Type::kFloat64},
+      {"float64", Type::kFloat64}};
+  for (const auto& [n, ty] : names)
+    if (s == n) return (*t = ty, true);
+  return false;
+}
+
+int Size(Type t) {
+  switch (t) {
+    case Type::kInt8:
+    case Type::kUint8:
+      return 1;
+    case Type::kInt16:
+    case Type::kUint16:
+      return 2;
+    case Type::kInt32:
+    case Type::kUint32:
+    case Type::kFloat32:
+      return 4;
+    case Type::kFloat64:
+      return 8;
+  }
+  return 0;
+}
+
+struct Property {
+  std::string name;
+  Type type = Type::kFloat32;
+  bool list = false;
+  Type count_type = Type::kUint8;
+};
+
+struct Element {
+  std::string name;
+  long long count = 0;
+  std::vector<Property> props;
+};
+
+enum class Format { kAscii, kLittle, kBig };
+
+// Reads one value of a type from the body (text or binary).
+class Body {
+ public:
+  Body(std::istream& in, Format f, const std::string& path) : in_(in), f_(f), path_(path) {}
+  double Read(Type t) {
+    if (f_ == Format::kAscii) {
+      std::string tok;
+      if (!(in_ >> tok)) throw StatusError(Status::InputError(path_ + ": the file ends early"));
+      try {
+        size_t used = 0;
+        const double v = std::stod(tok, &used);
+        if (used != tok.size()) throw std::invalid_argument(tok);
+        return v;
+      } catch (const std::exception&) {
+        if (tok == "nan" || tok == "NaN") return std::nan("");
+        throw StatusError(Status::InputError(path_ + ": '" + tok + "' is not a number"));
+      }
+    }
+    unsigned char b[8];
+    const int n = Size(t);
+    if (!in_.read(reinterpret_cast<char*>(b), n))
+      throw StatusError(Status::InputError(path_ + ": the file ends early"));
+    if ((f_ == Format::kBig) == (std::endian::native == std::endian::little))
+      std::reverse(b, b + n);
+    switch (t) {
+      case Type::kInt8:
+        return static_cast<int8_t>(b[0]);
+      case Type::kUint8:
+        return b[0];
+      case Type::kInt16: {
+        int16_t v;
+        std::memcpy(&v, b, 2);
+        return v;
+      }
+      case Type::kUint16: {
+        uint16_t v;
+        std::memcpy(&v, b, 2);
+        return v;
+      }
+      case Type::kInt32: {
+        int32_t v;
+        std::memcpy(&v, b, 4);
+        return v;
+      }
+      case Type::kUint32: {
+        uint32_t v;
+        std::memcpy(&v, b, 4);
+        return v;
+      }
+      case Type::kFloat32: {
+        float v;
+        std::memcpy(&v, b, 4);
+        return v;
+      }
+      case Type::kFloat64: {
+        double v;
+        std::memcpy(&v, b, 8);
+        return v;
+      }
+    }
+    return 0;
+  }
+
+ private:
+  std::istream& in_;
+  Format f_;
+  std::string path_;
+};
+
+bool IsInteger(Type t) { return t != Type::kFloat32 && t != Type::kFloat64; }
+
+}  // namespace
+
+Status ReadPly(const std::string& path, Mesh* mesh, const MeshReadOptions& options) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status::InputError(path + ": no such file");
+  std::string line;
+  if (!std::getline(in, line) || line.compare(0, 3, "ply") != 0)
+    return Status::InputError(path + ": not a PLY file (no 'ply' header)");
+  Format format = Format::kAscii;
+  bool have_format = false;
+  std::vector<Element> elements;
+  std::string texture;
+  int n = 1;
+  while (true) {
+    if (!std::getline(in, line)) return Status::InputError(path + ": the header never ends");
+    ++n;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream ls(line);
+    std::string key;
+    ls >> key;
+    if (key == "end_header") break;
+    if (key == "format") {
+      std::string f;
+      ls >> f;
+      if (f == "ascii")
+        format = Format::kAscii;
+      else if (f == "binary_little_endian")
+        format = Format::kLittle;
+      else if (f == "binary_big_endian")
+        format = Format::kBig;
+      else
+        return Status::InputError(path + ":" + std::to_string(n) + ": unknown format '" + f + "'");
+      have_format = true;
+    } else if (key == "comment") {
+      std::string what, name;
+      ls >> what;
+      if (what == "TextureFile" && (ls >> std::ws, std::getline(ls, name))) texture = name;
+    } else if (key == "element") {
+      Element e;
+      if (!(ls >> e.name >> e.count) || e.count < 0)
+        return Status::InputError(path + ":" + std::to_string(n) + ": bad element line");
+      elements.push_back(e);
+    } else if (key == "property") {
+      if (elements.empty())
+        return Status::InputError(path + ":" + std::to_string(n) + ": property before element");
+      Property p;
+      std::string t;
+      ls >> t;
+      if (t == "list") {
+        std::string ct, it;
+        ls >> ct >> it >> p.name;
+        p.list = true;
+        if (!ParseType(ct, &p.count_type) || !ParseType(it, &p.type))
+          return Status::InputError(path + ":" + std::to_string(n) + ": unknown list types");
+      } else {
+        ls >> p.name;
+        if (!ParseType(t, &p.type))
+          return Status::InputError(path + ":" + std::to_string(n) + ": unknown type '" + t + "'");
+      }
+      elements.back().props.push_back(p);
+    } else if (key != "obj_info" && !key.empty()) {
+      return Status::InputError(path + ":" + std::to_string(n) + ": unexpected header line");
+    }
+  }
+  if (!have_format) return Status::InputError(path + ": no format line");
+
+  std::vector<Eigen::RowVector3d> V;
+  std::vector<Eigen::RowVector3f> C;
+  std::vector<Eigen::RowVector2d> UVv;  // per vertex
+  std::vector<Eigen::RowVector2d> UVc;  // per corner (triangulated)
+  std::vector<Eigen::RowVector3i> F;
+  Body body(in, format, path);
+  try {
+    for (const Element& e : elements) {
+      auto find = [&](std::initializer_list<const char*> names) {
+        for (const char* nm : names)
+          for (size_t k = 0; k < e.props.size(); ++k)
+            if (e.props[k].name == nm && !e.props[k].list) return static_cast<int>(k);
+        return -1;
+      };
+      if (e.name == "vertex") {
+        const int x = find({"x"}), y = find({"y"}), z = find({"z"});
+        if (x < 0 || y < 0 || z < 0) return Status::InputError(path + ": vertices lack x, y or z");
+        const int r = find({"red", "r", "diffuse_red"}), g = find({"green", "g", "diffuse_green"}),
+                  b = find({"blue", "b", "diffuse_blue"});
+        const int u = find({"u", "s", "texture_u"}), v = find({"v", "t", "texture_v"});
+        std::vector<double> vals(e.props.size());
+        for (long long i = 0; i < e.count; ++i) {
+          for (size_t k = 0; k < e.props.size(); ++k) {
+            const Property& p = e.props[k];
+            if (p.list) {
+              const long long c = static_cast<long long>(body.Read(p.count_type));
+              for (long long j = 0; j < c; ++j) body.Read(p.type);
+            } else {
+              vals[k] = body.Read(p.type);
+            }
+          }
+          V.emplace_back(vals[x], vals[y], vals[z]);
+          if (r >= 0 && g >= 0 && b >= 0) {
+            const float s = IsInteger(e.props[r].type) ? 1.f / 255 : 1.f;
+            C.emplace_back(s * vals[r], s * vals[g], s * vals[b]);
+          }
+          if (u >= 0 && v >= 0) UVv.emplace_back(vals[u], vals[v]);
+        }
+      } else if (e.name == "face") {
+        int idx = -1, tex = -1;
+        for (size_t k = 0; k < e.props.size(); ++k) {
+          if (e.props[k].list &&
+              (e.props[k].name == "vertex_indices" || e.props[k].name == "vertex_index"))
+            idx = static_cast<int>(k);
+          if (e.props[k].list && e.props[k].name == "texcoord") tex = static_cast<int>(k);
+        }
+        if (idx < 0) return Status::InputError(path + ": faces lack vertex_indices");
+        for (long long i = 0; i < e.count; ++i) {
+          std::vector<int> poly;
+          std::vector<double> tc;
+          for (size_t k = 0; k < e.props.size(); ++k) {
+            const Property& p = e.props[k];
+            const long long c = p.list ? static_cast<long long>(body.Read(p.count_type)) : 1;
+            if (c < 0 || c > 1000000)
+              return Status::InputError(path + ": face " + std::to_string(i) + ": bad list size");
+            for (long long j = 0; j < c; ++j) {
+              const double val = body.Read(p.type);
+              if (static_cast<int>(k) == idx) poly.push_back(static_cast<int>(val));
+              if (static_cast<int>(k) == tex) tc.push_back(val);
+            }
+          }
+          for (int vi : poly) {
+            if (vi < 0 || vi >= static_cast<int>(V.size()))
+              return Status::InputError(path + ": face " + std::to_string(i) + ": vertex index " +
+                                        std::to_string(vi) + " out of range (" +
+                                        std::to_string(V.size()) + " vertices)");
+          }
+          if (poly.size() < 3) continue;
+          // A fan: scan faces are triangles or small convex polygons.
+          for (size_t j = 1; j + 1 < poly.size(); ++j) {
+            F.emplace_back(poly[0], poly[j], poly[j + 1]);
+            if (tc.size() == 2 * poly.size()) {
+              for (size_t c : {size_t{0}, j, j + 1}) UVc.emplace_back(tc[2 * c], tc[2 * c + 1]);
+            }
+          }
+        }
+      } else {
+        for (long long i = 0; i < e.count; ++i)
+          for (const Property& p : e.props) {
+            const long long c = p.list ? static_cast<long long>(body.Read(p.count_type)) : 1;
+            for (long long j = 0; j < c; ++j) body.Read(p.type);
+          }
+      }
+    }
+  } catch (const StatusError& e) {
+    return e.status;
+  }
+  if (V.empty()) return Status::InputError(path + ": no vertices");
+  Mesh m;
+  m.V.resize(V.size(), 3);
+  for (size_t i = 0; i < V.size(); ++i) m.V.row(i) = V[i];
+  m.F.resize(F.size(), 3);
+  for (size_t i = 0; i < F.size(); ++i) m.F.row(i) = F[i];
+  if (!C.empty()) {
+    m.C.resize(C.size(), 3);
+    for (size_t i = 0; i < C.size(); ++i) m.C.row(i) = C[i];
+  }
+  if (UVc.size() == 3 * F.size() && !F.empty()) {
+    m.UV.resize(UVc.size(), 2);
+    m.FUV.resize(F.size(), 3);
+    for (size_t i = 0; i < UVc.size(); ++i) m.UV.row(i) = UVc[i];
+    for (int f = 0; f < m.FUV.rows(); ++f) m.FUV.row(f) << 3 * f, 3 * f + 1, 3 * f + 2;
+  } else if (UVv.size() == V.size()) {
+    m.UV.resize(UVv.size(), 2);
+    for (size_t i = 0; i < UVv.size(); ++i) m.UV.row(i) = UVv[i];
+    m.FUV = m.F;
+  }
+  Material mat;
+  mat.name = "material0";
+  if (!texture.empty() && m.UV.rows() > 0) {
+    TextureCache cache;
+    try {
+      LoadTextureInto(path, texture, options, &cache, &mat);
+    } catch (const StatusError& e) {
+      return e.status;
+    }
+  }
+  m.materials.push_back(mat);
+  m.parts.push_back(Part{"shape1", 0});
+  m.face_part = Eigen::VectorXi::Zero(m.F.rows());
+  Status s = ValidateMesh(m, path);
+  if (!s.ok()) return s;
+  *mesh = std::move(m);
+  return Status::Ok();
+}
+
+}  // namespace headclone
