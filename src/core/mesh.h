@@ -74,6 +74,14 @@ struct BoundingBox {
 };
 BoundingBox ComputeBoundingBox(const Eigen::MatrixXd& V);
 
+/// Rows gathered by a reader into one matrix (#rows by the row's size).
+template <class Matrix, class Row>
+Matrix StackRows(const std::vector<Row>& rows) {
+  Matrix m(rows.size(), Row::SizeAtCompileTime);
+  for (size_t i = 0; i < rows.size(); ++i) m.row(i) = rows[i];
+  return m;
+}
+
 /// Area-weighted unit vertex normals. Returns #V by 3.
 Eigen::MatrixXd ComputeVertexNormals(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F);
 

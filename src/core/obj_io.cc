@@ -216,14 +216,9 @@ Status ReadObj(const std::string& path, Mesh* mesh, const MeshReadOptions& optio
   if (!C.empty() && C.size() != V.size()) {
     return Status::InputError(path + ": only some vertices have colours");
   }
-  m.V.resize(V.size(), 3);
-  for (size_t i = 0; i < V.size(); ++i) m.V.row(i) = V[i];
-  m.F.resize(F.size(), 3);
-  for (size_t i = 0; i < F.size(); ++i) m.F.row(i) = F[i];
-  if (!C.empty()) {
-    m.C.resize(C.size(), 3);
-    for (size_t i = 0; i < C.size(); ++i) m.C.row(i) = C[i];
-  }
+  m.V = StackRows<Eigen::MatrixXd>(V);
+  m.F = StackRows<Eigen::MatrixXi>(F);
+  if (!C.empty()) m.C = StackRows<Eigen::MatrixXf>(C);
   if (!UV.empty()) {
     if (faces_without_uv) UV.emplace_back(0, 0);
     const int none = static_cast<int>(UV.size()) - 1;

@@ -292,22 +292,15 @@ Status ReadPly(const std::string& path, Mesh* mesh, const MeshReadOptions& optio
   }
   if (V.empty()) return Status::InputError(path + ": no vertices");
   Mesh m;
-  m.V.resize(V.size(), 3);
-  for (size_t i = 0; i < V.size(); ++i) m.V.row(i) = V[i];
-  m.F.resize(F.size(), 3);
-  for (size_t i = 0; i < F.size(); ++i) m.F.row(i) = F[i];
-  if (!C.empty()) {
-    m.C.resize(C.size(), 3);
-    for (size_t i = 0; i < C.size(); ++i) m.C.row(i) = C[i];
-  }
+  m.V = StackRows<Eigen::MatrixXd>(V);
+  m.F = StackRows<Eigen::MatrixXi>(F);
+  if (!C.empty()) m.C = StackRows<Eigen::MatrixXf>(C);
   if (UVc.size() == 3 * F.size() && !F.empty()) {
-    m.UV.resize(UVc.size(), 2);
+    m.UV = StackRows<Eigen::MatrixXd>(UVc);
     m.FUV.resize(F.size(), 3);
-    for (size_t i = 0; i < UVc.size(); ++i) m.UV.row(i) = UVc[i];
     for (int f = 0; f < m.FUV.rows(); ++f) m.FUV.row(f) << 3 * f, 3 * f + 1, 3 * f + 2;
   } else if (UVv.size() == V.size()) {
-    m.UV.resize(UVv.size(), 2);
-    for (size_t i = 0; i < UVv.size(); ++i) m.UV.row(i) = UVv[i];
+    m.UV = StackRows<Eigen::MatrixXd>(UVv);
     m.FUV = m.F;
   }
   Material mat;

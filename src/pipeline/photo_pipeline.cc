@@ -98,15 +98,8 @@ Status PhotoPipeline::Finish(PhotoHead* result) const {
   auto t = std::chrono::steady_clock::now();
   // Head roll is measured (report.json) but not corrected: the eye line's angle mixes the head's
   // roll with the face's own asymmetry, and levelling the points alone made clones worse.
-  const std::vector<FeatureObservation> obs = r.features.Observations(r.photos, &calibration_);
-  Status s = BuildFeaturePoints3d(*head_, obs, options_.points, &r.points3d);
+  Status s = Points(r.features.Observations(r.photos, &calibration_), &r);
   if (!s.ok()) return s;
-  // Global scale and translation into the generic head's space (paper 2.3).
-  Eigen::MatrixXd G(head_->points.size(), 3);
-  for (size_t i = 0; i < head_->points.size(); ++i)
-    G.row(i) = head_->PointPosition(static_cast<int>(i)).transpose();
-  r.to_generic = FitScaleTranslation(r.points3d.points, G);
-  r.fitted_points = r.to_generic.Apply(r.points3d.points);
   r.seconds["points"] = Since(t);
   t = std::chrono::steady_clock::now();
   r.mesh = fitter_.Fit(r.fitted_points);
@@ -114,6 +107,19 @@ Status PhotoPipeline::Finish(PhotoHead* result) const {
   if (!(s = Texture(&r)).ok()) return s;
   r.warnings = r.photos.warnings;
   for (const auto& w : r.points3d.warnings) r.warnings.push_back(w);
+  return Status::Ok();
+}
+
+Status PhotoPipeline::Points(const std::vector<FeatureObservation>& observations,
+                             PhotoHead* r) const {
+  Status s = BuildFeaturePoints3d(*head_, observations, options_.points, &r->points3d);
+  if (!s.ok()) return s;
+  // Global scale and translation into the generic head's space (paper 2.3).
+  Eigen::MatrixXd G(head_->points.size(), 3);
+  for (size_t i = 0; i < head_->points.size(); ++i)
+    G.row(i) = head_->PointPosition(static_cast<int>(i)).transpose();
+  r->to_generic = FitScaleTranslation(r->points3d.points, G);
+  r->fitted_points = r->to_generic.Apply(r->points3d.points);
   return Status::Ok();
 }
 

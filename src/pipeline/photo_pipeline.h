@@ -59,6 +59,9 @@ class PhotoPipeline {
   /// The first stages of Run: normalization and feature detection (result.photos, .features).
   Status Detect(const Image& front, const Image& side, PhotoHead* result,
                 const Eigen::Vector4i* face_box = nullptr) const;
+  /// The 3D stage of Run: result->points3d from the observations, the similarity into the
+  /// generic head's space (result->to_generic) and the points there (result->fitted_points).
+  Status Points(const std::vector<FeatureObservation>& observations, PhotoHead* result) const;
   /// The last stage of Run: textures result->mesh from result->photos (result->points3d and
   /// .to_generic set), replacing the mesh by the textured one.
   Status Texture(PhotoHead* result) const;

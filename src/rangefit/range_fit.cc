@@ -525,13 +525,7 @@ Status ScanFitter::Run(const Mesh& scan_in, ScanHead* out) const {
       ++sum.front_depths;
     }
   }
-  if (!(s = BuildFeaturePoints3d(*head_, obs, pipeline_->options().points, &h.points3d)).ok())
-    return s;
-  Eigen::MatrixXd G(head_->points.size(), 3);
-  for (size_t i = 0; i < head_->points.size(); ++i)
-    G.row(i) = head_->PointPosition(static_cast<int>(i)).transpose();
-  h.to_generic = FitScaleTranslation(h.points3d.points, G);
-  h.fitted_points = h.to_generic.Apply(h.points3d.points);
+  if (!(s = pipeline_->Points(obs, &h)).ok()) return s;
   h.seconds["points"] = Since(t);
 
   // 4. Coarse fit.
