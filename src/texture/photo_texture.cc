@@ -164,21 +164,26 @@ Image RowMask(int w, int h, const std::vector<int>& lo, const std::vector<int>& 
 // Clears the mask where `coverage` (when given) does not show the subject within `erosion`
 // pixels.
 void IntersectCoverage(const Image& coverage, double erosion, Image* mask) {
-  if (coverage.empty() || coverage.width != mask->width || coverage.height != mask->height) return;
+  if (coverage.empty() || coverage.width != mask->width || coverage.height != mask->height)
+    return;
   const int e = static_cast<int>(std::ceil(erosion));
   const int w = mask->width, h = mask->height;
-  for (int v = 0; v < h; ++v) {
+  // Erosion as two passes of a running minimum (rows, then columns), edges clamped.
+  std::vector<char> rows(static_cast<size_t>(w) * h);
+  for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) {
-      if (mask->at(u, v, 0) < 0.5f) continue;
+      bool shown = true;
+      for (int du = -e; du <= e && shown; ++du)
+        shown = coverage.at(std::clamp(u + du, 0, w - 1), v, 0) >= 0.5f;
+      rows[static_cast<size_t>(v) * w + u] = shown;
+    }
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
       bool shown = true;
       for (int dv = -e; dv <= e && shown; ++dv)
-        for (int du = -e; du <= e && shown; ++du) {
-          const int x = std::clamp(u + du, 0, w - 1), y = std::clamp(v + dv, 0, h - 1);
-          shown = coverage.at(x, y, 0) >= 0.5f;
-        }
+        shown = rows[static_cast<size_t>(std::clamp(v + dv, 0, h - 1)) * w + u];
       if (!shown) mask->at(u, v, 0) = 0.f;
     }
-  }
 }
 
 // Pull-push: pixels with weight 0 get the colour of their neighbourhood from a masked Gaussian
