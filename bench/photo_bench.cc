@@ -4,7 +4,8 @@
 // Accuracy protocol (issue #4): the pipeline never sees camera.json; the benchmark uses it to put
 // the detected outer eye corners, nose tip and chin into scan coordinates. That gives the scale
 // (the outer eye-corner distance is taken as 91 mm) and an initial alignment. Then a similarity
-// ICP of the scan's face points (within 95 mm of the nose tip) against the head's skin. Reported:
+// ICP of the scan's face points (within 95 mm of the nose tip) against the head's skin, hair and
+// eyes (bench/head_accuracy.h). Reported:
 // scan-to-mesh distances, face median and p90 and whole-head median (scan points within 130 mm
 // of the nose tip), in mm and in eye-corner units; the same for the unfitted generic head.
 // Speed: cold (models loaded, calibration) and warm per-stage times, peak memory.
