@@ -339,6 +339,7 @@ Status ScanFitter::Frame(const Mesh& scan, const Eigen::Vector4i& box, const Cam
     (which == View::kFront ? v->front : v->side) = cam;
     RenderOptions lit = StudioLighting();
     lit.cull_back_faces = v->winding != 0;
+    lit.albedo = true;  // the unlit colour of the same pass, for the texture
     Status s =
         renderer()->Render(scan, cam, lit, which == View::kFront ? &v->front_rr : &v->side_rr);
     if (!s.ok()) return s;
@@ -557,24 +558,19 @@ Status ScanFitter::Run(const Mesh& scan_in, ScanHead* out) const {
   h.mesh.N.resize(0, 3);
   if (options_.refine) h.seconds["refine"] = Since(t);
 
-  // 7. Texture from unlit views of the scan (its albedo), through the photo path's mosaic.
+  // 7. Texture from the views' unlit colours (the scan's albedo), through the photo path's
+  // mosaic; what the views do not cover is filled.
   t = std::chrono::steady_clock::now();
-  RenderOptions flat = StudioLighting();
-  flat.ambient = 1, flat.diffuse = 0;
-  flat.cull_back_faces = views.winding != 0;
   auto coverage = [](const RenderResult& rr) {
     Image c(rr.width, rr.height, 1, 0.f);
     for (int y = 0; y < rr.height; ++y)
       for (int x = 0; x < rr.width; ++x) c.at(x, y, 0) = rr.Covered(x, y) ? 1.f : 0.f;
     return c;
   };
-  RenderResult rr;
-  if (!(s = renderer()->Render(scan, views.front, flat, &rr)).ok()) return s;
-  h.photos.front = std::move(rr.color);
-  h.photos.front_coverage = coverage(rr);
-  if (!(s = renderer()->Render(scan, views.side, flat, &rr)).ok()) return s;
-  h.photos.side = std::move(rr.color);
-  h.photos.side_coverage = coverage(rr);
+  h.photos.front = std::move(views.front_rr.albedo);
+  h.photos.front_coverage = coverage(views.front_rr);
+  h.photos.side = std::move(views.side_rr.albedo);
+  h.photos.side_coverage = coverage(views.side_rr);
   h.seconds["views"] += Since(t);
   if (!(s = pipeline_->Texture(&h)).ok()) return s;
   h.warnings = h.photos.warnings;

@@ -41,7 +41,8 @@ uniform vec3 base_color;
 uniform vec3 light_dir;
 uniform float ambient;
 uniform float diffuse;
-out vec4 frag;
+layout(location = 0) out vec4 frag;
+layout(location = 1) out vec4 frag_albedo;  // unlit, for a second attachment when there is one
 void main() {
   vec3 n = normalize(v_normal);
   if (!gl_FrontFacing) n = -n;  // lit from both sides: open scans and eye openings
@@ -49,6 +50,7 @@ void main() {
   if (use_map == 1) albedo *= texture(albedo_map, v_uv).rgb;
   float lambert = max(dot(n, normalize(light_dir)), 0.0);
   frag = vec4(clamp(albedo * (ambient + diffuse * lambert), 0.0, 1.0), 1.0);
+  frag_albedo = vec4(clamp(albedo, 0.0, 1.0), 1.0);
 }
 )";
 

@@ -117,27 +117,37 @@ Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera,
 
   // Framebuffers: a multisampled one to draw into, a single-sample one to read back.
   const int samples = std::max(1, options.samples);
-  GLuint fbo[2], color_rb[2], depth_rb[2];
+  const int colors = options.albedo ? 2 : 1;  // colour attachments: lit (and albedo)
+  GLuint fbo[2], color_rb[4], depth_rb[2];
   glGenFramebuffers(2, fbo);
-  glGenRenderbuffers(2, color_rb);
+  glGenRenderbuffers(4, color_rb);
   glGenRenderbuffers(2, depth_rb);
+  auto release = [&]() {
+    glDeleteFramebuffers(2, fbo);
+    glDeleteRenderbuffers(4, color_rb);
+    glDeleteRenderbuffers(2, depth_rb);
+  };
+  const GLenum attachments[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
   for (int i = 0; i < 2; ++i) {
     const int n = i == 0 ? samples : 0;
-    glBindRenderbuffer(GL_RENDERBUFFER, color_rb[i]);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, n, GL_RGBA8, W, H);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo[i]);
+    for (int c = 0; c < colors; ++c) {
+      glBindRenderbuffer(GL_RENDERBUFFER, color_rb[2 * i + c]);
+      glRenderbufferStorageMultisample(GL_RENDERBUFFER, n, GL_RGBA8, W, H);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, attachments[c], GL_RENDERBUFFER,
+                                color_rb[2 * i + c]);
+    }
     glBindRenderbuffer(GL_RENDERBUFFER, depth_rb[i]);
     glRenderbufferStorageMultisample(GL_RENDERBUFFER, n, GL_DEPTH_COMPONENT32F, W, H);
-    glBindFramebuffer(GL_FRAMEBUFFER, fbo[i]);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_rb[i]);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_rb[i]);
+    glDrawBuffers(colors, attachments);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-      glDeleteFramebuffers(2, fbo);
-      glDeleteRenderbuffers(2, color_rb);
-      glDeleteRenderbuffers(2, depth_rb);
+      release();
       return Status::ProcessingError("offscreen framebuffer is incomplete");
     }
   }
   glBindFramebuffer(GL_FRAMEBUFFER, fbo[0]);
+  glDrawBuffers(colors, attachments);
   glViewport(0, 0, W, H);
   glClearColor(options.background.x(), options.background.y(), options.background.z(), 1.f);
   glClearDepth(1.0);
@@ -152,23 +162,32 @@ Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera,
   // Resolve and read back.
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo[0]);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo[1]);
-  glBlitFramebuffer(0, 0, W, H, 0, 0, W, H, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  for (int c = 0; c < colors; ++c) {  // each attachment resolved on its own
+    glReadBuffer(attachments[c]);
+    glDrawBuffer(attachments[c]);
+    glBlitFramebuffer(0, 0, W, H, 0, 0, W, H, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  }
   glBlitFramebuffer(0, 0, W, H, 0, 0, W, H, GL_DEPTH_BUFFER_BIT, GL_NEAREST);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo[1]);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
   Image color = ReadFramebufferColor(W, H);
+  Image albedo;
+  if (options.albedo) {
+    glReadBuffer(GL_COLOR_ATTACHMENT1);
+    albedo = ReadFramebufferColor(W, H);
+  }
   std::vector<float> zbuf(static_cast<size_t>(W) * H);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, W, H, GL_DEPTH_COMPONENT, GL_FLOAT, zbuf.data());
   const GLenum err = glGetError();
 
-  glDeleteFramebuffers(2, fbo);
-  glDeleteRenderbuffers(2, color_rb);
-  glDeleteRenderbuffers(2, depth_rb);
+  release();
   if (err != GL_NO_ERROR) return Status::ProcessingError("OpenGL error " + std::to_string(err));
 
   result->width = W;
   result->height = H;
   result->color = std::move(color);
+  result->albedo = std::move(albedo);
   result->depth.assign(static_cast<size_t>(W) * H, std::numeric_limits<float>::infinity());
   for (int y = 0; y < H; ++y) {
     const int src_row = H - 1 - y;

@@ -25,12 +25,16 @@ struct RenderOptions {
   /// Leave out triangles facing away from the camera (counter-clockwise seen from outside):
   /// an open scan seen from the side then shows backdrop, not its own inside.
   bool cull_back_faces = false;
+  /// Also read back the unlit colour (the albedo: base colour x vertex colour x texture) of the
+  /// same pass into RenderResult::albedo.
+  bool albedo = false;
 
   Status Check() const;
 };
 
 struct RenderResult {
   Image color;               ///< width x height RGB
+  Image albedo;              ///< the unlit colour, when RenderOptions::albedo asked for it
   std::vector<float> depth;  ///< width * height distances from the camera plane; +inf = background
   int width = 0, height = 0;
   float DepthAt(int x, int y) const { return depth[static_cast<size_t>(y) * width + x]; }

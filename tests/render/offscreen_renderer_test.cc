@@ -129,6 +129,49 @@ TEST_F(Renderer, LambertShadingDarkensFacesTurnedAwayFromTheLight) {
   EXPECT_NEAR(r.color.at(20, 50, 0), 0.1f * 0.8f, 0.03f);  // ambient only on the dark side
 }
 
+TEST_F(Renderer, AlbedoOfTheSamePassIsTheUnlitRenderAndCullingDropsBackFaces) {
+  Mesh s = testing::MakeUvSphere(10, 24, 32);
+  Material mat;
+  mat.name = "checker";
+  mat.base_color = {1, 1, 1};
+  mat.texture = testing::MakeChecker(64, 64, 4);
+  s.materials = {mat};
+  s.parts[0].material = 0;
+  Camera cam = FrameBox(ComputeBoundingBox(s.V), View::kFront, 96, 96, 1.1);
+  RenderOptions lit;
+  lit.albedo = true;
+  RenderResult both, flat;
+  ASSERT_TRUE(renderer_->Render(s, cam, lit, &both).ok());
+  RenderOptions unlit = lit;
+  unlit.albedo = false;
+  unlit.ambient = 1, unlit.diffuse = 0;
+  ASSERT_TRUE(renderer_->Render(s, cam, unlit, &flat).ok());
+  ASSERT_EQ(both.albedo.width, 96);
+  EXPECT_LT(testing::MaxAbsDifference(both.albedo, flat.color), 1.5f / 255);
+  EXPECT_GT(testing::MaxAbsDifference(both.color, flat.color), 0.2f);  // the lit one is shaded
+  EXPECT_TRUE(flat.albedo.empty());
+  // The front half of the sphere alone, seen from behind with culling: nothing but backdrop.
+  Mesh half = s;
+  std::vector<int> keep;
+  for (int f = 0; f < s.num_faces(); ++f)
+    if (s.V(s.F(f, 0), 2) + s.V(s.F(f, 1), 2) + s.V(s.F(f, 2), 2) > 0) keep.push_back(f);
+  half.F.resize(keep.size(), 3);
+  half.FUV.resize(keep.size(), 3);
+  for (size_t i = 0; i < keep.size(); ++i) {
+    half.F.row(i) = s.F.row(keep[i]);
+    half.FUV.row(i) = s.FUV.row(keep[i]);
+  }
+  half.face_part = Eigen::VectorXi::Zero(keep.size());
+  const Camera back = FrameBox(ComputeBoundingBox(s.V), View::kBack, 64, 64, 1.1);
+  RenderOptions cull;
+  cull.cull_back_faces = true;
+  RenderResult seen, culled;
+  ASSERT_TRUE(renderer_->Render(half, back, RenderOptions(), &seen).ok());
+  ASSERT_TRUE(renderer_->Render(half, back, cull, &culled).ok());
+  EXPECT_TRUE(seen.Covered(32, 32));
+  EXPECT_FALSE(culled.Covered(32, 32));
+}
+
 TEST_F(Renderer, BadSizesAndOptionsAreRejected) {
   Mesh box = testing::MakeBox({0, 0, 0}, {1, 1, 1});
   Camera cam;
@@ -166,7 +209,9 @@ TEST(RendererLifetime, TwoRenderersInOneProcessOutliveEachOther) {
   a.reset();
   Mesh box = testing::MakeBox({0, 0, 0}, {1, 1, 1});
   RenderResult r;
-  EXPECT_TRUE(b->Render(box, FrameBox(ComputeBoundingBox(box.V), View::kFront, 32, 32), RenderOptions(), &r).ok());
+  EXPECT_TRUE(
+      b->Render(box, FrameBox(ComputeBoundingBox(box.V), View::kFront, 32, 32), RenderOptions(), &r)
+          .ok());
 }
 }  // namespace
 }  // namespace headclone
