@@ -110,9 +110,10 @@ Status PhotoPipeline::Finish(PhotoHead* result) const {
   return Status::Ok();
 }
 
-Status PhotoPipeline::Points(const std::vector<FeatureObservation>& observations,
-                             PhotoHead* r) const {
-  Status s = BuildFeaturePoints3d(*head_, observations, options_.points, &r->points3d);
+Status PhotoPipeline::Points(const std::vector<FeatureObservation>& observations, PhotoHead* r,
+                             const FeaturePoints3dOptions* options) const {
+  Status s = BuildFeaturePoints3d(*head_, observations, options ? *options : options_.points,
+                                  &r->points3d);
   if (!s.ok()) return s;
   // Global scale and translation into the generic head's space (paper 2.3).
   Eigen::MatrixXd G(head_->points.size(), 3);

@@ -61,7 +61,9 @@ class PhotoPipeline {
                 const Eigen::Vector4i* face_box = nullptr) const;
   /// The 3D stage of Run: result->points3d from the observations, the similarity into the
   /// generic head's space (result->to_generic) and the points there (result->fitted_points).
-  Status Points(const std::vector<FeatureObservation>& observations, PhotoHead* result) const;
+  /// `options` replaces the pipeline's own 3D-point options when given.
+  Status Points(const std::vector<FeatureObservation>& observations, PhotoHead* result,
+                const FeaturePoints3dOptions* options = nullptr) const;
   /// The last stage of Run: textures result->mesh from result->photos (result->points3d and
   /// .to_generic set), replacing the mesh by the textured one.
   Status Texture(PhotoHead* result) const;

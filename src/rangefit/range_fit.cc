@@ -110,6 +110,24 @@ class ScanPointCost : public ceres::SizedCostFunction<4, 3, 3, 3> {
   double w_, wp_;
 };
 
+// sqrt(weight) * (x - x0): a soft hold.
+class AnchorCost : public ceres::SizedCostFunction<3, 3> {
+ public:
+  AnchorCost(const Eigen::Vector3d& x0, double weight) : x0_(x0), w_(std::sqrt(weight)) {}
+  bool Evaluate(double const* const* x, double* r, double** J) const override {
+    for (int k = 0; k < 3; ++k) r[k] = w_ * (x[0][k] - x0_[k]);
+    if (J && J[0]) {
+      Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> j(J[0]);
+      j = w_ * Eigen::Matrix3d::Identity();
+    }
+    return true;
+  }
+
+ private:
+  Eigen::Vector3d x0_;
+  double w_;
+};
+
 // sqrt(weight) * (x_i - mean_j x_j - delta): keeps the uniform Laplacian of the reference shape.
 class LaplacianCost : public ceres::CostFunction {
  public:
@@ -153,7 +171,7 @@ Status ScanFitOptions::Check() const {
     return Status::InvalidArgument("fine-fit and refinement distances must be positive");
   if (refine_rounds < 1 || refine_rounds > 20)
     return Status::InvalidArgument("refinement rounds must be in 1..20");
-  if (!(refine_smoothness > 0) || !(refine_point_weight >= 0))
+  if (!(refine_smoothness > 0) || !(refine_point_weight >= 0) || !(refine_hold_weight > 0))
     return Status::InvalidArgument("refinement weights must be positive");
   return Status::Ok();
 }
@@ -161,6 +179,8 @@ Status ScanFitOptions::Check() const {
 struct ScanFitter::Topology {
   std::vector<std::vector<int>> neighbours;  // one-ring of every vertex
   std::vector<char> skin, held;              // skin vertices; skin vertices kept at the DFFD
+  std::vector<char> no_data;                 // skin moved by its neighbours only (see Create)
+  std::vector<char> hair;                    // hair vertices
   std::vector<int> feature_of_vertex;        // feature point bound to a vertex, or -1
   std::vector<double> point_normal_z;        // per feature point: z of the generic normal
   struct Follower {                          // a rigid part following skin vertices near it
@@ -195,6 +215,8 @@ Status ScanFitter::Create(const GenericHead& head, const ScanFitOptions& options
       add(a, b), add(b, a);
     }
   }
+  topo->hair.assign(nv, 0);
+  for (int v : PartVertices(m, {"hair"})) topo->hair[v] = 1;
   topo->skin.assign(nv, 0);
   for (int v : PartVertices(m, {"skin"})) topo->skin[v] = 1;
   for (int v : PartVertices(m, {"hair", "eye_l", "eye_r", "teeth_upper", "teeth_lower"}))
@@ -229,6 +251,19 @@ Status ScanFitter::Create(const GenericHead& head, const ScanFitOptions& options
       if (topo->skin[v] && (m.V.row(v).transpose() - c).norm() < radius) fo.skin_near.push_back(v);
     topo->followers.push_back(std::move(fo));
   };
+  // Skin that touches the eyes or the teeth (lid margins, inner lips) takes no pull from the scan:
+  // it keeps its place against those rigid parts and follows its neighbours (a scan with closed
+  // eyes would otherwise pull the lids through the eyeballs).
+  topo->no_data.assign(nv, 0);
+  const std::vector<int> rigid = PartVertices(m, {"eye_l", "eye_r", "teeth_upper", "teeth_lower"});
+  for (int v = 0; v < nv; ++v) {
+    if (!topo->skin[v]) continue;
+    for (int r : rigid)
+      if ((m.V.row(v) - m.V.row(r)).squaredNorm() < 16.0) {  // 4 mm
+        topo->no_data[v] = 1;
+        break;
+      }
+  }
   follower({"eye_l"}, 20.0);
   follower({"eye_r"}, 20.0);
   follower({"teeth_upper", "teeth_lower"}, 30.0);
@@ -526,7 +561,11 @@ Status ScanFitter::Run(const Mesh& scan_in, ScanHead* out) const {
       ++sum.front_depths;
     }
   }
-  if (!(s = pipeline_->Points(obs, &h)).ok()) return s;
+  // Without the back of the head the depth relation is fitted on the face alone; its slope would
+  // stretch the back of the head it is extrapolated to, so it keeps the width's slope.
+  FeaturePoints3dOptions points = pipeline_->options().points;
+  if (!sum.covers_back) points.fit_depth_scale = false;
+  if (!(s = pipeline_->Points(obs, &h, &points)).ok()) return s;
   h.seconds["points"] = Since(t);
 
   // 4. Coarse fit.
@@ -546,7 +585,7 @@ Status ScanFitter::Run(const Mesh& scan_in, ScanHead* out) const {
   r.fine = V;
   h.seconds["fine_fit"] = Since(t);
   t = std::chrono::steady_clock::now();
-  if (options_.refine) Refine(surface, &V, &sum);
+  if (options_.refine) Refine(surface, views.winding != 0, r.coarse, &V, &sum);
   // Eyes and teeth follow the lids and lips rigidly.
   for (const auto& fo : topology_->followers) {
     Eigen::Vector3d d = Eigen::Vector3d::Zero();
@@ -653,7 +692,8 @@ void ScanFitter::FineFit(const SurfaceIndex& surface, const Eigen::MatrixXd& coa
   // it); a vertex in two takes the one it is deepest inside.
   std::vector<int> tri_of(m.num_vertices(), -1);
   for (int v = 0; v < m.num_vertices(); ++v) {
-    if (!topo.skin[v] || topo.held[v] || topo.feature_of_vertex[v] >= 0 || normals(v, 2) < 0)
+    if (!topo.skin[v] || topo.held[v] || topo.no_data[v] || topo.feature_of_vertex[v] >= 0 ||
+        normals(v, 2) < 0)
       continue;
     const Eigen::Vector3d p = coarse.row(v).transpose();
     double best = -0.02;
@@ -702,8 +742,8 @@ void ScanFitter::FineFit(const SurfaceIndex& surface, const Eigen::MatrixXd& coa
   for (size_t k = 0; k < keep.size(); ++k) V.row(keep[k]) = on_scan[k].transpose();
 }
 
-void ScanFitter::Refine(const SurfaceIndex& surface, Eigen::MatrixXd* V_out,
-                        ScanFitSummary* sum) const {
+void ScanFitter::Refine(const SurfaceIndex& surface, bool oriented, const Eigen::MatrixXd& coarse,
+                        Eigen::MatrixXd* V_out, ScanFitSummary* sum) const {
   const Topology& topo = *topology_;
   const Mesh& m = head_->mesh;
   Eigen::MatrixXd& V = *V_out;
@@ -711,13 +751,19 @@ void ScanFitter::Refine(const SurfaceIndex& surface, Eigen::MatrixXd* V_out,
   std::vector<double> X(3 * static_cast<size_t>(nv));
   for (int v = 0; v < nv; ++v)
     for (int d = 0; d < 3; ++d) X[3 * v + d] = V(v, d);
-  std::vector<char> movable(nv, 0);
+  // Skin and hair move (eyes and teeth follow afterwards); the skin the scan may pull is
+  // `pulled`; hair, the ears and the back of the head are held to their DFFD places by a soft
+  // anchor, so that the pulled face blends into them instead of ending in a step.
+  std::vector<char> movable(nv, 0), pulled(nv, 0);
   int movable_count = 0;
-  for (int v = 0; v < nv; ++v) movable_count += movable[v] = topo.skin[v] && !topo.held[v];
-  // Faces of movable vertices only: the scan points pull on these.
+  for (int v = 0; v < nv; ++v) {
+    movable[v] = topo.skin[v] || topo.hair[v];
+    movable_count += pulled[v] = topo.skin[v] && !topo.held[v] && !topo.no_data[v];
+  }
+  // Faces of pulled vertices only: the scan points pull on these.
   std::vector<int> fit_faces;
   for (int f = 0; f < m.num_faces(); ++f)
-    if (movable[m.F(f, 0)] && movable[m.F(f, 1)] && movable[m.F(f, 2)]) fit_faces.push_back(f);
+    if (pulled[m.F(f, 0)] && pulled[m.F(f, 1)] && pulled[m.F(f, 2)]) fit_faces.push_back(f);
   Eigen::MatrixXi Ffit(fit_faces.size(), 3);
   for (size_t i = 0; i < fit_faces.size(); ++i) Ffit.row(i) = m.F.row(fit_faces[i]);
   // Scan samples (at most 20000, evenly strided), off the scan's boundary.
@@ -725,14 +771,15 @@ void ScanFitter::Refine(const SurfaceIndex& surface, Eigen::MatrixXd* V_out,
   const int stride = std::max<int>(1, static_cast<int>(surface.V().rows() / 20000));
   for (int q = 0; q < surface.V().rows(); q += stride)
     if (!surface.BoundaryVertex(q)) samples.push_back(q);
-  // The Laplacian of the shape the refinement starts from (its detail is kept).
+  // The Laplacian of the coarse (DFFD) shape: the generic head's smooth local detail. Not the fine
+  // fit's: its inverse-distance projections leave small terraces that would be kept as detail.
   std::vector<Eigen::Vector3d> delta(nv, Eigen::Vector3d::Zero());
   for (int v = 0; v < nv; ++v) {
     const auto& nb = topo.neighbours[v];
     if (!movable[v] || nb.empty()) continue;
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (int j : nb) mean += V.row(j).transpose();
-    delta[v] = V.row(v).transpose() - mean / nb.size();
+    for (int j : nb) mean += coarse.row(j).transpose();
+    delta[v] = coarse.row(v).transpose() - mean / nb.size();
   }
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::CGNR;
@@ -745,6 +792,11 @@ void ScanFitter::Refine(const SurfaceIndex& surface, Eigen::MatrixXd* V_out,
   so.initial_trust_region_radius = 1e16;
   so.num_threads = 1;
   so.logging_type = ceres::SILENT;
+  // Surfaces pull only when they face the same way (within 60 degrees): with the scan's winding
+  // known, the inside of the lips or the nostrils never pulls the outside of the head.
+  auto agree = [oriented](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return (oriented ? a.dot(b) : std::abs(a.dot(b))) > 0.5;
+  };
   std::vector<Correspondence> corr(nv);
   std::vector<ScanPointCost::Sample> pulls;
   Eigen::MatrixXd cur = V;
@@ -754,13 +806,19 @@ void ScanFitter::Refine(const SurfaceIndex& surface, Eigen::MatrixXd* V_out,
     const Eigen::MatrixXd normals = ComputeVertexNormals(cur, m.F);
     for (int v = 0; v < nv; ++v) {
       if (!movable[v] || topo.neighbours[v].empty()) continue;
-      const SurfaceIndex::Hit hit = surface.Closest(cur.row(v).transpose());
-      const bool pull = hit.distance < options_.refine_max_distance_mm && !hit.on_boundary &&
-                        std::abs(hit.normal.dot(normals.row(v).transpose())) > 0.5;
-      corr[v] = {hit.point, hit.normal, pull ? 1.0 : 0.0};
-      if (pull)
-        problem.AddResidualBlock(new DataCost(&corr[v], options_.refine_point_weight), nullptr,
-                                 &X[3 * v]);
+      if (pulled[v]) {
+        const SurfaceIndex::Hit hit = surface.Closest(cur.row(v).transpose());
+        const bool pull = hit.distance < options_.refine_max_distance_mm && !hit.on_boundary &&
+                          agree(hit.normal, normals.row(v).transpose());
+        corr[v] = {hit.point, hit.normal, pull ? 1.0 : 0.0};
+        if (pull)
+          problem.AddResidualBlock(new DataCost(&corr[v], options_.refine_point_weight), nullptr,
+                                   &X[3 * v]);
+      } else if (topo.held[v] || topo.hair[v]) {
+        problem.AddResidualBlock(
+            new AnchorCost(coarse.row(v).transpose(), options_.refine_hold_weight), nullptr,
+            &X[3 * v]);
+      }
       std::vector<double*> blocks{&X[3 * v]};
       for (int j : topo.neighbours[v]) blocks.push_back(&X[3 * j]);
       problem.AddResidualBlock(new LaplacianCost(static_cast<int>(topo.neighbours[v].size()),
@@ -777,7 +835,7 @@ void ScanFitter::Refine(const SurfaceIndex& surface, Eigen::MatrixXd* V_out,
         const SurfaceIndex::Hit hit = head_surface.Closest(p);
         if (hit.distance > options_.refine_max_distance_mm || hit.on_boundary) continue;
         const Eigen::Vector3d n = surface.N().row(q).transpose();
-        if (std::abs(n.dot(hit.normal)) < 0.5) continue;
+        if (!agree(n, hit.normal)) continue;
         pulls.push_back({p, n, hit.bary, Ffit.row(hit.face)});
       }
       const double w = pulls.empty() ? 0.0 : static_cast<double>(movable_count) / pulls.size();
@@ -796,7 +854,7 @@ void ScanFitter::Refine(const SurfaceIndex& surface, Eigen::MatrixXd* V_out,
   double ss = 0;
   int n = 0;
   for (int v = 0; v < nv; ++v) {
-    if (!movable[v] || corr[v].weight == 0) continue;
+    if (!pulled[v] || corr[v].weight == 0) continue;
     const SurfaceIndex::Hit hit = surface.Closest(cur.row(v).transpose());
     ss += hit.distance * hit.distance, ++n;
   }

@@ -58,8 +58,10 @@ struct ScanFitOptions {
   bool refine = true;
   int refine_rounds = 4;
   double refine_max_distance_mm = 8.0;
-  double refine_smoothness = 0.25;   ///< weight of the Laplacian term (data weight is 1)
-  double refine_point_weight = 0.1;  ///< point-to-point share beside point-to-plane
+  double refine_smoothness = 0.25;  ///< weight of the Laplacian term (data weight is 1)
+  double refine_point_weight = 0.1;
+  /// Weight of the soft hold of hair, ears and the back of the head to their DFFD places.
+  double refine_hold_weight = 0.1;  ///< point-to-point share beside point-to-plane
   Status Check() const;
 };
 
@@ -114,7 +116,8 @@ class ScanFitter {
                Views* views) const;
   void FineFit(const SurfaceIndex& scan, const Eigen::MatrixXd& coarse, Eigen::MatrixXd* V,
                ScanFitSummary* s) const;
-  void Refine(const SurfaceIndex& scan, Eigen::MatrixXd* V, ScanFitSummary* s) const;
+  void Refine(const SurfaceIndex& scan, bool oriented, const Eigen::MatrixXd& coarse,
+              Eigen::MatrixXd* V, ScanFitSummary* s) const;
   const GenericHead* head_ = nullptr;
   std::shared_ptr<const Topology> topology_;
   ScanFitOptions options_;

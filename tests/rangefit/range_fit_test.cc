@@ -245,11 +245,11 @@ TEST_F(RangeFit, LeePerrySmithScansFitTheirSurface) {
     EXPECT_FALSE(r.summary.orientation_searched) << name;
     EXPECT_EQ(r.summary.covers_back, name == "lps_full_scan") << name;
     // Half of the scan's face (within 100 mm of the nose tip, the generic head's millimetres)
-    // lies within 0.3 mm of the head (0.6 mm for the full scan, whose ears, neck and hidden
-    // surfaces the head does not follow).
+    // lies within 0.3 mm of the head (0.8 mm for the full scan, whose ears, neck, hidden surfaces
+    // and closed eyes the head does not follow: its lids stay open over the eyeballs).
     const int nose = head_->points[head_->FindPoint("nose_tip")].vertex;
     EXPECT_LT(ScanToHead(r, r.head.mesh.V, head_->mesh.F, nose, 100),
-              name == "lps_full_scan" ? 0.6 : 0.3)
+              name == "lps_full_scan" ? 0.8 : 0.3)
         << name;
     EXPECT_GT(r.head.texture.photo_coverage, name == "lps_full_scan" ? 0.5 : 0.3) << name;
   }
