@@ -12,22 +12,25 @@
 //    agree exactly with the front one, so the scan maps into the frames by one similarity.
 // 3. Features. The photo path's detection runs on the views. Each front point takes its depth
 //    from the scan: the inverse-squared-distance mean of the z of its n nearest scan vertices in
-//    the (x, y) plane, among the vertices the front view sees (paper 2.2). Side points whose
-//    silhouette the scan does not make (its open boundary: the back of a front-only scan) are
-//    dropped; those, and the points neither view gives, come from the typical-face relation.
+//    the (x, y) plane, among the vertices the front view sees (paper 2.2), unless the scan turns
+//    away from the view there (silhouette points). Side points the scan lacks (on its open
+//    boundary; on the back of the head when it has none) are dropped; those, and the points
+//    neither view gives, come from the typical-face relation.
 // 4. Coarse fit: the photo path's global scale and translation and Dirichlet FFD.
 // 5. Fine fit (paper 2.3.2): feature points within a tolerance of the scan are kept, triangulated
 //    (Delaunay in the front projection), and the skin vertices inside the larger-than-average
 //    triangles are moved onto the scan along the axis the triangle's normal picks, by the same
 //    inverse-squared-distance rule over the scan vertices near them. The kept feature vertices
 //    take their scan positions.
-// 6. Refinement (optional, beyond the paper): the remaining skin vertices are drawn onto the scan
-//    surface by a regularized least-squares problem (Ceres; point-to-plane and point-to-point
-//    terms to the closest scan points, a Laplacian term that keeps the fine-fit shape's detail),
-//    a few rounds of closest points. Hair, the ears and the back of the head hold their DFFD
-//    positions; eyes and teeth follow the lids and lips rigidly.
-// 7. Texture: unlit renders of the scan (its own texture or colours) from the front and the side
-//    go through the photo path's mosaic, whose fill covers what the scan lacks.
+// 6. Refinement (optional, beyond the paper): the skin is drawn onto the scan surface by a
+//    regularized least-squares problem (Ceres), a few rounds of closest points: vertices toward
+//    their closest scan points and scan points toward their closest points on the head
+//    (point-to-plane plus a point-to-point share, only between surfaces facing alike), and a
+//    Laplacian term toward the coarse shape's local detail. Hair, the ears and the back of the
+//    head are held softly to their DFFD positions; the skin touching the eyes and teeth is not
+//    pulled; eyes and teeth follow the lids and lips rigidly.
+// 7. Texture: the views' unlit colours (the scan's own texture or colours, read back from the
+//    same passes) go through the photo path's mosaic, whose fill covers what the scan lacks.
 
 #include <memory>
 #include <string>
