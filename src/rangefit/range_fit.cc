@@ -472,12 +472,14 @@ Status ScanFitter::Run(const Mesh& scan_in, ScanHead* out) const {
   std::vector<char> used(nv, 0);
   for (int f = 0; f < scan.num_faces(); ++f)
     for (int k = 0; k < 3; ++k) used[scan.F(f, k)] = 1;
+  // The scan's surface index, built once: here in the scan's coordinates (its open boundary),
+  // moved into the head's space for the fit below.
+  SurfaceIndex surface;
+  if (!(s = SurfaceIndex::Build(scan.V, scan.F, &surface)).ok())
+    return Status::InputError("scan: " + s.message());
   {
-    SurfaceIndex boundary;
-    if (!(s = SurfaceIndex::Build(scan.V, scan.F, &boundary)).ok())
-      return Status::InputError("scan: " + s.message());
     // Samples farther than this from a point (frame units) do not say where it is.
-    const double reach = std::max(1.5 * boundary.mean_edge() * r.scan_to_frame.scale, 3 * mm_px);
+    const double reach = std::max(1.5 * surface.mean_edge() * r.scan_to_frame.scale, 3 * mm_px);
     // Vertices the front view sees: in front of the depth buffer's surface, within 2 pixels.
     std::vector<int> visible;
     const double tol = 2.0 / views.front.pixels_per_unit;
@@ -507,10 +509,9 @@ Status ScanFitter::Run(const Mesh& scan_in, ScanHead* out) const {
     PlanarNeighbours side_tree;
     side_tree.Build(zy);
     for (int v = 0; v < nv && !sum.open_scan; ++v)
-      sum.open_scan = used[v] && boundary.BoundaryVertex(v);
+      sum.open_scan = used[v] && surface.BoundaryVertex(v);
     // Does the scan cover the back of the head? A frontal range scan has almost no surface facing
     // away from its camera.
-    const Eigen::MatrixXd SN = ComputeVertexNormals(scan.V, scan.F);
     double toward = 0, away = 0;
     for (int f = 0; f < scan.num_faces(); ++f) {
       const Eigen::Vector3d a = scan.V.row(scan.F(f, 0)), b = scan.V.row(scan.F(f, 1)),
@@ -534,7 +535,7 @@ Status ScanFitter::Run(const Mesh& scan_in, ScanHead* out) const {
       if (o.in_side) {
         side_tree.Find(o.side, 4, &idx, &d2);
         int on_boundary = 0;
-        for (int j : idx) on_boundary += boundary.BoundaryVertex(left[j]);
+        for (int j : idx) on_boundary += surface.BoundaryVertex(left[j]);
         if (idx.empty() || d2[0] > reach * reach ||
             2 * on_boundary > static_cast<int>(idx.size())) {
           o.in_side = false;
@@ -548,7 +549,7 @@ Status ScanFitter::Run(const Mesh& scan_in, ScanHead* out) const {
       Eigen::Vector3d n = Eigen::Vector3d::Zero();
       for (size_t k = 0; k < idx.size(); ++k) {
         z.push_back(Sf(visible[idx[k]], 2));
-        n += SN.row(visible[idx[k]]).transpose() / std::max(d2[k], 1e-12);
+        n += scan.N.row(visible[idx[k]]).transpose() / std::max(d2[k], 1e-12);
       }
       // Where the surface turns away from the front view (the silhouette: face outline, top of
       // the head) a front depth says little; the side view or the relation gives those.
@@ -576,9 +577,8 @@ Status ScanFitter::Run(const Mesh& scan_in, ScanHead* out) const {
 
   // 5-6. Fine fit and refinement against the scan in the head's space.
   r.scan_in_head = h.to_generic.Apply(Sf);
-  SurfaceIndex surface;
-  if (!(s = SurfaceIndex::Build(r.scan_in_head, scan.F, &surface)).ok())
-    return Status::InputError("scan: " + s.message());
+  surface.ApplySimilarity(r.scan_to_frame.scale, r.scan_to_frame.translation);
+  surface.ApplySimilarity(h.to_generic.scale, h.to_generic.translation);
   Eigen::MatrixXd V = r.coarse;
   t = std::chrono::steady_clock::now();
   if (options_.fine_fit) FineFit(surface, r.coarse, &V, &sum);

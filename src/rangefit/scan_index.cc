@@ -171,15 +171,24 @@ Status SurfaceIndex::Build(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, S
     const double l = s.N_.row(v).norm();
     if (l > 0) s.N_.row(v) /= l;
   }
-  s.tree_ = std::make_unique<Tree>();
-  for (int v = 0; v < nv; ++v) {
-    if (s.vertex_faces_[v].empty()) continue;
-    s.used_.push_back(v);
-    for (int d = 0; d < 3; ++d) s.tree_->cloud.xyz.push_back(V(v, d));
-  }
-  s.tree_->Build();
+  for (int v = 0; v < nv; ++v)
+    if (!s.vertex_faces_[v].empty()) s.used_.push_back(v);
+  s.BuildTree();
   *out = std::move(s);
   return Status::Ok();
+}
+
+void SurfaceIndex::ApplySimilarity(double scale, const Eigen::Vector3d& translation) {
+  V_ = (scale * V_).rowwise() + translation.transpose();
+  mean_edge_ *= scale;
+  BuildTree();
+}
+
+void SurfaceIndex::BuildTree() {
+  tree_ = std::make_unique<Tree>();
+  for (int v : used_)
+    for (int d = 0; d < 3; ++d) tree_->cloud.xyz.push_back(V_(v, d));
+  tree_->Build();
 }
 
 SurfaceIndex::Hit SurfaceIndex::Closest(const Eigen::Vector3d& p, int candidates) const {

@@ -61,6 +61,10 @@ class SurfaceIndex {
   /// face list or an index out of range.
   static Status Build(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, SurfaceIndex* index);
 
+  /// Moves the surface by p -> scale * p + translation (scale > 0): positions, edge length and
+  /// the kd-tree follow; the topology and the normals stay.
+  void ApplySimilarity(double scale, const Eigen::Vector3d& translation);
+
   /// The closest point among the triangles around the `candidates` nearest vertices (exact for
   /// any query closer to the surface than about the local edge length; scans are dense).
   Hit Closest(const Eigen::Vector3d& p, int candidates = 8) const;
@@ -76,6 +80,7 @@ class SurfaceIndex {
   double mean_edge() const { return mean_edge_; }
 
  private:
+  void BuildTree();  // over V_ rows in used_
   struct Tree;
   std::unique_ptr<Tree> tree_;
   Eigen::MatrixXd V_, N_;
