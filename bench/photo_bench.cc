@@ -21,15 +21,74 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "core/mesh_io.h"
 #include "head_accuracy.h"
+#include "rangefit/scan_index.h"
 #include "pipeline/photo_pipeline.h"
 
 namespace headclone {
 namespace {
+
+// Front-most scan surface under (x, y) in scan units (the front camera looks along -z), or NaN.
+double ScanDepthAt(const Mesh& scan, double x, double y) {
+  double best = std::numeric_limits<double>::quiet_NaN();
+  for (int f = 0; f < scan.num_faces(); ++f) {
+    const Eigen::Vector3d a = scan.V.row(scan.F(f, 0)), b = scan.V.row(scan.F(f, 1)),
+                          c = scan.V.row(scan.F(f, 2));
+    const double d = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
+    if (std::abs(d) < 1e-15) continue;
+    const double u = ((b.x() - x) * (c.y() - y) - (c.x() - x) * (b.y() - y)) / d,
+                 v = ((c.x() - x) * (a.y() - y) - (a.x() - x) * (c.y() - y)) / d, w = 1 - u - v;
+    if (u < 0 || v < 0 || w < 0) continue;
+    const double z = u * a.z() + v * b.z() + w * c.z();
+    if (!(z <= best)) best = z;
+  }
+  return best;
+}
+
+// Landmark error of the detected features against the scan's projected geometry: each 3D
+// feature point, mapped from the photos' frames into scan coordinates through the frames the
+// normalization recovered and camera.json (no alignment fitted), against the scan: for points the
+// front photo measured, the 2D offset is zero by construction, so the error is the depth against
+// the scan's front-most surface under that pixel; for every point, the distance to the scan's
+// surface. Medians per feature group and per 3D rule, in mm.
+nlohmann::json FeatureErrors(const GenericHead& head, const PhotoHead& r, const Mesh& scan,
+                             double s, double cy, double half, double mm_per_unit) {
+  SurfaceIndex surface;
+  if (!SurfaceIndex::Build(scan.V, scan.F, &surface).ok()) return {};
+  std::map<std::string, std::vector<double>> depth, dist;
+  for (size_t i = 0; i < head.points.size(); ++i) {
+    const Eigen::Vector3d q = r.points3d.points.row(i).transpose();
+    const Eigen::Vector2d uf = r.photos.front_frame.ToPixel({q.x(), q.y()});
+    const Eigen::Vector2d us = r.photos.side_frame.ToPixel({q.z(), q.y()});
+    const Eigen::Vector3d p((uf.x() - half) / s, cy - (uf.y() - half) / s, -(us.x() - half) / s);
+    const std::string& group = head.points[i].group;
+    const double d = (surface.Closest(p).point - p).norm() * mm_per_unit;
+    dist[group].push_back(d);
+    dist["all"].push_back(d);
+    if (!r.features.points[i].in_front || r.features.points[i].front_source == "wireframe")
+      continue;
+    const double z = ScanDepthAt(scan, p.x(), p.y());
+    if (std::isnan(z)) continue;
+    const double e = (p.z() - z) * mm_per_unit;
+    depth[group].push_back(e);
+    depth["all"].push_back(std::abs(e));
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[v.size() / 2];
+  };
+  nlohmann::json j;
+  for (const auto& [g, v] : dist) j["surface_distance_median_mm"][g] = median(v);
+  for (const auto& [g, v] : depth) j["front_point_depth_error_median_mm"][g] = median(v);
+  j["note"] = "depth error signed per group (+: in front of the scan), absolute for 'all'";
+  return j;
+}
 
 int Run(const std::string& data) {
   const std::string lps = data + "/bench/lps",
@@ -100,6 +159,7 @@ int Run(const std::string& data) {
   out["accuracy"]["generic_head"] =
       HeadAccuracy(head, head.mesh.V, scan, scan_marks, head_marks, scan_marks[2], mm_per_unit);
   out["accuracy"]["mm_per_scan_unit"] = mm_per_unit;
+  out["features"] = FeatureErrors(head, r, scan, s, cy, half, mm_per_unit);
   out["speed"] = {{"cold_seconds", cold_s},
                   {"warm_seconds_median", warm[warm.size() / 2]},
                   {"peak_memory_mb", PeakMemoryMb()},
