@@ -28,8 +28,8 @@
 
 #include "core/mesh_io.h"
 #include "head_accuracy.h"
-#include "rangefit/scan_index.h"
 #include "pipeline/photo_pipeline.h"
+#include "rangefit/scan_index.h"
 
 namespace headclone {
 namespace {

@@ -157,6 +157,14 @@ Status WritePhotoOutputs(const std::string& folder, const GenericHead& head, con
       {"side_chin_px", Px(r.photos.side_m.chin)},
       {"side_nose_tip_px", Px(r.photos.side_m.nose_tip)},
       {"front_chin_px", Px(r.photos.front_m.landmarks[8])}};
+  if (r.photos.has_side) {
+    nlohmann::json marks = nlohmann::json::object();
+    for (const auto& [name, px] : r.photos.side_m.marks) marks[name] = Px(px);
+    report["side_profile_marks_px"] = marks;
+    report["side_height_residual_mm"] = r.photos.side_m.height_residual_mm;
+    report["side_pitch_degrees"] = r.photos.side_m.pitch_degrees;
+    report["side_pitch_corrected"] = r.photos.side_m.pitch_corrected;
+  }
   int landmarks = 0, silhouette = 0, profile = 0, wireframe = 0;
   for (const auto& d : r.features.points) {
     landmarks += d.front_source == "landmark";

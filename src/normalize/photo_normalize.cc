@@ -17,6 +17,8 @@ Status NormalizeOptions::Check() const {
   }
   if (!(roll_correction_degrees >= 0 && roll_correction_degrees <= 45))
     return Status::InvalidArgument("roll_correction_degrees must be in 0..45");
+  if (!(pitch_correction_degrees >= 0 && pitch_correction_degrees <= 45))
+    return Status::InvalidArgument("pitch_correction_degrees must be in 0..45");
   return Status::Ok();
 }
 
@@ -39,6 +41,7 @@ Status PhotoNormalizer::Clone(std::unique_ptr<PhotoNormalizer>* out) const {
   std::unique_ptr<PhotoNormalizer> n(new PhotoNormalizer);
   n->impl_ = std::make_unique<Impl>(*impl_);
   n->options_ = options_;
+  n->calibration_ = calibration_;
   *out = std::move(n);
   return Status::Ok();
 }
@@ -204,6 +207,200 @@ Image Rotate(const Image& img, const Eigen::Vector2d& center, double degrees) {
   return out;
 }
 
+struct SideSilhouette {
+  std::vector<int> left, right;  ///< per row: first and last subject pixel, -1: none
+  int top = -1, last = -1;       ///< first and last subject rows
+};
+
+bool MeasureSideSilhouette(const Image& side, double threshold, SideSilhouette* s) {
+  const auto mask = ForegroundMask(side, threshold);
+  RowExtents(mask, side.width, side.height, &s->left, &s->right, &s->top);
+  if (s->top < 0) return false;
+  s->last = side.height - 1;
+  while (s->last > s->top && s->left[s->last] < 0) --s->last;
+  return s->last - s->top >= 20;
+}
+
+// The front landmark rows that pair with profile marks (iBUG numbering).
+std::vector<std::pair<std::string, double>> FrontRowsOfMarks(const FrontMeasurements& f) {
+  const auto& L = f.landmarks;
+  return {{"top", f.top_row + 0.5}, {"nasion", L[27].y()},
+          {"nose_tip", L[30].y()},  {"subnasale", L[33].y()},
+          {"upper_lip", L[51].y()}, {"stomion", 0.5 * (L[62].y() + L[66].y())},
+          {"lower_lip", L[57].y()}, {"chin", L[8].y()}};
+}
+
+// Profile marks from the front edge of the side silhouette (nose toward image left: a smaller
+// edge column is further forward). The nose tip is the most protruding row of the middle of the
+// head; the alternating extrema of the smoothed edge (prominence over about 1 mm) around it are
+// the concave nasion, subnasale and stomion and the convex lips; each is named by the front
+// landmark it lies nearest to once the heights are roughly matched by the top of the head and the
+// nose tip. The chin's lower edge is where the profile below the chin has receded half way to
+// the neck.
+bool FindProfileMarks(const SideSilhouette& s, const FrontMeasurements& front,
+                      std::map<std::string, Eigen::Vector2d>* marks) {
+  marks->clear();
+  const std::vector<int>& e = s.left;
+  const int top = s.top, last = s.last, hh = last - top;
+  int nose = -1;
+  for (int y = top + hh / 4; y < top + 3 * hh / 4; ++y)
+    if (e[y] >= 0 && (nose < 0 || e[y] < e[nose])) nose = y;
+  if (nose < 0) return false;
+  auto put = [&](const char* name, double row) {
+    const int y = std::clamp(static_cast<int>(row), 0, static_cast<int>(e.size()) - 1);
+    if (e[y] >= 0) (*marks)[name] = {e[y] + 0.5, row};
+  };
+  (*marks)["top"] = {0.5 * (s.left[top] + s.right[top]) + 0.5, top + 0.5};
+  put("nose_tip", nose + 0.5);
+  // Rough heights: front rows from the top of the head and the nose tip.
+  const auto rows = FrontRowsOfMarks(front);
+  const double ft = rows[0].second, fn = rows[2].second;
+  if (fn - ft < 10) return false;
+  const double k0 = (fn - ft) / (nose - top);
+  auto side_row = [&](double front_row) { return top + 0.5 + (front_row - ft) / k0; };
+  // Smoothed edge (rows without subject repeat the previous value).
+  const int w = std::max(1, hh / 150);
+  std::vector<double> sm(e.size(), 0);
+  for (int y = top; y <= last; ++y) {
+    double sum = 0;
+    int n = 0;
+    for (int d = -w; d <= w; ++d) {
+      const int q = std::clamp(y + d, top, last);
+      if (e[q] >= 0) sum += e[q], ++n;
+    }
+    sm[y] = n ? sum / n : (y > top ? sm[y - 1] : 0);
+  }
+  // Zigzag extrema with prominence delta, from the nose tip down to the neck and up to the brow.
+  const double delta = std::max(1.5, 0.004 * hh);
+  struct Extremum {
+    int row;
+    bool concave;
+  };
+  auto zigzag = [&](int from, int to, int step) {
+    std::vector<Extremum> out;
+    bool want_max = true;  // after the nose tip (a minimum) comes a concave maximum
+    int cand = from;
+    for (int y = from + step; y != to; y += step) {
+      if (want_max) {
+        if (sm[y] > sm[cand])
+          cand = y;
+        else if (sm[y] < sm[cand] - delta)
+          out.push_back({cand, true}), want_max = false, cand = y;
+      } else {
+        if (sm[y] < sm[cand])
+          cand = y;
+        else if (sm[y] > sm[cand] + delta)
+          out.push_back({cand, false}), want_max = true, cand = y;
+      }
+    }
+    return out;
+  };
+  const int down_end = std::min(last, static_cast<int>(side_row(rows[7].second) + 0.05 * hh));
+  const int up_end = std::max(top, static_cast<int>(side_row(rows[1].second) - 0.08 * hh));
+  std::vector<Extremum> ext = zigzag(nose, down_end, 1);
+  for (const Extremum& x : zigzag(nose, up_end, -1)) ext.push_back(x);
+  // Name each mark by the nearest extremum of its kind within 3% of the head height.
+  const std::pair<const char*, bool> kinds[] = {{"nasion", true},
+                                                {"subnasale", true},
+                                                {"upper_lip", false},
+                                                {"stomion", true},
+                                                {"lower_lip", false}};
+  for (const auto& [name, concave] : kinds) {
+    double want = 0;
+    for (const auto& [n, row] : rows)
+      if (n == name) want = side_row(row);
+    int best = -1;
+    for (const Extremum& x : ext) {
+      if (x.concave != concave || std::abs(x.row + 0.5 - want) > 0.03 * hh) continue;
+      if (best < 0 || std::abs(x.row - want) < std::abs(best - want)) best = x.row;
+    }
+    if (best >= 0) put(name, best + 0.5);
+  }
+  // The chin's lower edge: below the most protruding chin row the profile recedes toward the
+  // neck; the edge is where it has gone half way.
+  std::vector<int> neck_rows;
+  for (int y = top + static_cast<int>(0.9 * hh); y <= last; ++y)
+    if (e[y] >= 0) neck_rows.push_back(e[y]);
+  if (!neck_rows.empty()) {
+    std::nth_element(neck_rows.begin(), neck_rows.begin() + neck_rows.size() / 2, neck_rows.end());
+    const int neck = neck_rows[neck_rows.size() / 2];
+    const int from = static_cast<int>(side_row(rows[6].second));  // the lower lip's height
+    const int to = std::min(last, static_cast<int>(side_row(rows[7].second) + 0.04 * hh));
+    int pogonion = -1;
+    for (int y = std::max(from, nose + 1); y < to; ++y)
+      if (e[y] >= 0 && (pogonion < 0 || e[y] <= e[pogonion])) pogonion = y;
+    if (pogonion >= 0) {
+      const double half = 0.5 * (e[pogonion] + neck);
+      int chin = pogonion;
+      while (chin < last && e[chin] >= 0 && e[chin] < half) ++chin;
+      if (chin < last) put("chin", chin + 0.5);
+    }
+  }
+  return true;
+}
+
+// A front landmark row and the profile mark that pairs with it.
+struct HeightPair {
+  std::string name;
+  double front_row;      ///< pixels of the front photo (bias taken off)
+  Eigen::Vector2d side;  ///< pixels of the side photo
+};
+
+struct HeightFit {
+  double a = 0, k = 1;  ///< front row = a + k * side row (of the side photo turned by the pitch)
+  double pitch_degrees = 0;
+};
+
+// Residual of one pair in front pixels: a + k * v'(phi) - front_row, with v' the side row turned
+// by phi about the nose tip c: v' = c_v + sin(phi) (u - c_u) + cos(phi) (v - c_v).
+struct HeightResidual {
+  HeightResidual(const HeightPair& p, const Eigen::Vector2d& c) : p(p), c(c) {}
+  template <typename T>
+  bool operator()(const T* a, const T* k, const T* phi, T* r) const {
+    const T v =
+        T(c.y()) + sin(phi[0]) * T(p.side.x() - c.x()) + cos(phi[0]) * T(p.side.y() - c.y());
+    r[0] = a[0] + k[0] * v - T(p.front_row);
+    return true;
+  }
+  HeightPair p;
+  Eigen::Vector2d c;
+};
+
+HeightFit FitSideHeights(const std::vector<HeightPair>& pairs, const Eigen::Vector2d& nose,
+                         bool fit_pitch) {
+  // Start from the top of the head and the nose tip.
+  const HeightPair *top = nullptr, *tip = nullptr;
+  for (const HeightPair& p : pairs) {
+    if (p.name == "top") top = &p;
+    if (p.name == "nose_tip") tip = &p;
+  }
+  double k = 1, a = 0, phi = 0;
+  if (top && tip && std::abs(tip->side.y() - top->side.y()) > 1) {
+    k = (tip->front_row - top->front_row) / (tip->side.y() - top->side.y());
+    a = top->front_row - k * top->side.y();
+  }
+  ceres::Problem problem;
+  for (const HeightPair& p : pairs) {
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<HeightResidual, 1, 1, 1, 1>(new HeightResidual(p, nose)),
+        new ceres::HuberLoss(2.0), &a, &k, &phi);
+  }
+  if (fit_pitch) {
+    problem.SetParameterLowerBound(&phi, 0, -0.35);  // 20 degrees: beyond that it is no profile
+    problem.SetParameterUpperBound(&phi, 0, 0.35);
+  } else {
+    problem.SetParameterBlockConstant(&phi);
+  }
+  problem.SetParameterLowerBound(&k, 0, 0.2);
+  problem.SetParameterUpperBound(&k, 0, 5.0);
+  ceres::Solver::Options o;
+  o.max_num_iterations = 30;
+  o.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(o, &problem, &summary);
+  return {a, k, phi * 180 / M_PI};
+}
+
 }  // namespace
 
 Status PhotoNormalizer::Normalize(const GenericHead& head, const Image& front_in,
@@ -276,24 +473,21 @@ Status PhotoNormalizer::Normalize(const GenericHead& head, const Image& front_in
 
   if (!side_in.empty()) {
     Image side = ToRgb(side_in);
-    const auto smask = ForegroundMask(side, options_.background_threshold);
-    std::vector<int> left, right;
-    int top = -1;
-    RowExtents(smask, side.width, side.height, &left, &right, &top);
-    if (top < 0) return Status::InputError("side photo: no subject against the backdrop");
+    SideSilhouette sil;
+    if (!MeasureSideSilhouette(side, options_.background_threshold, &sil))
+      return Status::InputError("side photo: no subject against the backdrop");
     // Which way does the profile face? Below the chin the face side recedes to the neck much more
     // than the back of the head does to the nape.
-    int last = side.height - 1;
-    while (last > top && left[last] < 0) --last;
-    const int hh = last - top;
+    const int hh = sil.last - sil.top;
     auto band = [&](const std::vector<int>& e, double a, double b, bool want_min) {
       int best = want_min ? 1 << 30 : -1;
-      for (int y = top + static_cast<int>(a * hh); y <= top + static_cast<int>(b * hh); ++y)
+      for (int y = sil.top + static_cast<int>(a * hh); y <= sil.top + static_cast<int>(b * hh); ++y)
         if (e[y] >= 0) best = want_min ? std::min(best, e[y]) : std::max(best, e[y]);
       return best;
     };
-    const double left_recess = band(left, 0.85, 0.97, true) - band(left, 0.3, 0.6, true);
-    const double right_recess = band(right, 0.3, 0.6, false) - band(right, 0.85, 0.97, false);
+    const double left_recess = band(sil.left, 0.85, 0.97, true) - band(sil.left, 0.3, 0.6, true);
+    const double right_recess =
+        band(sil.right, 0.3, 0.6, false) - band(sil.right, 0.85, 0.97, false);
     r.side_m.was_facing_right = right_recess > left_recess;
     if (std::abs(right_recess - left_recess) < 0.02 * hh) {
       return Status::InputError("side photo: does not look like a profile (no face side found)");
@@ -304,64 +498,92 @@ Status PhotoNormalizer::Normalize(const GenericHead& head, const Image& front_in
         for (int x = 0; x < side.width; ++x)
           for (int c = 0; c < 3; ++c) m.at(x, y, c) = side.at(side.width - 1 - x, y, c);
       side = std::move(m);
-      std::vector<int> nl(side.height), nr(side.height);
-      for (int y = 0; y < side.height; ++y) {
-        nl[y] = right[y] < 0 ? -1 : side.width - 1 - right[y];
-        nr[y] = left[y] < 0 ? -1 : side.width - 1 - left[y];
-      }
-      left = nl;
-      right = nr;
+      MeasureSideSilhouette(side, options_.background_threshold, &sil);
       r.warnings.push_back("side photo faced right: mirrored");
     }
-    r.side_m.front_edge = left;
-    r.side_m.back_edge = right;
-    r.side_m.top_row = top;
-    // Nose tip: the most protruding point of the front profile in the middle of the head.
-    int nose_y = -1;
-    for (int y = top + hh / 4; y < top + 3 * hh / 4; ++y)
-      if (left[y] >= 0 && (nose_y < 0 || left[y] < left[nose_y])) nose_y = y;
-    // Chin: going down from the nose, the front profile passes lips and chin, then recedes to the
-    // neck; the chin's bottom is where it has receded half way from the chin to the neck.
-    std::vector<int> neck_rows;
-    for (int y = top + static_cast<int>(0.9 * hh); y <= last; ++y)
-      if (left[y] >= 0) neck_rows.push_back(left[y]);
-    if (neck_rows.empty() || nose_y < 0)
-      return Status::InputError("side photo: no neck below the head");
-    std::nth_element(neck_rows.begin(), neck_rows.begin() + neck_rows.size() / 2, neck_rows.end());
-    const int neck = neck_rows[neck_rows.size() / 2];
-    int pogonion = nose_y + 1;
-    const int search_end = top + static_cast<int>(0.85 * hh);
-    // The chin is the most protruding point between a mouth-height start and the neck.
-    for (int y = nose_y + (last - nose_y) / 6; y < search_end; ++y)
-      if (left[y] >= 0 && left[y] <= left[pogonion]) pogonion = y;
-    int silhouette_chin = pogonion;
-    const double half = 0.5 * (left[pogonion] + neck);
-    while (silhouette_chin < last && left[silhouette_chin] >= 0 && left[silhouette_chin] < half)
-      ++silhouette_chin;
-    // The chin's height from the front photo's proportions: top of the head and nose tip are
-    // sure in a profile, the chin's lower edge is not (shoulders and collars confuse it), and
-    // (chin - nose) / (chin - top) is the same in both views.
-    const double rho = (chin_row - L[30].y()) / (chin_row - r.front_m.top_row);
-    int chin_y = static_cast<int>(std::lround((nose_y + 0.5 - rho * top) / (1.0 - rho)));
-    chin_y = std::clamp(chin_y, nose_y + 1, last);
-    if (std::abs(chin_y - silhouette_chin) > 0.08 * hh) {
-      r.warnings.push_back(
-          "side photo: the chin seen in the silhouette (row " + std::to_string(silhouette_chin) +
-          ") disagrees with the front photo's proportions (row " + std::to_string(chin_y) + ")");
+    // The heights of the profile's marks against the front landmarks they pair with: a scale, an
+    // offset and the head's pitch between the views (Ceres, Huber loss). The top of the head pairs
+    // too: it is far behind the nose tip, so the pitch moves it most (the skull is round there,
+    // so its highest row moves with the skull, not with one point of it). The chin's lower edge
+    // is only checked: a soft or double chin and collars move it in a profile.
+    std::vector<HeightPair> pairs;
+    const double mm_f = ff.mm_per_pixel;
+    auto collect = [&](const SideSilhouette& sl, std::map<std::string, Eigen::Vector2d>* marks) {
+      pairs.clear();
+      if (!FindProfileMarks(sl, r.front_m, marks)) return false;
+      for (const auto& [name, front_row] : FrontRowsOfMarks(r.front_m)) {
+        const auto it = marks->find(name);
+        if (it == marks->end()) continue;
+        const auto bias = calibration_.side_height_bias_mm.find(name);
+        // The bias is a height difference (front - side, mm): in front rows it is -bias / mm.
+        const double b = bias == calibration_.side_height_bias_mm.end() ? 0 : bias->second;
+        if (name != "chin") pairs.push_back({name, front_row + b / mm_f, it->second});
+      }
+      return pairs.size() >= 4;
+    };
+    std::map<std::string, Eigen::Vector2d> marks;
+    if (!collect(sil, &marks)) {
+      return Status::InputError(
+          "side photo: cannot find the nose, lips and chin on the profile silhouette");
     }
-    while (left[chin_y] < 0 && chin_y > nose_y) --chin_y;
-    r.side_m.nose_tip = {left[nose_y] + 0.5, nose_y + 0.5};
-    r.side_m.chin = {left[chin_y] + 0.5, chin_y + 0.5};
-    const double h_side = chin_y - top;
-    if (h_side < 20) return Status::InputError("side photo: cannot measure the head height");
+    // Until calibrated (the generic head's own photos, which are the reference) no pitch is fitted.
+    const bool calibrated = !calibration_.side_height_bias_mm.empty();
+    HeightFit fit = FitSideHeights(pairs, marks.at("nose_tip"), calibrated);
+    r.side_m.pitch_degrees = fit.pitch_degrees;
+    if (std::abs(fit.pitch_degrees) > options_.pitch_correction_degrees) {
+      // The fit on a pitched profile falls a little short (its marks move along the profile as
+      // it turns): turn the original photo by the total, refit, up to three times.
+      const Image original = side;
+      const Eigen::Vector2d c = marks.at("nose_tip");
+      for (int round = 0; round < 3; ++round) {
+        // p' = c + R(phi) (p - c): Rotate(image, c, -phi) samples the input at c + R(-phi)(p-c).
+        side = Rotate(original, c, -r.side_m.pitch_degrees);
+        if (!MeasureSideSilhouette(side, options_.background_threshold, &sil) ||
+            !collect(sil, &marks)) {
+          return Status::InputError("side photo: the profile is lost once the head pitch (" +
+                                    std::to_string(r.side_m.pitch_degrees) + " degrees) is undone");
+        }
+        const double more = FitSideHeights(pairs, marks.at("nose_tip"), true).pitch_degrees;
+        if (std::abs(more) < 0.3) break;
+        r.side_m.pitch_degrees += more;
+      }
+      r.side_m.pitch_corrected = true;
+      r.warnings.push_back("side photo: head pitched by " + std::to_string(r.side_m.pitch_degrees) +
+                           " degrees against the front photo; turned to agree");
+    }
+    // Scale and offset alone, on the photo as it now is.
+    fit = FitSideHeights(pairs, marks.at("nose_tip"), false);
+    r.side_m.front_edge = sil.left;
+    r.side_m.back_edge = sil.right;
+    r.side_m.top_row = sil.top;
+    r.side_m.marks = marks;
+    // Front rows v_f = a + k v_s: the side frame shares the front frame's heights.
+    const double chin_side = (ff.origin.y() - fit.a) / fit.k;
+    for (const HeightPair& p : pairs) {
+      const double v = fit.a + fit.k * p.side.y();
+      const auto bias = calibration_.side_height_bias_mm.find(p.name);
+      const double b = bias == calibration_.side_height_bias_mm.end() ? 0 : bias->second;
+      r.side_m.height_residual_mm[p.name] = mm_f * (v - p.front_row) + b;
+    }
+    const auto chin_mark = marks.find("chin");
+    if (chin_mark != marks.end() && std::abs(chin_mark->second.y() - chin_side) > 0.08 * hh) {
+      r.warnings.push_back("side photo: the chin seen in the silhouette (row " +
+                           std::to_string(static_cast<int>(chin_mark->second.y())) +
+                           ") disagrees with the front photo's heights (row " +
+                           std::to_string(static_cast<int>(chin_side)) + ")");
+    }
+    int chin_row_side = std::clamp(static_cast<int>(chin_side), 0, side.height - 1);
+    while (chin_row_side > 0 && sil.left[chin_row_side] < 0) --chin_row_side;
+    r.side_m.nose_tip = marks.at("nose_tip");
+    r.side_m.chin = {sil.left[chin_row_side] + 0.5, chin_side};
     ViewFrame& sf = r.side_frame;
     sf.width = side.width;
     sf.height = side.height;
     sf.mirrored = r.side_m.was_facing_right;
-    sf.mm_per_pixel = (g_top.y() - g_chin.y()) / h_side;  // heights agree between the views
-    sf.h_sign = -1;  // the nose points to image left: image right is -z
-    sf.origin = {r.side_m.nose_tip.x(), chin_y + 0.5};  // z = 0 at the nose tip
-    sf.y0 = g_chin.y();
+    sf.mm_per_pixel = mm_f * fit.k;  // heights agree between the views
+    sf.h_sign = -1;                  // the nose points to image left: image right is -z
+    sf.origin = {r.side_m.nose_tip.x(), chin_side};  // z = 0 at the nose tip
+    sf.y0 = ff.y0;
     r.side = std::move(side);
     r.has_side = true;
   } else {

@@ -7,6 +7,7 @@
 // dlib stays inside photo_normalize.cc.
 
 #include <array>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -23,6 +24,11 @@ struct NormalizeOptions {
   /// Front photos whose head roll (from the level landmark pairs) exceeds this are turned upright
   /// before the landmarks are found again; smaller rolls are the face's own asymmetry.
   double roll_correction_degrees = 2.0;
+  /// Side photos whose head pitch relative to the front photo (fitted from the heights of the
+  /// profile marks against the front landmarks) exceeds this are turned to agree before the side
+  /// frame is measured again. The estimate scatters by about 1.5 degrees on upright subjects
+  /// (face shapes differ between the front landmarks and the profile's extrema).
+  double pitch_correction_degrees = 3.0;
   Status Check() const;
 };
 
@@ -54,6 +60,24 @@ struct SideMeasurements {
   int top_row = 0;
   Eigen::Vector2d nose_tip = Eigen::Vector2d::Zero(), chin = Eigen::Vector2d::Zero();  ///< pixels
   bool was_facing_right = false;
+  /// Marks of the profile from the extrema of its silhouette (pixels of the normalized side
+  /// photo): "nasion", "nose_tip", "subnasale", "upper_lip", "stomion", "lower_lip", "chin"
+  /// (the chin's lower edge), and "top". Marks the profile does not show clearly are absent.
+  std::map<std::string, Eigen::Vector2d> marks;
+  /// Per mark paired with a front landmark: front height minus the side frame's height there
+  /// (mm), after the fit and before the calibration's bias is taken off.
+  std::map<std::string, double> height_residual_mm;
+  /// Head pitch in the side photo relative to the front one (degrees; positive: the side photo
+  /// showed the head tipped forward, chin down), fitted with Ceres from the marks' heights.
+  double pitch_degrees = 0;
+  bool pitch_corrected = false;  ///< the side photo was turned by pitch_degrees (side is turned)
+};
+
+/// Systematic height differences (mm) between front landmarks and the profile marks paired with
+/// them, measured on photos of the generic head itself (PhotoPipeline::Create): dlib's nose tip
+/// is not exactly the profile's most protruding row, and so on.
+struct NormalizeCalibration {
+  std::map<std::string, double> side_height_bias_mm;
 };
 
 struct NormalizedPhotos {
@@ -91,11 +115,14 @@ class PhotoNormalizer {
     double confidence = 0;
   };
   std::vector<Face> FindFaces(const Image& image) const;
+  /// Bias of the front/side height pairs, subtracted before the side frame is fitted.
+  void SetCalibration(const NormalizeCalibration& calibration) { calibration_ = calibration; }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   NormalizeOptions options_;
+  NormalizeCalibration calibration_;
   PhotoNormalizer() = default;
 };
 

@@ -38,6 +38,14 @@ Status PhotoPipeline::Create(const GenericHead& head, const PhotoPipelineOptions
   if (!(s = p->normalizer_->Normalize(head, photos.front, photos.side, &normalized)).ok()) {
     return Status::ProcessingError("calibration on the generic head failed: " + s.message());
   }
+  // The heights of the profile marks against the front landmarks: what the generic head's own
+  // photos show is the definitions' difference, taken off every later side frame.
+  NormalizeCalibration nc;
+  nc.side_height_bias_mm = normalized.side_m.height_residual_mm;
+  p->normalizer_->SetCalibration(nc);
+  if (!(s = p->normalizer_->Normalize(head, photos.front, photos.side, &normalized)).ok()) {
+    return Status::ProcessingError("calibration on the generic head failed: " + s.message());
+  }
   DetectedFeatures detected;
   if (!(s = DetectPhotoFeatures(head, normalized, &detected)).ok()) return s;
   p->calibration_ = CalibrateDetection(head, normalized, detected);

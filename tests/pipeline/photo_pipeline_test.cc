@@ -118,6 +118,46 @@ TEST_F(PhotoPath, AHeadRolledInTheFrontPhotoIsMeasuredAndTurnedUpright) {
             MedianError(upright.mesh.V, subject.mesh.V) + 0.3);
 }
 
+// The subject's mesh turned by `degrees` about `axis` through the origin.
+Mesh Turned(const Mesh& mesh, const Eigen::Vector3d& axis, double degrees) {
+  Mesh m = mesh;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(degrees * M_PI / 180.0, axis).toRotationMatrix();
+  m.V = (mesh.V * R.transpose()).eval();
+  return m;
+}
+
+TEST_F(PhotoPath, ASidePhotoWithTheHeadPitchedIsMeasuredAndTurnedToAgree) {
+  RandomSubject subject;
+  ASSERT_TRUE(generator_.Make(4, {}, &subject).ok());
+  SubjectPhotos photos, pitched;
+  ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(), subject.mesh, 1024, &photos).ok());
+  PhotoHead upright;
+  ASSERT_TRUE(pipeline_->Run(photos.front, photos.side, &upright).ok());
+  EXPECT_FALSE(upright.photos.side_m.pitch_corrected);
+  EXPECT_LT(std::abs(upright.photos.side_m.pitch_degrees), 1.5);
+  // The side photo taken with the head tipped forward (chin down) by 7 degrees.
+  ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(),
+                                  Turned(subject.mesh, Eigen::Vector3d::UnitX(), 7), 1024, &pitched)
+                  .ok());
+  PhotoHead r;
+  ASSERT_TRUE(pipeline_->Run(photos.front, pitched.side, &r).ok());
+  EXPECT_NEAR(r.photos.side_m.pitch_degrees, 7.0, 1.0);
+  EXPECT_TRUE(r.photos.side_m.pitch_corrected);
+  // Once turned, the pair clones about as well as the upright one (measured: 1.94 mm upright,
+  // 1.87 mm pitched and corrected, 7.3 mm left pitched).
+  EXPECT_LT(MedianError(r.mesh.V, subject.mesh.V),
+            MedianError(upright.mesh.V, subject.mesh.V) + 0.3);
+  // Tipped back (chin up) by 5 degrees.
+  ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(),
+                                  Turned(subject.mesh, Eigen::Vector3d::UnitX(), -5), 1024,
+                                  &pitched)
+                  .ok());
+  ASSERT_TRUE(pipeline_->Run(photos.front, pitched.side, &r).ok());
+  EXPECT_NEAR(r.photos.side_m.pitch_degrees, -5.0, 1.0);
+  EXPECT_LT(MedianError(r.mesh.V, subject.mesh.V),
+            MedianError(upright.mesh.V, subject.mesh.V) + 0.3);
+}
+
 TEST_F(PhotoPath, PhotosWithoutAFaceOrProfileAreRefused) {
   PhotoHead r;
   Status s = pipeline_->Run(Image(512, 512, 3, 0.9f), Image(), &r);
