@@ -1,5 +1,7 @@
 #include "features/photo_features.h"
 
+#include "features/structured_snake.h"
+
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -56,10 +58,108 @@ const std::map<std::string, std::vector<int>>& LandmarkTable() {
       {"lip_lower_side_l", {55, 56}},
       {"lip_lower_mid", {57}},
       {"lip_lower_side_r", {58, 59}},
+      {"lip_inner_corner_r", {60}},
+      {"lip_inner_upper_side_r", {61}},
       {"lip_inner_upper_mid", {62}},
+      {"lip_inner_upper_side_l", {63}},
+      {"lip_inner_corner_l", {64}},
+      {"lip_inner_lower_side_l", {65}},
       {"lip_inner_lower_mid", {66}},
+      {"lip_inner_lower_side_r", {67}},
   };
   return t;
+}
+
+// Structured snakes on the contours the landmarks and silhouettes leave to the generic
+// wireframe (paper 2.2): each runs coarse to fine on a crop of its region's colour blend, its
+// landmark nodes anchored; a free node that ends on a clear edge, near where it started, becomes
+// a measurement ("snake"), the others stay wireframe predictions.
+struct SnakeRegion {
+  const char* contour;
+  bool side;
+  Eigen::Vector3f weights;  ///< colour blend I = w . RGB, then clamped to [lo, hi]
+  float lo, hi;
+};
+constexpr float kLuma[3] = {0.299f, 0.587f, 0.114f};
+const SnakeRegion kSnakeRegions[] = {
+    // Face regions: luminance, full range.
+    {"brow_l", false, {kLuma[0], kLuma[1], kLuma[2]}, 0.f, 1.f},
+    {"brow_r", false, {kLuma[0], kLuma[1], kLuma[2]}, 0.f, 1.f},
+    {"nose", false, {kLuma[0], kLuma[1], kLuma[2]}, 0.f, 1.f},
+    {"ear", true, {kLuma[0], kLuma[1], kLuma[2]}, 0.f, 1.f},
+    // Hair: the dark end stretched (hair is darker than skin; the excess of dark brown).
+    {"hairline", false, {0.5f, 0.4f, 0.1f}, 0.f, 0.6f},
+    {"side_hairline", true, {0.5f, 0.4f, 0.1f}, 0.f, 0.6f},
+};
+
+void RefineContoursWithSnakes(const GenericHead& head, const NormalizedPhotos& photos,
+                              const FeatureDetectionOptions& fo, DetectedFeatures* r) {
+  const double max_offset_mm = fo.snake_max_offset_mm, min_edge = fo.snake_min_edge;
+  SnakeOptions options;
+  for (const SnakeRegion& region : kSnakeRegions) {
+    if (region.side && !photos.has_side) continue;
+    const Wireframe& wf = region.side ? head.side : head.front;
+    const Contour* contour = nullptr;
+    for (const Contour& c : wf.contours)
+      if (c.name == region.contour) contour = &c;
+    if (!contour) continue;
+    const Image& image = region.side ? photos.side : photos.front;
+    const ViewFrame& frame = region.side ? photos.side_frame : photos.front_frame;
+    options.keep_shape = true;
+    options.max_offset = max_offset_mm / frame.mm_per_pixel;
+    options.edge_quantile = 0.98;
+    const int n = static_cast<int>(contour->nodes.size());
+    Snake snake;
+    snake.closed = contour->closed;
+    snake.nodes.resize(n, 2);
+    snake.anchored.assign(n, false);
+    std::vector<int> ids(n);
+    for (int k = 0; k < n; ++k) {
+      ids[k] = head.FindPoint(contour->nodes[k]);
+      const DetectedPoint& d = r->points[ids[k]];
+      snake.nodes.row(k) = (region.side ? d.side_px : d.front_px).transpose();
+      snake.anchored[k] = region.side ? d.side_anchored : d.front_anchored;
+    }
+    // The crop: the contour's box with room for the coarsest level and the allowed offset.
+    const double margin = max_offset_mm / frame.mm_per_pixel + 24;
+    const Eigen::Vector2d lo = snake.nodes.colwise().minCoeff().transpose().array() - margin;
+    const Eigen::Vector2d hi = snake.nodes.colwise().maxCoeff().transpose().array() + margin;
+    const int x0 = std::clamp(static_cast<int>(lo.x()), 0, image.width - 1),
+              y0 = std::clamp(static_cast<int>(lo.y()), 0, image.height - 1);
+    const int x1 = std::clamp(static_cast<int>(hi.x()) + 1, x0 + 1, image.width),
+              y1 = std::clamp(static_cast<int>(hi.y()) + 1, y0 + 1, image.height);
+    if (x1 - x0 < 16 || y1 - y0 < 16) continue;
+    Image crop(x1 - x0, y1 - y0, image.channels);
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x)
+        for (int c = 0; c < image.channels; ++c) crop.at(x - x0, y - y0, c) = image.at(x, y, c);
+    const Image scalar = BlendColours(crop, region.weights, region.lo, region.hi);
+    Snake local = snake;
+    local.nodes.col(0).array() -= x0;
+    local.nodes.col(1).array() -= y0;
+    if (!RunSnakeMultiresolution(scalar, 3, options, &local).ok()) continue;
+    const Image field = ComputeEdgeField(scalar, options.edge_quantile);
+    for (int k = 0; k < n; ++k) {
+      if (snake.anchored[k]) continue;
+      DetectedPoint& d = r->points[ids[k]];
+      const Eigen::Vector2d start = snake.nodes.row(k).transpose();
+      const Eigen::Vector2d end = local.nodes.row(k).transpose() + Eigen::Vector2d(x0, y0);
+      const double edge = field.Sample(local.nodes(k, 0), local.nodes(k, 1), 0);
+      if ((end - start).norm() * frame.mm_per_pixel > 0.95 * max_offset_mm || edge < min_edge)
+        continue;
+      const double confidence = 0.4 + 0.4 * edge;
+      if (region.side) {
+        d.in_side = true;
+        d.side_px = end;
+        d.side_confidence = confidence;
+        d.side_source = "snake";
+      } else {
+        d.front_px = end;
+        d.front_confidence = confidence;
+        d.front_source = "snake";
+      }
+    }
+  }
 }
 
 bool OnFrontSilhouette(const FeaturePoint& p) {
@@ -110,8 +210,18 @@ DetectionCalibration CalibrateDetection(const GenericHead& head, const Normalize
   return c;
 }
 
+Status FeatureDetectionOptions::Check() const {
+  if (!(snake_max_offset_mm > 0 && snake_max_offset_mm <= 50))
+    return Status::InvalidArgument("snake_max_offset_mm must be in (0, 50]");
+  if (!(snake_min_edge >= 0 && snake_min_edge <= 1))
+    return Status::InvalidArgument("snake_min_edge must be in [0, 1]");
+  return Status::Ok();
+}
+
 Status DetectPhotoFeatures(const GenericHead& head, const NormalizedPhotos& photos,
-                           DetectedFeatures* out) {
+                           DetectedFeatures* out, const FeatureDetectionOptions& options) {
+  Status st = options.Check();
+  if (!st.ok()) return st;
   const int n = static_cast<int>(head.points.size());
   DetectedFeatures r;
   r.points.assign(n, {});
@@ -244,6 +354,40 @@ Status DetectPhotoFeatures(const GenericHead& head, const NormalizedPhotos& phot
       }
     }
   }
+  // 5. Side points off the profile (ear, side hairline): the generic side wireframe mapped onto
+  // the detected profile by scale and translation, as the snakes' start.
+  if (photos.has_side) {
+    const ViewFrame& sf = photos.side_frame;
+    const double nose_z = head.PointPosition(head.FindPoint("nose_tip")).z();
+    std::vector<Eigen::Vector3d> g, m;
+    for (int i = 0; i < n; ++i) {
+      if (!r.points[i].in_side) continue;
+      const Eigen::Vector3d p = head.PointPosition(i);
+      const Eigen::Vector2d q = sf.ToModel(r.points[i].side_px);
+      g.emplace_back(p.z() - nose_z, p.y(), 0);
+      m.emplace_back(q.x(), q.y(), 0);
+    }
+    if (g.size() >= 4) {
+      Eigen::MatrixXd G(g.size(), 3), M(m.size(), 3);
+      for (size_t k = 0; k < g.size(); ++k)
+        G.row(k) = g[k].transpose(), M.row(k) = m[k].transpose();
+      const Similarity side_fit = FitScaleTranslation(G, M);
+      for (const char* name : {"ear", "side_hairline"}) {
+        for (const Contour& c : head.side.contours) {
+          if (c.name != name) continue;
+          for (const auto& node : c.nodes) {
+            const int i = head.FindPoint(node);
+            const Eigen::Vector3d p = head.PointPosition(i);
+            r.points[i].side_px =
+                sf.ToPixel({side_fit.scale * (p.z() - nose_z) + side_fit.translation.x(),
+                            side_fit.scale * p.y() + side_fit.translation.y()});
+            r.points[i].side_source = "wireframe";
+          }
+        }
+      }
+    }
+  }
+  if (options.snakes) RefineContoursWithSnakes(head, photos, options, &r);
   *out = std::move(r);
   return Status::Ok();
 }

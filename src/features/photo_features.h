@@ -44,8 +44,18 @@ struct DetectedFeatures {
 DetectionCalibration CalibrateDetection(const GenericHead& head, const NormalizedPhotos& photos,
                                         const DetectedFeatures& detected);
 
+struct FeatureDetectionOptions {
+  /// Structured snakes on the contours the landmarks and silhouettes leave to the wireframe
+  /// (hairlines, brows, nose, ear); false: those points stay wireframe predictions.
+  bool snakes = true;
+  double snake_max_offset_mm = 5.0;  ///< a node that would move further is not trusted
+  double snake_min_edge = 0.3;  ///< edge potential (0..1) a node must end on to be a measurement
+  Status Check() const;
+};
+
 Status DetectPhotoFeatures(const GenericHead& head, const NormalizedPhotos& photos,
-                           DetectedFeatures* out);
+                           DetectedFeatures* out,
+                           const FeatureDetectionOptions& options = FeatureDetectionOptions());
 
 /// Reads the "points" of a features.json written by `headclone photos` (possibly edited: a point
 /// an operator placed carries "source": "operator" and is used as given, without calibration).

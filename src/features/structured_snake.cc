@@ -14,6 +14,9 @@ Status SnakeOptions::Check() const {
   if (!(gamma > 0)) return Status::InvalidArgument("snake gamma must be > 0");
   if (kappa < 0) return Status::InvalidArgument("snake kappa must be >= 0");
   if (max_iterations < 1) return Status::InvalidArgument("snake max_iterations must be >= 1");
+  if (!(edge_quantile > 0 && edge_quantile <= 1))
+    return Status::InvalidArgument("snake edge_quantile must be in (0, 1]");
+  if (max_offset < 0) return Status::InvalidArgument("snake max_offset must be >= 0");
   if (!(max_move > 0) || !(convergence > 0))
     return Status::InvalidArgument("snake max_move and convergence must be > 0");
   return Status::Ok();
@@ -66,17 +69,23 @@ Eigen::MatrixXd InternalMatrix(int n, bool closed, double alpha, double beta) {
 }
 }  // namespace
 
-Image ComputeEdgeField(const Image& scalar) {
+Image ComputeEdgeField(const Image& scalar, double quantile) {
   Image gx, gy;
   Sobel(scalar, 0, &gx, &gy);
   Image e(scalar.width, scalar.height, 1);
-  float emax = 0;
-  for (size_t i = 0; i < e.pixels.size(); ++i) {
+  for (size_t i = 0; i < e.pixels.size(); ++i)
     e.pixels[i] = gx.pixels[i] * gx.pixels[i] + gy.pixels[i] * gy.pixels[i];
-    emax = std::max(emax, e.pixels[i]);
+  float emax = 0;
+  if (quantile >= 1) {
+    for (float v : e.pixels) emax = std::max(emax, v);
+  } else if (!e.pixels.empty()) {
+    std::vector<float> sorted = e.pixels;
+    const size_t k = static_cast<size_t>(std::clamp(quantile, 0.0, 1.0) * (sorted.size() - 1));
+    std::nth_element(sorted.begin(), sorted.begin() + k, sorted.end());
+    emax = sorted[k];
   }
   if (emax > 0)
-    for (float& v : e.pixels) v /= emax;
+    for (float& v : e.pixels) v = std::min(v / emax, 1.f);
   Image ex, ey;
   Sobel(e, 0, &ex, &ey);
   Image field(scalar.width, scalar.height, 3);
@@ -100,8 +109,10 @@ Image BlendColours(const Image& rgb, const Eigen::Vector3f& w, float lo, float h
   return out;
 }
 
-Status RunSnake(const Image& field, const SnakeOptions& options, Snake* snake,
-                SnakeSummary* summary) {
+namespace {
+// `reference`: the contour the shape and the offset limit refer to (#N by 2).
+Status RunSnakeFrom(const Image& field, const SnakeOptions& options,
+                    const Eigen::MatrixX2d& reference, Snake* snake, SnakeSummary* summary) {
   Status s = options.Check();
   if (!s.ok()) return s;
   const int n = static_cast<int>(snake->nodes.rows());
@@ -115,7 +126,12 @@ Status RunSnake(const Image& field, const SnakeOptions& options, Snake* snake,
   auto anchored = [&](int i) { return !snake->anchored.empty() && snake->anchored[i]; };
 
   // M = A + gamma I with Dirichlet rows for anchors; factored once (precompute, then iterate).
-  Eigen::MatrixXd M = InternalMatrix(n, snake->closed, options.alpha, options.beta);
+  const Eigen::MatrixXd A = InternalMatrix(n, snake->closed, options.alpha, options.beta);
+  // Keeping the shape: the internal force is -A (x - x0), so A x0 joins the right-hand side.
+  const Eigen::MatrixX2d& start = reference;
+  const Eigen::MatrixX2d shape_force =
+      options.keep_shape ? Eigen::MatrixX2d(A * start) : Eigen::MatrixX2d::Zero(n, 2);
+  Eigen::MatrixXd M = A;
   M.diagonal().array() += options.gamma;
   for (int i = 0; i < n; ++i) {
     if (!anchored(i)) continue;
@@ -128,7 +144,7 @@ Status RunSnake(const Image& field, const SnakeOptions& options, Snake* snake,
   std::deque<Eigen::MatrixX2d> history;
   SnakeSummary sum;
   for (int it = 0; it < options.max_iterations; ++it) {
-    Eigen::MatrixX2d rhs = options.gamma * x;
+    Eigen::MatrixX2d rhs = options.gamma * x + shape_force;
     for (int i = 0; i < n; ++i) {
       if (anchored(i)) {
         rhs.row(i) = x.row(i);
@@ -151,6 +167,11 @@ Status RunSnake(const Image& field, const SnakeOptions& options, Snake* snake,
         const double d = next(i, c) - x(i, c);
         next(i, c) = x(i, c) + options.max_move * std::tanh(d / options.max_move);
       }
+      if (options.max_offset > 0) {
+        const Eigen::Vector2d d = (next.row(i) - start.row(i)).transpose();
+        if (d.norm() > options.max_offset)
+          next.row(i) = start.row(i) + (d * (options.max_offset / d.norm())).transpose();
+      }
       next(i, 0) = std::clamp(next(i, 0), 0.0, static_cast<double>(field.width));
       next(i, 1) = std::clamp(next(i, 1), 0.0, static_cast<double>(field.height));
     }
@@ -170,6 +191,13 @@ Status RunSnake(const Image& field, const SnakeOptions& options, Snake* snake,
   if (summary) *summary = sum;
   return Status::Ok();
 }
+}  // namespace
+
+Status RunSnake(const Image& field, const SnakeOptions& options, Snake* snake,
+                SnakeSummary* summary) {
+  const Eigen::MatrixX2d reference = snake->nodes;
+  return RunSnakeFrom(field, options, reference, snake, summary);
+}
 
 Status RunSnakeMultiresolution(const Image& scalar, int levels, const SnakeOptions& options,
                                Snake* snake, SnakeSummary* summary) {
@@ -177,6 +205,7 @@ Status RunSnakeMultiresolution(const Image& scalar, int levels, const SnakeOptio
   if (scalar.channels != 1)
     return Status::InvalidArgument("snake pyramid needs a 1-channel image (BlendColours)");
   const std::vector<Image> pyramid = GaussianPyramid(scalar, levels);
+  const Snake start = *snake;
   SnakeSummary last;
   for (int l = static_cast<int>(pyramid.size()) - 1; l >= 0; --l) {
     // REDUCE puts sample i of level l over sample 2i of level l-1. With pixel centres at +0.5
@@ -184,7 +213,13 @@ Status RunSnakeMultiresolution(const Image& scalar, int levels, const SnakeOptio
     const double scale = std::ldexp(1.0, l), offset = 0.5 * (scale - 1.0);
     Snake level = *snake;
     level.nodes = (level.nodes.array() + offset) / scale;
-    Status s = RunSnake(ComputeEdgeField(pyramid[l]), options, &level, &last);
+    // The shape and the offset limit refer to where the contour started, at every level.
+    SnakeOptions at_level = options;
+    at_level.max_offset = options.max_offset / scale;
+    Snake origin = start;
+    origin.nodes = (origin.nodes.array() + offset) / scale;
+    Status s = RunSnakeFrom(ComputeEdgeField(pyramid[l], options.edge_quantile), at_level,
+                            origin.nodes, &level, &last);
     if (!s.ok()) return s;
     snake->nodes = level.nodes.array() * scale - offset;
   }

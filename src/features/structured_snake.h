@@ -21,6 +21,15 @@ struct SnakeOptions {
   int max_iterations = 300;   ///< per pyramid level
   double max_move = 1.0;      ///< pixels a node may move per iteration (tanh clamp)
   double convergence = 0.05;  ///< stop when no node moved more than this over 10 iterations
+  /// Internal energy on the deformation from the starting contour (alpha |d(v - v0)|^2, beta
+  /// |d2(v - v0)|^2) instead of on the contour itself: the snake keeps the shape it started with
+  /// (a wireframe's) and does not shrink where the image has no edge.
+  bool keep_shape = false;
+  /// Nodes stay within this many pixels of where they started (0: no limit).
+  double max_offset = 0;
+  /// E is normalised by this quantile of its values (1: the maximum), then clamped to 1: below 1,
+  /// one very strong edge (a silhouette) does not flatten the weaker ones around it.
+  double edge_quantile = 1.0;
   Status Check() const;
 };
 
@@ -37,8 +46,9 @@ struct SnakeSummary {
   bool converged = false;
 };
 
-/// The edge potential and its gradient: channel 0 E = |grad I|^2 / max, channels 1-2 dE/dx, dE/dy.
-Image ComputeEdgeField(const Image& scalar);
+/// The edge potential and its gradient: channel 0 E = |grad I|^2 / q, clamped to 1, where q is
+/// the `quantile` of |grad I|^2 over the image (1: the maximum); channels 1-2 dE/dx, dE/dy.
+Image ComputeEdgeField(const Image& scalar, double quantile = 1.0);
 
 /// Scalar image for a region: I = w . RGB, then stretched to [0, 1] between lo and hi
 /// (the paper's colour blending and clamping, different for hair and face).

@@ -14,6 +14,7 @@ double Since(std::chrono::steady_clock::time_point t) {
 
 Status PhotoPipelineOptions::Check() const {
   Status s = normalize.Check();
+  if (s.ok()) s = features.Check();
   if (s.ok()) s = points.Check();
   if (s.ok()) s = dffd.Check();
   if (s.ok()) s = texture.Check();
@@ -47,7 +48,7 @@ Status PhotoPipeline::Create(const GenericHead& head, const PhotoPipelineOptions
     return Status::ProcessingError("calibration on the generic head failed: " + s.message());
   }
   DetectedFeatures detected;
-  if (!(s = DetectPhotoFeatures(head, normalized, &detected)).ok()) return s;
+  if (!(s = DetectPhotoFeatures(head, normalized, &detected, options.features)).ok()) return s;
   p->calibration_ = CalibrateDetection(head, normalized, detected);
   *out = std::move(p);
   return Status::Ok();
@@ -74,7 +75,7 @@ Status PhotoPipeline::Detect(const Image& front, const Image& side, PhotoHead* r
   if (!s.ok()) return s;
   r->seconds["normalize"] = Since(t);
   t = std::chrono::steady_clock::now();
-  if (!(s = DetectPhotoFeatures(*head_, r->photos, &r->features)).ok()) return s;
+  if (!(s = DetectPhotoFeatures(*head_, r->photos, &r->features, options_.features)).ok()) return s;
   r->seconds["features"] = Since(t);
   return Status::Ok();
 }

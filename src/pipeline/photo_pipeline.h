@@ -23,6 +23,7 @@ namespace headclone {
 
 struct PhotoPipelineOptions {
   NormalizeOptions normalize;
+  FeatureDetectionOptions features;
   FeaturePoints3dOptions points;
   DirichletFfdOptions dffd;
   PhotoTextureOptions texture;

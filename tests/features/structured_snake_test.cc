@@ -92,6 +92,51 @@ TEST(StructuredSnake, ColourBlendingSeparatesHairFromSkin) {
   EXPECT_NEAR(i.at(1, 0, 0), 1.0f, 0.05f);  // skin clamps to bright
 }
 
+TEST(StructuredSnake, KeepingTheShapeItDoesNotShrinkWhereThereIsNoEdge) {
+  const Image flat(160, 160, 1, 0.5f);
+  const Image field = ComputeEdgeField(flat);
+  Snake plain = Circle(24, 80, 80, 40), kept = plain;
+  SnakeOptions o;
+  ASSERT_TRUE(RunSnake(field, o, &plain).ok());
+  o.keep_shape = true;
+  ASSERT_TRUE(RunSnake(field, o, &kept).ok());
+  EXPECT_LT(MeanRadius(plain, 80, 80), 35.0);  // the membrane shrinks a free contour
+  EXPECT_NEAR(MeanRadius(kept, 80, 80), 40.0, 1e-6);
+  // With an edge nearby the shape-keeping snake still finds it.
+  Snake near = Circle(24, 100, 100, 37);
+  ASSERT_TRUE(RunSnake(ComputeEdgeField(Disk(200, 100, 100, 40)), o, &near).ok());
+  EXPECT_NEAR(MeanRadius(near, 100, 100), 40.0, 1.0);
+}
+
+TEST(StructuredSnake, NodesStayWithinTheOffsetLimit) {
+  Snake s = Circle(24, 128, 128, 56);
+  SnakeOptions o;
+  o.keep_shape = true;
+  o.max_offset = 3;
+  const Eigen::MatrixX2d start = s.nodes;
+  ASSERT_TRUE(RunSnakeMultiresolution(Disk(256, 128, 128, 50), 3, o, &s).ok());
+  EXPECT_LE((s.nodes - start).rowwise().norm().maxCoeff(), 3.0 + 1e-9);
+  EXPECT_NEAR(MeanRadius(s, 128, 128), 53.0, 0.3);  // pulled toward the edge, held at 3 px
+}
+
+TEST(StructuredSnake, AQuantileKeepsAWeakEdgeBesideAStrongOne) {
+  // A weak step (0.05) at x = 60 down the whole image, and a short strong one (0.8) at x = 140
+  // over the top ten rows (a bit of silhouette in the corner of a crop).
+  Image img(200, 100, 1);
+  for (int y = 0; y < 100; ++y)
+    for (int x = 0; x < 200; ++x)
+      img.at(x, y, 0) =
+          static_cast<float>(0.05 / (1 + std::exp(-(x + 0.5 - 60) / 1.5)) +
+                             (y < 10 ? 0.8 / (1 + std::exp(-(x + 0.5 - 140) / 1.5)) : 0.0));
+  const Image by_max = ComputeEdgeField(img), by_quantile = ComputeEdgeField(img, 0.98);
+  EXPECT_LT(by_max.at(60, 50, 0), 0.01f);
+  EXPECT_GT(by_quantile.at(60, 50, 0), 0.5f);
+  EXPECT_FLOAT_EQ(by_quantile.at(140, 5, 0), 1.0f);  // clamped
+  SnakeOptions bad;
+  bad.edge_quantile = 0;
+  EXPECT_FALSE(bad.Check().ok());
+}
+
 TEST(StructuredSnake, BadInputsAreRejected) {
   const Image field = ComputeEdgeField(Disk(32, 16, 16, 8));
   Snake s = Circle(2, 16, 16, 8);

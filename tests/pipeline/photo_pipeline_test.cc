@@ -158,6 +158,51 @@ TEST_F(PhotoPath, ASidePhotoWithTheHeadPitchedIsMeasuredAndTurnedToAgree) {
             MedianError(upright.mesh.V, subject.mesh.V) + 0.3);
 }
 
+TEST_F(PhotoPath, SnakesMovePointsTowardTheSubjectsOwn) {
+  // Where the snakes trust a point, it is nearer the subject's own than where the generic
+  // wireframe put it (the snakes' start), on average over the points they moved.
+  double after = 0, before = 0;
+  int moved = 0;
+  for (unsigned seed : {2u, 4u, 5u}) {
+    RandomSubject subject;
+    ASSERT_TRUE(generator_.Make(seed, {}, &subject).ok());
+    SubjectPhotos photos;
+    ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(), subject.mesh, 1024, &photos).ok());
+    PhotoHead r;
+    ASSERT_TRUE(pipeline_->Detect(photos.front, photos.side, &r).ok());
+    const std::vector<FeatureObservation> obs =
+        r.features.Observations(r.photos, &pipeline_->calibration());
+    DetectedFeatures start;
+    FeatureDetectionOptions no_snakes;
+    no_snakes.snakes = false;
+    ASSERT_TRUE(DetectPhotoFeatures(*head_, r.photos, &start, no_snakes).ok());
+    const Eigen::Vector3d nose =
+        subject.mesh.V.row(head_->points[head_->FindPoint("nose_tip")].vertex).transpose();
+    const Eigen::Vector2d side_nose = r.photos.side_frame.ToModel(photos.side_camera.Project(nose));
+    for (size_t i = 0; i < head_->points.size(); ++i) {
+      const DetectedPoint& d = r.features.points[i];
+      const Eigen::Vector3d v = subject.mesh.V.row(head_->points[i].vertex).transpose();
+      if (d.front_source == "snake") {
+        const Eigen::Vector2d t = r.photos.front_frame.ToModel(photos.front_camera.Project(v));
+        after += (obs[i].front - t).norm();
+        before += (r.photos.front_frame.ToModel(start.points[i].front_px) - t).norm();
+        ++moved;
+      }
+      if (d.side_source == "snake") {
+        // The side frame's depth is relative to the nose tip.
+        Eigen::Vector2d t = r.photos.side_frame.ToModel(photos.side_camera.Project(v));
+        t.x() -= side_nose.x();
+        after += (obs[i].side - t).norm();
+        before += (r.photos.side_frame.ToModel(start.points[i].side_px) - t).norm();
+        ++moved;
+      }
+    }
+  }
+  ASSERT_GE(moved, 6) << "the snakes trusted too few points";
+  EXPECT_LT(after, before) << moved << " points: " << after / moved << " mm after, "
+                           << before / moved << " mm before";
+}
+
 TEST_F(PhotoPath, PhotosWithoutAFaceOrProfileAreRefused) {
   PhotoHead r;
   Status s = pipeline_->Run(Image(512, 512, 3, 0.9f), Image(), &r);
