@@ -45,8 +45,9 @@ if(NOT IMGUI_FOUND OR NOT EXISTS /usr/share/doc/libimgui-dev/examples/backends/i
   message(FATAL_ERROR "headclone: Dear ImGui was not found. Install the Debian package "
                       "'libimgui-dev' (tools/setup.sh installs every package the project needs).")
 endif()
-# OpenCV: only the components used (video files for `headclone animate --video`).
-headclone_require(OpenCV libopencv-dev COMPONENTS core imgproc videoio)
+# OpenCV: only the components used (video files for `headclone animate --video`, the profile
+# cascade of the side photo).
+headclone_require(OpenCV libopencv-dev COMPONENTS core imgproc videoio objdetect)
 if(HEADCLONE_BUILD_TESTS)
   headclone_require(GTest libgtest-dev)
 endif()

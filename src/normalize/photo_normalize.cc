@@ -4,6 +4,8 @@
 
 #include <dlib/image_processing.h>
 #include <dlib/image_processing/frontal_face_detector.h>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/objdetect.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -33,13 +35,19 @@ Eigen::Vector2d ViewFrame::ToPixel(const Eigen::Vector2d& m) const {
 struct PhotoNormalizer::Impl {
   dlib::frontal_face_detector detector = dlib::get_frontal_face_detector();
   dlib::shape_predictor predictor;
+  cv::CascadeClassifier profile;  // trained on profiles facing image left
 };
 
 PhotoNormalizer::~PhotoNormalizer() = default;
 
 Status PhotoNormalizer::Clone(std::unique_ptr<PhotoNormalizer>* out) const {
   std::unique_ptr<PhotoNormalizer> n(new PhotoNormalizer);
-  n->impl_ = std::make_unique<Impl>(*impl_);
+  n->impl_ = std::make_unique<Impl>();
+  n->impl_->detector = impl_->detector;
+  n->impl_->predictor = impl_->predictor;
+  // cv::CascadeClassifier copies share their state; each normalizer loads its own.
+  if (!n->impl_->profile.load(options_.profile_cascade))
+    return Status::InputError(options_.profile_cascade + ": cannot load the profile cascade");
   n->options_ = options_;
   n->calibration_ = calibration_;
   *out = std::move(n);
@@ -63,6 +71,12 @@ Status PhotoNormalizer::Create(const NormalizeOptions& options,
   } catch (const std::exception& e) {
     return Status::InputError(options.landmark_model +
                               ": cannot load the landmark model: " + e.what());
+  }
+  if (!std::filesystem::is_regular_file(options.profile_cascade, ec) ||
+      !n->impl_->profile.load(options.profile_cascade)) {
+    return Status::InputError(options.profile_cascade +
+                              ": profile cascade not found or unreadable (Debian package "
+                              "opencv-data)");
   }
   *out = std::move(n);
   return Status::Ok();
@@ -207,6 +221,47 @@ Image Rotate(const Image& img, const Eigen::Vector2d& center, double degrees) {
   return out;
 }
 
+// The profile cascade on the side photo (as given, and mirrored): the best detection's box in
+// the photo's pixels and its weight (0: none). The photo is searched at 384 pixels wide.
+struct ProfileFace {
+  Eigen::Vector4i box = Eigen::Vector4i::Zero();
+  double weight = 0;
+};
+ProfileFace DetectProfile(cv::CascadeClassifier& cascade, const Image& img, bool mirrored) {
+  const double s = std::min(1.0, 384.0 / img.width);
+  const int w = std::max(1, static_cast<int>(img.width * s)),
+            h = std::max(1, static_cast<int>(img.height * s));
+  cv::Mat grey(h, w, CV_8U);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const double sx = (x + 0.5) / s, sy = (y + 0.5) / s;
+      const double u = mirrored ? img.width - sx : sx;
+      float v = 0;
+      for (int c = 0; c < 3; ++c)
+        v += (c == 0   ? 0.299f
+              : c == 1 ? 0.587f
+                       : 0.114f) *
+             img.Sample(u, sy, std::min(c, img.channels - 1));
+      grey.at<uint8_t>(y, x) = static_cast<uint8_t>(std::clamp(v * 255.f, 0.f, 255.f));
+    }
+  cv::equalizeHist(grey, grey);
+  std::vector<cv::Rect> boxes;
+  std::vector<int> levels;
+  std::vector<double> weights;
+  cascade.detectMultiScale(grey, boxes, levels, weights, 1.05, 3, 0, cv::Size(40, 40), cv::Size(),
+                           true);
+  ProfileFace best;
+  for (size_t k = 0; k < boxes.size(); ++k) {
+    if (weights[k] <= best.weight) continue;
+    best.weight = weights[k];
+    const cv::Rect& b = boxes[k];
+    const int left = mirrored ? w - (b.x + b.width) : b.x;
+    best.box = Eigen::Vector4i(left, b.y, b.width, b.height);
+    best.box = (best.box.cast<double>() / s).cast<int>();
+  }
+  return best;
+}
+
 struct SideSilhouette {
   std::vector<int> left, right;  ///< per row: first and last subject pixel, -1: none
   int top = -1, last = -1;       ///< first and last subject rows
@@ -238,12 +293,18 @@ std::vector<std::pair<std::string, double>> FrontRowsOfMarks(const FrontMeasurem
 // nose tip. The chin's lower edge is where the profile below the chin has receded half way to
 // the neck.
 bool FindProfileMarks(const SideSilhouette& s, const FrontMeasurements& front,
+                      const Eigen::Vector4i& face_box,
                       std::map<std::string, Eigen::Vector2d>* marks) {
   marks->clear();
   const std::vector<int>& e = s.left;
   const int top = s.top, last = s.last, hh = last - top;
-  int nose = -1;
-  for (int y = top + hh / 4; y < top + 3 * hh / 4; ++y)
+  int nose = -1, from = top + hh / 4, to = top + 3 * hh / 4;
+  if (face_box[3] > 0) {  // the profile cascade's face: the nose tip is within its rows
+    from = std::max(from, face_box[1]);
+    to = std::min(to, face_box[1] + face_box[3]);
+    if (to - from < hh / 10) from = top + hh / 4, to = top + 3 * hh / 4;
+  }
+  for (int y = from; y < to; ++y)
     if (e[y] >= 0 && (nose < 0 || e[y] < e[nose])) nose = y;
   if (nose < 0) return false;
   auto put = [&](const char* name, double row) {
@@ -488,9 +549,32 @@ Status PhotoNormalizer::Normalize(const GenericHead& head, const Image& front_in
     const double left_recess = band(sil.left, 0.85, 0.97, true) - band(sil.left, 0.3, 0.6, true);
     const double right_recess =
         band(sil.right, 0.3, 0.6, false) - band(sil.right, 0.85, 0.97, false);
-    r.side_m.was_facing_right = right_recess > left_recess;
-    if (std::abs(right_recess - left_recess) < 0.02 * hh) {
+    // The profile cascade, both ways round: it decides when the silhouette cannot (a beard or a
+    // scarf hides the chin's recess), and says so when it disagrees with the silhouette.
+    const ProfileFace as_is = DetectProfile(impl_->profile, side, false);
+    const ProfileFace mirrored = DetectProfile(impl_->profile, side, true);
+    const bool silhouette_sure = std::abs(right_recess - left_recess) >= 0.02 * hh;
+    const bool cascade_sure = (as_is.weight > 0) != (mirrored.weight > 0);
+    if (silhouette_sure) {
+      r.side_m.was_facing_right = right_recess > left_recess;
+      if (cascade_sure && (mirrored.weight > 0) != r.side_m.was_facing_right) {
+        r.warnings.push_back(
+            "side photo: the profile detector and the silhouette disagree on which way the "
+            "profile faces; the silhouette is followed");
+      }
+    } else if (cascade_sure) {
+      r.side_m.was_facing_right = mirrored.weight > 0;
+    } else {
       return Status::InputError("side photo: does not look like a profile (no face side found)");
+    }
+    const ProfileFace& face = r.side_m.was_facing_right ? mirrored : as_is;
+    if (face.weight > 0) {
+      r.side_m.face_box = face.box;
+      if (r.side_m.was_facing_right)  // the box in the mirrored photo
+        r.side_m.face_box[0] = side.width - face.box[0] - face.box[2];
+    } else {
+      r.warnings.push_back(
+          "side photo: the profile detector finds no face; the silhouette alone is used");
     }
     if (r.side_m.was_facing_right) {  // mirror so that the nose points to image left
       Image m(side.width, side.height, 3);
@@ -510,7 +594,7 @@ Status PhotoNormalizer::Normalize(const GenericHead& head, const Image& front_in
     const double mm_f = ff.mm_per_pixel;
     auto collect = [&](const SideSilhouette& sl, std::map<std::string, Eigen::Vector2d>* marks) {
       pairs.clear();
-      if (!FindProfileMarks(sl, r.front_m, marks)) return false;
+      if (!FindProfileMarks(sl, r.front_m, r.side_m.face_box, marks)) return false;
       for (const auto& [name, front_row] : FrontRowsOfMarks(r.front_m)) {
         const auto it = marks->find(name);
         if (it == marks->end()) continue;

@@ -19,6 +19,10 @@ namespace headclone {
 
 struct NormalizeOptions {
   std::string landmark_model = "/usr/share/dlib/shape_predictor_68_face_landmarks.dat";
+  /// OpenCV's profile-face cascade (Debian package opencv-data), run on the side photo both ways
+  /// round: it tells which way the profile faces when the silhouette cannot, and bounds the rows
+  /// where the nose tip is looked for.
+  std::string profile_cascade = "/usr/share/opencv4/lbpcascades/lbpcascade_profileface.xml";
   /// Colour distance (RGB, 0..1) from the backdrop above which a pixel belongs to the subject.
   double background_threshold = 0.12;
   /// Front photos whose head roll (from the level landmark pairs) exceeds this are turned upright
@@ -60,6 +64,9 @@ struct SideMeasurements {
   int top_row = 0;
   Eigen::Vector2d nose_tip = Eigen::Vector2d::Zero(), chin = Eigen::Vector2d::Zero();  ///< pixels
   bool was_facing_right = false;
+  /// The profile cascade's best face (left, top, width, height; pixels of the normalized side
+  /// photo), all zero when it found none.
+  Eigen::Vector4i face_box = Eigen::Vector4i::Zero();
   /// Marks of the profile from the extrema of its silhouette (pixels of the normalized side
   /// photo): "nasion", "nose_tip", "subnasale", "upper_lip", "stomion", "lower_lip", "chin"
   /// (the chin's lower edge), and "top". Marks the profile does not show clearly are absent.

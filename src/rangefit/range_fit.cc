@@ -197,8 +197,10 @@ Status ScanFitter::Create(const GenericHead& head, const ScanFitOptions& options
   f->head_ = &head;
   f->options_ = options;
   PhotoPipelineOptions po = options.pipeline;
-  // A rolled scan is turned upright in 3D (below), not its rendered view in 2D.
+  // A rolled scan is turned upright in 3D (below), not its rendered view in 2D; its side view is
+  // rendered by the same camera as the front one, so it is never pitched against it.
   po.normalize.roll_correction_degrees = 45;
+  po.normalize.pitch_correction_degrees = 45;
   if (!(s = PhotoPipeline::Create(head, po, &f->pipeline_)).ok()) return s;
 
   auto topo = std::make_shared<Topology>();
@@ -453,6 +455,9 @@ Status ScanFitter::Run(const Mesh& scan_in, ScanHead* out) const {
   sf.y0 = ff.y0;
   sf.origin.y() = ff.origin.y();
   sf.origin.x() = nose.x() - z_nose / (sf.h_sign * sf.mm_per_pixel);
+  // The side points are found at the heights the frames give: found again in the exact frame.
+  if (!(s = DetectPhotoFeatures(*head_, h.photos, &h.features, pipeline_->options().features)).ok())
+    return s;
   auto to_frame = [&](const Eigen::Vector3d& p) {
     const Eigen::Vector2d a = ff.ToModel(views.front.Project(p));
     const Eigen::Vector2d b = sf.ToModel(views.side.Project(p));
