@@ -81,9 +81,22 @@ TEST_F(PhotoPath, MirroredSideAndFrontOnlyPhotosWork) {
     for (int x = 0; x < mirrored.width; ++x)
       for (int c = 0; c < 3; ++c)
         mirrored.at(x, y, c) = photos.side.at(photos.side.width - 1 - x, y, c);
-  PhotoHead r;
+  PhotoHead r, as_is;
   ASSERT_TRUE(pipeline_->Run(photos.front, mirrored, &r).ok());
+  ASSERT_TRUE(pipeline_->Run(photos.front, photos.side, &as_is).ok());
   EXPECT_TRUE(r.photos.side_frame.mirrored);
+  EXPECT_FALSE(as_is.photos.side_frame.mirrored);
+  // The profile cascade found the face both ways round, in the normalized photo's pixels: the
+  // nose tip lies in its box's rows, at its front edge (profile boxes often clip the nose).
+  for (const PhotoHead* h : {&r, &as_is}) {
+    const Eigen::Vector4i& b = h->photos.side_m.face_box;
+    const Eigen::Vector2d& nose = h->photos.side_m.nose_tip;
+    ASSERT_GT(b[3], 0);
+    EXPECT_GE(nose.x(), b[0] - 0.2 * b[2]);
+    EXPECT_LE(nose.x(), b[0] + b[2]);
+    EXPECT_GE(nose.y(), b[1]);
+    EXPECT_LE(nose.y(), b[1] + b[3]);
+  }
   PhotoHead front_only;
   ASSERT_TRUE(pipeline_->Run(photos.front, Image(), &front_only).ok());
   EXPECT_FALSE(front_only.points3d.side_used);
@@ -201,6 +214,16 @@ TEST_F(PhotoPath, SnakesMovePointsTowardTheSubjectsOwn) {
   ASSERT_GE(moved, 6) << "the snakes trusted too few points";
   EXPECT_LT(after, before) << moved << " points: " << after / moved << " mm after, "
                            << before / moved << " mm before";
+}
+
+TEST_F(PhotoPath, AMissingDetectorModelIsNamed) {
+  PhotoPipelineOptions o;
+  o.normalize.profile_cascade = "/nonexistent/profile.xml";
+  std::unique_ptr<PhotoPipeline> p;
+  const Status s = PhotoPipeline::Create(*head_, o, &p);
+  EXPECT_EQ(s.code(), StatusCode::kInputError);
+  EXPECT_NE(s.message().find("/nonexistent/profile.xml"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("opencv-data"), std::string::npos) << s.message();
 }
 
 TEST_F(PhotoPath, PhotosWithoutAFaceOrProfileAreRefused) {
