@@ -1,5 +1,6 @@
 #include "points/feature_points_3d.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace headclone {
@@ -101,6 +102,31 @@ Status BuildFeaturePoints3d(const GenericHead& head, const std::vector<FeatureOb
   }
   r.depth_scale = dz_a;
 
+  // The face's own relief along the profile: where the profile stands out of the relation (a
+  // fuller mouth, a flatter brow), the face beside it does too, fading with the distance from the
+  // midline. Residuals of the midline points the side view measured, by height.
+  std::vector<std::pair<double, double>> relief;  // (y, measured z - relation z)
+  const double nose_gz = gen(head.FindPoint("nose_tip")).z();
+  if (r.side_used && options.profile_relief_mm > 0) {
+    for (int i = 0; i < n; ++i) {
+      if (!head.points[i].mirror.empty() || !obs[i].in_side) continue;
+      if (gen(i).z() < nose_gz - 60) continue;  // the face's profile, not the skull's
+      relief.emplace_back(obs[i].side.y(), obs[i].side.x() - (dz_a * gen(i).z() + dz_b));
+    }
+    std::sort(relief.begin(), relief.end());
+  }
+  auto relief_at = [&](double y, double x) {
+    if (relief.size() < 3 || y < relief.front().first || y > relief.back().first) return 0.0;
+    size_t k = 1;
+    while (k + 1 < relief.size() && relief[k].first < y) ++k;
+    const auto& [y0, r0] = relief[k - 1];
+    const auto& [y1, r1] = relief[k];
+    const double t = y1 > y0 ? (y - y0) / (y1 - y0) : 0.5;
+    const double w =
+        std::exp(-0.5 * std::pow((x - r.midline_x) / (a * options.profile_relief_mm), 2));
+    return w * ((1 - t) * r0 + t * r1);
+  };
+
   for (int i = 0; i < n; ++i) {
     const FeaturePoint& p = head.points[i];
     const FeatureObservation* s = side_obs(i);
@@ -129,6 +155,7 @@ Status BuildFeaturePoints3d(const GenericHead& head, const std::vector<FeatureOb
       if (is_ear(i)) src += ", side y";
     } else {
       q.z() = dz_a * g.z() + dz_b;
+      if (g.z() > nose_gz - 60) q.z() += relief_at(q.y(), q.x());
       src += ", relation z";
     }
     r.points.row(i) = q.transpose();

@@ -27,7 +27,15 @@ struct FeaturePoints3dOptions {
   /// Fit the relation for front-only z as z = a * z_generic + b (false: z = a * z_generic + b with
   /// a fixed to the front view's scale, for a poor side view).
   bool fit_depth_scale = true;
-  Status Check() const { return Status::Ok(); }
+  /// Front-only points of the face take part of the profile's own relief at their height (the
+  /// measured profile depth minus the relation's), fading as a Gaussian of their distance from
+  /// the midline with this sigma (generic mm); 0: the relation alone.
+  double profile_relief_mm = 30;
+  Status Check() const {
+    if (!(profile_relief_mm >= 0 && profile_relief_mm <= 200))
+      return Status::InvalidArgument("profile_relief_mm must be in 0..200");
+    return Status::Ok();
+  }
 };
 
 struct FeaturePoints3dResult {

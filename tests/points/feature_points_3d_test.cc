@@ -91,6 +91,40 @@ TEST_F(Points3d, WithoutASideViewDepthComesFromTheRelationAndSaysSo) {
   EXPECT_LT(rms, 8.0);  // mm: a plausible head, not the subject's profile
 }
 
+TEST_F(Points3d, AFullerMouthInTheProfileBringsTheMouthBesideItForward) {
+  // The generic head with its mouth region 6 mm further forward: the profile shows it at the
+  // mouth's heights; the front-only points beside the midline follow it, fading outward.
+  Eigen::MatrixXd truth(head_->points.size(), 3);
+  for (size_t i = 0; i < head_->points.size(); ++i)
+    truth.row(i) = head_->PointPosition(static_cast<int>(i)).transpose();
+  const double mouth_y = truth(head_->FindPoint("lip_upper_mid"), 1);
+  for (int i = 0; i < truth.rows(); ++i) {
+    const double dy = truth(i, 1) - mouth_y;
+    truth(i, 2) +=
+        6.0 *
+        std::exp(-0.5 * (dy * dy / (12.0 * 12.0) + truth(i, 0) * truth(i, 0) / (40.0 * 40.0)));
+  }
+  FeaturePoints3dOptions relief, plain;
+  plain.profile_relief_mm = 0;
+  FeaturePoints3dResult with, without;
+  const auto obs = Observe(truth, 1.0, true);
+  ASSERT_TRUE(BuildFeaturePoints3d(*head_, obs, relief, &with).ok());
+  ASSERT_TRUE(BuildFeaturePoints3d(*head_, obs, plain, &without).ok());
+  for (const char* name : {"lip_upper_side_l", "lip_inner_corner_l", "lip_inner_upper_side_l"}) {
+    const int i = head_->FindPoint(name);
+    const double z_true = truth(i, 2) + 120;  // the side frame's offset
+    EXPECT_LT(std::abs(with.points(i, 2) - z_true), std::abs(without.points(i, 2) - z_true) - 0.5)
+        << name << " with " << with.points(i, 2) - z_true << " without "
+        << without.points(i, 2) - z_true;
+  }
+  // Far from the midline nothing changes.
+  const int ear = head_->FindPoint("jaw_angle_l");
+  EXPECT_NEAR(with.points(ear, 2), without.points(ear, 2), 0.05);
+  FeaturePoints3dOptions bad;
+  bad.profile_relief_mm = -1;
+  EXPECT_FALSE(bad.Check().ok());
+}
+
 TEST_F(Points3d, TooFewFrontPointsIsAnError) {
   std::vector<FeatureObservation> obs(head_->points.size());
   FeaturePoints3dResult r;
