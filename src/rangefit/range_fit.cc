@@ -571,6 +571,8 @@ Status ScanFitter::Run(const Mesh& scan_in, ScanHead* out) const {
   // stretch the back of the head it is extrapolated to, so it keeps the width's slope.
   FeaturePoints3dOptions points = pipeline_->options().points;
   if (!sum.covers_back) points.fit_depth_scale = false;
+  // The scan gives the face's depths itself; the profile's relief is for photos.
+  points.profile_relief_mm = 0;
   if (!(s = pipeline_->Points(obs, &h, &points)).ok()) return s;
   h.seconds["points"] = Since(t);
 
