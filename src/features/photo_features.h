@@ -21,7 +21,8 @@ struct DetectedPoint {
   double front_confidence = 0, side_confidence = 0;
   bool front_anchored = false, side_anchored = false;
   std::string front_source,
-      side_source;  ///< "landmark", "landmark_contour", "silhouette", "profile", "wireframe"
+      side_source;  ///< "landmark", "landmark_contour", "silhouette", "profile", "snake",
+                    ///< "wireframe" (or "operator" from an edited features.json)
 };
 
 /// Systematic offsets between what the detectors find and the generic head's own definitions of
