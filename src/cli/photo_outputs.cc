@@ -165,18 +165,19 @@ Status WritePhotoOutputs(const std::string& folder, const GenericHead& head, con
     report["side_pitch_degrees"] = r.photos.side_m.pitch_degrees;
     report["side_pitch_corrected"] = r.photos.side_m.pitch_corrected;
   }
-  int landmarks = 0, silhouette = 0, profile = 0, wireframe = 0;
+  int landmarks = 0, silhouette = 0, profile = 0, wireframe = 0, front_snake = 0, side_snake = 0;
   for (const auto& d : r.features.points) {
+    front_snake += d.in_front && d.front_source == "snake";
+    side_snake += d.in_side && d.side_source == "snake";
     landmarks += d.front_source == "landmark";
     silhouette += d.front_source == "silhouette";
     wireframe += d.front_source == "wireframe";
     profile += d.side_source == "profile";
   }
-  report["feature_points"] = {{"total", head.points.size()},
-                              {"front_landmark", landmarks},
-                              {"front_silhouette", silhouette},
-                              {"front_wireframe", wireframe},
-                              {"side_profile", profile}};
+  report["feature_points"] = {{"total", head.points.size()},    {"front_landmark", landmarks},
+                              {"front_silhouette", silhouette}, {"front_wireframe", wireframe},
+                              {"side_profile", profile},        {"front_snake", front_snake},
+                              {"side_snake", side_snake}};
   report["mesh"] = {{"vertices", r.mesh.num_vertices()}, {"triangles", r.mesh.num_faces()}};
   report["outputs"] = kPhotoOutputFiles;
   s = WriteTextFileAtomically((dir / "report.json").string(), report.dump(2) + "\n");
