@@ -114,12 +114,15 @@ void RefineContoursWithSnakes(const GenericHead& head, const NormalizedPhotos& p
     snake.nodes.resize(n, 2);
     snake.anchored.assign(n, false);
     std::vector<int> ids(n);
+    bool placed = true;
     for (int k = 0; k < n; ++k) {
       ids[k] = head.FindPoint(contour->nodes[k]);
       const DetectedPoint& d = r->points[ids[k]];
+      placed &= !(region.side ? d.side_source : d.front_source).empty();
       snake.nodes.row(k) = (region.side ? d.side_px : d.front_px).transpose();
       snake.anchored[k] = region.side ? d.side_anchored : d.front_anchored;
     }
+    if (!placed) continue;  // no start for this contour (the side wireframe was not fitted)
     // The crop: the contour's box with room for the coarsest level and the allowed offset.
     const double margin = max_offset_mm / frame.mm_per_pixel + 24;
     const Eigen::Vector2d lo = snake.nodes.colwise().minCoeff().transpose().array() - margin;
