@@ -8,7 +8,8 @@
 // eyes (bench/head_accuracy.h). Reported:
 // scan-to-mesh distances, face median and p90 and whole-head median (scan points within 130 mm
 // of the nose tip), in mm and in eye-corner units; the same for the unfitted generic head.
-// Speed: cold (models loaded, calibration) and warm per-stage times, peak memory.
+// Speed: cold (models loaded, calibration; also without the texture stage) and warm per-stage
+// times, peak memory.
 // Texture (issue #5): PSNR/SSIM of the unlit re-render with the recovered cameras against the
 // photos over the face, the seam gradient ratio and the photo coverage of the mosaic.
 //
@@ -115,6 +116,8 @@ int Run(const std::string& data) {
   const auto t0 = std::chrono::steady_clock::now();
   std::unique_ptr<PhotoPipeline> pipeline;
   st = PhotoPipeline::Create(head, PhotoPipelineOptions(), &pipeline);
+  const double create_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   PhotoHead cold;
   if (st.ok()) st = pipeline->Run(front, side, &cold);
   const double cold_s =
@@ -160,7 +163,13 @@ int Run(const std::string& data) {
       HeadAccuracy(head, head.mesh.V, scan, scan_marks, head_marks, scan_marks[2], mm_per_unit);
   out["accuracy"]["mm_per_scan_unit"] = mm_per_unit;
   out["features"] = FeatureErrors(head, r, scan, s, cy, half, mm_per_unit);
+  // Cold for the shape alone (issue #4): creation plus the first run's stages before texture.
+  double cold_shape_s = create_s;
+  for (const auto& [k, v] : cold.seconds)
+    if (k != "texture") cold_shape_s += v;
   out["speed"] = {{"cold_seconds", cold_s},
+                  {"create_seconds", create_s},
+                  {"cold_shape_seconds", cold_shape_s},
                   {"warm_seconds_median", warm[warm.size() / 2]},
                   {"peak_memory_mb", PeakMemoryMb()},
                   {"photo_size", {front.width, front.height}}};
