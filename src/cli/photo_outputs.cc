@@ -151,6 +151,8 @@ Status WritePhotoOutputs(const std::string& folder, const GenericHead& head, con
   report["side_mirrored"] = r.photos.side_frame.mirrored;
   report["front_roll_degrees"] = r.photos.front_m.roll_degrees;
   report["front_roll_corrected"] = r.photos.front_m.roll_corrected;
+  report["yaw_degrees"] = r.yaw_degrees;
+  report["yaw_corrected"] = r.yaw_corrected;
   report["frames"] = {
       {"front_mm_per_pixel", r.photos.front_frame.mm_per_pixel},
       {"side_mm_per_pixel", r.photos.has_side ? r.photos.side_frame.mm_per_pixel : 0.0},

@@ -12,7 +12,36 @@ double Since(std::chrono::steady_clock::time_point t) {
 }
 }  // namespace
 
+double MeasureYawDegrees(const NormalizedPhotos& photos, double depth_scale,
+                         const std::vector<std::pair<double, double>>& lever) {
+  const auto& L = photos.front_m.landmarks;
+  const ViewFrame& ff = photos.front_frame;
+  if (lever.size() < 2 || !(depth_scale > 0)) return 0;
+  const double nose_x = ff.ToModel(L[30]).x();
+  const int from = static_cast<int>(std::min(L[36].y(), L[45].y()));
+  const int to = static_cast<int>(std::max(L[48].y(), L[54].y()));
+  std::vector<double> angles;
+  for (int row = std::max(from, 0); row <= std::min(to, ff.height - 1); ++row) {
+    const int l = photos.front_m.left_edge[row], r = photos.front_m.right_edge[row];
+    if (l < 0 || r <= l) continue;
+    const Eigen::Vector2d mid = ff.ToModel({0.5 * (l + r + 1), row + 0.5});
+    // The lever at this height (generic mm: the frame's y is the generic head's).
+    auto it = std::lower_bound(lever.begin(), lever.end(), std::make_pair(mid.y(), -1e300));
+    if (it == lever.begin() || it == lever.end()) continue;
+    const auto& [y0, l0] = *(it - 1);
+    const auto& [y1, l1] = *it;
+    const double arm = depth_scale * (l0 + (l1 - l0) * (mid.y() - y0) / (y1 - y0));
+    if (arm < 20) continue;
+    angles.push_back(std::asin(std::clamp((nose_x - mid.x()) / arm, -0.5, 0.5)));
+  }
+  if (angles.size() < 5) return 0;
+  std::nth_element(angles.begin(), angles.begin() + angles.size() / 2, angles.end());
+  return angles[angles.size() / 2] * 180 / M_PI;
+}
+
 Status PhotoPipelineOptions::Check() const {
+  if (!(yaw_correction_degrees >= 0 && yaw_correction_degrees <= 45))
+    return Status::InvalidArgument("yaw_correction_degrees must be in 0..45");
   Status s = normalize.Check();
   if (s.ok()) s = features.Check();
   if (s.ok()) s = points.Check();
@@ -30,6 +59,21 @@ Status PhotoPipeline::Create(const GenericHead& head, const PhotoPipelineOptions
   p->options_ = options;
   if (!(s = PhotoNormalizer::Create(options.normalize, &p->normalizer_)).ok()) return s;
   if (!(s = HeadFitter::Create(head, options.dffd, &p->fitter_)).ok()) return s;
+  {
+    // The generic head's widest points behind its nose tip, by height, eyes to mouth.
+    const Eigen::Vector3d nose = head.PointPosition(head.FindPoint("nose_tip"));
+    const double top = head.PointPosition(head.FindPoint("eye_outer_corner_l")).y() + 10;
+    const double bottom = head.PointPosition(head.FindPoint("lip_corner_l")).y() - 10;
+    for (double y = bottom; y <= top; y += 2) {
+      double lo = 1e300, hi = -1e300, z_lo = 0, z_hi = 0;
+      for (int v = 0; v < head.mesh.num_vertices(); ++v) {
+        if (std::abs(head.mesh.V(v, 1) - y) > 2) continue;
+        if (head.mesh.V(v, 0) < lo) lo = head.mesh.V(v, 0), z_lo = head.mesh.V(v, 2);
+        if (head.mesh.V(v, 0) > hi) hi = head.mesh.V(v, 0), z_hi = head.mesh.V(v, 2);
+      }
+      if (hi > lo) p->silhouette_lever_.emplace_back(y, nose.z() - 0.5 * (z_lo + z_hi));
+    }
+  }
   if (!(s = PhotoTexturer::Create(head, options.texture, &p->texturer_)).ok()) return s;
   // Calibration on the generic head's own photos (the studio set-up of synth/subject_photos).
   if (!(s = OffscreenRenderer::Create(&p->renderer_)).ok()) return s;
@@ -50,6 +94,8 @@ Status PhotoPipeline::Create(const GenericHead& head, const PhotoPipelineOptions
   DetectedFeatures detected;
   if (!(s = DetectPhotoFeatures(head, normalized, &detected, options.features)).ok()) return s;
   p->calibration_ = CalibrateDetection(head, normalized, detected);
+  // The generic head photographed square on: what the yaw measure reads there is its bias.
+  p->yaw_bias_degrees_ = MeasureYawDegrees(normalized, 1.0, p->silhouette_lever_);
   *out = std::move(p);
   return Status::Ok();
 }
@@ -61,6 +107,8 @@ Status PhotoPipeline::Clone(std::unique_ptr<PhotoPipeline>* out) const {
   p->fitter_ = fitter_;
   p->texturer_ = texturer_;
   p->calibration_ = calibration_;
+  p->silhouette_lever_ = silhouette_lever_;
+  p->yaw_bias_degrees_ = yaw_bias_degrees_;
   Status s = normalizer_->Clone(&p->normalizer_);
   if (s.ok()) s = OffscreenRenderer::Create(&p->renderer_);
   if (!s.ok()) return s;
@@ -107,8 +155,27 @@ Status PhotoPipeline::Finish(PhotoHead* result) const {
   auto t = std::chrono::steady_clock::now();
   // Head roll is measured (report.json) but not corrected: the eye line's angle mixes the head's
   // roll with the face's own asymmetry, and levelling the points alone made clones worse.
-  Status s = Points(r.features.Observations(r.photos, &calibration_), &r);
+  std::vector<FeatureObservation> obs = r.features.Observations(r.photos, &calibration_);
+  Status s = Points(obs, &r);
   if (!s.ok()) return s;
+  // A head turned about the vertical axis (paper 2.3: the views are never quite orthogonal):
+  // the front photo saw x' = m + (x - m) cos(psi) + (z - z_nose) sin(psi); its x values are
+  // turned back with the depths of the first build, and the points built again.
+  r.yaw_degrees =
+      MeasureYawDegrees(r.photos, r.points3d.depth_scale, silhouette_lever_) - yaw_bias_degrees_;
+  if (r.photos.has_side && std::abs(r.yaw_degrees) > options_.yaw_correction_degrees) {
+    const double psi = r.yaw_degrees * M_PI / 180, m = r.points3d.midline_x;
+    const double z_nose = r.points3d.points(head_->FindPoint("nose_tip"), 2);
+    for (size_t i = 0; i < obs.size(); ++i) {
+      if (!obs[i].in_front) continue;
+      const double dz = r.points3d.points(i, 2) - z_nose;
+      obs[i].front.x() = m + (obs[i].front.x() - m - dz * std::sin(psi)) / std::cos(psi);
+    }
+    if (!(s = Points(obs, &r)).ok()) return s;
+    r.yaw_corrected = true;
+    r.points3d.warnings.push_back("head turned by " + std::to_string(r.yaw_degrees) +
+                                  " degrees about the vertical axis; turned back");
+  }
   r.seconds["points"] = Since(t);
   t = std::chrono::steady_clock::now();
   r.mesh = fitter_.Fit(r.fitted_points);

@@ -22,6 +22,9 @@
 namespace headclone {
 
 struct PhotoPipelineOptions {
+  /// Heads turned about the vertical axis by more than this (degrees) have their front x values
+  /// turned back before the 3D points are built again (MeasureYawDegrees).
+  double yaw_correction_degrees = 3.0;
   NormalizeOptions normalize;
   FeatureDetectionOptions features;
   FeaturePoints3dOptions points;
@@ -40,6 +43,10 @@ struct PhotoHead {
   PhotoTextureResult texture;  ///< the mosaic and its figures (texture.mesh is moved to mesh)
   std::map<std::string, double> seconds;  ///< per stage
   std::vector<std::string> warnings;
+  /// Head turn about the vertical axis (degrees; positive: toward the subject's left, image
+  /// right in the front photo) and whether the front points were turned back.
+  double yaw_degrees = 0;
+  bool yaw_corrected = false;
 };
 
 /// Creation also photographs the generic head (offscreen) and runs the detection on it, to
@@ -83,10 +90,23 @@ class PhotoPipeline {
   PhotoPipelineOptions options_;
   std::unique_ptr<PhotoNormalizer> normalizer_;
   HeadFitter fitter_;
+  /// Per generic height (mm, from the eyes to the mouth, 2 mm apart): how far behind the nose tip
+  /// the head's widest points lie (mm): the lever by which a turn moves the nose against the
+  /// middle of the front silhouette.
+  std::vector<std::pair<double, double>> silhouette_lever_;
+  double yaw_bias_degrees_ = 0;  ///< what the yaw measure reads on the generic head's photos
   PhotoTexturer texturer_;
   DetectionCalibration calibration_;
   std::unique_ptr<OffscreenRenderer> renderer_;
 };
+
+/// The head's turn about the vertical axis in the front photo (degrees, sign as
+/// PhotoHead::yaw_degrees): the nose tip against the middle of the front silhouette, row by row
+/// between the eyes and the mouth, over the depth of the head's widest points behind the nose
+/// (`lever`, generic mm by generic height, scaled by the measured depth scale); the median over
+/// the rows. A symmetric head photographed square on gives 0.
+double MeasureYawDegrees(const NormalizedPhotos& photos, double depth_scale,
+                         const std::vector<std::pair<double, double>>& lever);
 
 /// Re-rendering a result the way its photos saw it (texture fidelity, previews): the head moved
 /// back into the photos' frame, and the orthographic camera of a normalized view (its size and

@@ -226,6 +226,31 @@ TEST_F(PhotoPath, AMissingDetectorModelIsNamed) {
   EXPECT_NE(s.message().find("opencv-data"), std::string::npos) << s.message();
 }
 
+TEST_F(PhotoPath, AHeadTurnedAboutTheVerticalIsMeasuredAndTurnedBack) {
+  RandomSubject subject;
+  ASSERT_TRUE(generator_.Make(4, {}, &subject).ok());
+  SubjectPhotos photos, turned;
+  ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(), subject.mesh, 1024, &photos).ok());
+  PhotoHead upright;
+  ASSERT_TRUE(pipeline_->Run(photos.front, photos.side, &upright).ok());
+  EXPECT_FALSE(upright.yaw_corrected);
+  EXPECT_LT(std::abs(upright.yaw_degrees), 2.0);
+  // Both photos of the head turned toward its left (the side camera is then off the profile by
+  // as much).
+  for (double degrees : {6.0, -5.0}) {
+    ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(),
+                                    Turned(subject.mesh, Eigen::Vector3d::UnitY(), degrees), 1024,
+                                    &turned)
+                    .ok());
+    PhotoHead r;
+    ASSERT_TRUE(pipeline_->Run(turned.front, turned.side, &r).ok());
+    EXPECT_NEAR(r.yaw_degrees, degrees, 1.5);
+    EXPECT_TRUE(r.yaw_corrected);
+    EXPECT_LT(MedianError(r.mesh.V, subject.mesh.V),
+              MedianError(upright.mesh.V, subject.mesh.V) + 0.3);
+  }
+}
+
 TEST_F(PhotoPath, PhotosWithoutAFaceOrProfileAreRefused) {
   PhotoHead r;
   Status s = pipeline_->Run(Image(512, 512, 3, 0.9f), Image(), &r);
