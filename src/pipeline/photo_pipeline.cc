@@ -153,8 +153,8 @@ Status PhotoPipeline::RunWithFeatures(const Image& front, const Image& side,
 Status PhotoPipeline::Finish(PhotoHead* result) const {
   PhotoHead& r = *result;
   auto t = std::chrono::steady_clock::now();
-  // Head roll is measured (report.json) but not corrected: the eye line's angle mixes the head's
-  // roll with the face's own asymmetry, and levelling the points alone made clones worse.
+  // Head roll and the side photo's pitch were undone in the normalization (the photos turned);
+  // the turn about the vertical axis is undone here, on the points.
   std::vector<FeatureObservation> obs = r.features.Observations(r.photos, &calibration_);
   Status s = Points(obs, &r);
   if (!s.ok()) return s;
