@@ -46,7 +46,7 @@ Status PhotoNormalizer::Clone(std::unique_ptr<PhotoNormalizer>* out) const {
   n->impl_->detector = impl_->detector;
   n->impl_->predictor = impl_->predictor;
   // cv::CascadeClassifier copies share their state; each normalizer loads its own.
-  if (!n->impl_->profile.load(options_.profile_cascade))
+  if (options_.profile_detector && !n->impl_->profile.load(options_.profile_cascade))
     return Status::InputError(options_.profile_cascade + ": cannot load the profile cascade");
   n->options_ = options_;
   n->calibration_ = calibration_;
@@ -72,8 +72,8 @@ Status PhotoNormalizer::Create(const NormalizeOptions& options,
     return Status::InputError(options.landmark_model +
                               ": cannot load the landmark model: " + e.what());
   }
-  if (!std::filesystem::is_regular_file(options.profile_cascade, ec) ||
-      !n->impl_->profile.load(options.profile_cascade)) {
+  if (options.profile_detector && (!std::filesystem::is_regular_file(options.profile_cascade, ec) ||
+                                   !n->impl_->profile.load(options.profile_cascade))) {
     return Status::InputError(options.profile_cascade +
                               ": profile cascade not found or unreadable (Debian package "
                               "opencv-data)");
@@ -551,8 +551,11 @@ Status PhotoNormalizer::Normalize(const GenericHead& head, const Image& front_in
         band(sil.right, 0.3, 0.6, false) - band(sil.right, 0.85, 0.97, false);
     // The profile cascade, both ways round: it decides when the silhouette cannot (a beard or a
     // scarf hides the chin's recess), and says so when it disagrees with the silhouette.
-    const ProfileFace as_is = DetectProfile(impl_->profile, side, false);
-    const ProfileFace mirrored = DetectProfile(impl_->profile, side, true);
+    ProfileFace as_is, mirrored;
+    if (options_.profile_detector) {
+      as_is = DetectProfile(impl_->profile, side, false);
+      mirrored = DetectProfile(impl_->profile, side, true);
+    }
     const bool silhouette_sure = std::abs(right_recess - left_recess) >= 0.02 * hh;
     const bool cascade_sure = (as_is.weight > 0) != (mirrored.weight > 0);
     if (silhouette_sure) {
@@ -572,7 +575,7 @@ Status PhotoNormalizer::Normalize(const GenericHead& head, const Image& front_in
       r.side_m.face_box = face.box;
       if (r.side_m.was_facing_right)  // the box in the mirrored photo
         r.side_m.face_box[0] = side.width - face.box[0] - face.box[2];
-    } else {
+    } else if (options_.profile_detector) {
       r.warnings.push_back(
           "side photo: the profile detector finds no face; the silhouette alone is used");
     }

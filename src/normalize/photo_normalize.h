@@ -23,6 +23,9 @@ struct NormalizeOptions {
   /// round: it tells which way the profile faces when the silhouette cannot, and bounds the rows
   /// where the nose tip is looked for.
   std::string profile_cascade = "/usr/share/opencv4/lbpcascades/lbpcascade_profileface.xml";
+  /// false: the cascade is neither loaded nor run (side views rendered facing left, as range
+  /// scans' are); the silhouette alone decides.
+  bool profile_detector = true;
   /// Colour distance (RGB, 0..1) from the backdrop above which a pixel belongs to the subject.
   double background_threshold = 0.12;
   /// Front photos whose head roll (from the level landmark pairs) exceeds this are turned upright

@@ -201,6 +201,7 @@ Status ScanFitter::Create(const GenericHead& head, const ScanFitOptions& options
   // rendered by the same camera as the front one, so it is never pitched against it.
   po.normalize.roll_correction_degrees = 45;
   po.normalize.pitch_correction_degrees = 45;
+  po.normalize.profile_detector = false;  // the side view is rendered facing left
   if (!(s = PhotoPipeline::Create(head, po, &f->pipeline_)).ok()) return s;
 
   auto topo = std::make_shared<Topology>();
@@ -417,8 +418,15 @@ Status ScanFitter::Run(const Mesh& scan_in, ScanHead* out) const {
         static_cast<int>(std::lround(c.x() - a.x())), static_cast<int>(std::lround(c.y() - a.y())));
   };
   Eigen::Vector4i front_box = box_in_front(views, views.box);
-  if (!(s = pipeline_->Detect(views.front_rr.color, views.side_rr.color, &h, &front_box)).ok())
-    return s;
+  // Normalization only: the features are found once the side frame is made exact (below).
+  auto normalize = [&](PhotoHead* ph) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const Status st = pipeline_->normalizer().Normalize(
+        *head_, views.front_rr.color, views.side_rr.color, &ph->photos, &front_box);
+    ph->seconds["normalize"] += Since(t0);
+    return st;
+  };
+  if (!(s = normalize(&h)).ok()) return s;
   // A rolled head is turned upright about the view axis through the face, and looked at again.
   const double roll = h.photos.front_m.roll_degrees;
   if (std::abs(roll) > 1.5) {
@@ -433,12 +441,8 @@ Status ScanFitter::Run(const Mesh& scan_in, ScanHead* out) const {
     if (!(s = Frame(scan, views.box, views.probe, &views)).ok()) return s;
     front_box = box_in_front(views, views.box);
     PhotoHead again;
-    if (!(s = pipeline_->Detect(views.front_rr.color, views.side_rr.color, &again, &front_box))
-             .ok())
-      return s;
-    again.seconds["normalize"] += h.seconds["normalize"];
-    again.seconds["features"] += h.seconds["features"];
-    again.seconds["views"] = h.seconds["views"];
+    again.seconds = h.seconds;
+    if (!(s = normalize(&again)).ok()) return s;
     h = std::move(again);
   }
   sum.orientation = R;
@@ -455,9 +459,11 @@ Status ScanFitter::Run(const Mesh& scan_in, ScanHead* out) const {
   sf.y0 = ff.y0;
   sf.origin.y() = ff.origin.y();
   sf.origin.x() = nose.x() - z_nose / (sf.h_sign * sf.mm_per_pixel);
-  // The side points are found at the heights the frames give: found again in the exact frame.
+  // The feature points, in the exact frames (the side points are found at the heights they give).
+  const auto t_features = std::chrono::steady_clock::now();
   if (!(s = DetectPhotoFeatures(*head_, h.photos, &h.features, pipeline_->options().features)).ok())
     return s;
+  h.seconds["features"] = Since(t_features);
   auto to_frame = [&](const Eigen::Vector3d& p) {
     const Eigen::Vector2d a = ff.ToModel(views.front.Project(p));
     const Eigen::Vector2d b = sf.ToModel(views.side.Project(p));
