@@ -96,6 +96,8 @@ void RefineContoursWithSnakes(const GenericHead& head, const NormalizedPhotos& p
                               const FeatureDetectionOptions& fo, DetectedFeatures* r) {
   const double max_offset_mm = fo.snake_max_offset_mm, min_edge = fo.snake_min_edge;
   SnakeOptions options;
+  options.keep_shape = true;
+  options.edge_quantile = 0.98;
   for (const SnakeRegion& region : kSnakeRegions) {
     if (region.side && !photos.has_side) continue;
     const Wireframe& wf = region.side ? head.side : head.front;
@@ -105,9 +107,7 @@ void RefineContoursWithSnakes(const GenericHead& head, const NormalizedPhotos& p
     if (!contour) continue;
     const Image& image = region.side ? photos.side : photos.front;
     const ViewFrame& frame = region.side ? photos.side_frame : photos.front_frame;
-    options.keep_shape = true;
     options.max_offset = max_offset_mm / frame.mm_per_pixel;
-    options.edge_quantile = 0.98;
     const int n = static_cast<int>(contour->nodes.size());
     Snake snake;
     snake.closed = contour->closed;

@@ -110,9 +110,9 @@ Image BlendColours(const Image& rgb, const Eigen::Vector3f& w, float lo, float h
 }
 
 namespace {
-// `reference`: the contour the shape and the offset limit refer to (#N by 2).
-Status RunSnakeFrom(const Image& field, const SnakeOptions& options,
-                    const Eigen::MatrixX2d& reference, Snake* snake, SnakeSummary* summary) {
+// `start`: the contour the shape and the offset limit refer to (#N by 2).
+Status RunSnakeFrom(const Image& field, const SnakeOptions& options, const Eigen::MatrixX2d& start,
+                    Snake* snake, SnakeSummary* summary) {
   Status s = options.Check();
   if (!s.ok()) return s;
   const int n = static_cast<int>(snake->nodes.rows());
@@ -128,7 +128,6 @@ Status RunSnakeFrom(const Image& field, const SnakeOptions& options,
   // M = A + gamma I with Dirichlet rows for anchors; factored once (precompute, then iterate).
   const Eigen::MatrixXd A = InternalMatrix(n, snake->closed, options.alpha, options.beta);
   // Keeping the shape: the internal force is -A (x - x0), so A x0 joins the right-hand side.
-  const Eigen::MatrixX2d& start = reference;
   const Eigen::MatrixX2d shape_force =
       options.keep_shape ? Eigen::MatrixX2d(A * start) : Eigen::MatrixX2d::Zero(n, 2);
   Eigen::MatrixXd M = A;
@@ -195,8 +194,8 @@ Status RunSnakeFrom(const Image& field, const SnakeOptions& options,
 
 Status RunSnake(const Image& field, const SnakeOptions& options, Snake* snake,
                 SnakeSummary* summary) {
-  const Eigen::MatrixX2d reference = snake->nodes;
-  return RunSnakeFrom(field, options, reference, snake, summary);
+  const Eigen::MatrixX2d start = snake->nodes;
+  return RunSnakeFrom(field, options, start, snake, summary);
 }
 
 Status RunSnakeMultiresolution(const Image& scalar, int levels, const SnakeOptions& options,
@@ -205,7 +204,7 @@ Status RunSnakeMultiresolution(const Image& scalar, int levels, const SnakeOptio
   if (scalar.channels != 1)
     return Status::InvalidArgument("snake pyramid needs a 1-channel image (BlendColours)");
   const std::vector<Image> pyramid = GaussianPyramid(scalar, levels);
-  const Snake start = *snake;
+  const Eigen::MatrixX2d start = snake->nodes;
   SnakeSummary last;
   for (int l = static_cast<int>(pyramid.size()) - 1; l >= 0; --l) {
     // REDUCE puts sample i of level l over sample 2i of level l-1. With pixel centres at +0.5
@@ -216,10 +215,9 @@ Status RunSnakeMultiresolution(const Image& scalar, int levels, const SnakeOptio
     // The shape and the offset limit refer to where the contour started, at every level.
     SnakeOptions at_level = options;
     at_level.max_offset = options.max_offset / scale;
-    Snake origin = start;
-    origin.nodes = (origin.nodes.array() + offset) / scale;
-    Status s = RunSnakeFrom(ComputeEdgeField(pyramid[l], options.edge_quantile), at_level,
-                            origin.nodes, &level, &last);
+    const Eigen::MatrixX2d origin = (start.array() + offset) / scale;
+    Status s = RunSnakeFrom(ComputeEdgeField(pyramid[l], options.edge_quantile), at_level, origin,
+                            &level, &last);
     if (!s.ok()) return s;
     snake->nodes = level.nodes.array() * scale - offset;
   }

@@ -221,8 +221,9 @@ Image Rotate(const Image& img, const Eigen::Vector2d& center, double degrees) {
   return out;
 }
 
-// The profile cascade on the side photo (as given, and mirrored): the best detection's box in
-// the photo's pixels and its weight (0: none). The photo is searched at 384 pixels wide.
+// The profile cascade on the side photo (as given, or mirrored): the best detection's box in the
+// pixels of the photo as searched (the mirrored photo's when mirrored) and its weight (0: none).
+// The photo is searched at 384 pixels wide.
 struct ProfileFace {
   Eigen::Vector4i box = Eigen::Vector4i::Zero();
   double weight = 0;
@@ -255,9 +256,7 @@ ProfileFace DetectProfile(cv::CascadeClassifier& cascade, const Image& img, bool
     if (weights[k] <= best.weight) continue;
     best.weight = weights[k];
     const cv::Rect& b = boxes[k];
-    const int left = mirrored ? w - (b.x + b.width) : b.x;
-    best.box = Eigen::Vector4i(left, b.y, b.width, b.height);
-    best.box = (best.box.cast<double>() / s).cast<int>();
+    best.box = (Eigen::Vector4d(b.x, b.y, b.width, b.height) / s).cast<int>();
   }
   return best;
 }
@@ -274,6 +273,15 @@ bool MeasureSideSilhouette(const Image& side, double threshold, SideSilhouette* 
   s->last = side.height - 1;
   while (s->last > s->top && s->left[s->last] < 0) --s->last;
   return s->last - s->top >= 20;
+}
+
+// The silhouette of the photo mirrored left to right (rows keep; first and last swap).
+void MirrorSilhouette(int width, SideSilhouette* s) {
+  for (size_t y = 0; y < s->left.size(); ++y) {
+    const int l = s->left[y], r = s->right[y];
+    s->left[y] = r < 0 ? -1 : width - 1 - r;
+    s->right[y] = l < 0 ? -1 : width - 1 - l;
+  }
 }
 
 // The front landmark rows that pair with profile marks (iBUG numbering).
@@ -405,6 +413,7 @@ struct HeightPair {
   std::string name;
   double front_row;      ///< pixels of the front photo (bias taken off)
   Eigen::Vector2d side;  ///< pixels of the side photo
+  double bias_mm;        ///< the calibration's front - side height difference for this pair
 };
 
 struct HeightFit {
@@ -572,9 +581,7 @@ Status PhotoNormalizer::Normalize(const GenericHead& head, const Image& front_in
     }
     const ProfileFace& face = r.side_m.was_facing_right ? mirrored : as_is;
     if (face.weight > 0) {
-      r.side_m.face_box = face.box;
-      if (r.side_m.was_facing_right)  // the box in the mirrored photo
-        r.side_m.face_box[0] = side.width - face.box[0] - face.box[2];
+      r.side_m.face_box = face.box;  // in the photo as normalized (mirrored when it faced right)
     } else if (options_.profile_detector) {
       r.warnings.push_back(
           "side photo: the profile detector finds no face; the silhouette alone is used");
@@ -585,7 +592,7 @@ Status PhotoNormalizer::Normalize(const GenericHead& head, const Image& front_in
         for (int x = 0; x < side.width; ++x)
           for (int c = 0; c < 3; ++c) m.at(x, y, c) = side.at(side.width - 1 - x, y, c);
       side = std::move(m);
-      MeasureSideSilhouette(side, options_.background_threshold, &sil);
+      MirrorSilhouette(side.width, &sil);
       r.warnings.push_back("side photo faced right: mirrored");
     }
     // The heights of the profile's marks against the front landmarks they pair with: a scale, an
@@ -604,7 +611,7 @@ Status PhotoNormalizer::Normalize(const GenericHead& head, const Image& front_in
         const auto bias = calibration_.side_height_bias_mm.find(name);
         // The bias is a height difference (front - side, mm): in front rows it is -bias / mm.
         const double b = bias == calibration_.side_height_bias_mm.end() ? 0 : bias->second;
-        if (name != "chin") pairs.push_back({name, front_row + b / mm_f, it->second});
+        if (name != "chin") pairs.push_back({name, front_row + b / mm_f, it->second, b});
       }
       return pairs.size() >= 4;
     };
@@ -648,9 +655,7 @@ Status PhotoNormalizer::Normalize(const GenericHead& head, const Image& front_in
     const double chin_side = (ff.origin.y() - fit.a) / fit.k;
     for (const HeightPair& p : pairs) {
       const double v = fit.a + fit.k * p.side.y();
-      const auto bias = calibration_.side_height_bias_mm.find(p.name);
-      const double b = bias == calibration_.side_height_bias_mm.end() ? 0 : bias->second;
-      r.side_m.height_residual_mm[p.name] = mm_f * (v - p.front_row) + b;
+      r.side_m.height_residual_mm[p.name] = mm_f * (v - p.front_row) + p.bias_mm;
     }
     const auto chin_mark = marks.find("chin");
     if (chin_mark != marks.end() && std::abs(chin_mark->second.y() - chin_side) > 0.08 * hh) {

@@ -116,10 +116,9 @@ Status PhotoPipeline::Clone(std::unique_ptr<PhotoPipeline>* out) const {
   return Status::Ok();
 }
 
-Status PhotoPipeline::Detect(const Image& front, const Image& side, PhotoHead* r,
-                             const Eigen::Vector4i* face_box) const {
+Status PhotoPipeline::Detect(const Image& front, const Image& side, PhotoHead* r) const {
   auto t = std::chrono::steady_clock::now();
-  Status s = normalizer_->Normalize(*head_, front, side, &r->photos, face_box);
+  Status s = normalizer_->Normalize(*head_, front, side, &r->photos);
   if (!s.ok()) return s;
   r->seconds["normalize"] = Since(t);
   t = std::chrono::steady_clock::now();

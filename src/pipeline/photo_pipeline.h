@@ -65,8 +65,7 @@ class PhotoPipeline {
   Status RunWithFeatures(const Image& front, const Image& side, const DetectedFeatures& features,
                          PhotoHead* result) const;
   /// The first stages of Run: normalization and feature detection (result.photos, .features).
-  Status Detect(const Image& front, const Image& side, PhotoHead* result,
-                const Eigen::Vector4i* face_box = nullptr) const;
+  Status Detect(const Image& front, const Image& side, PhotoHead* result) const;
   /// The 3D stage of Run: result->points3d from the observations, the similarity into the
   /// generic head's space (result->to_generic) and the points there (result->fitted_points).
   /// `options` replaces the pipeline's own 3D-point options when given.
