@@ -174,6 +174,8 @@ int Run(const std::string& data) {
                   {"peak_memory_mb", PeakMemoryMb()},
                   {"photo_size", {front.width, front.height}}};
   for (const auto& [k, v] : r.seconds) out["speed"]["warm_stage_seconds"][k] = v;
+  for (const auto& [k, v] : pipeline->create_seconds()) out["speed"]["create_part_seconds"][k] = v;
+  for (const auto& [k, v] : cold.seconds) out["speed"]["cold_stage_seconds"][k] = v;
 
   // Texture fidelity (issue #5): the textured head re-rendered unlit with the cameras the
   // normalization recovered, against the input photos, over the face: skin facing the camera,

@@ -1,6 +1,7 @@
 #include "pipeline/photo_pipeline.h"
 
 #include <chrono>
+#include <future>
 
 #include "synth/subject_photos.h"
 
@@ -57,9 +58,23 @@ Status PhotoPipeline::Create(const GenericHead& head, const PhotoPipelineOptions
   std::unique_ptr<PhotoPipeline> p(new PhotoPipeline);
   p->head_ = &head;
   p->options_ = options;
-  if (!(s = PhotoNormalizer::Create(options.normalize, &p->normalizer_)).ok()) return s;
-  if (!(s = HeadFitter::Create(head, options.dffd, &p->fitter_)).ok()) return s;
-  {
+  // The landmark model takes most of a second to load: it loads on a second thread while this
+  // one prepares the DFFD weights and photographs the generic head.
+  const auto t0 = std::chrono::steady_clock::now();
+  double models_s = 0;
+  std::future<Status> models = std::async(std::launch::async, [&] {
+    const Status m = PhotoNormalizer::Create(options.normalize, &p->normalizer_);
+    models_s = Since(t0);
+    return m;
+  });
+  auto t = t0;
+  auto lap = [&](const char* part) {
+    p->create_seconds_[part] = Since(t);
+    t = std::chrono::steady_clock::now();
+  };
+  s = HeadFitter::Create(head, options.dffd, &p->fitter_);
+  lap("dffd");
+  if (s.ok()) {
     // The generic head's widest points behind its nose tip, by height, eyes to mouth.
     const Eigen::Vector3d nose = head.PointPosition(head.FindPoint("nose_tip"));
     const double top = head.PointPosition(head.FindPoint("eye_outer_corner_l")).y() + 10;
@@ -73,12 +88,20 @@ Status PhotoPipeline::Create(const GenericHead& head, const PhotoPipelineOptions
       }
       if (hi > lo) p->silhouette_lever_.emplace_back(y, nose.z() - 0.5 * (z_lo + z_hi));
     }
+    s = PhotoTexturer::Create(head, options.texture, &p->texturer_);
   }
-  if (!(s = PhotoTexturer::Create(head, options.texture, &p->texturer_)).ok()) return s;
   // Calibration on the generic head's own photos (the studio set-up of synth/subject_photos).
-  if (!(s = OffscreenRenderer::Create(&p->renderer_)).ok()) return s;
+  if (s.ok()) s = OffscreenRenderer::Create(&p->renderer_);
+  lap("renderer");
   SubjectPhotos photos;
-  if (!(s = RenderSubjectPhotos(p->renderer_.get(), head.mesh, 1024, &photos)).ok()) return s;
+  if (s.ok()) s = RenderSubjectPhotos(p->renderer_.get(), head.mesh, 1024, &photos);
+  lap("calibration_render");
+  const Status m = models.get();  // joined before any return: the thread writes into p
+  p->create_seconds_["models"] = models_s;
+  p->create_seconds_["waiting_for_models"] = Since(t);
+  t = std::chrono::steady_clock::now();
+  if (!s.ok()) return s;
+  if (!m.ok()) return m;
   NormalizedPhotos normalized;
   if (!(s = p->normalizer_->Normalize(head, photos.front, photos.side, &normalized)).ok()) {
     return Status::ProcessingError("calibration on the generic head failed: " + s.message());
@@ -96,6 +119,7 @@ Status PhotoPipeline::Create(const GenericHead& head, const PhotoPipelineOptions
   p->calibration_ = CalibrateDetection(head, normalized, detected);
   // The generic head photographed square on: what the yaw measure reads there is its bias.
   p->yaw_bias_degrees_ = MeasureYawDegrees(normalized, 1.0, p->silhouette_lever_);
+  lap("calibration");
   *out = std::move(p);
   return Status::Ok();
 }

@@ -82,6 +82,11 @@ class PhotoPipeline {
   /// The offscreen renderer the pipeline made for its calibration; callers reuse it for previews
   /// instead of creating another EGL context.
   OffscreenRenderer* renderer() const { return renderer_.get(); }
+  /// Seconds Create spent per part: dffd (Sibson weights), renderer (EGL context),
+  /// calibration_render and calibration (the generic head's own photos detected) one after the
+  /// other; models (the detectors, loaded on a second thread meanwhile) and waiting_for_models
+  /// (how long the first thread then still waited for them).
+  const std::map<std::string, double>& create_seconds() const { return create_seconds_; }
 
  private:
   Status Finish(PhotoHead* r) const;  // 3D points, similarity, DFFD, texture
@@ -97,6 +102,7 @@ class PhotoPipeline {
   PhotoTexturer texturer_;
   DetectionCalibration calibration_;
   std::unique_ptr<OffscreenRenderer> renderer_;
+  std::map<std::string, double> create_seconds_;
 };
 
 /// The head's turn about the vertical axis in the front photo (degrees, sign as
