@@ -92,78 +92,87 @@ const SnakeRegion kSnakeRegions[] = {
     {"side_hairline", true, {0.5f, 0.4f, 0.1f}, 0.f, 0.6f},
 };
 
-void RefineContoursWithSnakes(const GenericHead& head, const NormalizedPhotos& photos,
-                              const FeatureDetectionOptions& fo, DetectedFeatures* r) {
+// A contour no region names (an operator's rerun of the jaw, say): luminance, full range.
+const SnakeRegion kDefaultRegion = {"", false, {kLuma[0], kLuma[1], kLuma[2]}, 0.f, 1.f};
+
+}  // namespace
+
+bool RefineContourWithSnake(const GenericHead& head, const NormalizedPhotos& photos, bool side,
+                            const std::string& contour_name, const FeatureDetectionOptions& fo,
+                            DetectedFeatures* r) {
+  const SnakeRegion* region = &kDefaultRegion;
+  for (const SnakeRegion& g : kSnakeRegions)
+    if (g.side == side && contour_name == g.contour) region = &g;
+  if (side && !photos.has_side) return false;
+  const Wireframe& wf = side ? head.side : head.front;
+  const Contour* contour = nullptr;
+  for (const Contour& c : wf.contours)
+    if (c.name == contour_name) contour = &c;
+  if (!contour || contour->nodes.size() < 2) return false;
   const double max_offset_mm = fo.snake_max_offset_mm, min_edge = fo.snake_min_edge;
   SnakeOptions options;
   options.keep_shape = true;
   options.edge_quantile = 0.98;
-  for (const SnakeRegion& region : kSnakeRegions) {
-    if (region.side && !photos.has_side) continue;
-    const Wireframe& wf = region.side ? head.side : head.front;
-    const Contour* contour = nullptr;
-    for (const Contour& c : wf.contours)
-      if (c.name == region.contour) contour = &c;
-    if (!contour) continue;
-    const Image& image = region.side ? photos.side : photos.front;
-    const ViewFrame& frame = region.side ? photos.side_frame : photos.front_frame;
-    options.max_offset = max_offset_mm / frame.mm_per_pixel;
-    const int n = static_cast<int>(contour->nodes.size());
-    Snake snake;
-    snake.closed = contour->closed;
-    snake.nodes.resize(n, 2);
-    snake.anchored.assign(n, false);
-    std::vector<int> ids(n);
-    bool placed = true;
-    for (int k = 0; k < n; ++k) {
-      ids[k] = head.FindPoint(contour->nodes[k]);
-      const DetectedPoint& d = r->points[ids[k]];
-      placed &= !(region.side ? d.side_source : d.front_source).empty();
-      snake.nodes.row(k) = (region.side ? d.side_px : d.front_px).transpose();
-      snake.anchored[k] = region.side ? d.side_anchored : d.front_anchored;
-    }
-    if (!placed) continue;  // no start for this contour (the side wireframe was not fitted)
-    // The crop: the contour's box with room for the coarsest level and the allowed offset.
-    const double margin = max_offset_mm / frame.mm_per_pixel + 24;
-    const Eigen::Vector2d lo = snake.nodes.colwise().minCoeff().transpose().array() - margin;
-    const Eigen::Vector2d hi = snake.nodes.colwise().maxCoeff().transpose().array() + margin;
-    const int x0 = std::clamp(static_cast<int>(lo.x()), 0, image.width - 1),
-              y0 = std::clamp(static_cast<int>(lo.y()), 0, image.height - 1);
-    const int x1 = std::clamp(static_cast<int>(hi.x()) + 1, x0 + 1, image.width),
-              y1 = std::clamp(static_cast<int>(hi.y()) + 1, y0 + 1, image.height);
-    if (x1 - x0 < 16 || y1 - y0 < 16) continue;
-    Image crop(x1 - x0, y1 - y0, image.channels);
-    for (int y = y0; y < y1; ++y)
-      for (int x = x0; x < x1; ++x)
-        for (int c = 0; c < image.channels; ++c) crop.at(x - x0, y - y0, c) = image.at(x, y, c);
-    const Image scalar = BlendColours(crop, region.weights, region.lo, region.hi);
-    Snake local = snake;
-    local.nodes.col(0).array() -= x0;
-    local.nodes.col(1).array() -= y0;
-    if (!RunSnakeMultiresolution(scalar, 3, options, &local).ok()) continue;
-    const Image field = ComputeEdgeField(scalar, options.edge_quantile);
-    for (int k = 0; k < n; ++k) {
-      if (snake.anchored[k]) continue;
-      DetectedPoint& d = r->points[ids[k]];
-      const Eigen::Vector2d start = snake.nodes.row(k).transpose();
-      const Eigen::Vector2d end = local.nodes.row(k).transpose() + Eigen::Vector2d(x0, y0);
-      const double edge = field.Sample(local.nodes(k, 0), local.nodes(k, 1), 0);
-      if ((end - start).norm() * frame.mm_per_pixel > 0.95 * max_offset_mm || edge < min_edge)
-        continue;
-      const double confidence = 0.4 + 0.4 * edge;
-      if (region.side) {
-        d.in_side = true;
-        d.side_px = end;
-        d.side_confidence = confidence;
-        d.side_source = "snake";
-      } else {
-        d.front_px = end;
-        d.front_confidence = confidence;
-        d.front_source = "snake";
-      }
+  const Image& image = side ? photos.side : photos.front;
+  const ViewFrame& frame = side ? photos.side_frame : photos.front_frame;
+  options.max_offset = max_offset_mm / frame.mm_per_pixel;
+  const int n = static_cast<int>(contour->nodes.size());
+  Snake snake;
+  snake.closed = contour->closed;
+  snake.nodes.resize(n, 2);
+  snake.anchored.assign(n, false);
+  std::vector<int> ids(n);
+  for (int k = 0; k < n; ++k) {
+    ids[k] = head.FindPoint(contour->nodes[k]);
+    const DetectedPoint& d = r->points[ids[k]];
+    // No start for this contour (the side wireframe was not fitted).
+    if ((side ? d.side_source : d.front_source).empty()) return false;
+    snake.nodes.row(k) = (side ? d.side_px : d.front_px).transpose();
+    snake.anchored[k] = side ? d.side_anchored : d.front_anchored;
+  }
+  // The crop: the contour's box with room for the coarsest level and the allowed offset.
+  const double margin = max_offset_mm / frame.mm_per_pixel + 24;
+  const Eigen::Vector2d lo = snake.nodes.colwise().minCoeff().transpose().array() - margin;
+  const Eigen::Vector2d hi = snake.nodes.colwise().maxCoeff().transpose().array() + margin;
+  const int x0 = std::clamp(static_cast<int>(lo.x()), 0, image.width - 1),
+            y0 = std::clamp(static_cast<int>(lo.y()), 0, image.height - 1);
+  const int x1 = std::clamp(static_cast<int>(hi.x()) + 1, x0 + 1, image.width),
+            y1 = std::clamp(static_cast<int>(hi.y()) + 1, y0 + 1, image.height);
+  if (x1 - x0 < 16 || y1 - y0 < 16) return false;
+  Image crop(x1 - x0, y1 - y0, image.channels);
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x)
+      for (int c = 0; c < image.channels; ++c) crop.at(x - x0, y - y0, c) = image.at(x, y, c);
+  const Image scalar = BlendColours(crop, region->weights, region->lo, region->hi);
+  Snake local = snake;
+  local.nodes.col(0).array() -= x0;
+  local.nodes.col(1).array() -= y0;
+  if (!RunSnakeMultiresolution(scalar, 3, options, &local).ok()) return false;
+  const Image field = ComputeEdgeField(scalar, options.edge_quantile);
+  for (int k = 0; k < n; ++k) {
+    if (snake.anchored[k]) continue;
+    DetectedPoint& d = r->points[ids[k]];
+    const Eigen::Vector2d start = snake.nodes.row(k).transpose();
+    const Eigen::Vector2d end = local.nodes.row(k).transpose() + Eigen::Vector2d(x0, y0);
+    const double edge = field.Sample(local.nodes(k, 0), local.nodes(k, 1), 0);
+    if ((end - start).norm() * frame.mm_per_pixel > 0.95 * max_offset_mm || edge < min_edge)
+      continue;
+    const double confidence = 0.4 + 0.4 * edge;
+    if (side) {
+      d.in_side = true;
+      d.side_px = end;
+      d.side_confidence = confidence;
+      d.side_source = "snake";
+    } else {
+      d.front_px = end;
+      d.front_confidence = confidence;
+      d.front_source = "snake";
     }
   }
+  return true;
 }
+
+namespace {
 
 bool OnFrontSilhouette(const FeaturePoint& p) {
   return p.group == "hair_silhouette" || p.name == "head_top" ||
@@ -172,22 +181,27 @@ bool OnFrontSilhouette(const FeaturePoint& p) {
 }
 }  // namespace
 
+bool OperatorSource(const std::string& source) {
+  return source == "operator" || source == "sketch";
+}
+
 std::vector<FeatureObservation> DetectedFeatures::Observations(
     const NormalizedPhotos& photos, const DetectionCalibration* cal) const {
   std::vector<FeatureObservation> obs(points.size());
   const bool use = cal && !cal->empty() && cal->front.size() == points.size();
   for (size_t i = 0; i < points.size(); ++i) {
     const DetectedPoint& d = points[i];
-    // An operator's point is placed by the generic head's own definition: no calibration.
+    // An operator's point (placed, or drawn with a stroke) is placed by the generic head's own
+    // definition: no calibration.
     if (d.in_front && d.front_source != "wireframe") {
       obs[i].in_front = true;
-      const bool correct = use && d.front_source != "operator";
+      const bool correct = use && !OperatorSource(d.front_source);
       obs[i].front = photos.front_frame.ToModel(d.front_px) -
                      (correct ? cal->front[i] : Eigen::Vector2d::Zero());
     }
     if (d.in_side && d.side_source != "wireframe") {
       obs[i].in_side = true;
-      const bool correct = use && d.side_source != "operator";
+      const bool correct = use && !OperatorSource(d.side_source);
       obs[i].side =
           photos.side_frame.ToModel(d.side_px) - (correct ? cal->side[i] : Eigen::Vector2d::Zero());
     }
@@ -390,7 +404,9 @@ Status DetectPhotoFeatures(const GenericHead& head, const NormalizedPhotos& phot
       }
     }
   }
-  if (options.snakes) RefineContoursWithSnakes(head, photos, options, &r);
+  if (options.snakes)
+    for (const SnakeRegion& region : kSnakeRegions)
+      RefineContourWithSnake(head, photos, region.side, region.contour, options, &r);
   *out = std::move(r);
   return Status::Ok();
 }

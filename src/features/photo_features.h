@@ -22,8 +22,12 @@ struct DetectedPoint {
   bool front_anchored = false, side_anchored = false;
   std::string front_source,
       side_source;  ///< "landmark", "landmark_contour", "silhouette", "profile", "snake",
-                    ///< "wireframe" (or "operator" from an edited features.json)
+                    ///< "wireframe"; from an operator (the editor, an edited features.json):
+                    ///< "operator" (placed or vouched for) or "sketch" (drawn by a stroke)
 };
+
+/// "operator" or "sketch": a point an operator placed, used as given (no calibration).
+bool OperatorSource(const std::string& source);
 
 /// Systematic offsets between what the detectors find and the generic head's own definitions of
 /// the points (dlib's brow points sit on the brow hair, the silhouette rows shift ...), measured
@@ -57,6 +61,16 @@ struct FeatureDetectionOptions {
 Status DetectPhotoFeatures(const GenericHead& head, const NormalizedPhotos& photos,
                            DetectedFeatures* out,
                            const FeatureDetectionOptions& options = FeatureDetectionOptions());
+
+/// The structured snake of one wireframe contour (`side`: of the side wireframe) from the points'
+/// current positions in `features`, coarse to fine on the region's colour blend (the hair's for
+/// the hairlines, luminance otherwise): anchored nodes are kept; a free node that ends on a clear
+/// edge, within FeatureDetectionOptions::snake_max_offset_mm of its start, becomes a "snake"
+/// measurement, the others stay. The snake keeps the shape it starts with (SnakeOptions::
+/// keep_shape). False when the contour is unknown or has no start.
+bool RefineContourWithSnake(const GenericHead& head, const NormalizedPhotos& photos, bool side,
+                            const std::string& contour, const FeatureDetectionOptions& options,
+                            DetectedFeatures* features);
 
 /// Reads the "points" of a features.json written by `headclone photos` (possibly edited: a point
 /// an operator placed carries "source": "operator" and is used as given, without calibration).

@@ -154,7 +154,7 @@ Status PhotoPipeline::Detect(const Image& front, const Image& side, PhotoHead* r
 Status PhotoPipeline::Run(const Image& front, const Image& side, PhotoHead* out) const {
   PhotoHead r;
   Status s = Detect(front, side, &r);
-  if (s.ok()) s = Finish(&r);
+  if (s.ok()) s = Rebuild(&r);
   if (!s.ok()) return s;
   *out = std::move(r);
   return Status::Ok();
@@ -168,16 +168,17 @@ Status PhotoPipeline::RunWithFeatures(const Image& front, const Image& side,
   if (!s.ok()) return s;
   r.seconds["normalize"] = Since(t);
   r.features = features;
-  if (!(s = Finish(&r)).ok()) return s;
+  if (!(s = Rebuild(&r)).ok()) return s;
   *out = std::move(r);
   return Status::Ok();
 }
 
-Status PhotoPipeline::Finish(PhotoHead* result) const {
+Status PhotoPipeline::Rebuild(PhotoHead* result, const PhotoTexturer* texturer) const {
   PhotoHead& r = *result;
   auto t = std::chrono::steady_clock::now();
   // Head roll and the side photo's pitch were undone in the normalization (the photos turned);
   // the turn about the vertical axis is undone here, on the points.
+  r.yaw_corrected = false;
   std::vector<FeatureObservation> obs = r.features.Observations(r.photos, &calibration_);
   Status s = Points(obs, &r);
   if (!s.ok()) return s;
@@ -203,7 +204,7 @@ Status PhotoPipeline::Finish(PhotoHead* result) const {
   t = std::chrono::steady_clock::now();
   r.mesh = fitter_.Fit(r.fitted_points);
   r.seconds["deform"] = Since(t);
-  if (!(s = Texture(&r)).ok()) return s;
+  if (!(s = Texture(&r, texturer)).ok()) return s;
   r.warnings = r.photos.warnings;
   for (const auto& w : r.points3d.warnings) r.warnings.push_back(w);
   return Status::Ok();
@@ -223,10 +224,11 @@ Status PhotoPipeline::Points(const std::vector<FeatureObservation>& observations
   return Status::Ok();
 }
 
-Status PhotoPipeline::Texture(PhotoHead* result) const {
+Status PhotoPipeline::Texture(PhotoHead* result, const PhotoTexturer* texturer) const {
   PhotoHead& r = *result;
   const auto t = std::chrono::steady_clock::now();
-  Status s = texturer_.Apply(r.photos, r.points3d.points, r.mesh, r.to_generic, &r.texture);
+  Status s = (texturer ? *texturer : texturer_)
+                 .Apply(r.photos, r.points3d.points, r.mesh, r.to_generic, &r.texture);
   if (!s.ok()) return s;
   r.mesh = std::move(r.texture.mesh);
   r.texture.mesh = Mesh();

@@ -72,8 +72,13 @@ class PhotoPipeline {
   Status Points(const std::vector<FeatureObservation>& observations, PhotoHead* result,
                 const FeaturePoints3dOptions* options = nullptr) const;
   /// The last stage of Run: textures result->mesh from result->photos (result->points3d and
-  /// .to_generic set), replacing the mesh by the textured one.
-  Status Texture(PhotoHead* result) const;
+  /// .to_generic set), replacing the mesh by the textured one; by `texturer` when given (another
+  /// texture size, say) instead of the pipeline's own.
+  Status Texture(PhotoHead* result, const PhotoTexturer* texturer = nullptr) const;
+  /// The stages after detection, on result->photos and result->features as they are (an editor
+  /// changed the features): 3D points, the turn about the vertical axis, similarity, DFFD and
+  /// the texture (by `texturer` when given).
+  Status Rebuild(PhotoHead* result, const PhotoTexturer* texturer = nullptr) const;
   const GenericHead& head() const { return *head_; }
   const PhotoPipelineOptions& options() const { return options_; }
   const PhotoNormalizer& normalizer() const { return *normalizer_; }
@@ -89,7 +94,6 @@ class PhotoPipeline {
   const std::map<std::string, double>& create_seconds() const { return create_seconds_; }
 
  private:
-  Status Finish(PhotoHead* r) const;  // 3D points, similarity, DFFD, texture
   const GenericHead* head_ = nullptr;
   PhotoPipelineOptions options_;
   std::unique_ptr<PhotoNormalizer> normalizer_;

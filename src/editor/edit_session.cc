@@ -1,0 +1,434 @@
+#include "editor/edit_session.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace headclone {
+
+Status EditorOptions::Check() const {
+  if (!(pick_radius_px > 0) || !(sketch_snap_px > 0) || !(sketch_min_spacing_px >= 0))
+    return Status::InvalidArgument(
+        "editor: the pick radius and the sketch snap must be positive, the stroke spacing not "
+        "negative");
+  if (preview_texture_size < 256 || preview_texture_size > 8192)
+    return Status::InvalidArgument("editor: the preview texture size must be in 256..8192");
+  return Status::Ok();
+}
+
+namespace {
+
+bool IsSide(View v) { return v == View::kSide; }
+
+/// Puts a point of one view where the operator says: placed by hand ("operator", pinned) or
+/// drawn by a stroke ("sketch", its anchor flag as it was).
+void Place(DetectedPoint* d, View view, const Eigen::Vector2d& px, bool by_hand) {
+  const char* source = by_hand ? "operator" : "sketch";
+  if (IsSide(view)) {
+    d->in_side = true;
+    d->side_px = px;
+    d->side_source = source;
+    d->side_confidence = 1;
+    if (by_hand) d->side_anchored = true;
+  } else {
+    d->in_front = true;
+    d->front_px = px;
+    d->front_source = source;
+    d->front_confidence = 1;
+    if (by_hand) d->front_anchored = true;
+  }
+}
+
+bool SamePoint(const DetectedPoint& a, const DetectedPoint& b) {
+  return a.in_front == b.in_front && a.in_side == b.in_side && a.front_px == b.front_px &&
+         a.side_px == b.side_px && a.front_confidence == b.front_confidence &&
+         a.side_confidence == b.side_confidence && a.front_anchored == b.front_anchored &&
+         a.side_anchored == b.side_anchored && a.front_source == b.front_source &&
+         a.side_source == b.side_source;
+}
+
+/// A polyline by arc length.
+struct Polyline {
+  std::vector<Eigen::Vector2d> p;
+  std::vector<double> s;  // arc length at each vertex
+  explicit Polyline(std::vector<Eigen::Vector2d> points) : p(std::move(points)), s(p.size(), 0) {
+    for (size_t i = 1; i < p.size(); ++i) s[i] = s[i - 1] + (p[i] - p[i - 1]).norm();
+  }
+  double length() const { return s.back(); }
+  Eigen::Vector2d At(double t) const {
+    if (t <= 0) return p.front();
+    if (t >= length()) return p.back();
+    const size_t i = std::upper_bound(s.begin(), s.end(), t) - s.begin();  // s[i-1] <= t < s[i]
+    const double seg = s[i] - s[i - 1];
+    return seg > 0 ? Eigen::Vector2d(p[i - 1] + (t - s[i - 1]) / seg * (p[i] - p[i - 1])) : p[i];
+  }
+  /// Arc length of the polyline's point nearest q.
+  double Project(const Eigen::Vector2d& q) const {
+    double best = 1e300, best_s = 0;
+    for (size_t i = 0; i + 1 < p.size(); ++i) {
+      const Eigen::Vector2d d = p[i + 1] - p[i];
+      const double len2 = d.squaredNorm();
+      const double t = len2 > 0 ? std::clamp((q - p[i]).dot(d) / len2, 0.0, 1.0) : 0.0;
+      const double dist = (p[i] + t * d - q).squaredNorm();
+      if (dist < best) best = dist, best_s = s[i] + t * (s[i + 1] - s[i]);
+    }
+    return best_s;
+  }
+};
+
+}  // namespace
+
+std::vector<Eigen::Vector2d> SmoothStroke(const std::vector<Eigen::Vector2d>& stroke,
+                                          double min_spacing) {
+  std::vector<Eigen::Vector2d> kept;
+  for (size_t i = 0; i < stroke.size(); ++i) {
+    if (kept.empty() || (stroke[i] - kept.back()).norm() >= min_spacing) {
+      kept.push_back(stroke[i]);
+    } else if (i + 1 == stroke.size() && stroke[i] != kept.back()) {
+      // The stroke ends where the hand stopped: the last sample replaces the last kept one.
+      if (kept.size() > 1)
+        kept.back() = stroke[i];
+      else
+        kept.push_back(stroke[i]);
+    }
+  }
+  if (kept.size() < 2) return kept;
+  std::vector<Eigen::Vector2d> out;
+  const int n = static_cast<int>(kept.size());
+  for (int i = 0; i + 1 < n; ++i) {
+    const Eigen::Vector2d &p0 = kept[std::max(i - 1, 0)], &p1 = kept[i], &p2 = kept[i + 1],
+                          &p3 = kept[std::min(i + 2, n - 1)];
+    const int k = std::max(1, static_cast<int>(std::ceil((p2 - p1).norm())));
+    for (int j = 0; j < k; ++j) {
+      const double t = static_cast<double>(j) / k, t2 = t * t, t3 = t2 * t;
+      out.push_back(0.5 * (2 * p1 + (p2 - p0) * t + (2 * p0 - 5 * p1 + 4 * p2 - p3) * t2 +
+                           (3 * p1 - p0 - 3 * p2 + p3) * t3));
+    }
+  }
+  out.push_back(kept.back());
+  return out;
+}
+
+Status EditSession::Create(const PhotoPipeline& pipeline, const Image& front, const Image& side,
+                           const DetectedFeatures* given, const EditorOptions& options,
+                           std::unique_ptr<EditSession>* out) {
+  Status s = options.Check();
+  if (!s.ok()) return s;
+  std::unique_ptr<EditSession> e(new EditSession);
+  e->pipeline_ = &pipeline;
+  e->options_ = options;
+  e->front_ = front;
+  e->side_ = side;
+  PhotoTextureOptions texture = pipeline.options().texture;
+  texture.size = options.preview_texture_size;
+  if (!(s = PhotoTexturer::Create(pipeline.head(), texture, &e->preview_texturer_)).ok()) return s;
+  PhotoHead r;
+  if (given) {
+    s = pipeline.normalizer().Normalize(pipeline.head(), front, side, &r.photos);
+    r.features = *given;
+  } else {
+    s = pipeline.Detect(front, side, &r);
+  }
+  if (!s.ok()) return s;
+  e->photos_ = r.photos;
+  e->features_ = r.features;
+  if (!(s = pipeline.Rebuild(&r, &e->preview_texturer_)).ok()) return s;
+  e->head_ = std::move(r);
+  *out = std::move(e);
+  return Status::Ok();
+}
+
+bool EditSession::Placed(PointRef p) const {
+  if (p.point < 0 || p.point >= static_cast<int>(features_.points.size())) return false;
+  const DetectedPoint& d = features_.points[p.point];
+  // Wireframe predictions are shown too (the 3D stage does not use them until moved).
+  return IsSide(p.view) ? photos_.has_side && !d.side_source.empty() : !d.front_source.empty();
+}
+
+Eigen::Vector2d EditSession::Position(PointRef p) const {
+  const DetectedPoint& d = features_.points[p.point];
+  const bool side = IsSide(p.view);
+  const Eigen::Vector2d& px = side ? d.side_px : d.front_px;
+  const std::string& source = side ? d.side_source : d.front_source;
+  const DetectionCalibration& cal = pipeline_->calibration();
+  if (cal.empty() || OperatorSource(source) || source == "wireframe") return px;
+  // Where the 3D stage takes the detection to be (DetectedFeatures::Observations).
+  const ViewFrame& frame = side ? photos_.side_frame : photos_.front_frame;
+  return frame.ToPixel(frame.ToModel(px) - (side ? cal.side : cal.front)[p.point]);
+}
+
+PointRef EditSession::Pick(View view, const Eigen::Vector2d& px) const {
+  PointRef best;
+  double best_d = options_.pick_radius_px;
+  for (int i = 0; i < static_cast<int>(features_.points.size()); ++i) {
+    const PointRef p{i, view};
+    if (!Placed(p)) continue;
+    const double d = (Position(p) - px).norm();
+    if (d <= best_d) best_d = d, best = p;
+  }
+  return best;
+}
+
+std::vector<const Contour*> EditSession::Contours(View view) const {
+  std::vector<const Contour*> out;
+  if (IsSide(view) && !photos_.has_side) return out;
+  for (const Contour& c : IsSide(view) ? generic().side.contours : generic().front.contours) {
+    bool placed = !c.nodes.empty();
+    for (const std::string& n : c.nodes) placed &= Placed({generic().FindPoint(n), view});
+    if (placed) out.push_back(&c);
+  }
+  return out;
+}
+
+const Contour* EditSession::ContourOf(PointRef p) const {
+  if (!p.valid()) return nullptr;
+  const std::string& name = generic().points[p.point].name;
+  for (const Contour* c : Contours(p.view))
+    if (std::find(c->nodes.begin(), c->nodes.end(), name) != c->nodes.end()) return c;
+  return nullptr;
+}
+
+void EditSession::Changed(const DetectedFeatures& before) {
+  undo_.push_back(before);
+  redo_.clear();
+  ++revision_;
+}
+
+void EditSession::PointerDown(View view, const Eigen::Vector2d& px) {
+  pressed_ = true;
+  pointer_view_ = view;
+  stroke_.clear();
+  const PointRef hit = Pick(view, px);
+  dragging_ = hit.valid();
+  if (dragging_) {
+    selected_ = hit;
+    drag_before_ = features_;
+    drag_offset_ = Position(hit) - px;  // the point keeps its place under the pointer
+  } else {
+    stroke_.push_back(px);
+  }
+}
+
+void EditSession::PointerMove(const Eigen::Vector2d& px) {
+  if (!pressed_) return;
+  if (!dragging_) {
+    stroke_.push_back(px);
+    return;
+  }
+  const Eigen::Vector2d to = px + drag_offset_;
+  if (Position(selected_) == to) return;
+  Place(&features_.points[selected_.point], selected_.view, to, true);
+  ++revision_;  // the head follows the drag; the undo step is taken on release
+}
+
+Status EditSession::PointerUp(const Eigen::Vector2d& px) {
+  if (!pressed_) return Status::Ok();
+  PointerMove(px);
+  pressed_ = false;
+  if (dragging_) {
+    dragging_ = false;
+    if (!SamePoint(features_.points[selected_.point], drag_before_.points[selected_.point])) {
+      undo_.push_back(std::move(drag_before_));
+      redo_.clear();
+    }
+    drag_before_ = DetectedFeatures();
+    return Status::Ok();
+  }
+  std::vector<Eigen::Vector2d> stroke = std::move(stroke_);
+  stroke_.clear();
+  double length = 0;
+  for (size_t i = 1; i < stroke.size(); ++i) length += (stroke[i] - stroke[i - 1]).norm();
+  if (length < options_.pick_radius_px) {  // a click beside the points: nothing selected
+    selected_ = PointRef();
+    return Status::Ok();
+  }
+  return Oversketch(pointer_view_, stroke);
+}
+
+Status EditSession::MovePoint(PointRef p, const Eigen::Vector2d& px) {
+  if (!Placed(p)) return Status::InvalidArgument("that point is not shown in this view");
+  const DetectedFeatures before = features_;
+  Place(&features_.points[p.point], p.view, px, true);
+  Changed(before);
+  return Status::Ok();
+}
+
+bool EditSession::Pinned(PointRef p) const {
+  if (!Placed(p)) return false;
+  const DetectedPoint& d = features_.points[p.point];
+  return IsSide(p.view) ? d.side_anchored && d.side_source == "operator"
+                        : d.front_anchored && d.front_source == "operator";
+}
+
+Status EditSession::SetAnchored(PointRef p, bool anchored) {
+  if (!Placed(p)) return Status::InvalidArgument("that point is not shown in this view");
+  DetectedPoint& d = features_.points[p.point];
+  bool& flag = IsSide(p.view) ? d.side_anchored : d.front_anchored;
+  std::string& source = IsSide(p.view) ? d.side_source : d.front_source;
+  if (anchored ? flag && source == "operator" : !flag) return Status::Ok();
+  const DetectedFeatures before = features_;
+  flag = anchored;
+  if (anchored) source = "operator";  // the operator vouches for it: a pin
+  Changed(before);
+  return Status::Ok();
+}
+
+Status EditSession::Oversketch(View view, const std::vector<Eigen::Vector2d>& stroke,
+                               OversketchSummary* summary) {
+  std::vector<Eigen::Vector2d> smooth = SmoothStroke(stroke, options_.sketch_min_spacing_px);
+  if (smooth.size() < 2) return Status::InvalidArgument("the stroke is too short");
+  const Polyline line(std::move(smooth));
+  // The contour with nodes nearest both ends of the stroke.
+  const Contour* contour = nullptr;
+  int first = -1, last = -1;
+  double best = 1e300;
+  for (const Contour* c : Contours(view)) {
+    int a = -1, b = -1;
+    double da = options_.sketch_snap_px, db = options_.sketch_snap_px;
+    for (int k = 0; k < static_cast<int>(c->nodes.size()); ++k) {
+      const Eigen::Vector2d q = Position({generic().FindPoint(c->nodes[k]), view});
+      if ((q - line.p.front()).norm() <= da) da = (q - line.p.front()).norm(), a = k;
+      if ((q - line.p.back()).norm() <= db) db = (q - line.p.back()).norm(), b = k;
+    }
+    if (a < 0 || b < 0 || a == b || da + db >= best) continue;
+    best = da + db, contour = c, first = a, last = b;
+  }
+  if (!contour) {
+    return Status::InvalidArgument(
+        "the stroke does not start and end near two nodes of one contour (within " +
+        std::to_string(static_cast<int>(options_.sketch_snap_px)) + " pixels)");
+  }
+  const int n = static_cast<int>(contour->nodes.size());
+  std::vector<int> ids(n);
+  std::vector<Eigen::Vector2d> q(n);
+  for (int k = 0; k < n; ++k) {
+    ids[k] = generic().FindPoint(contour->nodes[k]);
+    q[k] = Position({ids[k], view});
+  }
+  // The stretch from the node at the stroke's start to the one at its end; a closed contour
+  // goes the way round whose length is nearer the stroke's.
+  auto walk = [&](int step) {
+    std::vector<int> v;
+    for (int k = first;; k = (k + step + n) % n) {
+      v.push_back(k);
+      if (k == last) break;
+    }
+    return v;
+  };
+  auto path_length = [&](const std::vector<int>& v) {
+    double l = 0;
+    for (size_t j = 1; j < v.size(); ++j) l += (q[v[j]] - q[v[j - 1]]).norm();
+    return l;
+  };
+  std::vector<int> stretch = walk(first < last ? 1 : -1);
+  if (contour->closed) {
+    std::vector<int> other = walk(first < last ? -1 : 1);
+    if (std::abs(path_length(other) - line.length()) <
+        std::abs(path_length(stretch) - line.length()))
+      stretch = std::move(other);
+  }
+  // Stroke parameters: pinned nodes stay, at their projection; the other end nodes go to the
+  // stroke's ends; the nodes between are spread in proportion to their spacing before.
+  const int m = static_cast<int>(stretch.size());
+  std::vector<double> before_s(m, 0), s(m, 0);
+  std::vector<bool> anchored(m), fixed(m);
+  for (int j = 0; j < m; ++j) {
+    if (j > 0) before_s[j] = before_s[j - 1] + (q[stretch[j]] - q[stretch[j - 1]]).norm();
+    anchored[j] = Pinned({ids[stretch[j]], view});
+    fixed[j] = anchored[j] || j == 0 || j == m - 1;
+    if (anchored[j])
+      s[j] = line.Project(q[stretch[j]]);
+    else if (j == m - 1)
+      s[j] = line.length();
+  }
+  for (int a = 0, b = 1; b < m; ++b) {
+    if (!fixed[b]) continue;
+    s[b] = std::max(s[b], s[a]);  // anchors keep the stroke's order
+    for (int j = a + 1; j < b; ++j) {
+      const double span = before_s[b] - before_s[a];
+      const double t =
+          span > 0 ? (before_s[j] - before_s[a]) / span : static_cast<double>(j - a) / (b - a);
+      s[j] = s[a] + t * (s[b] - s[a]);
+    }
+    a = b;
+  }
+  const DetectedFeatures before = features_;
+  OversketchSummary sum;
+  sum.contour = contour->name;
+  sum.stretch = stretch;
+  for (int j = 0; j < m; ++j) {
+    if (anchored[j]) {
+      ++sum.anchored;
+      continue;
+    }
+    Place(&features_.points[ids[stretch[j]]], view, line.At(s[j]), false);
+    ++sum.moved;
+  }
+  Changed(before);
+  if (summary) *summary = std::move(sum);
+  return Status::Ok();
+}
+
+Status EditSession::RerunSnakes(View view, const std::string& contour, int* moved) {
+  DetectedFeatures f = features_;
+  if (!RefineContourWithSnake(generic(), photos_, IsSide(view), contour,
+                              pipeline_->options().features, &f)) {
+    return Status::InvalidArgument("the snakes cannot run on contour " + contour +
+                                   " (unknown, not placed, or too small)");
+  }
+  int changed = 0;
+  for (size_t i = 0; i < f.points.size(); ++i)
+    changed += !SamePoint(f.points[i], features_.points[i]);
+  if (moved) *moved = changed;
+  if (changed == 0) return Status::Ok();
+  const DetectedFeatures before = std::move(features_);
+  features_ = std::move(f);
+  Changed(before);
+  return Status::Ok();
+}
+
+bool EditSession::Undo() {
+  if (undo_.empty() || pressed_) return false;
+  redo_.push_back(std::move(features_));
+  features_ = std::move(undo_.back());
+  undo_.pop_back();
+  ++revision_;
+  return true;
+}
+
+bool EditSession::Redo() {
+  if (redo_.empty() || pressed_) return false;
+  undo_.push_back(std::move(features_));
+  features_ = std::move(redo_.back());
+  redo_.pop_back();
+  ++revision_;
+  return true;
+}
+
+Status EditSession::BuildHead(const DetectedFeatures& features, PhotoHead* head) const {
+  PhotoHead r;
+  r.photos = photos_;
+  r.features = features;
+  const Status s = pipeline_->Rebuild(&r, &preview_texturer_);
+  if (!s.ok()) return s;
+  *head = std::move(r);
+  return Status::Ok();
+}
+
+void EditSession::SetHead(PhotoHead head, int revision) {
+  head_ = std::move(head);
+  head_revision_ = revision;
+}
+
+Status EditSession::Rebuild() {
+  PhotoHead h;
+  const Status s = BuildHead(features_, &h);
+  if (!s.ok()) return s;
+  SetHead(std::move(h), revision_);
+  return Status::Ok();
+}
+
+Status EditSession::Finalize(PhotoHead* result) const {
+  return pipeline_->RunWithFeatures(front_, side_, features_, result);
+}
+
+}  // namespace headclone

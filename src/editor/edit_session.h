@@ -1,0 +1,156 @@
+#pragma once
+// The operator editor's logic (`headclone edit`; paper 2.3.1: feedback between the feature
+// detection and the resulting head). On the two normalized photos the operator picks, drags and
+// anchors feature points, oversketches a stretch of a contour (FaceSketch's oversketching, seed
+// 000, sections 3.2 and 4), reruns the snakes of one contour, undoes and redoes; the head is
+// rebuilt from the features after each change. Plain calls on plain data, no window: the tests
+// drive it with synthetic pointer events, the window (editor_window.h) with the mouse.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pipeline/photo_pipeline.h"
+#include "render/camera.h"
+
+namespace headclone {
+
+struct EditorOptions {
+  double pick_radius_px = 10;  ///< a press within this many photo pixels of a point grabs it
+  /// A stroke replaces a stretch of the contour whose nodes lie within this many photo pixels of
+  /// both its ends.
+  double sketch_snap_px = 25;
+  /// Stroke samples closer than this (photo pixels) to the last one kept are dropped before the
+  /// Catmull-Rom resampling (the hand's jitter).
+  double sketch_min_spacing_px = 3;
+  int preview_texture_size = 512;  ///< texture of the live head; saving uses the full size
+  Status Check() const;
+};
+
+/// A feature point in one view.
+struct PointRef {
+  int point = -1;  ///< index into GenericHead::points; -1: none
+  View view = View::kFront;
+  bool valid() const { return point >= 0; }
+  bool operator==(const PointRef& o) const { return point == o.point && view == o.view; }
+};
+
+/// What one stroke did (EditSession::Oversketch).
+struct OversketchSummary {
+  std::string contour;
+  std::vector<int> stretch;  ///< node indices of the contour replaced, in the stroke's direction
+  int moved = 0;             ///< free nodes placed on the stroke
+  int anchored = 0;          ///< anchored nodes in the stretch (not moved)
+};
+
+class EditSession {
+ public:
+  /// Detects the features on the photos (or takes `given`, an edited features.json) and builds
+  /// the first head. `pipeline` must outlive the session.
+  static Status Create(const PhotoPipeline& pipeline, const Image& front, const Image& side,
+                       const DetectedFeatures* given, const EditorOptions& options,
+                       std::unique_ptr<EditSession>* session);
+
+  const GenericHead& generic() const { return pipeline_->head(); }
+  const EditorOptions& options() const { return options_; }
+  const DetectedFeatures& features() const { return features_; }
+  /// The last head built (normalized photos, 3D points, the mesh with the preview texture).
+  const PhotoHead& head() const { return head_; }
+  bool has_side() const { return head_.photos.has_side; }
+  /// Counts every change of the features (edits, undo, redo, drag motion); the head is current
+  /// when head_revision() equals it.
+  int revision() const { return revision_; }
+  int head_revision() const { return head_revision_; }
+
+  // Looking up.
+  /// Whether the point is shown (and editable) in that view.
+  bool Placed(PointRef p) const;
+  /// Anchored by the operator (dragged there, or anchored by hand): strokes leave it. The
+  /// detector's anchors (the landmarks) only hold against the snakes.
+  bool Pinned(PointRef p) const;
+  /// Normalized photo pixels: where the 3D stage takes the point to be (a detection with its
+  /// calibration offset applied, DetectedFeatures::Observations), which is where it is drawn and
+  /// where the operator's edits put it.
+  Eigen::Vector2d Position(PointRef p) const;
+  /// The placed point nearest `px` within pick_radius_px, or none.
+  PointRef Pick(View view, const Eigen::Vector2d& px) const;
+  /// The contours of a view's wireframe whose nodes are all placed: what is drawn and edited.
+  std::vector<const Contour*> Contours(View view) const;
+  /// The first of Contours(p.view) with p among its nodes, or null.
+  const Contour* ContourOf(PointRef p) const;
+
+  // The pointer (the window's mouse, the tests' synthetic events). A press on a point grabs it
+  // and a drag moves it (one undo step on release; the point becomes the operator's, anchored);
+  // a press elsewhere starts a stroke, and the release oversketches with it.
+  void PointerDown(View view, const Eigen::Vector2d& px);
+  void PointerMove(const Eigen::Vector2d& px);
+  /// Ends the drag or the stroke; a stroke that is not near a contour is refused (an error
+  /// that says so, nothing changed).
+  Status PointerUp(const Eigen::Vector2d& px);
+  PointRef selected() const { return selected_; }
+  void Select(PointRef p) { selected_ = p; }
+  bool dragging() const { return dragging_; }
+  const std::vector<Eigen::Vector2d>& stroke() const { return stroke_; }
+  View pointer_view() const { return pointer_view_; }
+
+  // Edits: each is one undo step.
+  /// Places the point at `px`: source "operator", confidence 1, anchored (pinned).
+  Status MovePoint(PointRef p, const Eigen::Vector2d& px);
+  /// Anchoring pins the point where it is (source "operator": the operator vouches for it);
+  /// unanchoring frees it for the snakes and strokes (source kept).
+  Status SetAnchored(PointRef p, bool anchored);
+  /// Replaces the stretch of a contour between the nodes nearest the stroke's ends: the stroke
+  /// is filtered and resampled by a Catmull-Rom spline, and the stretch's nodes are spread along
+  /// it between the pinned nodes (which stay) and the stroke's ends, in proportion to their
+  /// spacing before. Node count, order and anchor flags do not change; moved nodes get source
+  /// "sketch" (the detector's anchors among them stay anchored, the others free: a rerun of the
+  /// snakes may refine those).
+  Status Oversketch(View view, const std::vector<Eigen::Vector2d>& stroke,
+                    OversketchSummary* summary = nullptr);
+  /// The structured snake of one contour from its current nodes, keeping their shape (anchored
+  /// nodes kept): a stretch drawn near an edge snaps onto it. `moved`: how many nodes it moved.
+  Status RerunSnakes(View view, const std::string& contour, int* moved = nullptr);
+  bool Undo();
+  bool Redo();
+  bool can_undo() const { return !undo_.empty(); }
+  bool can_redo() const { return !redo_.empty(); }
+
+  // The head.
+  /// Builds the head from `features` on this session's normalized photos, with the preview
+  /// texture. Const and self-contained: the window runs it on a second thread.
+  Status BuildHead(const DetectedFeatures& features, PhotoHead* head) const;
+  /// Takes a head BuildHead made from the features of `revision`.
+  void SetHead(PhotoHead head, int revision);
+  /// BuildHead on the current features, then SetHead.
+  Status Rebuild();
+  /// The full result as `headclone photos --features` makes it from the current features (the
+  /// photos normalized again, the full-size texture): what saving writes.
+  Status Finalize(PhotoHead* result) const;
+
+ private:
+  EditSession() = default;
+  void Changed(const DetectedFeatures& before);  // one undo step, revision + 1
+  const PhotoPipeline* pipeline_ = nullptr;
+  EditorOptions options_;
+  Image front_, side_;
+  PhotoTexturer preview_texturer_;
+  NormalizedPhotos photos_;  // as Create made them; read by BuildHead on the window's worker
+  DetectedFeatures features_;
+  PhotoHead head_;
+  int revision_ = 0, head_revision_ = 0;
+  std::vector<DetectedFeatures> undo_, redo_;
+  PointRef selected_;
+  bool pressed_ = false, dragging_ = false;
+  View pointer_view_ = View::kFront;
+  DetectedFeatures drag_before_;
+  Eigen::Vector2d drag_offset_ = Eigen::Vector2d::Zero();
+  std::vector<Eigen::Vector2d> stroke_;
+};
+
+/// The stroke's samples with those closer than `min_spacing` to the last kept one dropped (the
+/// last sample always kept), then resampled by a uniform Catmull-Rom spline through them, about
+/// one point per pixel.
+std::vector<Eigen::Vector2d> SmoothStroke(const std::vector<Eigen::Vector2d>& stroke,
+                                          double min_spacing);
+
+}  // namespace headclone

@@ -1,0 +1,329 @@
+// The operator editor's logic on the photos of a known synthetic subject, driven by synthetic
+// pointer events: drags, anchors, oversketch strokes, one contour's snakes, undo and redo.
+#include "editor/edit_session.h"
+
+#include <gtest/gtest.h>
+
+#include "features/structured_snake.h"
+#include "support/fixtures.h"
+#include "synth/random_subject.h"
+#include "synth/subject_photos.h"
+
+namespace headclone {
+namespace {
+
+class Editor : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    head_ = new GenericHead;
+    ASSERT_TRUE(LoadGenericHead(DefaultGenericModelsFolder(), head_).ok());
+    ASSERT_TRUE(PhotoPipeline::Create(*head_, PhotoPipelineOptions(), &pipeline_).ok());
+    SubjectGenerator generator;
+    ASSERT_TRUE(SubjectGenerator::Create(*head_, &generator).ok());
+    RandomSubject subject;
+    ASSERT_TRUE(generator.Make(4, {}, &subject).ok());
+    photos_ = new SubjectPhotos;
+    ASSERT_TRUE(RenderSubjectPhotos(pipeline_->renderer(), subject.mesh, 1024, photos_).ok());
+  }
+  static void TearDownTestSuite() {
+    pipeline_.reset();
+    delete photos_;
+    delete head_;
+  }
+  void SetUp() override {
+    const Status s = EditSession::Create(*pipeline_, photos_->front, photos_->side, nullptr,
+                                         EditorOptions(), &session_);
+    ASSERT_TRUE(s.ok()) << s.message();
+  }
+  static int Id(const std::string& name) { return head_->FindPoint(name); }
+  const Contour& FrontContour(const std::string& name) const {
+    for (const Contour& c : head_->front.contours)
+      if (c.name == name) return c;
+    ADD_FAILURE() << name;
+    return head_->front.contours[0];
+  }
+  Eigen::Vector2d Front(const std::string& name) const {
+    return session_->Position({Id(name), View::kFront});
+  }
+  /// A stroke through the given points, one sample a pixel, with a deterministic half-pixel
+  /// jitter (a hand is not a ruler).
+  static std::vector<Eigen::Vector2d> Stroke(const std::vector<Eigen::Vector2d>& through) {
+    std::vector<Eigen::Vector2d> s;
+    for (size_t i = 0; i + 1 < through.size(); ++i) {
+      const int n = std::max(1, static_cast<int>((through[i + 1] - through[i]).norm()));
+      for (int k = 0; k < n; ++k) {
+        const Eigen::Vector2d j(0.5 * std::sin(1.7 * s.size()), 0.5 * std::cos(2.3 * s.size()));
+        s.push_back(through[i] + (through[i + 1] - through[i]) * k / n + j);
+      }
+    }
+    s.push_back(through.back());
+    return s;
+  }
+  static double DistanceToPolyline(const Eigen::Vector2d& q,
+                                   const std::vector<Eigen::Vector2d>& p) {
+    double best = 1e300;
+    for (size_t i = 0; i + 1 < p.size(); ++i) {
+      const Eigen::Vector2d d = p[i + 1] - p[i];
+      const double t = std::clamp((q - p[i]).dot(d) / d.squaredNorm(), 0.0, 1.0);
+      best = std::min(best, (p[i] + t * d - q).norm());
+    }
+    return best;
+  }
+  static void ExpectSame(const DetectedFeatures& a, const DetectedFeatures& b) {
+    ASSERT_EQ(a.points.size(), b.points.size());
+    for (size_t i = 0; i < a.points.size(); ++i) {
+      const DetectedPoint &p = a.points[i], &q = b.points[i];
+      EXPECT_TRUE(p.in_front == q.in_front && p.in_side == q.in_side && p.front_px == q.front_px &&
+                  p.side_px == q.side_px && p.front_confidence == q.front_confidence &&
+                  p.side_confidence == q.side_confidence && p.front_anchored == q.front_anchored &&
+                  p.side_anchored == q.side_anchored && p.front_source == q.front_source &&
+                  p.side_source == q.side_source)
+          << head_->points[i].name;
+    }
+  }
+  static GenericHead* head_;
+  static std::unique_ptr<PhotoPipeline> pipeline_;
+  static SubjectPhotos* photos_;
+  std::unique_ptr<EditSession> session_;
+};
+GenericHead* Editor::head_ = nullptr;
+std::unique_ptr<PhotoPipeline> Editor::pipeline_;
+SubjectPhotos* Editor::photos_ = nullptr;
+
+TEST_F(Editor, OptionDefaultsPassTheirCheckAndBadOnesDoNot) {
+  EXPECT_TRUE(EditorOptions().Check().ok());
+  EditorOptions o;
+  o.sketch_snap_px = 0;
+  EXPECT_FALSE(o.Check().ok());
+  o = EditorOptions();
+  o.preview_texture_size = 100;
+  EXPECT_FALSE(o.Check().ok());
+}
+
+TEST_F(Editor, TheStrokeIsFilteredAndResampledThroughItsSamples) {
+  // Samples 0.5 px apart along a line, then a corner: the kept samples are at least 3 px apart,
+  // the spline passes through them about a pixel apart, from the first sample to the last.
+  std::vector<Eigen::Vector2d> raw;
+  for (int i = 0; i <= 40; ++i) raw.emplace_back(10 + 0.5 * i, 20);
+  for (int i = 1; i <= 20; ++i) raw.emplace_back(30, 20 + i);
+  const std::vector<Eigen::Vector2d> s = SmoothStroke(raw, 3.0);
+  ASSERT_GT(s.size(), 30u);
+  EXPECT_EQ(s.front(), raw.front());
+  EXPECT_EQ(s.back(), raw.back());
+  for (size_t i = 1; i < s.size(); ++i) EXPECT_LT((s[i] - s[i - 1]).norm(), 1.6);
+  for (const auto& p : s) EXPECT_LT(DistanceToPolyline(p, raw), 1.0);
+}
+
+TEST_F(Editor, AnOversketchMovesExactlyTheStretchBetweenItsEnds) {
+  const Contour& outline = FrontContour("face_outline");
+  // The chin line of the subject's left, nodes 9..14, drawn 8 pixels wider and lower.
+  std::vector<Eigen::Vector2d> through;
+  for (int k = 9; k <= 14; ++k) through.push_back(Front(outline.nodes[k]) + Eigen::Vector2d(8, 6));
+  const std::vector<Eigen::Vector2d> stroke = Stroke(through);
+  const DetectedFeatures before = session_->features();
+  OversketchSummary sum;
+  const Status s = session_->Oversketch(View::kFront, stroke, &sum);
+  ASSERT_TRUE(s.ok()) << s.message();
+  EXPECT_EQ(sum.contour, "face_outline");
+  EXPECT_EQ(sum.stretch, (std::vector<int>{9, 10, 11, 12, 13, 14}));
+  const DetectedFeatures& after = session_->features();
+  ASSERT_EQ(after.points.size(), before.points.size());
+  // The stretch lies on the stroke, in order along it; every other point of either view, and
+  // every anchor flag, is as it was, bit for bit.
+  double last_along = -1;
+  for (int k = 9; k <= 14; ++k) {
+    const Eigen::Vector2d p = Front(outline.nodes[k]);
+    EXPECT_LT(DistanceToPolyline(p, stroke), 1.5) << outline.nodes[k];
+    EXPECT_EQ(after.points[Id(outline.nodes[k])].front_source, "sketch");
+    double along = 0, best = 1e300;
+    for (size_t i = 0; i < stroke.size(); ++i)
+      if ((stroke[i] - p).norm() < best) best = (stroke[i] - p).norm(), along = i;
+    EXPECT_GT(along, last_along);
+    last_along = along;
+  }
+  for (size_t i = 0; i < after.points.size(); ++i) {
+    EXPECT_EQ(after.points[i].front_anchored, before.points[i].front_anchored);
+    EXPECT_EQ(after.points[i].side_anchored, before.points[i].side_anchored);
+    EXPECT_EQ(after.points[i].side_px, before.points[i].side_px);
+    const int k = static_cast<int>(
+        std::find(outline.nodes.begin(), outline.nodes.end(), head_->points[i].name) -
+        outline.nodes.begin());
+    if (k >= 9 && k <= 14) continue;
+    EXPECT_EQ(after.points[i].front_px, before.points[i].front_px) << head_->points[i].name;
+    EXPECT_EQ(after.points[i].front_source, before.points[i].front_source);
+  }
+  // The stroke drawn the other way round replaces the same stretch, listed from its start.
+  std::vector<Eigen::Vector2d> reversed(stroke.rbegin(), stroke.rend());
+  ASSERT_TRUE(session_->Oversketch(View::kFront, reversed, &sum).ok());
+  EXPECT_EQ(sum.stretch, (std::vector<int>{14, 13, 12, 11, 10, 9}));
+}
+
+TEST_F(Editor, AnOversketchKeepsPinnedNodesWhereTheyAre) {
+  const Contour& outline = FrontContour("face_outline");
+  const PointRef middle{Id(outline.nodes[11]), View::kFront};
+  ASSERT_TRUE(session_->SetAnchored(middle, true).ok());
+  const Eigen::Vector2d kept = session_->Position(middle);
+  std::vector<Eigen::Vector2d> through;
+  for (int k = 9; k <= 14; ++k) through.push_back(Front(outline.nodes[k]) + Eigen::Vector2d(10, 0));
+  const std::vector<Eigen::Vector2d> stroke = Stroke(through);
+  OversketchSummary sum;
+  ASSERT_TRUE(session_->Oversketch(View::kFront, stroke, &sum).ok());
+  EXPECT_EQ(sum.anchored, 1);
+  EXPECT_EQ(sum.moved, 5);
+  EXPECT_EQ(session_->Position(middle), kept);
+  EXPECT_TRUE(session_->features().points[middle.point].front_anchored);
+  // Its neighbours sit on the stroke, one on each side of the anchor's place along it.
+  const Eigen::Vector2d a = Front(outline.nodes[10]), b = Front(outline.nodes[12]);
+  EXPECT_LT(DistanceToPolyline(a, stroke), 1.5);
+  EXPECT_LT(DistanceToPolyline(b, stroke), 1.5);
+  const Eigen::Vector2d dir = (stroke.back() - stroke.front()).normalized();
+  EXPECT_LT(a.dot(dir), kept.dot(dir));
+  EXPECT_GT(b.dot(dir), kept.dot(dir));
+}
+
+TEST_F(Editor, AStrokeAwayFromTheContoursOrAClickBesideThemChangesNothing) {
+  const DetectedFeatures before = session_->features();
+  const int revision = session_->revision();
+  const Status s =
+      session_->Oversketch(View::kFront, Stroke({Eigen::Vector2d(5, 5), Eigen::Vector2d(60, 40)}));
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(s.message().find("near two nodes of one contour"), std::string::npos) << s.message();
+  session_->PointerDown(View::kFront, {5, 5});
+  session_->PointerMove({6, 5});
+  EXPECT_TRUE(session_->PointerUp({6, 6}).ok());
+  EXPECT_FALSE(session_->selected().valid());
+  EXPECT_EQ(session_->revision(), revision);
+  EXPECT_FALSE(session_->can_undo());
+  ExpectSame(session_->features(), before);
+}
+
+TEST_F(Editor, ADragMovesOnePointAnchorsItAndIsOneUndoStep) {
+  const PointRef jaw{Id("jaw_middle_l"), View::kFront};
+  const DetectedFeatures before = session_->features();
+  const Eigen::Vector2d start = session_->Position(jaw), target = start + Eigen::Vector2d(12, -4);
+  EXPECT_EQ(session_->Pick(View::kFront, start + Eigen::Vector2d(3, 2)), jaw);
+  // Grabbed 3 pixels off its centre, it keeps that offset under the pointer.
+  const Eigen::Vector2d grab(3, 2);
+  session_->PointerDown(View::kFront, start + grab);
+  EXPECT_TRUE(session_->dragging());
+  for (int i = 1; i <= 10; ++i) session_->PointerMove(start + grab + (target - start) * i / 10.0);
+  ASSERT_TRUE(session_->PointerUp(target + grab).ok());
+  const DetectedPoint& d = session_->features().points[jaw.point];
+  EXPECT_LT((d.front_px - target).norm(), 1e-9);
+  EXPECT_LT((session_->Position(jaw) - target).norm(), 1e-9);
+  EXPECT_EQ(d.front_source, "operator");
+  EXPECT_TRUE(d.front_anchored);
+  EXPECT_EQ(d.front_confidence, 1.0);
+  for (size_t i = 0; i < before.points.size(); ++i)
+    if (static_cast<int>(i) != jaw.point)
+      EXPECT_EQ(session_->features().points[i].front_px, before.points[i].front_px);
+  ASSERT_TRUE(session_->Undo());
+  EXPECT_FALSE(session_->can_undo());
+  ExpectSame(session_->features(), before);
+}
+
+TEST_F(Editor, UndoAndRedoRestoreEveryStateBitForBit) {
+  std::vector<DetectedFeatures> states{session_->features()};
+  const PointRef jaw{Id("jaw_angle_l"), View::kFront};
+  ASSERT_TRUE(session_->MovePoint(jaw, session_->Position(jaw) + Eigen::Vector2d(7.25, 3)).ok());
+  states.push_back(session_->features());
+  ASSERT_TRUE(session_->SetAnchored(jaw, false).ok());
+  states.push_back(session_->features());
+  const Contour& outline = FrontContour("face_outline");
+  std::vector<Eigen::Vector2d> through;
+  for (int k = 8; k <= 11; ++k) through.push_back(Front(outline.nodes[k]) + Eigen::Vector2d(0, 9));
+  ASSERT_TRUE(session_->Oversketch(View::kFront, Stroke(through)).ok());
+  states.push_back(session_->features());
+  const PointRef ear{Id("ear_top_l"), View::kSide};
+  ASSERT_TRUE(session_->Placed(ear));
+  ASSERT_TRUE(session_->MovePoint(ear, session_->Position(ear) + Eigen::Vector2d(-5, 5)).ok());
+  states.push_back(session_->features());
+  for (int i = static_cast<int>(states.size()) - 2; i >= 0; --i) {
+    ASSERT_TRUE(session_->Undo());
+    ExpectSame(session_->features(), states[i]);
+  }
+  EXPECT_FALSE(session_->Undo());
+  for (size_t i = 1; i < states.size(); ++i) {
+    ASSERT_TRUE(session_->Redo());
+    ExpectSame(session_->features(), states[i]);
+  }
+  EXPECT_FALSE(session_->Redo());
+  // A new edit after an undo drops what could have been redone.
+  ASSERT_TRUE(session_->Undo());
+  ASSERT_TRUE(session_->SetAnchored(jaw, true).ok());
+  EXPECT_FALSE(session_->can_redo());
+}
+
+TEST_F(Editor, ASketchNearAnEdgeSnapsOntoItWhenItsContoursSnakesRerun) {
+  // The side hairline, whose nodes the detection's snake put on the hair's edge, drawn again
+  // 4 pixels behind it: the rerun snake brings the nodes it trusted back onto that edge, and no
+  // point of another contour moves.
+  const Contour* hairline = nullptr;
+  for (const Contour& c : head_->side.contours)
+    if (c.name == "side_hairline") hairline = &c;
+  ASSERT_NE(hairline, nullptr);
+  std::vector<Eigen::Vector2d> detected, through;
+  for (const std::string& n : hairline->nodes) {
+    detected.push_back(session_->Position({Id(n), View::kSide}));
+    through.push_back(detected.back() + Eigen::Vector2d(4, 0));
+  }
+  ASSERT_TRUE(session_->Oversketch(View::kSide, Stroke(through)).ok());
+  const DetectedFeatures before = session_->features();
+  int moved = 0;
+  const Status s = session_->RerunSnakes(View::kSide, "side_hairline", &moved);
+  ASSERT_TRUE(s.ok()) << s.message();
+  // The nodes it trusted sit on stronger edges of the photo than the stroke left them, nearer
+  // the edge the detection found (a node may slide along it).
+  const Image edges = ComputeEdgeField(
+      BlendColours(session_->head().photos.side, {0.299f, 0.587f, 0.114f}, 0.f, 1.f), 0.98);
+  int snapped = 0;
+  double edge_sketched = 0, edge_after = 0, off_sketched = 0, off_after = 0;
+  for (size_t k = 0; k < hairline->nodes.size(); ++k) {
+    const PointRef p{Id(hairline->nodes[k]), View::kSide};
+    if (session_->features().points[p.point].side_source != "snake") continue;
+    ++snapped;
+    const Eigen::Vector2d a = before.points[p.point].side_px, b = session_->Position(p);
+    edge_sketched += edges.Sample(a.x(), a.y(), 0);
+    edge_after += edges.Sample(b.x(), b.y(), 0);
+    off_sketched += DistanceToPolyline(a, detected);
+    off_after += DistanceToPolyline(b, detected);
+  }
+  ASSERT_GE(snapped, 1);
+  EXPECT_GT(edge_after, edge_sketched);
+  EXPECT_LT(off_after, off_sketched);
+  EXPECT_GE(snapped, 2);
+  EXPECT_EQ(moved, snapped);
+  for (size_t i = 0; i < before.points.size(); ++i) {
+    if (std::find(hairline->nodes.begin(), hairline->nodes.end(), head_->points[i].name) !=
+        hairline->nodes.end())
+      continue;
+    EXPECT_EQ(session_->features().points[i].front_px, before.points[i].front_px);
+    EXPECT_EQ(session_->features().points[i].side_px, before.points[i].side_px);
+  }
+  EXPECT_EQ(session_->RerunSnakes(View::kFront, "no_such_contour").code(),
+            StatusCode::kInvalidArgument);
+}
+
+TEST_F(Editor, TheHeadFollowsAnEditAndMatchesWhatSavingMakes) {
+  const PointRef jaw{Id("jaw_angle_l"), View::kFront};
+  const Eigen::Vector3d was = session_->head().fitted_points.row(jaw.point).transpose();
+  // 15 pixels toward image right: the subject's left, +x.
+  ASSERT_TRUE(session_->MovePoint(jaw, session_->Position(jaw) + Eigen::Vector2d(15, 0)).ok());
+  EXPECT_NE(session_->head_revision(), session_->revision());
+  ASSERT_TRUE(session_->Rebuild().ok());
+  EXPECT_EQ(session_->head_revision(), session_->revision());
+  const Eigen::Vector3d now = session_->head().fitted_points.row(jaw.point).transpose();
+  const double expected =
+      15 * session_->head().photos.front_frame.mm_per_pixel * session_->head().to_generic.scale;
+  EXPECT_GT(now.x() - was.x(), 0.5 * expected) << expected;
+  EXPECT_EQ(session_->head().texture.image.width, EditorOptions().preview_texture_size);
+  // Saving redoes the photo path on these features at the full texture size: the same shape.
+  PhotoHead full;
+  ASSERT_TRUE(session_->Finalize(&full).ok());
+  EXPECT_EQ(full.texture.image.width, PhotoPipelineOptions().texture.size);
+  ASSERT_EQ(full.mesh.V.rows(), session_->head().mesh.V.rows());
+  EXPECT_LT((full.mesh.V - session_->head().mesh.V).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+}  // namespace
+}  // namespace headclone
