@@ -54,4 +54,6 @@ headclone_test(rangefit_test rangefit/range_fit_test.cc)
 target_link_libraries(rangefit_test PRIVATE headclone_rangefit headclone_synth)
 
 headclone_test(editor_test editor/edit_session_test.cc)
-target_link_libraries(editor_test PRIVATE headclone_editor headclone_synth)
+add_dependencies(editor_test headclone)
+target_link_libraries(editor_test PRIVATE headclone_editor headclone_synth
+                      nlohmann_json::nlohmann_json)

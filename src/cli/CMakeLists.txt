@@ -1,9 +1,9 @@
 # cli: the one headclone binary; each subcommand in its own file.
 add_executable(headclone main.cc cmd_info.cc cmd_convert.cc cmd_render.cc cmd_photos.cc cmd_demo.cc
-                         cmd_animate.cc cmd_view.cc animation_input.cc photo_outputs.cc
+                         cmd_animate.cc cmd_view.cc cmd_edit.cc animation_input.cc photo_outputs.cc
                          cmd_scan.cc cmd_batch.cc scan_job.cc)
 target_compile_definitions(headclone PRIVATE HEADCLONE_VERSION="${PROJECT_VERSION}")
-target_link_libraries(headclone PRIVATE headclone_core headclone_render headclone_pipeline headclone_synth headclone_animation headclone_viewer headclone_rangefit
+target_link_libraries(headclone PRIVATE headclone_core headclone_render headclone_pipeline headclone_synth headclone_animation headclone_viewer headclone_rangefit headclone_editor
                       opencv_core opencv_videoio CLI11::CLI11
                       nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt)
 set_target_properties(headclone PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -47,6 +47,7 @@ void RegisterPhotos(CLI::App& app, Context& ctx);
 void RegisterDemo(CLI::App& app, Context& ctx);
 void RegisterAnimate(CLI::App& app, Context& ctx);
 void RegisterView(CLI::App& app, Context& ctx);
+void RegisterEdit(CLI::App& app, Context& ctx);
 void RegisterScan(CLI::App& app, Context& ctx);
 void RegisterBatch(CLI::App& app, Context& ctx);
 

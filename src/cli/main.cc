@@ -80,6 +80,7 @@ int main(int argc, char** argv) {
   RegisterDemo(app, ctx);
   RegisterAnimate(app, ctx);
   RegisterView(app, ctx);
+  RegisterEdit(app, ctx);
   RegisterScan(app, ctx);
   RegisterBatch(app, ctx);
 

@@ -13,7 +13,8 @@ namespace fs = std::filesystem;
 
 namespace {
 nlohmann::json Px(const Eigen::Vector2d& p) {
-  return {std::round(p.x() * 100) / 100, std::round(p.y() * 100) / 100};
+  const Eigen::Vector2d r = RoundFeaturePixel(p);
+  return {r.x(), r.y()};
 }
 
 Image Fit512(const Image& img) {

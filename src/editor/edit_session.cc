@@ -193,11 +193,11 @@ void EditSession::Changed(const DetectedFeatures& before) {
   ++revision_;
 }
 
-void EditSession::PointerDown(View view, const Eigen::Vector2d& px) {
+void EditSession::PointerDown(View view, const Eigen::Vector2d& px, bool stroke) {
   pressed_ = true;
   pointer_view_ = view;
   stroke_.clear();
-  const PointRef hit = Pick(view, px);
+  const PointRef hit = stroke ? PointRef() : Pick(view, px);
   dragging_ = hit.valid();
   if (dragging_) {
     selected_ = hit;
@@ -427,8 +427,10 @@ Status EditSession::Rebuild() {
   return Status::Ok();
 }
 
-Status EditSession::Finalize(PhotoHead* result) const {
-  return pipeline_->RunWithFeatures(front_, side_, features_, result);
+Status EditSession::Finalize(const DetectedFeatures& features, PhotoHead* result) const {
+  DetectedFeatures as_saved = features;
+  RoundFeaturePixels(&as_saved);
+  return pipeline_->RunWithFeatures(front_, side_, as_saved, result);
 }
 
 }  // namespace headclone

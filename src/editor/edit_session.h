@@ -81,8 +81,9 @@ class EditSession {
 
   // The pointer (the window's mouse, the tests' synthetic events). A press on a point grabs it
   // and a drag moves it (one undo step on release; the point becomes the operator's, anchored);
-  // a press elsewhere starts a stroke, and the release oversketches with it.
-  void PointerDown(View view, const Eigen::Vector2d& px);
+  // a press elsewhere, or with `stroke` (Shift in the window), starts a stroke, and the release
+  // oversketches with it.
+  void PointerDown(View view, const Eigen::Vector2d& px, bool stroke = false);
   void PointerMove(const Eigen::Vector2d& px);
   /// Ends the drag or the stroke; a stroke that is not near a contour is refused (an error
   /// that says so, nothing changed).
@@ -123,9 +124,11 @@ class EditSession {
   void SetHead(PhotoHead head, int revision);
   /// BuildHead on the current features, then SetHead.
   Status Rebuild();
-  /// The full result as `headclone photos --features` makes it from the current features (the
-  /// photos normalized again, the full-size texture): what saving writes.
-  Status Finalize(PhotoHead* result) const;
+  /// The full result as `headclone photos --features` makes it from `features` with their
+  /// pixels as features.json keeps them (RoundFeaturePixels; the photos normalized again, the
+  /// full-size texture): what saving writes. Const and self-contained, as
+  /// BuildHead (the window saves on a second thread, from a copy of the features).
+  Status Finalize(const DetectedFeatures& features, PhotoHead* result) const;
 
  private:
   EditSession() = default;

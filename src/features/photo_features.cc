@@ -411,6 +411,17 @@ Status DetectPhotoFeatures(const GenericHead& head, const NormalizedPhotos& phot
   return Status::Ok();
 }
 
+Eigen::Vector2d RoundFeaturePixel(const Eigen::Vector2d& p) {
+  return {std::round(p.x() * 100) / 100, std::round(p.y() * 100) / 100};
+}
+
+void RoundFeaturePixels(DetectedFeatures* f) {
+  for (DetectedPoint& d : f->points) {
+    d.front_px = RoundFeaturePixel(d.front_px);
+    d.side_px = RoundFeaturePixel(d.side_px);
+  }
+}
+
 Status ReadFeaturesJson(const std::string& path, const GenericHead& head, DetectedFeatures* out) {
   std::ifstream in(path);
   if (!in) return Status::InputError(path + ": cannot open");

@@ -72,6 +72,11 @@ bool RefineContourWithSnake(const GenericHead& head, const NormalizedPhotos& pho
                             const std::string& contour, const FeatureDetectionOptions& options,
                             DetectedFeatures* features);
 
+/// features.json keeps pixel positions to 1/100 pixel: `p` as written there.
+Eigen::Vector2d RoundFeaturePixel(const Eigen::Vector2d& p);
+/// Every point's pixels as features.json keeps them: what a rerun from the file sees.
+void RoundFeaturePixels(DetectedFeatures* features);
+
 /// Reads the "points" of a features.json written by `headclone photos` (possibly edited: a point
 /// an operator placed carries "source": "operator" and is used as given, without calibration).
 /// Every generic feature point must appear once; errors name the file and the point.

@@ -138,4 +138,18 @@ Camera FrameBox(const BoundingBox& box, View view, int width, int height, double
   return cam;
 }
 
+Camera OrbitCamera(const BoundingBox& box, int width, int height, double yaw, double pitch,
+                   double zoom) {
+  Camera c = FrameBox(box, View::kFront, width, height, 1.15);
+  const Eigen::Vector3d back(std::sin(yaw) * std::cos(pitch), std::sin(pitch),
+                             std::cos(yaw) * std::cos(pitch));
+  const Eigen::Vector3d right = Eigen::Vector3d::UnitY().cross(back).normalized();
+  const Eigen::Vector3d up = back.cross(right);
+  c.rotation.row(0) = right.transpose();
+  c.rotation.row(1) = up.transpose();
+  c.rotation.row(2) = back.transpose();
+  c.pixels_per_unit *= zoom;
+  return c;
+}
+
 }  // namespace headclone

@@ -53,4 +53,10 @@ Eigen::Matrix3d ViewRotation(View view);
 Camera FrameBox(const BoundingBox& box, View view, int width, int height, double margin = 1.15,
                 bool perspective = false);
 
+/// An interactive view's camera: the box framed from the front (margin 1.15), then turned about
+/// it by `yaw` (radians, about the vertical) and `pitch` (about the horizontal), and magnified
+/// by `zoom`.
+Camera OrbitCamera(const BoundingBox& box, int width, int height, double yaw, double pitch,
+                   double zoom);
+
 }  // namespace headclone

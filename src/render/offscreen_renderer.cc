@@ -103,6 +103,12 @@ Status OffscreenRenderer::Create(std::unique_ptr<OffscreenRenderer>* renderer) {
   return Status::Ok();
 }
 
+void ReleaseOffscreenContext() {
+  const EGLDisplay display = eglGetCurrentDisplay();
+  if (display != EGL_NO_DISPLAY)
+    eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+}
+
 Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera,
                                  const RenderOptions& options, RenderResult* result) {
   Status s = options.Check();

@@ -63,6 +63,10 @@ class OffscreenRenderer {
   std::unique_ptr<Impl> impl_;
 };
 
+/// Leaves no EGL context current on the calling thread (renderers make theirs current again when
+/// they render): call it before a window's context is made current on the same thread.
+void ReleaseOffscreenContext();
+
 // CPU drawing on top of images (feature points, contours) for previews and docs.
 void DrawDisc(Image* image, const Eigen::Vector2d& center, double radius,
               const Eigen::Vector3f& color);

@@ -41,16 +41,7 @@ namespace {
 struct Orbit {
   double yaw = 0, pitch = 0, zoom = 1;
   Camera CameraFor(const BoundingBox& box, int w, int h) const {
-    Camera c = FrameBox(box, View::kFront, w, h, 1.15);
-    const Eigen::Vector3d back(std::sin(yaw) * std::cos(pitch), std::sin(pitch),
-                               std::cos(yaw) * std::cos(pitch));
-    const Eigen::Vector3d right = Eigen::Vector3d::UnitY().cross(back).normalized();
-    const Eigen::Vector3d up = back.cross(right);
-    c.rotation.row(0) = right.transpose();
-    c.rotation.row(1) = up.transpose();
-    c.rotation.row(2) = back.transpose();
-    c.pixels_per_unit *= zoom;
-    return c;
+    return OrbitCamera(box, w, h, yaw, pitch, zoom);
   }
 };
 

@@ -4,6 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "editor/editor_window.h"
 #include "features/structured_snake.h"
 #include "support/fixtures.h"
 #include "synth/random_subject.h"
@@ -214,9 +219,10 @@ TEST_F(Editor, ADragMovesOnePointAnchorsItAndIsOneUndoStep) {
   EXPECT_EQ(d.front_source, "operator");
   EXPECT_TRUE(d.front_anchored);
   EXPECT_EQ(d.front_confidence, 1.0);
-  for (size_t i = 0; i < before.points.size(); ++i)
+  for (size_t i = 0; i < before.points.size(); ++i) {
     if (static_cast<int>(i) != jaw.point)
       EXPECT_EQ(session_->features().points[i].front_px, before.points[i].front_px);
+  }
   ASSERT_TRUE(session_->Undo());
   EXPECT_FALSE(session_->can_undo());
   ExpectSame(session_->features(), before);
@@ -317,12 +323,157 @@ TEST_F(Editor, TheHeadFollowsAnEditAndMatchesWhatSavingMakes) {
       15 * session_->head().photos.front_frame.mm_per_pixel * session_->head().to_generic.scale;
   EXPECT_GT(now.x() - was.x(), 0.5 * expected) << expected;
   EXPECT_EQ(session_->head().texture.image.width, EditorOptions().preview_texture_size);
-  // Saving redoes the photo path on these features at the full texture size: the same shape.
+  // Saving redoes the photo path on these features at the full texture size: the same shape,
+  // but for the 1/100 pixel features.json keeps (measured: 0.0023 mm at most).
   PhotoHead full;
-  ASSERT_TRUE(session_->Finalize(&full).ok());
+  ASSERT_TRUE(session_->Finalize(session_->features(), &full).ok());
   EXPECT_EQ(full.texture.image.width, PhotoPipelineOptions().texture.size);
   ASSERT_EQ(full.mesh.V.rows(), session_->head().mesh.V.rows());
-  EXPECT_LT((full.mesh.V - session_->head().mesh.V).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((full.mesh.V - session_->head().mesh.V).cwiseAbs().maxCoeff(), 0.01);
+}
+
+// The real window under Xvfb: `headclone edit` plays a scripted drag of a jaw point, an
+// oversketch of the chin line and a save; the saved outputs are those `headclone photos
+// --features` makes from the saved features.json, and the screenshot shows the edited contours
+// where the features are.
+struct WindowRun {
+  int code = -1;
+  nlohmann::json summary;
+};
+
+WindowRun RunHeadclone(const std::string& args, bool display = false) {
+  const std::string cmd = std::string(display ? "xvfb-run -a -s '-screen 0 1920x1080x24' " : "") +
+                          HEADCLONE_BINARY + " " + args + " 2>/dev/null";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) out.append(buf, n);
+  const int status = pclose(pipe);
+  WindowRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.summary = nlohmann::json::parse(out, nullptr, false);
+  return r;
+}
+
+void EditInTheWindowAndSave(const GenericHead& head, const PhotoPipeline& pipeline,
+                            const std::string& front_path, const std::string& side_path,
+                            const std::string& shot_copy) {
+  testing::TempDir dir;
+  Image front, side;
+  ASSERT_TRUE(ReadImage(front_path, &front).ok());
+  ASSERT_TRUE(ReadImage(side_path, &side).ok());
+  // The same session the binary will open, to know where the points are drawn.
+  std::unique_ptr<EditSession> session;
+  ASSERT_TRUE(EditSession::Create(pipeline, front, side, nullptr, EditorOptions(), &session).ok());
+  const int W = 1500, H = 640;
+  const NormalizedPhotos& ph = session->head().photos;
+  const EditorLayout layout =
+      MakeEditorLayout(W, H, ph.front.width, ph.front.height, ph.side.width, ph.side.height);
+  auto screen = [&](const Eigen::Vector2d& px) { return layout.ToScreen(View::kFront, px); };
+  const int jaw = head.FindPoint("jaw_middle_l");
+  const Eigen::Vector2d jaw_from = session->Position({jaw, View::kFront});
+  const Eigen::Vector2d jaw_to = jaw_from + Eigen::Vector2d(14, -6);  // photo pixels
+  nlohmann::json script = nlohmann::json::array();
+  int frame = 3;
+  auto mouse = [&](const Eigen::Vector2d& p) {
+    script.push_back({{"frame", frame++}, {"mouse", {p.x(), p.y()}}});
+  };
+  mouse(screen(jaw_from));
+  script.push_back({{"frame", frame++}, {"press", "left"}});
+  for (int i = 1; i <= 10; ++i) mouse(screen(jaw_from + (jaw_to - jaw_from) * i / 10.0));
+  script.push_back({{"frame", frame++}, {"release", "left"}});
+  // The chin line, from the node under the right jaw to the one under the left, 14 pixels lower
+  // (a press within the pick radius of a point would grab it instead).
+  const Contour* outline = nullptr;
+  for (const Contour& c : head.front.contours)
+    if (c.name == "face_outline") outline = &c;
+  std::vector<Eigen::Vector2d> chin;
+  for (int k = 8; k <= 10; ++k)
+    chin.push_back(session->Position({head.FindPoint(outline->nodes[k]), View::kFront}) +
+                   Eigen::Vector2d(0, 14));
+  frame += 5;
+  mouse(screen(chin.front()));
+  script.push_back({{"frame", frame++}, {"press", "left"}});
+  for (size_t k = 0; k + 1 < chin.size(); ++k)
+    for (int i = 1; i <= 8; ++i) mouse(screen(chin[k] + (chin[k + 1] - chin[k]) * i / 8.0));
+  script.push_back({{"frame", frame++}, {"release", "left"}});
+  frame += 5;
+  script.push_back({{"frame", frame++}, {"key", "S"}, {"ctrl", true}});
+  testing::WriteText(dir.path("script.json"), script.dump());
+
+  const std::string common = " --front " + front_path + " --side " + side_path;
+  const WindowRun r =
+      RunHeadclone("--json edit" + common + " --out " + dir.path("edited") + " --script " +
+                       dir.path("script.json") + " --frames " + std::to_string(frame + 10) +
+                       " --width " + std::to_string(W) + " --height " + std::to_string(H) +
+                       " --no-vsync --screenshot " + dir.path("shot.png"),
+                   true);
+  ASSERT_EQ(r.code, 0) << r.summary.dump();
+  EXPECT_EQ(r.summary["saves"].get<int>(), 1) << r.summary.dump();
+  EXPECT_GE(r.summary["update_seconds"].size(), 1u) << "the head was not rebuilt in the window";
+
+  // What was saved: the dragged point where it was dropped, the chin line drawn.
+  DetectedFeatures saved;
+  ASSERT_TRUE(ReadFeaturesJson(dir.path("edited/features.json"), head, &saved).ok());
+  // The window sees whole pixels (ImGui floors the pointer), and the point keeps its offset
+  // from where it was grabbed.
+  auto floored = [&](const Eigen::Vector2d& px) {
+    const Eigen::Vector2d q = screen(px);
+    return layout.ToPhoto(View::kFront, {std::floor(q.x()), std::floor(q.y())});
+  };
+  const Eigen::Vector2d dropped = floored(jaw_to) + jaw_from - floored(jaw_from);
+  EXPECT_LT((saved.points[jaw].front_px - dropped).norm(), 0.01);
+  EXPECT_EQ(saved.points[jaw].front_source, "operator");
+  EXPECT_TRUE(saved.points[jaw].front_anchored);
+  EXPECT_EQ(saved.points[head.FindPoint(outline->nodes[9])].front_source, "sketch");
+  // The same outputs as the photo path on those features.
+  const WindowRun again =
+      RunHeadclone("--json photos" + common + " --features " + dir.path("edited/features.json") +
+                   " --out " + dir.path("again"));
+  ASSERT_EQ(again.code, 0);
+  EXPECT_TRUE(testing::ReadText(dir.path("edited/head.obj")) ==
+              testing::ReadText(dir.path("again/head.obj")));
+  EXPECT_TRUE(
+      nlohmann::json::parse(testing::ReadText(dir.path("edited/features.json")))["points"] ==
+      nlohmann::json::parse(testing::ReadText(dir.path("again/features.json")))["points"]);
+
+  // The screenshot: the pinned point's blue square where it was dropped, none where it was.
+  Image shot;
+  ASSERT_TRUE(ReadImage(dir.path("shot.png"), &shot).ok());
+  ASSERT_EQ(shot.width, W);
+  auto blue = [&](const Eigen::Vector2d& p) {
+    const int x = static_cast<int>(p.x()), y = static_cast<int>(p.y());
+    return shot.at(x, y, 2) > 0.8f && shot.at(x, y, 0) < 0.35f;
+  };
+  EXPECT_TRUE(blue(screen(jaw_to)));
+  EXPECT_FALSE(blue(screen(jaw_from)));
+  // The sketched chin nodes are drawn in blue too, on the stroke.
+  EXPECT_TRUE(blue(screen(saved.points[head.FindPoint(outline->nodes[9])].front_px)));
+  if (!shot_copy.empty())
+    std::filesystem::copy_file(dir.path("shot.png"), shot_copy,
+                               std::filesystem::copy_options::overwrite_existing);
+}
+
+bool HaveXvfb() { return std::system("command -v xvfb-run > /dev/null 2>&1") == 0; }
+
+TEST_F(Editor, TheWindowEditsAndSavesWhatThePhotoPathMakesFromTheSavedFeatures) {
+  if (!HaveXvfb()) GTEST_SKIP() << "no xvfb-run";
+  testing::TempDir dir;
+  ASSERT_TRUE(WriteImage(dir.path("front.png"), photos_->front).ok());
+  ASSERT_TRUE(WriteImage(dir.path("side.png"), photos_->side).ok());
+  // HEADCLONE_DOCS_IMAGES=docs/images keeps the screenshot for docs/editor.md.
+  const char* docs = std::getenv("HEADCLONE_DOCS_IMAGES");
+  EditInTheWindowAndSave(*head_, *pipeline_, dir.path("front.png"), dir.path("side.png"),
+                         docs ? std::string(docs) + "/editor_synthetic.png" : "");
+}
+
+TEST_F(Editor, TheWindowEditsTheLpsRenders) {
+  if (!HaveXvfb()) GTEST_SKIP() << "no xvfb-run";
+  const std::string data = testing::SharedDataDir();
+  if (data.empty()) GTEST_SKIP() << "../shared/data is absent: LPS renders not tried";
+  EditInTheWindowAndSave(*head_, *pipeline_, data + "/bench/lps/front.png",
+                         data + "/bench/lps/side.png", "");
 }
 
 }  // namespace
