@@ -195,7 +195,8 @@ Status RunEditor(EditSession* session, const EditorWindowOptions& options, Edito
     const int side_w = photos.has_side ? photos.side.width : 0,
               side_h = photos.has_side ? photos.side.height : 0;
     PhotoZoom zoom[2];
-    double yaw = 0.5, pitch = 0, head_zoom = 1;
+    constexpr double kYaw = 0.5, kZoom = 0.8;  // the head seen from three quarters, whole
+    double yaw = kYaw, pitch = 0, head_zoom = kZoom;
     bool help = false;
     std::string message = "Drag a point, or draw over a contour. H: help.";
     auto say = [&](const std::string& m) {
@@ -425,7 +426,7 @@ Status RunEditor(EditSession* session, const EditorWindowOptions& options, Edito
           rerun();
         } else if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_F)) {
           zoom[0] = zoom[1] = PhotoZoom();
-          yaw = 0.5, pitch = 0, head_zoom = 1;
+          yaw = kYaw, pitch = 0, head_zoom = kZoom;
         } else if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_H)) {
           help = !help;
         } else if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) {
@@ -477,6 +478,8 @@ Status RunEditor(EditSession* session, const EditorWindowOptions& options, Edito
 
       // Toolbar, selection and help over the head's panel; the status line.
       ImGui::SetNextWindowPos(ImVec2(layout.head.x + 8, 8), ImGuiCond_Always);
+      ImGui::SetNextWindowSizeConstraints(
+          ImVec2(0, 0), ImVec2(static_cast<float>(layout.head.w) - 16, layout.head.h - 16));
       ImGui::SetNextWindowBgAlpha(0.8f);
       ImGui::Begin("edit", nullptr,
                    ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove |
@@ -506,7 +509,8 @@ Status RunEditor(EditSession* session, const EditorWindowOptions& options, Edito
         const DetectedPoint& d = session->features().points[sel.point];
         const bool sv = sel.view == View::kSide;
         const Contour* c = session->ContourOf(sel);
-        ImGui::Text("%s (%s view%s%s): %s, confidence %.2f%s",
+        ImGui::PushTextWrapPos(static_cast<float>(layout.head.w) - 40);
+        ImGui::TextWrapped("%s (%s view%s%s): %s, confidence %.2f%s",
                     session->generic().points[sel.point].name.c_str(), sv ? "side" : "front",
                     c ? ", " : "", c ? c->name.c_str() : "",
                     (sv ? d.side_source : d.front_source).c_str(),
@@ -514,6 +518,7 @@ Status RunEditor(EditSession* session, const EditorWindowOptions& options, Edito
                     session->Pinned(sel)                        ? ", pinned"
                     : (sv ? d.side_anchored : d.front_anchored) ? ", anchored"
                                                                 : "");
+        ImGui::PopTextWrapPos();
       } else {
         ImGui::TextUnformatted("no point selected");
       }

@@ -220,8 +220,8 @@ TEST_F(Editor, ADragMovesOnePointAnchorsItAndIsOneUndoStep) {
   EXPECT_TRUE(d.front_anchored);
   EXPECT_EQ(d.front_confidence, 1.0);
   for (size_t i = 0; i < before.points.size(); ++i) {
-    if (static_cast<int>(i) != jaw.point)
-      EXPECT_EQ(session_->features().points[i].front_px, before.points[i].front_px);
+    if (static_cast<int>(i) == jaw.point) continue;
+    EXPECT_EQ(session_->features().points[i].front_px, before.points[i].front_px);
   }
   ASSERT_TRUE(session_->Undo());
   EXPECT_FALSE(session_->can_undo());
