@@ -27,3 +27,8 @@ add_executable(animation_bench animation_bench.cc)
 target_compile_definitions(animation_bench PRIVATE HEADCLONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(animation_bench PRIVATE headclone_animation headclone_render
                       nlohmann_json::nlohmann_json)
+
+#   build/bench/editor_bench [--data ../shared/data] [--repeat 5]   (the editor's update latency)
+add_executable(editor_bench editor_bench.cc)
+target_compile_definitions(editor_bench PRIVATE HEADCLONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(editor_bench PRIVATE headclone_editor nlohmann_json::nlohmann_json)

@@ -1,0 +1,136 @@
+// editor_bench: how fast the operator editor's head follows an edit (issue #8: under 200 ms), on
+// ../shared/data/bench/lps (renders of a real textured scan), as JSON on stdout.
+//
+// Each edit the issue names (a jaw point dragged, the chin line oversketched), a rerun of one
+// contour's snakes and an undo is timed on its own, then the head rebuilt from the features
+// (EditSession::BuildHead: 3D points, DFFD, the 512-pixel preview texture) is timed; each
+// --repeat times (undone in between), medians reported, with the rebuild's stages. The window
+// adds a frame at most (it takes a finished rebuild on its next frame). Saving (Finalize: the
+// photos normalized again and the full-size texture) is timed too.
+//
+// Usage: editor_bench [--data DIR] [--repeat N]
+
+#include <malloc.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "editor/edit_session.h"
+
+namespace headclone {
+namespace {
+
+double Seconds(const std::function<void()>& f) {
+  const auto t = std::chrono::steady_clock::now();
+  f();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+int Run(const std::string& data, int repeat) {
+  GenericHead head;
+  Image front, side;
+  Status st = LoadGenericHead(DefaultGenericModelsFolder(), &head);
+  if (st.ok()) st = ReadImage(data + "/bench/lps/front.png", &front);
+  if (st.ok()) st = ReadImage(data + "/bench/lps/side.png", &side);
+  std::unique_ptr<PhotoPipeline> pipeline;
+  if (st.ok()) st = PhotoPipeline::Create(head, PhotoPipelineOptions(), &pipeline);
+  std::unique_ptr<EditSession> session;
+  const double open_s = Seconds([&] {
+    if (st.ok()) st = EditSession::Create(*pipeline, front, side, nullptr, {}, &session);
+  });
+  if (!st.ok()) {
+    std::fprintf(stderr, "%s\n", st.message().c_str());
+    return 3;
+  }
+  const Contour* outline = nullptr;
+  for (const Contour& c : head.front.contours)
+    if (c.name == "face_outline") outline = &c;
+  const PointRef jaw{head.FindPoint("jaw_middle_l"), View::kFront};
+  std::vector<Eigen::Vector2d> chin;
+  for (int k = 8; k <= 10; ++k)
+    for (int i = 0; i < 20; ++i) {
+      const Eigen::Vector2d a =
+          session->Position({head.FindPoint(outline->nodes[k]), View::kFront});
+      const Eigen::Vector2d b =
+          session->Position({head.FindPoint(outline->nodes[std::min(k + 1, 10)]), View::kFront});
+      chin.push_back(a + (b - a) * i / 20.0 + Eigen::Vector2d(0, 8));
+    }
+  const std::vector<std::pair<std::string, std::function<Status()>>> edits = {
+      {"drag_jaw_point",
+       [&] { return session->MovePoint(jaw, session->Position(jaw) + Eigen::Vector2d(12, -5)); }},
+      {"oversketch_chin", [&] { return session->Oversketch(View::kFront, chin); }},
+      {"rerun_snakes_nose", [&] { return session->RerunSnakes(View::kFront, "nose"); }},
+  };
+  nlohmann::json out;
+  std::vector<double> all;
+  for (const auto& [name, edit] : edits) {
+    std::vector<double> edit_s, build_s, points_s, deform_s, texture_s;
+    for (int r = 0; r < repeat; ++r) {
+      edit_s.push_back(Seconds([&] { st = edit(); }));
+      if (!st.ok()) {
+        std::fprintf(stderr, "%s: %s\n", name.c_str(), st.message().c_str());
+        return 4;
+      }
+      PhotoHead built;
+      build_s.push_back(Seconds([&] { st = session->BuildHead(session->features(), &built); }));
+      if (!st.ok()) return 4;
+      points_s.push_back(built.seconds["points"]);
+      deform_s.push_back(built.seconds["deform"]);
+      texture_s.push_back(built.seconds["texture"]);
+      all.push_back(edit_s.back() + build_s.back());
+      session->SetHead(std::move(built), session->revision());
+      session->Undo();
+    }
+    out["edits"][name] = {{"edit_seconds_median", Median(edit_s)},
+                          {"rebuild_seconds_median", Median(build_s)},
+                          {"rebuild_stage_seconds_median",
+                           {{"points", Median(points_s)},
+                            {"deform", Median(deform_s)},
+                            {"texture", Median(texture_s)}}},
+                          {"update_seconds_median", Median(edit_s) + Median(build_s)}};
+  }
+  std::vector<double> undo_s;
+  for (int r = 0; r < repeat; ++r) {
+    session->MovePoint(jaw, session->Position(jaw) + Eigen::Vector2d(6, 0));
+    PhotoHead built;
+    undo_s.push_back(Seconds([&] {
+      session->Undo();
+      st = session->BuildHead(session->features(), &built);
+    }));
+  }
+  PhotoHead full;
+  const double save_s = Seconds([&] { st = session->Finalize(session->features(), &full); });
+  out["update_seconds_median"] = Median(all);
+  out["update_seconds_max"] = all.empty() ? 0 : *std::max_element(all.begin(), all.end());
+  out["undo_update_seconds_median"] = Median(undo_s);
+  out["open_seconds"] = open_s;
+  out["finalize_seconds"] = save_s;
+  out["preview_texture_size"] = session->options().preview_texture_size;
+  out["repeat"] = repeat;
+  std::printf("%s\n", out.dump(2).c_str());
+  return 0;
+}
+
+}  // namespace
+}  // namespace headclone
+
+int main(int argc, char** argv) {
+  mallopt(M_MMAP_MAX, 0);  // as the CLI does: large images reuse heap memory (no page faults)
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  std::string data = std::string(HEADCLONE_SOURCE_DIR) + "/../shared/data";
+  int repeat = 5;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (std::string(argv[i]) == "--data") data = argv[i + 1];
+    if (std::string(argv[i]) == "--repeat") repeat = std::max(1, std::atoi(argv[i + 1]));
+  }
+  return headclone::Run(data, repeat);
+}
