@@ -205,6 +205,8 @@ int Run(const std::string& data) {
         {"psnr_db", fid.psnr_db}, {"ssim", fid.ssim}, {"pixels", fid.pixels}};
   }
   out["texture"]["seam_gradient_ratio"] = r.texture.seam_gradient_ratio;
+  out["texture"]["boundary_step_ratio"] = r.texture.boundary_step_ratio;
+  out["texture"]["boundary_vertices"] = r.texture.boundary_vertices;
   out["texture"]["photo_coverage"] = r.texture.photo_coverage;
   out["texture"]["size"] = r.texture.image.width;
   out["texture"]["seconds"] = r.seconds["texture"];

@@ -14,6 +14,7 @@ struct RenderArgs {
   int size = 768;
   bool perspective = false;
   bool no_texture = false;
+  bool unlit = false;
   int samples = 4;
 };
 }  // namespace
@@ -34,6 +35,8 @@ void RegisterRender(CLI::App& app, Context& ctx) {
       ->capture_default_str();
   cmd->add_flag("--perspective", args->perspective, "Perspective instead of orthographic camera");
   cmd->add_flag("--no-texture", args->no_texture, "Draw base colours only");
+  cmd->add_flag("--unlit", args->unlit,
+                "No shading: the colours and textures as they are (checking a texture)");
   cmd->add_option("--samples", args->samples, "Anti-aliasing samples")
       ->check(CLI::Range(1, 16))
       ->capture_default_str();
@@ -55,6 +58,7 @@ void RegisterRender(CLI::App& app, Context& ctx) {
       spdlog::debug("renderer: {}", renderer->RendererName());
       RenderOptions ro;
       ro.use_textures = !args->no_texture;
+      if (args->unlit) ro.ambient = 1, ro.diffuse = 0;
       ro.samples = args->samples;
       RenderResult result;
       s = renderer->Render(mesh, cam, ro, &result);

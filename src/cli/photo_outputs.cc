@@ -145,6 +145,7 @@ Status WritePhotoOutputs(const std::string& folder, const GenericHead& head, con
                        {"sampled_texels", t.sampled_texels},
                        {"faces_front_left_right", t.faces_per_piece},
                        {"seam_gradient_ratio", t.seam_gradient_ratio},
+                       {"boundary_step_ratio", t.boundary_step_ratio},
                        {"mosaic_mm", {{"s", {t.s_min, t.s_max}}, {"t", {t.t_min, t.t_max}}}}};
   report["seconds_total"] = total;
   report["warnings"] = r.warnings;

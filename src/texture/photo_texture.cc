@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <map>
 
 #include <tbb/parallel_for.h>
@@ -25,6 +26,8 @@ Status PhotoTextureOptions::Check() const {
   if (!(min_view_cosine >= 0 && min_view_cosine < 1))
     return Status::InvalidArgument("minimum view cosine must be in 0..1");
   if (levels < 0 || levels > 14) return Status::InvalidArgument("spline levels must be in 0..14");
+  if (cross_blend_rings < 0 || cross_blend_rings > 20)
+    return Status::InvalidArgument("cross-blend rings must be in 0..20");
   return Status::Ok();
 }
 
@@ -164,8 +167,7 @@ Image RowMask(int w, int h, const std::vector<int>& lo, const std::vector<int>& 
 // Clears the mask where `coverage` (when given) does not show the subject within `erosion`
 // pixels.
 void IntersectCoverage(const Image& coverage, double erosion, Image* mask) {
-  if (coverage.empty() || coverage.width != mask->width || coverage.height != mask->height)
-    return;
+  if (coverage.empty() || coverage.width != mask->width || coverage.height != mask->height) return;
   const int e = static_cast<int>(std::ceil(erosion));
   const int w = mask->width, h = mask->height;
   // Erosion as two passes of a running minimum (rows, then columns), edges clamped.
@@ -550,6 +552,105 @@ Status PhotoTexturer::Apply(const NormalizedPhotos& photos, const Eigen::MatrixX
                         kGainFalloffMm, &src[k]);
     }
 
+  // Across the piece boundary: near it, each piece's source shows for every surface point the
+  // same blend of the two photos' views of it. The side photo's weight is a property of the
+  // surface (per vertex: the share of side-piece faces around it, averaged over
+  // `cross_blend_rings` rings of neighbours), so a point's colour does not depend on which
+  // piece's face carries it, and the pieces meet without a step wherever the face boundary runs.
+  if (photos.has_side && options_.cross_blend_rings > 0) {
+    std::vector<double> w_vertex(mesh.num_vertices(), -1);
+    std::vector<int> faces_at(mesh.num_vertices(), 0);
+    std::vector<std::vector<int>> ring(mesh.num_vertices());
+    for (size_t k = 0; k < textured_faces_.size(); ++k) {
+      for (int j = 0; j < 3; ++j) {
+        const int v = mesh.F(textured_faces_[k], j);
+        w_vertex[v] = std::max(0.0, w_vertex[v]) + (piece[k] != kFrontPiece);
+        ++faces_at[v];
+        ring[v].push_back(mesh.F(textured_faces_[k], (j + 1) % 3));
+      }
+    }
+    for (int v = 0; v < mesh.num_vertices(); ++v)
+      if (faces_at[v] > 0) w_vertex[v] /= faces_at[v];
+    for (int it = 0; it < options_.cross_blend_rings; ++it) {
+      std::vector<double> next = w_vertex;
+      for (int v = 0; v < mesh.num_vertices(); ++v) {
+        if (ring[v].empty()) continue;
+        double sum = w_vertex[v];
+        for (int u : ring[v]) sum += w_vertex[u];
+        next[v] = sum / (ring[v].size() + 1);
+      }
+      w_vertex = std::move(next);
+    }
+    // The surface under each texel of each piece (the front-most face under a front texel,
+    // s = x and t = y; the outermost behind a side texel, s = PieceS and t = y): its point and
+    // the side weight there, by barycentric interpolation.
+    constexpr float kNone = -std::numeric_limits<float>::infinity();
+    std::array<std::vector<float>, 3> surface, weight;
+    tbb::parallel_for(0, 3, [&](int k) {
+      std::vector<float>& d = surface[k];
+      d.assign(static_cast<size_t>(N) * N, kNone);
+      weight[k].assign(d.size(), 0.f);
+      for (const int f : textured_faces_) {
+        std::array<Eigen::Vector2d, 3> q;
+        std::array<double, 3> value, w;
+        for (int j = 0; j < 3; ++j) {
+          const Eigen::Vector3d p = P.row(mesh.F(f, j)).transpose();
+          q[j] = {(PieceS(k, p, seam_lines) - s0) / (s1 - s0) * N, (t1 - p.y()) / (t1 - t0) * N};
+          value[j] = k == kFrontPiece ? p.z() : k == kLeftPiece ? p.x() : -p.x();
+          w[j] = w_vertex[mesh.F(f, j)];
+        }
+        const double area =
+            (q[1] - q[0]).x() * (q[2] - q[0]).y() - (q[1] - q[0]).y() * (q[2] - q[0]).x();
+        RasterizeTriangle(q, N, [&](int x, int y) {
+          const Eigen::Vector2d c(x + 0.5, y + 0.5);
+          auto edge = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+            return ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x()) / area;
+          };
+          const double b0 = edge(q[1], q[2]), b1 = edge(q[2], q[0]), b2 = edge(q[0], q[1]);
+          const float v = static_cast<float>(b0 * value[0] + b1 * value[1] + b2 * value[2]);
+          const size_t i = static_cast<size_t>(y) * N + x;
+          if (v <= d[i]) return;
+          d[i] = v;
+          weight[k][i] = static_cast<float>(b0 * w[0] + b1 * w[1] + b2 * w[2]);
+        });
+      }
+    });
+    std::array<Image, 3> blended = src;
+    tbb::parallel_for(0, N, [&](int j) {
+      const double t = texel_t(j);
+      for (int i = 0; i < N; ++i) {
+        const size_t idx = static_cast<size_t>(j) * N + i;
+        const double s = texel_s(i);
+        for (int k = 0; k < 3; ++k) {
+          const double w_side = std::clamp(static_cast<double>(weight[k][idx]), 0.0, 1.0);
+          if (surface[k][idx] == kNone || valid[k].at(i, j, 0) < 0.5f || w_side <= 1e-3 ||
+              w_side >= 1 - 1e-3)
+            continue;
+          Eigen::Vector3d p;
+          if (k == kFrontPiece) {
+            p = {s, t, surface[k][idx]};
+          } else {
+            const int l = k - 1;
+            const double z = k == kLeftPiece ? line_z[l][j] - (s - line_x[l][j])
+                                             : line_z[l][j] + (s + line_x[l][j]);
+            p = {k == kLeftPiece ? surface[k][idx] : -surface[k][idx], t, z};
+            if ((k == kLeftPiece) != (p.x() >= 0)) continue;
+          }
+          // The same point in the other piece's source.
+          const int other = k != kFrontPiece ? kFrontPiece : p.x() >= 0 ? kLeftPiece : kRightPiece;
+          const double x = (PieceS(other, p, seam_lines) - s0) / (s1 - s0) * N;
+          if (!(x >= 0 && x < N) || valid[other].at(static_cast<int>(x), j, 0) < 0.5f) continue;
+          float there[3];
+          SampleRgb(src[other], x, j + 0.5, there);
+          const float w_here = static_cast<float>(k == kFrontPiece ? 1 - w_side : w_side);
+          for (int c = 0; c < 3; ++c)
+            blended[k].at(i, j, c) = w_here * src[k].at(i, j, c) + (1 - w_here) * there[c];
+        }
+      }
+    });
+    src = std::move(blended);
+  }
+
   // Region masks along the feature lines, then the multiresolution spline.
   std::array<Image, 3> region;
   for (int k = 0; k < 3; ++k) region[k] = Image(N, N, 1, 0.f);
@@ -668,6 +769,35 @@ Status PhotoTexturer::Apply(const NormalizedPhotos& photos, const Eigen::MatrixX
   }
   r.seam_gradient_ratio =
       n_across > 0 && beside > 0 ? (across / n_across) / (beside / n_beside) : 0;
+
+  // The step on the head: a vertex two pieces share, its two texture coordinates compared, against
+  // the difference along an edge inside a piece.
+  {
+    auto luma_at = [&](const Eigen::Vector2d& q) {
+      float c[3];
+      SampleRgb(r.image, (q.x() - s0) / (s1 - s0) * N, (t1 - q.y()) / (t1 - t0) * N, c);
+      return 0.299 * c[0] + 0.587 * c[1] + 0.114 * c[2];
+    };
+    double step = 0, inside = 0;
+    long n_step = 0, n_inside = 0;
+    for (auto it = uv_of.begin(); it != uv_of.end(); ++it) {
+      auto next = std::next(it);
+      if (next == uv_of.end() || next->first.first != it->first.first) continue;
+      step += std::abs(luma_at(st[it->second]) - luma_at(st[next->second]));
+      ++n_step;
+    }
+    for (size_t k = 0; k < textured_faces_.size(); ++k) {
+      const int f = textured_faces_[k];
+      for (int j = 0; j < 3; ++j) {
+        const Eigen::Vector2d& a = st[uv_of.at({mesh.F(f, j), piece[k]})];
+        const Eigen::Vector2d& b = st[uv_of.at({mesh.F(f, (j + 1) % 3), piece[k]})];
+        inside += std::abs(luma_at(a) - luma_at(b));
+        ++n_inside;
+      }
+    }
+    r.boundary_vertices = static_cast<int>(n_step);
+    r.boundary_step_ratio = n_step > 0 && inside > 0 ? (step / n_step) / (inside / n_inside) : 0;
+  }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   *result = std::move(r);
   return Status::Ok();

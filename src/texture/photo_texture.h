@@ -42,6 +42,11 @@ struct PhotoTextureOptions {
   bool match_side_colour = true;
   /// Levels of the multiresolution spline; 0 picks the number that reaches about 16 pixels.
   int levels = 0;
+  /// Near the boundary between the pieces both pieces' sources show the same blend of the two
+  /// photos' views of each surface point, weighted by the share of side-piece faces around it
+  /// averaged over this many rings of neighbouring vertices: a point gets the same colour from
+  /// a face of either piece, so the pieces meet without a step. 0: no blend.
+  int cross_blend_rings = 3;
   Status Check() const;
 };
 
@@ -62,6 +67,12 @@ struct PhotoTextureResult {
   /// Mean horizontal gradient across the feature lines divided by the mean 8 texels to either
   /// side of them (1 = the seam is as smooth as its surroundings).
   double seam_gradient_ratio = 0;
+  /// On the head: where a face of one piece meets a face of another, the shared vertices have
+  /// two texture coordinates. The mean luminance difference of the texture between them (the
+  /// colour step a viewer sees across the seam) divided by the mean difference between the two
+  /// ends of an edge inside a piece (the texture's own variation over a face): 0 is no step.
+  double boundary_step_ratio = 0;
+  int boundary_vertices = 0;
   double seconds = 0;
 };
 
