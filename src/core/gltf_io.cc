@@ -389,6 +389,43 @@ struct AccessorReader {
   }
 };
 
+// glTF gives a vertex one texture coordinate, so writers split vertices along texture seams
+// (WriteGlb does). Vertices that differ in nothing else (position, the file's normal, colour,
+// morph offsets) become one again: the mesh gets its own topology back, and normals computed
+// from it are continuous across the seams (no shading step there). UVs keep one row per glTF
+// vertex, FUV the glTF indices.
+void WeldTextureSeams(const std::vector<Eigen::RowVector3d>& normals, Mesh* mesh) {
+  const int n = static_cast<int>(mesh->V.rows());
+  std::map<std::vector<double>, int> first;
+  std::vector<int> to(n);
+  std::vector<int> kept;
+  for (int v = 0; v < n; ++v) {
+    std::vector<double> key;
+    for (int c = 0; c < 3; ++c) key.push_back(mesh->V(v, c));
+    if (static_cast<int>(normals.size()) == n)
+      for (int c = 0; c < 3; ++c) key.push_back(normals[v][c]);
+    if (mesh->C.rows() == n)
+      for (int c = 0; c < 3; ++c) key.push_back(mesh->C(v, c));
+    for (const MorphTarget& t : mesh->morph_targets)
+      for (int c = 0; c < 3; ++c) key.push_back(t.dV(v, c));
+    auto [it, added] = first.emplace(std::move(key), static_cast<int>(kept.size()));
+    if (added) kept.push_back(v);
+    to[v] = it->second;
+  }
+  if (static_cast<int>(kept.size()) == n) return;
+  for (int f = 0; f < mesh->F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) mesh->F(f, c) = to[mesh->F(f, c)];
+  auto rows = [&](const auto& M) {
+    std::decay_t<decltype(M)> out(kept.size(), M.cols());
+    for (size_t i = 0; i < kept.size(); ++i) out.row(i) = M.row(kept[i]);
+    return out;
+  };
+  mesh->V = rows(mesh->V);
+  if (mesh->C.rows() == n) mesh->C = rows(mesh->C);
+  for (MorphTarget& t : mesh->morph_targets) t.dV = rows(t.dV);
+  mesh->N.resize(0, 3);
+}
+
 Eigen::Matrix4d NodeMatrix(const tinygltf::Node& n) {
   Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
   if (n.matrix.size() == 16) {
@@ -451,7 +488,7 @@ Status ReadGlb(const std::string& path, Mesh* out, const MeshReadOptions& option
       return material_of[gm] = static_cast<int>(mesh.materials.size()) - 1;
     };
 
-    std::vector<Eigen::RowVector3d> V;
+    std::vector<Eigen::RowVector3d> V, Nrm;  // Nrm: as the file gives them (for welding)
     std::vector<Eigen::RowVector2d> UV;
     std::vector<Eigen::RowVector3f> C;
     std::vector<Eigen::RowVector3i> F;
@@ -489,6 +526,15 @@ Status ReadGlb(const std::string& path, Mesh* out, const MeshReadOptions& option
                   M * Eigen::Vector4d(p[i * 3], p[i * 3 + 1], p[i * 3 + 2], 1);
               V.emplace_back(q.x(), q.y(), q.z());
             }
+            if (auto n = prim.attributes.find("NORMAL"); n != prim.attributes.end()) {
+              const auto nr = reader.Floats(n->second, 3);
+              if (nr.size() != static_cast<size_t>(nv) * 3)
+                reader.Fail("NORMAL count differs from POSITION");
+              Nrm.resize(base, Eigen::RowVector3d::Zero());
+              for (int i = 0; i < nv; ++i)
+                Nrm.emplace_back(nr[i * 3], nr[i * 3 + 1], nr[i * 3 + 2]);
+            }
+            Nrm.resize(V.size(), Eigen::RowVector3d::Zero());
             if (auto t = prim.attributes.find("TEXCOORD_0"); t != prim.attributes.end()) {
               const auto uv = reader.Floats(t->second, 2);
               if (uv.size() != static_cast<size_t>(nv) * 2)
@@ -628,6 +674,7 @@ Status ReadGlb(const std::string& path, Mesh* out, const MeshReadOptions& option
         }
       }
     }
+    WeldTextureSeams(Nrm, &mesh);
   } catch (const StatusError& e) {
     return e.status;
   }

@@ -36,13 +36,10 @@ TEST_P(RoundTrip, KeepsVerticesTrianglesUvsPartsAndTexture) {
   Mesh back;
   Status s = ReadMesh(path, &back);
   ASSERT_TRUE(s.ok()) << s.message();
-  if (GetParam() == ".glb") {
-    // glTF splits seam vertices; the corners are what must survive.
-    EXPECT_GT(back.num_vertices(), mesh.num_vertices());
-  } else {
-    EXPECT_EQ(back.num_vertices(), mesh.num_vertices());
-    EXPECT_LE((back.V - mesh.V).cwiseAbs().maxCoeff(), 1e-4);
-  }
+  // glTF splits vertices at texture seams; the reader welds them again (same position, normal,
+  // colour and morph offsets), so the mesh comes back with its own vertices.
+  EXPECT_EQ(back.num_vertices(), mesh.num_vertices());
+  EXPECT_LE((back.V - mesh.V).cwiseAbs().maxCoeff(), 1e-4);
   ExpectSameCorners(mesh, back, 1e-4);
   ASSERT_EQ(back.parts.size(), 2u);
   EXPECT_EQ(back.parts[0].name, "skin");
@@ -239,7 +236,9 @@ TEST_F(SharedData, FullScanConvertedToGlbKeepsVerticesAndUvs) {
 TEST_F(SharedData, ScanGlbReads) {
   Mesh m;
   ASSERT_TRUE(ReadMesh(Lps("LeePerrySmith.glb"), &m).ok());
-  EXPECT_EQ(m.num_vertices(), 9279);
+  // Its 9,279 glTF vertices, welded where they were split for texture seams: the scan's 8,844
+  // distinct positions (the wrl copy keeps the 9,279 as they are).
+  EXPECT_EQ(m.num_vertices(), 8844);
   EXPECT_EQ(m.num_faces(), 17684);
   EXPECT_TRUE(m.has_uvs());
 }
