@@ -583,32 +583,34 @@ Status PhotoTexturer::Apply(const NormalizedPhotos& photos, const Eigen::MatrixX
     }
     // The surface under each texel of each piece (the front-most face under a front texel,
     // s = x and t = y; the outermost behind a side texel, s = PieceS and t = y): its point and
-    // the side weight there, by barycentric interpolation.
+    // the side weight there, by barycentric interpolation. Both are smooth: the maps are kept at
+    // half the texture's resolution (M texels a side).
     constexpr float kNone = -std::numeric_limits<float>::infinity();
+    const int M = (N + 1) / 2;
     std::array<std::vector<float>, 3> surface, weight;
     tbb::parallel_for(0, 3, [&](int k) {
       std::vector<float>& d = surface[k];
-      d.assign(static_cast<size_t>(N) * N, kNone);
+      d.assign(static_cast<size_t>(M) * M, kNone);
       weight[k].assign(d.size(), 0.f);
       for (const int f : textured_faces_) {
         std::array<Eigen::Vector2d, 3> q;
         std::array<double, 3> value, w;
         for (int j = 0; j < 3; ++j) {
           const Eigen::Vector3d p = P.row(mesh.F(f, j)).transpose();
-          q[j] = {(PieceS(k, p, seam_lines) - s0) / (s1 - s0) * N, (t1 - p.y()) / (t1 - t0) * N};
+          q[j] = {(PieceS(k, p, seam_lines) - s0) / (s1 - s0) * M, (t1 - p.y()) / (t1 - t0) * M};
           value[j] = k == kFrontPiece ? p.z() : k == kLeftPiece ? p.x() : -p.x();
           w[j] = w_vertex[mesh.F(f, j)];
         }
         const double area =
             (q[1] - q[0]).x() * (q[2] - q[0]).y() - (q[1] - q[0]).y() * (q[2] - q[0]).x();
-        RasterizeTriangle(q, N, [&](int x, int y) {
+        RasterizeTriangle(q, M, [&](int x, int y) {
           const Eigen::Vector2d c(x + 0.5, y + 0.5);
           auto edge = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
             return ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x()) / area;
           };
           const double b0 = edge(q[1], q[2]), b1 = edge(q[2], q[0]), b2 = edge(q[0], q[1]);
           const float v = static_cast<float>(b0 * value[0] + b1 * value[1] + b2 * value[2]);
-          const size_t i = static_cast<size_t>(y) * N + x;
+          const size_t i = static_cast<size_t>(y) * M + x;
           if (v <= d[i]) return;
           d[i] = v;
           weight[k][i] = static_cast<float>(b0 * w[0] + b1 * w[1] + b2 * w[2]);
@@ -619,7 +621,7 @@ Status PhotoTexturer::Apply(const NormalizedPhotos& photos, const Eigen::MatrixX
     tbb::parallel_for(0, N, [&](int j) {
       const double t = texel_t(j);
       for (int i = 0; i < N; ++i) {
-        const size_t idx = static_cast<size_t>(j) * N + i;
+        const size_t idx = static_cast<size_t>(j / 2) * M + i / 2;
         const double s = texel_s(i);
         for (int k = 0; k < 3; ++k) {
           const double w_side = std::clamp(static_cast<double>(weight[k][idx]), 0.0, 1.0);
