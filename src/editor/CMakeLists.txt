@@ -3,4 +3,4 @@
 # editor_window is the GLFW + Dear ImGui window around it.
 add_library(headclone_editor edit_session.cc editor_window.cc)
 target_link_libraries(headclone_editor PUBLIC headclone_pipeline
-                      PRIVATE headclone_imgui_backends nlohmann_json::nlohmann_json)
+                      PRIVATE headclone_viewer nlohmann_json::nlohmann_json)

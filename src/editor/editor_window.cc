@@ -17,6 +17,7 @@
 #include "core/image.h"
 #include "render/mesh_drawer.h"
 #include "render/offscreen_renderer.h"
+#include "viewer/imgui_window.h"
 
 namespace headclone {
 
@@ -165,25 +166,12 @@ constexpr const char* kHelp =
 
 Status RunEditor(EditSession* session, const EditorWindowOptions& options, EditorSummary* summary) {
   ReleaseOffscreenContext();  // the pipeline's calibration renderer left its context current
-  if (!glfwInit())
-    return Status::ProcessingError(
-        "no display for the editor window (run under X, or xvfb-run -a)");
-  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
-  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
-  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-  GLFWwindow* window =
-      glfwCreateWindow(options.width, options.height, "headclone edit", nullptr, nullptr);
-  if (!window) {
-    glfwTerminate();
-    return Status::ProcessingError("cannot open an OpenGL 3.3 window");
+  GLFWwindow* window = nullptr;
+  {
+    const Status opened =
+        OpenImGuiWindow("headclone edit", options.width, options.height, options.vsync, &window);
+    if (!opened.ok()) return opened;
   }
-  glfwMakeContextCurrent(window);
-  glfwSwapInterval(options.vsync ? 1 : 0);
-  IMGUI_CHECKVERSION();
-  ImGui::CreateContext();
-  ImGui::GetIO().IniFilename = nullptr;
-  ImGui_ImplGlfw_InitForOpenGL(window, true);
-  ImGui_ImplOpenGL3_Init("#version 330");
   EditorSummary sum;
   Status status;
   {
@@ -511,13 +499,13 @@ Status RunEditor(EditSession* session, const EditorWindowOptions& options, Edito
         const Contour* c = session->ContourOf(sel);
         ImGui::PushTextWrapPos(static_cast<float>(layout.head.w) - 40);
         ImGui::TextWrapped("%s (%s view%s%s): %s, confidence %.2f%s",
-                    session->generic().points[sel.point].name.c_str(), sv ? "side" : "front",
-                    c ? ", " : "", c ? c->name.c_str() : "",
-                    (sv ? d.side_source : d.front_source).c_str(),
-                    sv ? d.side_confidence : d.front_confidence,
-                    session->Pinned(sel)                        ? ", pinned"
-                    : (sv ? d.side_anchored : d.front_anchored) ? ", anchored"
-                                                                : "");
+                           session->generic().points[sel.point].name.c_str(), sv ? "side" : "front",
+                           c ? ", " : "", c ? c->name.c_str() : "",
+                           (sv ? d.side_source : d.front_source).c_str(),
+                           sv ? d.side_confidence : d.front_confidence,
+                           session->Pinned(sel)                        ? ", pinned"
+                           : (sv ? d.side_anchored : d.front_anchored) ? ", anchored"
+                                                                       : "");
         ImGui::PopTextWrapPos();
       } else {
         ImGui::TextUnformatted("no point selected");
@@ -578,11 +566,7 @@ Status RunEditor(EditSession* session, const EditorWindowOptions& options, Edito
     sum.frames = frames;
     sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }  // the drawer's GL objects go while the context is current
-  ImGui_ImplOpenGL3_Shutdown();
-  ImGui_ImplGlfw_Shutdown();
-  ImGui::DestroyContext();
-  glfwDestroyWindow(window);
-  glfwTerminate();
+  CloseImGuiWindow(window);
   *summary = std::move(sum);
   return status;
 }

@@ -9,6 +9,6 @@ target_link_libraries(headclone_imgui_backends PUBLIC PkgConfig::IMGUI glfw Open
                       ${CMAKE_DL_LIBS})
 target_compile_options(headclone_imgui_backends PRIVATE -w)  # third-party sources
 
-add_library(headclone_viewer viewer.cc)
+add_library(headclone_viewer viewer.cc imgui_window.cc)
 target_link_libraries(headclone_viewer PUBLIC headclone_animation headclone_render
-                      PRIVATE headclone_imgui_backends)
+                      headclone_imgui_backends)

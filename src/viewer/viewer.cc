@@ -12,6 +12,7 @@
 #include <cmath>
 
 #include "render/mesh_drawer.h"
+#include "viewer/imgui_window.h"
 
 namespace headclone {
 
@@ -49,26 +50,13 @@ struct Orbit {
 
 Status RunViewer(const Mesh& head, const MpaRig& rig, Playback playback,
                  const ViewerOptions& options, ViewerSummary* summary) {
-  if (!glfwInit())
-    return Status::ProcessingError(
-        "no display for the viewer window (run under X, or xvfb-run -a)");
-  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
-  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
-  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-  GLFWwindow* window =
-      glfwCreateWindow(options.width, options.height, "headclone view", nullptr, nullptr);
-  if (!window) {
-    glfwTerminate();
-    return Status::ProcessingError("cannot open an OpenGL 3.3 window");
+  GLFWwindow* window = nullptr;
+  {
+    const Status opened =
+        OpenImGuiWindow("headclone view", options.width, options.height, options.vsync, &window);
+    if (!opened.ok()) return opened;
   }
-  glfwMakeContextCurrent(window);
-  glfwSwapInterval(options.vsync ? 1 : 0);
   Orbit orbit;
-  IMGUI_CHECKVERSION();
-  ImGui::CreateContext();
-  ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini beside the user's files
-  ImGui_ImplGlfw_InitForOpenGL(window, true);
-  ImGui_ImplOpenGL3_Init("#version 330");
   Status status;
   {
     std::unique_ptr<MeshDrawer> drawer;
@@ -170,11 +158,7 @@ Status RunViewer(const Mesh& head, const MpaRig& rig, Playback playback,
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     }
   }  // the drawer's GL objects go while the context is current
-  ImGui_ImplOpenGL3_Shutdown();
-  ImGui_ImplGlfw_Shutdown();
-  ImGui::DestroyContext();
-  glfwDestroyWindow(window);
-  glfwTerminate();
+  CloseImGuiWindow(window);
   return status;
 }
 
