@@ -158,7 +158,7 @@ Eigen::Vector2d EditSession::Position(PointRef p) const {
 
 PointRef EditSession::Pick(View view, const Eigen::Vector2d& px) const {
   PointRef best;
-  double best_d = options_.pick_radius_px;
+  double best_d = options_.pick_radius_px * tolerance_scale_;
   for (int i = 0; i < static_cast<int>(features_.points.size()); ++i) {
     const PointRef p{i, view};
     if (!Placed(p)) continue;
@@ -237,7 +237,7 @@ Status EditSession::PointerUp(const Eigen::Vector2d& px) {
   stroke_.clear();
   double length = 0;
   for (size_t i = 1; i < stroke.size(); ++i) length += (stroke[i] - stroke[i - 1]).norm();
-  if (length < options_.pick_radius_px) {  // a click beside the points: nothing selected
+  if (length < options_.pick_radius_px * tolerance_scale_) {  // a click beside the points
     selected_ = PointRef();
     return Status::Ok();
   }
@@ -283,7 +283,8 @@ Status EditSession::Oversketch(View view, const std::vector<Eigen::Vector2d>& st
   double best = 1e300;
   for (const Contour* c : Contours(view)) {
     int a = -1, b = -1;
-    double da = options_.sketch_snap_px, db = options_.sketch_snap_px;
+    const double snap = options_.sketch_snap_px * tolerance_scale_;
+    double da = snap, db = snap;
     for (int k = 0; k < static_cast<int>(c->nodes.size()); ++k) {
       const Eigen::Vector2d q = Position({generic().FindPoint(c->nodes[k]), view});
       if ((q - line.p.front()).norm() <= da) da = (q - line.p.front()).norm(), a = k;
@@ -295,7 +296,7 @@ Status EditSession::Oversketch(View view, const std::vector<Eigen::Vector2d>& st
   if (!contour) {
     return Status::InvalidArgument(
         "the stroke does not start and end near two nodes of one contour (within " +
-        std::to_string(static_cast<int>(options_.sketch_snap_px)) + " pixels)");
+        std::to_string(static_cast<int>(options_.sketch_snap_px * tolerance_scale_)) + " pixels)");
   }
   const int n = static_cast<int>(contour->nodes.size());
   std::vector<int> ids(n);

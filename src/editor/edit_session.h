@@ -91,6 +91,9 @@ class EditSession {
   PointRef selected() const { return selected_; }
   void Select(PointRef p) { selected_ = p; }
   bool dragging() const { return dragging_; }
+  /// Scales the pick radius and the stroke's snap distance (the window zoomed in by z sets 1/z,
+  /// so that they stay the same size on screen).
+  void SetToleranceScale(double scale) { tolerance_scale_ = scale > 0 ? scale : 1; }
   const std::vector<Eigen::Vector2d>& stroke() const { return stroke_; }
   View pointer_view() const { return pointer_view_; }
 
@@ -147,6 +150,7 @@ class EditSession {
   View pointer_view_ = View::kFront;
   DetectedFeatures drag_before_;
   Eigen::Vector2d drag_offset_ = Eigen::Vector2d::Zero();
+  double tolerance_scale_ = 1;
   std::vector<Eigen::Vector2d> stroke_;
 };
 

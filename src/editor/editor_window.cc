@@ -348,6 +348,9 @@ Status RunEditor(EditSession* session, const EditorWindowOptions& options, Edito
       // Pointer.
       if (!io.WantCaptureMouse) {
         const int panel = panel_at(mouse);
+        // Pick and snap distances keep their on-screen size as a photo is zoomed.
+        if (panel >= 0 && panel < 2 && view_in_drag < 0)
+          session->SetToleranceScale(1 / zoom[panel].zoom);
         if (ImGui::IsMouseClicked(ImGuiMouseButton_Left) && panel >= 0) {
           view_in_drag = panel;
           if (panel < 2)

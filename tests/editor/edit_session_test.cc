@@ -228,6 +228,15 @@ TEST_F(Editor, ADragMovesOnePointAnchorsItAndIsOneUndoStep) {
   ExpectSame(session_->features(), before);
 }
 
+TEST_F(Editor, ZoomedInThePickRadiusShrinksInPhotoPixels) {
+  const PointRef jaw{Id("jaw_middle_l"), View::kFront};
+  const Eigen::Vector2d near = session_->Position(jaw) + Eigen::Vector2d(6, 0);
+  EXPECT_EQ(session_->Pick(View::kFront, near), jaw);  // within 10 pixels
+  session_->SetToleranceScale(0.25);                   // the photo zoomed in 4 times
+  EXPECT_FALSE(session_->Pick(View::kFront, near).valid());
+  EXPECT_EQ(session_->Pick(View::kFront, session_->Position(jaw) + Eigen::Vector2d(2, 0)), jaw);
+}
+
 TEST_F(Editor, UndoAndRedoRestoreEveryStateBitForBit) {
   std::vector<DetectedFeatures> states{session_->features()};
   const PointRef jaw{Id("jaw_angle_l"), View::kFront};
