@@ -16,21 +16,8 @@ namespace headclone {
 namespace {
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int code;
-  std::string out;
-};
-
-RunResult Headclone(const std::string& args) {
-  const std::string cmd = std::string(HEADCLONE_BINARY) + " " + args + " 2>/dev/null";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using RunResult = testing::CommandResult;
+RunResult Headclone(const std::string& args) { return testing::RunHeadclone(args); }
 
 TEST(Cli, VersionAndHelpSucceed) {
   RunResult r = Headclone("--version");
@@ -194,17 +181,12 @@ TEST(Cli, ViewRunsTheRealWindowUnderXvfbAndSavesAScreenshot) {
   testing::TempDir dir;
   std::ofstream(dir.path("s.txt")) << "0 1 surprise 1\n";
   const std::string head = DefaultGenericModelsFolder() + "/generic_head.wrl";
-  const std::string cmd = "xvfb-run -a -s '-screen 0 1024x768x24' " +
-                          std::string(HEADCLONE_BINARY) + " --json view " + head + " --script " +
-                          dir.path("s.txt") +
-                          " --frames 20 --no-vsync --width 640 --height 480 --screenshot " +
-                          dir.path("shot.png") + " 2>/dev/null";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
-  ASSERT_EQ(pclose(pipe), 0) << out;
+  const RunResult run = testing::RunHeadclone(
+      "--json view " + head + " --script " + dir.path("s.txt") +
+          " --frames 20 --no-vsync --width 640 --height 480 --screenshot " + dir.path("shot.png"),
+      true);
+  ASSERT_EQ(run.code, 0) << run.out;
+  const std::string& out = run.out;
   EXPECT_EQ(nlohmann::json::parse(out)["frames"].get<int>(), 20);
   Image shot;
   ASSERT_TRUE(ReadImage(dir.path("shot.png"), &shot).ok());

@@ -350,19 +350,9 @@ struct WindowRun {
   nlohmann::json summary;
 };
 
-WindowRun RunHeadclone(const std::string& args, bool display = false) {
-  const std::string cmd = std::string(display ? "xvfb-run -a -s '-screen 0 1920x1080x24' " : "") +
-                          HEADCLONE_BINARY + " " + args + " 2>/dev/null";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) out.append(buf, n);
-  const int status = pclose(pipe);
-  WindowRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.summary = nlohmann::json::parse(out, nullptr, false);
-  return r;
+WindowRun RunJson(const std::string& args, bool display = false) {
+  const testing::CommandResult r = testing::RunHeadclone(args, display);
+  return {r.code, nlohmann::json::parse(r.out, nullptr, false)};
 }
 
 void EditInTheWindowAndSave(const GenericHead& head, const PhotoPipeline& pipeline,
@@ -413,11 +403,11 @@ void EditInTheWindowAndSave(const GenericHead& head, const PhotoPipeline& pipeli
 
   const std::string common = " --front " + front_path + " --side " + side_path;
   const WindowRun r =
-      RunHeadclone("--json edit" + common + " --out " + dir.path("edited") + " --script " +
-                       dir.path("script.json") + " --frames " + std::to_string(frame + 10) +
-                       " --width " + std::to_string(W) + " --height " + std::to_string(H) +
-                       " --no-vsync --screenshot " + dir.path("shot.png"),
-                   true);
+      RunJson("--json edit" + common + " --out " + dir.path("edited") + " --script " +
+                  dir.path("script.json") + " --frames " + std::to_string(frame + 10) +
+                  " --width " + std::to_string(W) + " --height " + std::to_string(H) +
+                  " --no-vsync --screenshot " + dir.path("shot.png"),
+              true);
   ASSERT_EQ(r.code, 0) << r.summary.dump();
   EXPECT_EQ(r.summary["saves"].get<int>(), 1) << r.summary.dump();
   EXPECT_GE(r.summary["update_seconds"].size(), 1u) << "the head was not rebuilt in the window";
@@ -437,9 +427,8 @@ void EditInTheWindowAndSave(const GenericHead& head, const PhotoPipeline& pipeli
   EXPECT_TRUE(saved.points[jaw].front_anchored);
   EXPECT_EQ(saved.points[head.FindPoint(outline->nodes[9])].front_source, "sketch");
   // The same outputs as the photo path on those features.
-  const WindowRun again =
-      RunHeadclone("--json photos" + common + " --features " + dir.path("edited/features.json") +
-                   " --out " + dir.path("again"));
+  const WindowRun again = RunJson("--json photos" + common + " --features " +
+                                  dir.path("edited/features.json") + " --out " + dir.path("again"));
   ASSERT_EQ(again.code, 0);
   EXPECT_TRUE(testing::ReadText(dir.path("edited/head.obj")) ==
               testing::ReadText(dir.path("again/head.obj")));

@@ -1,5 +1,7 @@
 #include "support/fixtures.h"
 
+#include <sys/wait.h>
+
 #include <unistd.h>
 
 #include <array>
@@ -184,16 +186,27 @@ std::string GltfValidatorMissing() {
   return "";
 }
 
-nlohmann::json ValidateGlb(const std::string& glb) {
-  const std::string dir = std::string(HEADCLONE_SOURCE_DIR) + "/tools/gltf_validator";
-  const std::string cmd = "node " + dir + "/validate.mjs " + glb + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
+CommandResult RunCommand(const std::string& command) {
+  CommandResult r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return r;
   std::array<char, 4096> buf;
   size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
-  pclose(pipe);
-  return nlohmann::json::parse(out, nullptr, false);
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+CommandResult RunHeadclone(const std::string& args, bool display) {
+  return RunCommand(std::string(display ? "xvfb-run -a -s '-screen 0 1920x1080x24' " : "") +
+                    HEADCLONE_BINARY + " " + args + " 2>/dev/null");
+}
+
+nlohmann::json ValidateGlb(const std::string& glb) {
+  const std::string dir = std::string(HEADCLONE_SOURCE_DIR) + "/tools/gltf_validator";
+  return nlohmann::json::parse(RunCommand("node " + dir + "/validate.mjs " + glb + " 2>&1").out,
+                               nullptr, false);
 }
 
 }  // namespace headclone::testing

@@ -52,6 +52,17 @@ std::string ReadText(const std::string& path);
 /// ../shared/data from the source tree, or "" when it is absent (tests then skip).
 std::string SharedDataDir();
 
+/// What a command printed on stdout and its exit code (-1 when it did not exit normally).
+struct CommandResult {
+  int code = -1;
+  std::string out;
+};
+/// Runs a shell command (stderr as the command line says), capturing stdout.
+CommandResult RunCommand(const std::string& command);
+/// Runs the headclone binary with `args`, stderr dropped; under Xvfb (`xvfb-run -a`, a 1920 x
+/// 1080 screen) when `display` is set.
+CommandResult RunHeadclone(const std::string& args, bool display = false);
+
 /// "" when the Khronos glTF validator (tools/gltf_validator) can run, else why not.
 std::string GltfValidatorMissing();
 /// Runs the validator on a .glb: {"errors", "warnings", "messages"}, or a discarded JSON value
