@@ -144,6 +144,43 @@ ImU32 PointColour(const std::string& source, double confidence) {
                   static_cast<int>(255 * std::min(1.0, 2 * c)), 40, 255);
 }
 
+/// One photo in its panel with the view's contours, points and the stroke being drawn.
+void DrawPhotoPanel(ImDrawList* dl, const EditorLayout& layout, const EditSession& session, View v,
+                    GLuint texture, const Image& img) {
+  const EditorLayout::Panel& p = v == View::kSide ? layout.side : layout.front;
+  dl->PushClipRect(ImVec2(p.x, p.y), ImVec2(p.x + p.w, p.y + p.h), false);
+  dl->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(texture)),
+               Im(layout.ToScreen(v, {0, 0})),
+               Im(layout.ToScreen(v, {double(img.width), double(img.height)})));
+  for (const Contour* c : session.Contours(v)) {
+    std::vector<ImVec2> line;
+    for (const std::string& n : c->nodes)
+      line.push_back(Im(layout.ToScreen(v, session.Position({session.generic().FindPoint(n), v}))));
+    dl->AddPolyline(line.data(), static_cast<int>(line.size()), IM_COL32(255, 230, 90, 200),
+                    c->closed ? ImDrawFlags_Closed : 0, 1.5f);
+  }
+  for (int i = 0; i < static_cast<int>(session.features().points.size()); ++i) {
+    const PointRef r{i, v};
+    if (!session.Placed(r)) continue;
+    const DetectedPoint& d = session.features().points[i];
+    const Eigen::Vector2d q = layout.ToScreen(v, session.Position(r));
+    const ImU32 col = PointColour(v == View::kSide ? d.side_source : d.front_source,
+                                  v == View::kSide ? d.side_confidence : d.front_confidence);
+    if (session.Pinned(r))
+      dl->AddRectFilled(Im(q - Eigen::Vector2d(4, 4)), Im(q + Eigen::Vector2d(4, 4)), col);
+    else
+      dl->AddCircleFilled(Im(q), 3.5f, col);
+    if (session.selected() == r) dl->AddCircle(Im(q), 8.f, IM_COL32(255, 255, 255, 255), 0, 2.f);
+  }
+  if (session.stroke().size() > 1 && session.pointer_view() == v) {
+    std::vector<ImVec2> line;
+    for (const auto& s : session.stroke()) line.push_back(Im(layout.ToScreen(v, s)));
+    dl->AddPolyline(line.data(), static_cast<int>(line.size()), IM_COL32(40, 120, 255, 255), 0,
+                    2.5f);
+  }
+  dl->PopClipRect();
+}
+
 constexpr const char* kHelp =
     "Photos\n"
     "  drag a point        move it (it becomes yours, pinned)\n"
@@ -427,45 +464,8 @@ Status RunEditor(EditSession* session, const EditorWindowOptions& options, Edito
 
       // Photos, contours and points.
       ImDrawList* dl = ImGui::GetBackgroundDrawList();
-      for (int panel = 0; panel < (photos.has_side ? 2 : 1); ++panel) {
-        const View v = view_of(panel);
-        const EditorLayout::Panel& p = panel == 1 ? layout.side : layout.front;
-        const Image& img = panel == 1 ? photos.side : photos.front;
-        dl->PushClipRect(ImVec2(p.x, p.y), ImVec2(p.x + p.w, p.y + p.h), false);
-        dl->AddImage(
-            reinterpret_cast<ImTextureID>(static_cast<intptr_t>(panel == 1 ? side_tex : front_tex)),
-            Im(layout.ToScreen(v, {0, 0})),
-            Im(layout.ToScreen(v, {double(img.width), double(img.height)})));
-        for (const Contour* c : session->Contours(v)) {
-          std::vector<ImVec2> line;
-          for (const std::string& n : c->nodes)
-            line.push_back(
-                Im(layout.ToScreen(v, session->Position({session->generic().FindPoint(n), v}))));
-          dl->AddPolyline(line.data(), static_cast<int>(line.size()), IM_COL32(255, 230, 90, 200),
-                          c->closed ? ImDrawFlags_Closed : 0, 1.5f);
-        }
-        for (int i = 0; i < static_cast<int>(session->features().points.size()); ++i) {
-          const PointRef r{i, v};
-          if (!session->Placed(r)) continue;
-          const DetectedPoint& d = session->features().points[i];
-          const Eigen::Vector2d q = layout.ToScreen(v, session->Position(r));
-          const ImU32 col = PointColour(v == View::kSide ? d.side_source : d.front_source,
-                                        v == View::kSide ? d.side_confidence : d.front_confidence);
-          if (session->Pinned(r))
-            dl->AddRectFilled(Im(q - Eigen::Vector2d(4, 4)), Im(q + Eigen::Vector2d(4, 4)), col);
-          else
-            dl->AddCircleFilled(Im(q), 3.5f, col);
-          if (session->selected() == r)
-            dl->AddCircle(Im(q), 8.f, IM_COL32(255, 255, 255, 255), 0, 2.f);
-        }
-        if (session->stroke().size() > 1 && session->pointer_view() == v) {
-          std::vector<ImVec2> line;
-          for (const auto& s : session->stroke()) line.push_back(Im(layout.ToScreen(v, s)));
-          dl->AddPolyline(line.data(), static_cast<int>(line.size()), IM_COL32(40, 120, 255, 255),
-                          0, 2.5f);
-        }
-        dl->PopClipRect();
-      }
+      DrawPhotoPanel(dl, layout, *session, View::kFront, front_tex, photos.front);
+      if (photos.has_side) DrawPhotoPanel(dl, layout, *session, View::kSide, side_tex, photos.side);
 
       // Toolbar, selection and help over the head's panel; the status line.
       ImGui::SetNextWindowPos(ImVec2(layout.head.x + 8, 8), ImGuiCond_Always);
