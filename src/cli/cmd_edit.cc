@@ -70,6 +70,10 @@ void RegisterEdit(CLI::App& app, Context& ctx) {
       DetectedFeatures given;
       if (!args->features.empty() && !(s = ReadFeaturesJson(args->features, head, &given)).ok())
         return Fail(ctx, s);
+      // Before the models load (two seconds): a missing display is said at once.
+      if (!EditorDisplayAvailable())
+        return Fail(ctx, Status::ProcessingError(
+                             "no display for the editor window (run under X, or xvfb-run -a)"));
       std::unique_ptr<PhotoPipeline> pipeline;
       if (!(s = PhotoPipeline::Create(head, args->pipeline, &pipeline)).ok()) return Fail(ctx, s);
       std::unique_ptr<EditSession> session;

@@ -56,7 +56,9 @@ class EditSession {
   const DetectedFeatures& features() const { return features_; }
   /// The last head built (normalized photos, 3D points, the mesh with the preview texture).
   const PhotoHead& head() const { return head_; }
-  bool has_side() const { return head_.photos.has_side; }
+  bool has_side() const { return photos_.has_side; }
+  /// The normalized photos the features are placed on (as Create made them; never replaced).
+  const NormalizedPhotos& photos() const { return photos_; }
   /// Counts every change of the features (edits, undo, redo, drag motion); the head is current
   /// when head_revision() equals it.
   int revision() const { return revision_; }

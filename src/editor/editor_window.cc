@@ -201,6 +201,12 @@ constexpr const char* kHelp =
 
 }  // namespace
 
+bool EditorDisplayAvailable() {
+  if (!glfwInit()) return false;
+  glfwTerminate();
+  return true;
+}
+
 Status RunEditor(EditSession* session, const EditorWindowOptions& options, EditorSummary* summary) {
   ReleaseOffscreenContext();  // the pipeline's calibration renderer left its context current
   GLFWwindow* window = nullptr;
@@ -214,7 +220,7 @@ Status RunEditor(EditSession* session, const EditorWindowOptions& options, Edito
   {
     std::unique_ptr<MeshDrawer> drawer;
     status = MeshDrawer::Create(&drawer);
-    const NormalizedPhotos& photos = session->head().photos;
+    const NormalizedPhotos& photos = session->photos();
     const GLuint front_tex = UploadPhoto(photos.front);
     const GLuint side_tex = photos.has_side ? UploadPhoto(photos.side) : 0;
     const int side_w = photos.has_side ? photos.side.width : 0,

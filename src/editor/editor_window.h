@@ -86,6 +86,10 @@ struct EditorSummary {
   std::vector<std::string> messages;  ///< what the status line said, in order
 };
 
+/// Whether a window can be opened here (an X display GLFW can use): checked before the models
+/// load, so that a missing display is reported at once.
+bool EditorDisplayAvailable();
+
 /// Opens the window and runs until it is closed (or max_frames).
 Status RunEditor(EditSession* session, const EditorWindowOptions& options, EditorSummary* summary);
 

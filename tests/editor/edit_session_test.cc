@@ -464,6 +464,12 @@ TEST_F(Editor, TheWindowEditsAndSavesWhatThePhotoPathMakesFromTheSavedFeatures) 
   const char* docs = std::getenv("HEADCLONE_DOCS_IMAGES");
   EditInTheWindowAndSave(*head_, *pipeline_, dir.path("front.png"), dir.path("side.png"),
                          docs ? std::string(docs) + "/editor_synthetic.png" : "");
+  // No display: the documented exit code, before any model is loaded, and nothing written.
+  if (std::getenv("DISPLAY") == nullptr) {
+    EXPECT_EQ(RunJson("edit --front " + dir.path("front.png") + " --out " + dir.path("none")).code,
+              4);
+    EXPECT_FALSE(std::filesystem::exists(dir.path("none")));
+  }
 }
 
 TEST_F(Editor, TheWindowEditsTheLpsRenders) {
