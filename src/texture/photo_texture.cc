@@ -338,7 +338,8 @@ inline void SampleRgb(const Image& im, double x, double y, float* out) {
   }
 }
 
-// Calls fn(x, y) for every texel whose centre lies inside the triangle q (texel units).
+// Calls fn(x, y, b) for every texel whose centre lies inside the triangle q (texel units), b the
+// centre's barycentric weights of q[0], q[1], q[2].
 template <class Fn>
 void RasterizeTriangle(const std::array<Eigen::Vector2d, 3>& q, int n, Fn&& fn) {
   const double area = (q[1] - q[0]).x() * (q[2] - q[0]).y() - (q[1] - q[0]).y() * (q[2] - q[0]).x();
@@ -357,8 +358,9 @@ void RasterizeTriangle(const std::array<Eigen::Vector2d, 3>& q, int n, Fn&& fn) 
       auto edge = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
         return ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x()) / area;
       };
-      if (edge(q[0], q[1]) < 0 || edge(q[1], q[2]) < 0 || edge(q[2], q[0]) < 0) continue;
-      fn(x, y);
+      const Eigen::Vector3d b(edge(q[1], q[2]), edge(q[2], q[0]), edge(q[0], q[1]));
+      if (b.minCoeff() < 0) continue;
+      fn(x, y, b);
     }
   }
 }
@@ -470,7 +472,7 @@ Status PhotoTexturer::Apply(const NormalizedPhotos& photos, const Eigen::MatrixX
     const double len = e1.cross(e2).norm();
     const float cosine =
         len > 0 ? static_cast<float>(e1.cross(e2).dot(view_dir[piece[k]]) / len) : 0.f;
-    RasterizeTriangle(q, N, [&](int x, int y) {
+    RasterizeTriangle(q, N, [&](int x, int y, const Eigen::Vector3d&) {
       const size_t i = static_cast<size_t>(y) * N + x;
       texel_piece[i] = static_cast<int8_t>(piece[k]);
       texel_cos[i] = cosine;
@@ -594,26 +596,19 @@ Status PhotoTexturer::Apply(const NormalizedPhotos& photos, const Eigen::MatrixX
       weight[k].assign(d.size(), 0.f);
       for (const int f : textured_faces_) {
         std::array<Eigen::Vector2d, 3> q;
-        std::array<double, 3> value, w;
+        Eigen::Vector3d value, w;
         for (int j = 0; j < 3; ++j) {
           const Eigen::Vector3d p = P.row(mesh.F(f, j)).transpose();
           q[j] = {(PieceS(k, p, seam_lines) - s0) / (s1 - s0) * M, (t1 - p.y()) / (t1 - t0) * M};
           value[j] = k == kFrontPiece ? p.z() : k == kLeftPiece ? p.x() : -p.x();
           w[j] = w_vertex[mesh.F(f, j)];
         }
-        const double area =
-            (q[1] - q[0]).x() * (q[2] - q[0]).y() - (q[1] - q[0]).y() * (q[2] - q[0]).x();
-        RasterizeTriangle(q, M, [&](int x, int y) {
-          const Eigen::Vector2d c(x + 0.5, y + 0.5);
-          auto edge = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-            return ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x()) / area;
-          };
-          const double b0 = edge(q[1], q[2]), b1 = edge(q[2], q[0]), b2 = edge(q[0], q[1]);
-          const float v = static_cast<float>(b0 * value[0] + b1 * value[1] + b2 * value[2]);
+        RasterizeTriangle(q, M, [&](int x, int y, const Eigen::Vector3d& b) {
+          const float v = static_cast<float>(b.dot(value));
           const size_t i = static_cast<size_t>(y) * M + x;
           if (v <= d[i]) return;
           d[i] = v;
-          weight[k][i] = static_cast<float>(b0 * w[0] + b1 * w[1] + b2 * w[2]);
+          weight[k][i] = static_cast<float>(b.dot(w));
         });
       }
     });
