@@ -387,23 +387,18 @@ Status EditSession::RerunSnakes(View view, const std::string& contour, int* move
   return Status::Ok();
 }
 
-bool EditSession::Undo() {
-  if (undo_.empty() || pressed_) return false;
-  redo_.push_back(std::move(features_));
-  features_ = std::move(undo_.back());
-  undo_.pop_back();
+bool EditSession::Step(std::vector<DetectedFeatures>* from, std::vector<DetectedFeatures>* to) {
+  if (from->empty() || pressed_) return false;
+  to->push_back(std::move(features_));
+  features_ = std::move(from->back());
+  from->pop_back();
   ++revision_;
   return true;
 }
 
-bool EditSession::Redo() {
-  if (redo_.empty() || pressed_) return false;
-  undo_.push_back(std::move(features_));
-  features_ = std::move(redo_.back());
-  redo_.pop_back();
-  ++revision_;
-  return true;
-}
+bool EditSession::Undo() { return Step(&undo_, &redo_); }
+
+bool EditSession::Redo() { return Step(&redo_, &undo_); }
 
 Status EditSession::BuildHead(const DetectedFeatures& features, PhotoHead* head) const {
   PhotoHead r;

@@ -138,6 +138,8 @@ class EditSession {
  private:
   EditSession() = default;
   void Changed(const DetectedFeatures& before);  // one undo step, revision + 1
+  // Undo/redo: the current state onto `to`, the last of `from` back.
+  bool Step(std::vector<DetectedFeatures>* from, std::vector<DetectedFeatures>* to);
   const PhotoPipeline* pipeline_ = nullptr;
   EditorOptions options_;
   Image front_, side_;
