@@ -41,12 +41,13 @@ double Bernstein(int i, double t) {
 // Tensor-product Bernstein basis at local coordinates stu, control point (i, j, k) at
 // (i * (n+1) + j) * (n+1) + k.
 Eigen::Matrix<double, 1, kControlPoints> Basis(const Eigen::Vector3d& stu) {
+  double bx[kN + 1], by[kN + 1], bz[kN + 1];  // the 1D factors, 3 (n+1) instead of 3 (n+1)^3
+  for (int i = 0; i <= kN; ++i)
+    bx[i] = Bernstein(i, stu.x()), by[i] = Bernstein(i, stu.y()), bz[i] = Bernstein(i, stu.z());
   Eigen::Matrix<double, 1, kControlPoints> b;
   for (int i = 0; i <= kN; ++i)
     for (int j = 0; j <= kN; ++j)
-      for (int k = 0; k <= kN; ++k)
-        b[(i * (kN + 1) + j) * (kN + 1) + k] =
-            Bernstein(i, stu.x()) * Bernstein(j, stu.y()) * Bernstein(k, stu.z());
+      for (int k = 0; k <= kN; ++k) b[(i * (kN + 1) + j) * (kN + 1) + k] = bx[i] * by[j] * bz[k];
   return b;
 }
 

@@ -47,6 +47,8 @@ Status WritePhotoOutputs(const std::string& folder, const GenericHead& head, con
   MeshWriteOptions wo;
   wo.texture_names_from_materials = true;
   wo.jpeg_quality = options.jpeg_quality;
+  TextureEncodings encodings;  // each texture encoded once for the four models
+  wo.encodings = &encodings;
   // head.glb also carries one morph target per MPA (the head plays in any glTF viewer).
   MpaRig rig;
   Status s = MpaRig::Create(head, r.mesh, &rig);

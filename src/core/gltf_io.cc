@@ -173,16 +173,15 @@ Status WriteGlb(const std::string& path, const Mesh& mesh, const MeshWriteOption
     gm.pbrMetallicRoughness.metallicFactor = 0.0;
     gm.pbrMetallicRoughness.roughnessFactor = 0.8;
     if (!m.texture.empty()) {
-      std::vector<uint8_t> bytes;
-      ImageWriteOptions wo;
-      wo.jpeg_quality = options.jpeg_quality;
+      std::vector<uint8_t> storage;
+      const std::vector<uint8_t>* bytes = nullptr;
       const std::string format = TextureFormatOf(m, options);
-      s = EncodeImage(m.texture, format, &bytes, wo);
+      s = EncodeTexture(m, format, options, &storage, &bytes);
       if (!s.ok()) return Status::OutputError(path + ": " + s.message());
       tinygltf::Image image;
       image.name = m.name;
       image.mimeType = format == "jpeg" ? "image/jpeg" : "image/png";
-      image.bufferView = bin.AddView(bytes.data(), bytes.size(), 0);
+      image.bufferView = bin.AddView(bytes->data(), bytes->size(), 0);
       model.images.push_back(image);
       if (model.samplers.empty()) {
         tinygltf::Sampler sampler;

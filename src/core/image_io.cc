@@ -112,6 +112,8 @@ Status CheckWritable(const Image& image, const std::string& what, const ImageWri
     return Status::InvalidArgument(what + ": image to write is empty or malformed");
   }
   if (o.bits != 8 && o.bits != 16) return Status::InvalidArgument(what + ": bits must be 8 or 16");
+  if (o.png_compression < 0 || o.png_compression > 9)
+    return Status::InvalidArgument(what + ": PNG compression must be in 0..9");
   if (o.jpeg_quality < 1 || o.jpeg_quality > 100) {
     return Status::InvalidArgument(what + ": JPEG quality must be in 1..100");
   }
@@ -167,6 +169,7 @@ Status WriteImage(const std::string& path, const Image& image, const ImageWriteO
   if (jpeg && image.channels == 4) src = ToRgb(image);  // JPEG has no alpha
   oiio::ImageBuf buf = ToImageBuf(src, jpeg ? 8 : options.bits);
   if (jpeg) buf.specmod().attribute("Compression", "jpeg:" + std::to_string(options.jpeg_quality));
+  if (ext == ".png") buf.specmod().attribute("png:compressionLevel", options.png_compression);
   return WriteFileAtomically(path, [&](const std::string& tmp) {
     if (!buf.write(tmp))
       return Status::OutputError(path + ": cannot write image: " + buf.geterror());
@@ -188,6 +191,7 @@ Status EncodeImage(const Image& image, const std::string& format, std::vector<ui
   if (!out) return Status::ProcessingError("no " + format + " encoder: " + oiio::geterror());
   oiio::ImageSpec spec = buf.spec();
   if (jpeg) spec.attribute("Compression", "jpeg:" + std::to_string(options.jpeg_quality));
+  if (!jpeg) spec.attribute("png:compressionLevel", options.png_compression);
   void* ioproxy = &vec;
   spec.attribute("oiio:ioproxy", oiio::TypeDesc::PTR, &ioproxy);
   if (!out->open("a", spec) || !out->write_image(oiio::TypeDesc::UINT8, buf.localpixels()) ||

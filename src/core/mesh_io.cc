@@ -3,6 +3,8 @@
 #include <spdlog/spdlog.h>
 
 #include <filesystem>
+#include <fstream>
+#include <string_view>
 
 #include "core/atomic_file.h"
 #include "core/texture_files.h"
@@ -75,6 +77,32 @@ std::string TextureFormatOf(const Material& material, const MeshWriteOptions& op
   return options.texture_format;
 }
 
+Status EncodeTexture(const Material& m, const std::string& format, const MeshWriteOptions& options,
+                     std::vector<uint8_t>* storage, const std::vector<uint8_t>** bytes) {
+  ImageWriteOptions wo;
+  wo.jpeg_quality = options.jpeg_quality;
+  if (!options.encodings) {
+    *bytes = storage;
+    return EncodeImage(m.texture, format, storage, wo);
+  }
+  const std::string_view pixels(reinterpret_cast<const char*>(m.texture.pixels.data()),
+                                m.texture.pixels.size() * sizeof(float));
+  const TextureEncodings::Key key{std::hash<std::string_view>{}(pixels),
+                                  m.texture.width,
+                                  m.texture.height,
+                                  m.texture.channels,
+                                  format == "jpeg" ? options.jpeg_quality : 0,
+                                  format};
+  auto it = options.encodings->bytes.find(key);
+  if (it == options.encodings->bytes.end()) {
+    Status s = EncodeImage(m.texture, format, storage, wo);
+    if (!s.ok()) return s;
+    it = options.encodings->bytes.emplace(key, std::move(*storage)).first;
+  }
+  *bytes = &it->second;
+  return Status::Ok();
+}
+
 Status WriteTexturesBeside(const std::string& model_path, const Mesh& mesh,
                            const MeshWriteOptions& options, TextureFiles* files) {
   files->file_of_material.assign(mesh.materials.size(), "");
@@ -99,15 +127,29 @@ Status WriteTexturesBeside(const std::string& model_path, const Mesh& mesh,
              safe(m.name.empty() ? "material" + std::to_string(i) : m.name) + ext;
     }
     const std::string full = (model.parent_path() / name).string();
-    ImageWriteOptions wo;
-    wo.jpeg_quality = options.jpeg_quality;
-    Status s = WriteImage(full, m.texture, wo);
+    std::vector<uint8_t> storage;
+    const std::vector<uint8_t>* bytes = nullptr;
+    Status s = EncodeTexture(m, TextureFormatOf(m, options), options, &storage, &bytes);
+    files->file_of_material[i] = name;
+    if (s.ok() && options.encodings) {
+      const auto it = options.encodings->files.find(full);
+      if (it != options.encodings->files.end() && it->second == bytes) continue;  // written
+    }
+    if (s.ok()) {
+      s = WriteFileAtomically(full, [&](const std::string& tmp) {
+        std::ofstream out(tmp, std::ios::binary);
+        out.write(reinterpret_cast<const char*>(bytes->data()),
+                  static_cast<std::streamsize>(bytes->size()));
+        out.close();
+        return out ? Status::Ok() : Status::OutputError(full + ": cannot write the texture");
+      });
+    }
     if (!s.ok()) {
       RemoveTextureFiles(*files);
       return Status::OutputError(s.message());
     }
-    files->file_of_material[i] = name;
     files->written.push_back(full);
+    if (options.encodings) options.encodings->files[full] = bytes;
   }
   return Status::Ok();
 }

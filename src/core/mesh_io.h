@@ -4,7 +4,11 @@
 // the mesh: read from files beside the model (or embedded in a .glb) and written beside it (or
 // embedded). See docs/formats.md.
 
+#include <cstdint>
+#include <map>
 #include <string>
+#include <tuple>
+#include <vector>
 
 #include "core/image.h"
 #include "core/mesh.h"
@@ -25,6 +29,23 @@ struct MeshReadOptions {
 /// the file and, where the format has lines, the line.
 Status ReadMesh(const std::string& path, Mesh* mesh, const MeshReadOptions& options = {});
 
+/// Encoded textures shared by several writes of one mesh (a head written as .glb, .wrl, .iv and
+/// .obj): each distinct image is encoded once per format and quality, and a texture file already
+/// written through the cache with the same bytes is not written again.
+struct TextureEncodings {
+  struct Key {
+    size_t hash;  // of the pixels
+    int width, height, channels, jpeg_quality;
+    std::string format;
+    bool operator<(const Key& o) const {
+      return std::tie(hash, width, height, channels, jpeg_quality, format) <
+             std::tie(o.hash, o.width, o.height, o.channels, o.jpeg_quality, o.format);
+    }
+  };
+  std::map<Key, std::vector<uint8_t>> bytes;
+  std::map<std::string, const std::vector<uint8_t>*> files;  ///< path -> bytes written there
+};
+
 struct MeshWriteOptions {
   /// Texture files written beside .wrl/.iv/.obj outputs and embedded in .glb: "png" or "jpeg".
   std::string texture_format = "png";
@@ -35,6 +56,7 @@ struct MeshWriteOptions {
   bool texture_names_from_materials = false;
   /// Write comments with the program name (off for byte-stable test fixtures it never matters).
   std::string generator = "headclone";
+  TextureEncodings* encodings = nullptr;  ///< optional, not owned (see TextureEncodings)
 };
 
 /// Writes .wrl, .iv, .obj (+ .mtl) or .glb by extension. Textures go beside text formats as

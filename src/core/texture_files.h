@@ -19,6 +19,12 @@ struct TextureFiles {
 /// by the texture_name's extension).
 std::string TextureFormatOf(const Material& material, const MeshWriteOptions& options);
 
+/// A material's texture encoded in `format` ("png" or "jpeg"): through options.encodings when
+/// given (encoded once), else into `storage`. `*bytes` points at the result.
+Status EncodeTexture(const Material& material, const std::string& format,
+                     const MeshWriteOptions& options, std::vector<uint8_t>* storage,
+                     const std::vector<uint8_t>** bytes);
+
 /// Writes every material texture beside `model_path` as "<stem>_<material>.<ext>".
 Status WriteTexturesBeside(const std::string& model_path, const Mesh& mesh,
                            const MeshWriteOptions& options, TextureFiles* files);

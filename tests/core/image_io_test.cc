@@ -152,6 +152,29 @@ TEST(ImageIo, FailedWritesLeaveNothingBehind) {
   EXPECT_TRUE(fs::is_empty(dir.dir()));
 }
 
+TEST(ImageIo, PngCompressionLevelChangesTheSizeNotThePixels) {
+  testing::TempDir dir;
+  Image img(256, 256, 3);
+  for (int y = 0; y < 256; ++y)  // a smooth gradient with some texture: compressible
+    for (int x = 0; x < 256; ++x)
+      for (int c = 0; c < 3; ++c)
+        img.at(x, y, c) = ((x + 2 * y + c * 37 + (x * y) % 7) % 256) / 255.f;
+  ImageWriteOptions fast, small;
+  fast.png_compression = 0;
+  small.png_compression = 9;
+  ASSERT_TRUE(WriteImage(dir.path("fast.png"), img, fast).ok());
+  ASSERT_TRUE(WriteImage(dir.path("small.png"), img, small).ok());
+  EXPECT_LT(fs::file_size(dir.path("small.png")), fs::file_size(dir.path("fast.png")) / 2);
+  Image a, b;
+  ASSERT_TRUE(ReadImage(dir.path("fast.png"), &a).ok());
+  ASSERT_TRUE(ReadImage(dir.path("small.png"), &b).ok());
+  EXPECT_EQ(a.pixels, b.pixels);
+  ImageWriteOptions bad;
+  bad.png_compression = 10;
+  EXPECT_EQ(WriteImage(dir.path("bad.png"), img, bad).code(), StatusCode::kInvalidArgument);
+  EXPECT_FALSE(fs::exists(dir.path("bad.png")));
+}
+
 TEST(ImageIo, EncodedImagesDecodeBack) {
   Image img = testing::MakeChecker(16, 8, 4);
   std::vector<uint8_t> bytes;

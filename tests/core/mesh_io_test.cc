@@ -70,6 +70,34 @@ TEST(MeshIo, WritingIsDeterministic) {
   }
 }
 
+TEST(MeshIo, SharedEncodingsWriteTheSameFilesEncodingEachTextureOnce) {
+  testing::TempDir plain, shared;
+  Mesh mesh = testing::MakeTwoPartTexturedMesh();
+  mesh.materials[0].texture_name = "texture.jpg";
+  MeshWriteOptions o;
+  o.texture_names_from_materials = true;
+  MeshWriteOptions with = o;
+  TextureEncodings encodings;
+  with.encodings = &encodings;
+  for (const char* ext : {".glb", ".wrl", ".iv", ".obj"}) {
+    const std::string name = std::string("m") + ext;
+    ASSERT_TRUE(WriteMesh(plain.path(name), mesh, o).ok());
+    ASSERT_TRUE(WriteMesh(shared.path(name), mesh, with).ok());
+  }
+  EXPECT_EQ(encodings.bytes.size(), 1u);  // one texture, one format: encoded once for four models
+  EXPECT_EQ(encodings.files.size(), 1u);  // and its file beside the text models written once
+  for (const char* name : {"m.glb", "m.wrl", "m.iv", "m.obj", "texture.jpg"})
+    EXPECT_TRUE(testing::ReadText(plain.path(name)) == testing::ReadText(shared.path(name)))
+        << name;
+  // A changed image under the same name is encoded again, not taken from the cache.
+  mesh.materials[0].texture.at(0, 0, 0) += 0.5f;
+  ASSERT_TRUE(WriteMesh(shared.path("m2.obj"), mesh, with).ok());
+  ASSERT_TRUE(WriteMesh(plain.path("m2.obj"), mesh, o).ok());
+  EXPECT_EQ(encodings.bytes.size(), 2u);
+  EXPECT_TRUE(testing::ReadText(plain.path("texture.jpg")) ==
+              testing::ReadText(shared.path("texture.jpg")));
+}
+
 TEST(MeshIo, GlbKeepsNamedMorphTargetsAndWeightAnimations) {
   testing::TempDir dir;
   Mesh mesh = testing::MakeUvSphere(10, 8, 12);
