@@ -170,6 +170,7 @@ int Run(const std::string& data, int repeat, const ScanFitOptions& options) {
                     {"reliable_points", r.summary.reliable_points},
                     {"fine_vertices", r.summary.fine_vertices},
                     {"refined_vertices", r.summary.refined_vertices},
+                    {"refine_iterations", r.summary.refine_iterations},
                     {"refine_rms_mm", r.summary.refine_rms_mm}};
     if (std::string(name) == "lps_full_scan") {
       const Mesh dense = Subdivide(Subdivide(scan));

@@ -65,6 +65,7 @@ Status ConvertScan(const ScanFitter& fitter, const GenericHead& head, const std:
       {"refine",
        {{"enabled", fitter.options().refine},
         {"vertices_pulled", sm.refined_vertices},
+        {"solver_iterations", sm.refine_iterations},
         {"rms_distance_mm", sm.refine_rms_mm}}}};
   t = std::chrono::steady_clock::now();
   if (!(s = WritePhotoOutputs(folder, head, r.head, fitter.renderer(), output, extra, &jr.report))

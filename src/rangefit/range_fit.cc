@@ -1,8 +1,7 @@
 #include "rangefit/range_fit.h"
 
-#include <ceres/ceres.h>
-
 #include <Eigen/Geometry>
+#include <Eigen/SparseCore>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -50,114 +49,6 @@ Eigen::Vector3d Unproject(const Camera& cam, const Eigen::Vector2d& px) {
          (px.y() - cam.height / 2.0) / cam.pixels_per_unit * up;
 }
 
-// Point-to-plane plus point-to-point pull of one vertex toward its closest scan point.
-struct Correspondence {
-  Eigen::Vector3d point = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::UnitZ();
-  double weight = 0;  // 0: no pull this round
-};
-
-class DataCost : public ceres::SizedCostFunction<4, 3> {
- public:
-  DataCost(const Correspondence* c, double point_weight) : c_(c), wp_(std::sqrt(point_weight)) {}
-  bool Evaluate(double const* const* x, double* r, double** J) const override {
-    const Eigen::Map<const Eigen::Vector3d> p(x[0]);
-    const double w = std::sqrt(c_->weight);
-    const Eigen::Vector3d d = p - c_->point;
-    r[0] = w * c_->normal.dot(d);
-    for (int k = 0; k < 3; ++k) r[1 + k] = w * wp_ * d[k];
-    if (J && J[0]) {
-      Eigen::Map<Eigen::Matrix<double, 4, 3, Eigen::RowMajor>> j(J[0]);
-      j.row(0) = w * c_->normal.transpose();
-      j.bottomRows<3>() = w * wp_ * Eigen::Matrix3d::Identity();
-    }
-    return true;
-  }
-
- private:
-  const Correspondence* c_;
-  double wp_;
-};
-
-// A scan point toward the point with barycentric coordinates `bary` on a head triangle:
-// point-to-plane along the scan normal plus a point-to-point share, times sqrt(weight).
-class ScanPointCost : public ceres::SizedCostFunction<4, 3, 3, 3> {
- public:
-  struct Sample {
-    Eigen::Vector3d point, normal, bary;
-    Eigen::Vector3i face;
-  };
-  ScanPointCost(const Sample& s, double weight, double point_weight)
-      : s_(s), w_(std::sqrt(weight)), wp_(std::sqrt(point_weight)) {}
-  bool Evaluate(double const* const* x, double* r, double** J) const override {
-    Eigen::Vector3d q = Eigen::Vector3d::Zero();
-    for (int k = 0; k < 3; ++k) q += s_.bary[k] * Eigen::Map<const Eigen::Vector3d>(x[k]);
-    const Eigen::Vector3d d = q - s_.point;
-    r[0] = w_ * s_.normal.dot(d);
-    for (int k = 0; k < 3; ++k) r[1 + k] = w_ * wp_ * d[k];
-    if (J) {
-      for (int k = 0; k < 3; ++k) {
-        if (!J[k]) continue;
-        Eigen::Map<Eigen::Matrix<double, 4, 3, Eigen::RowMajor>> j(J[k]);
-        j.row(0) = w_ * s_.bary[k] * s_.normal.transpose();
-        j.bottomRows<3>() = w_ * wp_ * s_.bary[k] * Eigen::Matrix3d::Identity();
-      }
-    }
-    return true;
-  }
-
- private:
-  Sample s_;
-  double w_, wp_;
-};
-
-// sqrt(weight) * (x - x0): a soft hold.
-class AnchorCost : public ceres::SizedCostFunction<3, 3> {
- public:
-  AnchorCost(const Eigen::Vector3d& x0, double weight) : x0_(x0), w_(std::sqrt(weight)) {}
-  bool Evaluate(double const* const* x, double* r, double** J) const override {
-    for (int k = 0; k < 3; ++k) r[k] = w_ * (x[0][k] - x0_[k]);
-    if (J && J[0]) {
-      Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> j(J[0]);
-      j = w_ * Eigen::Matrix3d::Identity();
-    }
-    return true;
-  }
-
- private:
-  Eigen::Vector3d x0_;
-  double w_;
-};
-
-// sqrt(weight) * (x_i - mean_j x_j - delta): keeps the uniform Laplacian of the reference shape.
-class LaplacianCost : public ceres::CostFunction {
- public:
-  LaplacianCost(int neighbours, const Eigen::Vector3d& delta, double weight)
-      : k_(neighbours), delta_(delta), w_(std::sqrt(weight)) {
-    set_num_residuals(3);
-    for (int i = 0; i <= k_; ++i) mutable_parameter_block_sizes()->push_back(3);
-  }
-  bool Evaluate(double const* const* x, double* r, double** J) const override {
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (int i = 1; i <= k_; ++i) mean += Eigen::Map<const Eigen::Vector3d>(x[i]);
-    mean /= k_;
-    const Eigen::Vector3d res = w_ * (Eigen::Map<const Eigen::Vector3d>(x[0]) - mean - delta_);
-    for (int k = 0; k < 3; ++k) r[k] = res[k];
-    if (J) {
-      for (int i = 0; i <= k_; ++i) {
-        if (!J[i]) continue;
-        Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> j(J[i]);
-        j = (i == 0 ? w_ : -w_ / k_) * Eigen::Matrix3d::Identity();
-      }
-    }
-    return true;
-  }
-
- private:
-  int k_;
-  Eigen::Vector3d delta_;
-  double w_;
-};
-
 }  // namespace
 
 Status ScanFitOptions::Check() const {
@@ -187,7 +78,154 @@ struct ScanFitter::Topology {
     std::vector<int> part, skin_near;
   };
   std::vector<Follower> followers;
+  // The refinement's normal equations (see Refine), precomputed: the unknowns are the movable
+  // vertices' coordinates, interleaved (3 i + axis).
+  std::vector<char> movable, pulled;  // skin and hair move; the skin the scan may pull
+  int pulled_count = 0;
+  std::vector<int> unknown;    // per vertex: its index among the unknowns, or -1
+  std::vector<int> fit_faces;  // faces of pulled vertices only (scan points pull on these)
+  Eigen::MatrixXi Ffit;
+  Eigen::SparseMatrix<double> H0;  // lower triangle: the Laplacian and hold terms, full pattern
+  std::vector<int> diag_at;        // per unknown vertex, 3 x 3: index into H0's values, or -1
+  std::vector<int> face_at;        // per fit face, 3 x 3 vertex pairs of 3 x 3: the same
 };
+
+namespace {
+// Index of (row, col) among a column-major sparse matrix's stored values, or -1.
+int ValueIndex(const Eigen::SparseMatrix<double>& M, int row, int col) {
+  const int* begin = M.innerIndexPtr() + M.outerIndexPtr()[col];
+  const int* end = M.innerIndexPtr() + M.outerIndexPtr()[col + 1];
+  const int* it = std::lower_bound(begin, end, row);
+  return it != end && *it == row ? static_cast<int>(it - M.innerIndexPtr()) : -1;
+}
+}  // namespace
+
+namespace {
+// Relative residual of each round's solve: its solution lies within about 0.001 mm of the exact
+// one (a sparse Cholesky factorization, 20 times slower here, gives the same accuracy figures).
+constexpr double kRefineTolerance = 1e-6;
+
+// Conjugate gradients on a symmetric positive definite matrix stored as its lower triangle (3 x 3
+// blocks, `diag_at` as in the Topology), preconditioned by the inverses of its diagonal blocks,
+// from the guess in *x until |b - A x| <= tolerance |b|. Returns the iterations used.
+int BlockJacobiCg(const Eigen::SparseMatrix<double>& A, const std::vector<int>& diag_at,
+                  const Eigen::VectorXd& b, double tolerance, int max_iterations,
+                  Eigen::VectorXd* x_inout) {
+  const int n = static_cast<int>(A.rows()), blocks = n / 3;
+  const double* val = A.valuePtr();
+  const int* row = A.innerIndexPtr();
+  const int* outer = A.outerIndexPtr();
+  auto multiply = [&](const Eigen::VectorXd& in, Eigen::VectorXd* out) {
+    out->setZero();
+    for (int c = 0; c < n; ++c) {
+      double acc = 0;
+      for (int k = outer[c]; k < outer[c + 1]; ++k) {
+        const int r = row[k];
+        (*out)[r] += val[k] * in[c];
+        if (r != c) acc += val[k] * in[r];
+      }
+      (*out)[c] += acc;
+    }
+  };
+  std::vector<Eigen::Matrix3d> inverse(blocks);
+  for (int i = 0; i < blocks; ++i) {
+    Eigen::Matrix3d B;
+    for (int a = 0; a < 3; ++a)
+      for (int c = 0; c <= a; ++c) B(a, c) = B(c, a) = val[diag_at[9 * i + 3 * a + c]];
+    inverse[i] = B.inverse();
+  }
+  auto precondition = [&](const Eigen::VectorXd& r, Eigen::VectorXd* z) {
+    for (int i = 0; i < blocks; ++i) z->segment<3>(3 * i) = inverse[i] * r.segment<3>(3 * i);
+  };
+  Eigen::VectorXd& x = *x_inout;
+  Eigen::VectorXd r(n), z(n), p(n), q(n);
+  multiply(x, &q);
+  r = b - q;
+  const double stop = tolerance * tolerance * b.squaredNorm();
+  precondition(r, &z);
+  p = z;
+  double rz = r.dot(z);
+  int it = 0;
+  for (; it < max_iterations && r.squaredNorm() > stop; ++it) {
+    multiply(p, &q);
+    const double alpha = rz / p.dot(q);
+    x += alpha * p;
+    r -= alpha * q;
+    precondition(r, &z);
+    const double rz_next = r.dot(z);
+    p = z + (rz_next / rz) * p;
+    rz = rz_next;
+  }
+  return it;
+}
+}  // namespace
+
+void ScanFitter::PrecomputeRefinement(Topology* topo) const {
+  const Mesh& m = head_->mesh;
+  const int nv = m.num_vertices();
+  topo->movable.assign(nv, 0);
+  topo->pulled.assign(nv, 0);
+  topo->unknown.assign(nv, -1);
+  int n = 0;
+  for (int v = 0; v < nv; ++v) {
+    topo->movable[v] = (topo->skin[v] || topo->hair[v]) && !topo->neighbours[v].empty();
+    topo->pulled[v] = topo->movable[v] && topo->skin[v] && !topo->held[v] && !topo->no_data[v];
+    topo->pulled_count += topo->pulled[v];
+    if (topo->movable[v]) topo->unknown[v] = n++;
+  }
+  for (int f = 0; f < m.num_faces(); ++f)
+    if (topo->pulled[m.F(f, 0)] && topo->pulled[m.F(f, 1)] && topo->pulled[m.F(f, 2)])
+      topo->fit_faces.push_back(f);
+  topo->Ffit.resize(topo->fit_faces.size(), 3);
+  for (size_t i = 0; i < topo->fit_faces.size(); ++i)
+    topo->Ffit.row(i) = m.F.row(topo->fit_faces[i]);
+  // Constant terms: smoothness * sum_v (x_v - mean of its neighbours)^2 per axis, and the holds of
+  // hair, ears and the back of the head. Zeros complete the pattern of the per-round terms.
+  std::vector<Eigen::Triplet<double>> t;
+  auto add = [&](int vi, int vj, int a, int b, double w) {  // lower triangle only
+    const int r = 3 * vi + a, c = 3 * vj + b;
+    if (r >= c) t.emplace_back(r, c, w);
+  };
+  const double ws = options_.refine_smoothness, wh = options_.refine_hold_weight;
+  for (int v = 0; v < nv; ++v) {
+    if (!topo->movable[v]) continue;
+    const auto& nb = topo->neighbours[v];
+    std::vector<std::pair<int, double>> row{{v, 1.0}};
+    for (int j : nb) row.emplace_back(j, -1.0 / nb.size());
+    for (const auto& [i, ci] : row)
+      for (const auto& [j, cj] : row)
+        if (topo->unknown[i] >= 0 && topo->unknown[j] >= 0)
+          for (int a = 0; a < 3; ++a) add(topo->unknown[i], topo->unknown[j], a, a, ws * ci * cj);
+    const bool hold = !topo->pulled[v] && (topo->held[v] || topo->hair[v]);
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b)
+        add(topo->unknown[v], topo->unknown[v], a, b, hold && a == b ? wh : 0);
+  }
+  for (int f : topo->fit_faces)
+    for (int k = 0; k < 3; ++k)
+      for (int l = 0; l < 3; ++l)
+        for (int a = 0; a < 3; ++a)
+          for (int b = 0; b < 3; ++b)
+            add(topo->unknown[m.F(f, k)], topo->unknown[m.F(f, l)], a, b, 0);
+  topo->H0.resize(3 * n, 3 * n);
+  topo->H0.setFromTriplets(t.begin(), t.end());
+  topo->diag_at.assign(9 * static_cast<size_t>(n), -1);
+  for (int i = 0; i < n; ++i)
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b <= a; ++b)
+        topo->diag_at[9 * i + 3 * a + b] = ValueIndex(topo->H0, 3 * i + a, 3 * i + b);
+  topo->face_at.assign(81 * topo->fit_faces.size(), -1);
+  for (size_t fi = 0; fi < topo->fit_faces.size(); ++fi)
+    for (int k = 0; k < 3; ++k)
+      for (int l = 0; l < 3; ++l) {
+        const int ik = topo->unknown[topo->Ffit(fi, k)], il = topo->unknown[topo->Ffit(fi, l)];
+        for (int a = 0; a < 3; ++a)
+          for (int b = 0; b < 3; ++b)
+            if (3 * ik + a >= 3 * il + b)
+              topo->face_at[81 * fi + 27 * k + 9 * l + 3 * a + b] =
+                  ValueIndex(topo->H0, 3 * ik + a, 3 * il + b);
+      }
+}
 
 Status ScanFitter::Create(const GenericHead& head, const ScanFitOptions& options,
                           std::unique_ptr<ScanFitter>* out) {
@@ -270,6 +308,7 @@ Status ScanFitter::Create(const GenericHead& head, const ScanFitOptions& options
   follower({"eye_l"}, 20.0);
   follower({"eye_r"}, 20.0);
   follower({"teeth_upper", "teeth_lower"}, 30.0);
+  f->PrecomputeRefinement(topo.get());
   f->topology_ = topo;
   *out = std::move(f);
   return Status::Ok();
@@ -761,118 +800,114 @@ void ScanFitter::Refine(const SurfaceIndex& surface, bool oriented, const Eigen:
   const Mesh& m = head_->mesh;
   Eigen::MatrixXd& V = *V_out;
   const int nv = m.num_vertices();
-  std::vector<double> X(3 * static_cast<size_t>(nv));
-  for (int v = 0; v < nv; ++v)
-    for (int d = 0; d < 3; ++d) X[3 * v + d] = V(v, d);
-  // Skin and hair move (eyes and teeth follow afterwards); the skin the scan may pull is
-  // `pulled`; hair, the ears and the back of the head are held to their DFFD places by a soft
-  // anchor, so that the pulled face blends into them instead of ending in a step.
-  std::vector<char> movable(nv, 0), pulled(nv, 0);
-  int movable_count = 0;
-  for (int v = 0; v < nv; ++v) {
-    movable[v] = topo.skin[v] || topo.hair[v];
-    movable_count += pulled[v] = topo.skin[v] && !topo.held[v] && !topo.no_data[v];
-  }
-  // Faces of pulled vertices only: the scan points pull on these.
-  std::vector<int> fit_faces;
-  for (int f = 0; f < m.num_faces(); ++f)
-    if (pulled[m.F(f, 0)] && pulled[m.F(f, 1)] && pulled[m.F(f, 2)]) fit_faces.push_back(f);
-  Eigen::MatrixXi Ffit(fit_faces.size(), 3);
-  for (size_t i = 0; i < fit_faces.size(); ++i) Ffit.row(i) = m.F.row(fit_faces[i]);
+  const int n = static_cast<int>(topo.H0.rows()) / 3;
+  const double ws = options_.refine_smoothness, wh = options_.refine_hold_weight,
+               wp = options_.refine_point_weight;
   // Scan samples (at most 20000, evenly strided), off the scan's boundary.
   std::vector<int> samples;
   const int stride = std::max<int>(1, static_cast<int>(surface.V().rows() / 20000));
   for (int q = 0; q < surface.V().rows(); q += stride)
     if (!surface.BoundaryVertex(q)) samples.push_back(q);
-  // The Laplacian of the coarse (DFFD) shape: the generic head's smooth local detail. Not the fine
-  // fit's: its inverse-distance projections leave small terraces that would be kept as detail.
-  std::vector<Eigen::Vector3d> delta(nv, Eigen::Vector3d::Zero());
+  // The right-hand side's constant part. The Laplacian keeps the coarse (DFFD) shape's: the
+  // generic head's smooth local detail, not the fine fit's terraces. Vertices that do not move
+  // (eyes, teeth) enter at their places.
+  Eigen::VectorXd rhs0 = Eigen::VectorXd::Zero(3 * n);
   for (int v = 0; v < nv; ++v) {
+    if (!topo.movable[v]) continue;
     const auto& nb = topo.neighbours[v];
-    if (!movable[v] || nb.empty()) continue;
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (int j : nb) mean += coarse.row(j).transpose();
-    delta[v] = coarse.row(v).transpose() - mean / nb.size();
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero(), fixed = Eigen::Vector3d::Zero();
+    for (int j : nb) {
+      mean += coarse.row(j).transpose();
+      if (topo.unknown[j] < 0) fixed -= V.row(j).transpose() / nb.size();
+    }
+    const Eigen::Vector3d r = coarse.row(v).transpose() - mean / nb.size() - fixed;
+    rhs0.segment<3>(3 * topo.unknown[v]) += ws * r;
+    for (int j : nb)
+      if (topo.unknown[j] >= 0) rhs0.segment<3>(3 * topo.unknown[j]) -= ws / nb.size() * r;
+    if (!topo.pulled[v] && (topo.held[v] || topo.hair[v]))
+      rhs0.segment<3>(3 * topo.unknown[v]) += wh * coarse.row(v).transpose();
   }
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::CGNR;
-  so.preconditioner_type = ceres::JACOBI;
-  so.max_linear_solver_iterations = 1000;
-  so.eta = 1e-4;
-  // The problem is linear for fixed closest points: one Gauss-Newton step (a trust region too
-  // large to bind) solves it.
-  so.max_num_iterations = 1;
-  so.initial_trust_region_radius = 1e16;
-  so.num_threads = 1;
-  so.logging_type = ceres::SILENT;
   // Surfaces pull only when they face the same way (within 60 degrees): with the scan's winding
   // known, the inside of the lips or the nostrils never pulls the outside of the head.
   auto agree = [oriented](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     return (oriented ? a.dot(b) : std::abs(a.dot(b))) > 0.5;
   };
-  std::vector<Correspondence> corr(nv);
-  std::vector<ScanPointCost::Sample> pulls;
+  // Each round is linear for its closest points: its normal equations, on the precomputed
+  // pattern, solved by conjugate gradients from the last round's shape.
+  Eigen::SparseMatrix<double> H = topo.H0;
+  Eigen::VectorXd rhs(3 * n);
+  std::vector<char> pulling(nv, 0);
   Eigen::MatrixXd cur = V;
   for (int round = 0; round < options_.refine_rounds; ++round) {
-    ceres::Problem problem;
-    // Head vertices toward their closest scan points.
+    std::copy(topo.H0.valuePtr(), topo.H0.valuePtr() + topo.H0.nonZeros(), H.valuePtr());
+    rhs = rhs0;
+    double* h = H.valuePtr();
+    // Head vertices toward their closest scan points: point-to-plane plus a point-to-point share,
+    // (n n^T + wp I) (x - p).
     const Eigen::MatrixXd normals = ComputeVertexNormals(cur, m.F);
     for (int v = 0; v < nv; ++v) {
-      if (!movable[v] || topo.neighbours[v].empty()) continue;
-      if (pulled[v]) {
-        const SurfaceIndex::Hit hit = surface.Closest(cur.row(v).transpose());
-        const bool pull = hit.distance < options_.refine_max_distance_mm && !hit.on_boundary &&
-                          agree(hit.normal, normals.row(v).transpose());
-        corr[v] = {hit.point, hit.normal, pull ? 1.0 : 0.0};
-        if (pull)
-          problem.AddResidualBlock(new DataCost(&corr[v], options_.refine_point_weight), nullptr,
-                                   &X[3 * v]);
-      } else if (topo.held[v] || topo.hair[v]) {
-        problem.AddResidualBlock(
-            new AnchorCost(coarse.row(v).transpose(), options_.refine_hold_weight), nullptr,
-            &X[3 * v]);
-      }
-      std::vector<double*> blocks{&X[3 * v]};
-      for (int j : topo.neighbours[v]) blocks.push_back(&X[3 * j]);
-      problem.AddResidualBlock(new LaplacianCost(static_cast<int>(topo.neighbours[v].size()),
-                                                 delta[v], options_.refine_smoothness),
-                               nullptr, blocks);
+      if (!topo.pulled[v]) continue;
+      const SurfaceIndex::Hit hit = surface.Closest(cur.row(v).transpose());
+      pulling[v] = hit.distance < options_.refine_max_distance_mm && !hit.on_boundary &&
+                   agree(hit.normal, normals.row(v).transpose());
+      if (!pulling[v]) continue;
+      const Eigen::Matrix3d M =
+          hit.normal * hit.normal.transpose() + wp * Eigen::Matrix3d::Identity();
+      const int i = topo.unknown[v];
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b <= a; ++b) h[topo.diag_at[9 * i + 3 * a + b]] += M(a, b);
+      rhs.segment<3>(3 * i) += M * hit.point;
     }
     // Scan points toward their closest points on the head (the other direction: the head's
-    // triangles, not only its vertices, come to lie on the scan).
+    // triangles, not only its vertices, come to lie on the scan), weighted so that both
+    // directions count alike.
     SurfaceIndex head_surface;
-    if (!fit_faces.empty() && SurfaceIndex::Build(cur, Ffit, &head_surface).ok()) {
-      pulls.clear();
+    if (!topo.fit_faces.empty() && SurfaceIndex::Build(cur, topo.Ffit, &head_surface).ok()) {
+      struct Pull {
+        Eigen::Vector3d point, normal, bary;
+        int face;
+      };
+      std::vector<Pull> pulls;
       for (int q : samples) {
         const Eigen::Vector3d p = surface.V().row(q).transpose();
         const SurfaceIndex::Hit hit = head_surface.Closest(p);
         if (hit.distance > options_.refine_max_distance_mm || hit.on_boundary) continue;
-        const Eigen::Vector3d n = surface.N().row(q).transpose();
-        if (!agree(n, hit.normal)) continue;
-        pulls.push_back({p, n, hit.bary, Ffit.row(hit.face)});
+        const Eigen::Vector3d nq = surface.N().row(q).transpose();
+        if (!agree(nq, hit.normal)) continue;
+        pulls.push_back({p, nq, hit.bary, hit.face});
       }
-      const double w = pulls.empty() ? 0.0 : static_cast<double>(movable_count) / pulls.size();
-      for (const auto& pl : pulls)
-        problem.AddResidualBlock(new ScanPointCost(pl, w, options_.refine_point_weight), nullptr,
-                                 &X[3 * pl.face[0]], &X[3 * pl.face[1]], &X[3 * pl.face[2]]);
+      const double w = pulls.empty() ? 0.0 : static_cast<double>(topo.pulled_count) / pulls.size();
+      for (const Pull& pl : pulls) {
+        const Eigen::Matrix3d M =
+            w * (pl.normal * pl.normal.transpose() + wp * Eigen::Matrix3d::Identity());
+        const Eigen::Vector3d Mp = M * pl.point;
+        const int* at = &topo.face_at[81 * static_cast<size_t>(pl.face)];
+        for (int k = 0; k < 3; ++k) {
+          rhs.segment<3>(3 * topo.unknown[topo.Ffit(pl.face, k)]) += pl.bary[k] * Mp;
+          for (int l = 0; l < 3; ++l) {
+            const double c = pl.bary[k] * pl.bary[l];
+            for (int e = 0; e < 9; ++e)
+              if (at[9 * (3 * k + l) + e] >= 0) h[at[9 * (3 * k + l) + e]] += c * M(e / 3, e % 3);
+          }
+        }
+      }
     }
+    Eigen::VectorXd x(3 * n);
     for (int v = 0; v < nv; ++v)
-      if (!movable[v] && problem.HasParameterBlock(&X[3 * v]))
-        problem.SetParameterBlockConstant(&X[3 * v]);
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
+      if (topo.unknown[v] >= 0) x.segment<3>(3 * topo.unknown[v]) = cur.row(v).transpose();
+    sum->refine_iterations += BlockJacobiCg(H, topo.diag_at, rhs, kRefineTolerance, 2000, &x);
     for (int v = 0; v < nv; ++v)
-      for (int d = 0; d < 3; ++d) cur(v, d) = X[3 * v + d];
+      if (topo.unknown[v] >= 0) cur.row(v) = x.segment<3>(3 * topo.unknown[v]).transpose();
   }
   double ss = 0;
-  int n = 0;
+  int count = 0;
   for (int v = 0; v < nv; ++v) {
-    if (!pulled[v] || corr[v].weight == 0) continue;
+    if (!topo.pulled[v] || !pulling[v]) continue;
     const SurfaceIndex::Hit hit = surface.Closest(cur.row(v).transpose());
-    ss += hit.distance * hit.distance, ++n;
+    ss += hit.distance * hit.distance, ++count;
   }
-  sum->refined_vertices = n;
-  sum->refine_rms_mm = n ? std::sqrt(ss / n) : 0;
+  sum->refined_vertices = count;
+  sum->refine_rms_mm = count ? std::sqrt(ss / count) : 0;
   V = cur;
 }
 

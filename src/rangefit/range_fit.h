@@ -23,7 +23,7 @@
 //    inverse-squared-distance rule over the scan vertices near them. The kept feature vertices
 //    take their scan positions.
 // 6. Refinement (optional, beyond the paper): the skin is drawn onto the scan surface by a
-//    regularized least-squares problem (Ceres), a few rounds of closest points: vertices toward
+//    regularized least-squares problem, a few rounds of closest points: vertices toward
 //    their closest scan points and scan points toward their closest points on the head
 //    (point-to-plane plus a point-to-point share, only between surfaces facing alike), and a
 //    Laplacian term toward the coarse shape's local detail. Hair, the ears and the back of the
@@ -56,7 +56,7 @@ struct ScanFitOptions {
   double fine_tolerance_mm = 6.0;
   /// Fine fit: vertices are moved onto the scan vertices within this radius (mm) of them.
   double fine_radius_mm = 10.0;
-  /// Refinement (Ceres). Closest points farther than `refine_max_distance_mm`, on the scan's
+  /// Refinement. Closest points farther than `refine_max_distance_mm`, on the scan's
   /// boundary or whose normals differ by more than 60 degrees do not pull.
   bool refine = true;
   int refine_rounds = 4;
@@ -79,9 +79,10 @@ struct ScanFitSummary {
   bool covers_back = false;           ///< the scan has the back of the head
   int reliable_points = 0;            ///< fine fit: feature points kept
   int fine_triangles = 0, fine_big_triangles = 0, fine_vertices = 0;
-  int refined_vertices = 0;  ///< vertices with a data term in the last round
-  double refine_rms_mm = 0;  ///< their RMS distance to the scan after the last round
-  bool open_scan = false;    ///< the scan has an open boundary (a partial scan)
+  int refined_vertices = 0;   ///< vertices with a data term in the last round
+  int refine_iterations = 0;  ///< conjugate-gradient iterations over all rounds
+  double refine_rms_mm = 0;   ///< their RMS distance to the scan after the last round
+  bool open_scan = false;     ///< the scan has an open boundary (a partial scan)
 };
 
 struct ScanHead {
@@ -119,6 +120,7 @@ class ScanFitter {
                Views* views) const;
   void FineFit(const SurfaceIndex& scan, const Eigen::MatrixXd& coarse, Eigen::MatrixXd* V,
                ScanFitSummary* s) const;
+  void PrecomputeRefinement(Topology* topology) const;
   void Refine(const SurfaceIndex& scan, bool oriented, const Eigen::MatrixXd& coarse,
               Eigen::MatrixXd* V, ScanFitSummary* s) const;
   const GenericHead* head_ = nullptr;
