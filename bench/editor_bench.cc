@@ -10,8 +10,6 @@
 //
 // Usage: editor_bench [--data DIR] [--repeat N]
 
-#include <malloc.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -19,6 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "core/memory.h"
 #include "editor/edit_session.h"
 
 namespace headclone {
@@ -124,8 +123,7 @@ int Run(const std::string& data, int repeat) {
 }  // namespace headclone
 
 int main(int argc, char** argv) {
-  mallopt(M_MMAP_MAX, 0);  // as the CLI does: large images reuse heap memory (no page faults)
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  headclone::UseOneRetainingHeap();  // as the CLI does
   std::string data = std::string(HEADCLONE_SOURCE_DIR) + "/../shared/data";
   int repeat = 5;
   for (int i = 1; i + 1 < argc; i += 2) {

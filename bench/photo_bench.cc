@@ -15,8 +15,6 @@
 //
 // Usage: photo_bench [--data DIR]
 
-#include <malloc.h>
-
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
@@ -27,6 +25,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "core/memory.h"
 #include "core/mesh_io.h"
 #include "head_accuracy.h"
 #include "pipeline/photo_pipeline.h"
@@ -218,8 +217,7 @@ int Run(const std::string& data) {
 }  // namespace headclone
 
 int main(int argc, char** argv) {
-  mallopt(M_MMAP_MAX, 0);  // as the CLI does: large images reuse heap memory (no page faults)
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  headclone::UseOneRetainingHeap();  // as the CLI does
   std::string data = std::string(HEADCLONE_SOURCE_DIR) + "/../shared/data";
   if (argc == 3 && std::string(argv[1]) == "--data") data = argv[2];
   return headclone::Run(data);

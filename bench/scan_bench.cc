@@ -11,8 +11,6 @@
 //
 // Usage: scan_bench [--data DIR] [--repeat N]
 
-#include <malloc.h>
-
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
@@ -21,6 +19,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "core/memory.h"
 #include "core/mesh_io.h"
 #include "head_accuracy.h"
 #include "rangefit/range_fit.h"
@@ -195,8 +194,7 @@ int Run(const std::string& data, int repeat, const ScanFitOptions& options) {
 }  // namespace headclone
 
 int main(int argc, char** argv) {
-  mallopt(M_MMAP_MAX, 0);  // as the CLI does
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  headclone::UseOneRetainingHeap();  // as the CLI does
   std::string data = std::string(HEADCLONE_SOURCE_DIR) + "/../shared/data";
   int repeat = 5;
   headclone::ScanFitOptions options;

@@ -13,6 +13,8 @@
 #include <mutex>
 #include <thread>
 
+#include <tbb/task_arena.h>
+
 #include "cli/command.h"
 #include "cli/scan_job.h"
 #include "core/atomic_file.h"
@@ -29,7 +31,7 @@ namespace fs = std::filesystem;
 struct BatchArgs {
   std::vector<std::string> inputs;
   std::string out, shard;
-  int jobs = 1;
+  int jobs = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   bool resume = false;
   ScanFitOptions fit;
   PhotoOutputOptions output;
@@ -158,7 +160,8 @@ void RegisterBatch(CLI::App& app, Context& ctx) {
                   "Scan files, or folders of them (.wrl .iv .obj .glb .ply)")
       ->required();
   cmd->add_option("--out", args->out, "Output folder")->required();
-  cmd->add_option("-j,--jobs", args->jobs, "Scans converted at once")
+  cmd->add_option("-j,--jobs", args->jobs,
+                  "Scans converted at once, each on one thread (the default: one per core)")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
   cmd->add_flag("--resume", args->resume,
@@ -200,6 +203,11 @@ void RegisterBatch(CLI::App& app, Context& ctx) {
           todo.push_back(i);
         }
       }
+      // -j N keeps to N cores (what a scheduler allots): each scan runs on its own thread (its
+      // parallel loops in an arena of one), and Mesa's rasterizer gets N threads unless
+      // LP_NUM_THREADS says otherwise (read when the first context is made, below).
+      if (!std::getenv("LP_NUM_THREADS"))
+        setenv("LP_NUM_THREADS", std::to_string(args->jobs).c_str(), 1);
       GenericHead head;
       Status s = LoadGenericHead(DefaultGenericModelsFolder(), &head);
       if (!s.ok()) return Fail(ctx, s);
@@ -214,7 +222,7 @@ void RegisterBatch(CLI::App& app, Context& ctx) {
       Progress progress(static_cast<int>(todo.size()), ctx.flags.quiet);
       std::atomic<size_t> next{0};
       std::mutex first_mu;
-      auto work = [&](const ScanFitter* fitter) {
+      auto convert = [&](const ScanFitter* fitter) {
         for (size_t k = next++; k < todo.size(); k = next++) {
           Item& it = items[todo[k]];
           const auto a = std::chrono::steady_clock::now();
@@ -241,6 +249,10 @@ void RegisterBatch(CLI::App& app, Context& ctx) {
           it.exit_code = ExitCodeFor(st);
           progress.Done(it);
         }
+      };
+      auto work = [&](const ScanFitter* fitter) {
+        tbb::task_arena one_thread(1);
+        one_thread.execute([&]() { convert(fitter); });
       };
       std::vector<std::thread> threads;
       std::vector<Status> thread_status(std::max(0, args->jobs - 1));

@@ -2,11 +2,10 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
-#include <malloc.h>
-
 #include <iostream>
 
 #include "cli/command.h"
+#include "core/memory.h"
 
 #ifndef HEADCLONE_VERSION
 #define HEADCLONE_VERSION "unknown"
@@ -51,11 +50,7 @@ void PrintJson(const Context& ctx, nlohmann::json summary) {
 
 int main(int argc, char** argv) {
   using namespace headclone::cli;
-  // Texture images are tens of megabytes; glibc would map and unmap each one, and the page
-  // faults of fresh mappings cost more than the image arithmetic. Serve them from the heap and
-  // keep freed memory for the next one.
-  mallopt(M_MMAP_MAX, 0);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  headclone::UseOneRetainingHeap();
   auto logger = spdlog::stderr_color_mt("headclone");
   spdlog::set_default_logger(logger);
   spdlog::set_pattern("%^[%l]%$ %v");

@@ -3,6 +3,7 @@
 add_library(headclone_core
   atomic_file.cc
   image_io.cc
+  memory.cc
   mesh.cc
   mesh_io.cc
   obj_io.cc

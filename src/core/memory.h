@@ -1,0 +1,15 @@
+#pragma once
+// The process's heap policy, set once at the start of main (the CLI and the benchmarks).
+
+namespace headclone {
+
+/// Texture images and framebuffers are tens of megabytes, and a page fault costs more than the
+/// image arithmetic on a page (about 16 us a page on the virtual machines this runs on). glibc
+/// would map and unmap each large block and give every thread its own arena; instead every block
+/// is served from one heap that keeps freed memory for the next one, whichever thread frees it.
+/// Measured (docs/range_scans.md): with one arena a batch of 8 LPS scans at -j 2 takes 8.9–10.1 s
+/// instead of 11.6 s, and a worker thread's texture stage no longer runs 45 % slower than the
+/// main thread's (its own arena faulted 2.3 times as many pages).
+void UseOneRetainingHeap();
+
+}  // namespace headclone
