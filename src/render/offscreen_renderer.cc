@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <vector>
 
 namespace headclone {
 
@@ -23,6 +24,20 @@ std::string EglError(const char* what) {
   snprintf(buf, sizeof(buf), " (EGL error 0x%x)", eglGetError());
   return std::string(what) + buf;
 }
+
+// A multisampled framebuffer to draw into and a single-sample one to read back, kept for the next
+// render of the same size (allocating and first touching tens of megabytes cost more than many
+// renders do).
+struct Framebuffers {
+  int width = 0, height = 0, samples = 0, colors = 0;
+  GLuint fbo[2] = {0, 0}, color_rb[4] = {0, 0, 0, 0}, depth_rb[2] = {0, 0};
+  void Release() {
+    glDeleteFramebuffers(2, fbo);
+    glDeleteRenderbuffers(4, color_rb);
+    glDeleteRenderbuffers(2, depth_rb);
+  }
+};
+constexpr size_t kKeptFramebuffers = 3;  // a scan's probe, views and previews
 
 }  // namespace
 
@@ -44,12 +59,14 @@ struct OffscreenRenderer::Impl {
   EGLContext context = EGL_NO_CONTEXT;
   std::unique_ptr<MeshDrawer> drawer;
   std::string name;
+  std::vector<Framebuffers> kept;  // most recently used last
 
   ~Impl() {
     if (display != EGL_NO_DISPLAY) {
       if (context != EGL_NO_CONTEXT) {
         eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context);
         drawer.reset();  // its GL objects belong to this context
+        for (auto& f : kept) f.Release();
         eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
         eglDestroyContext(display, context);
       }
@@ -121,37 +138,49 @@ Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera,
     return Status::ProcessingError(EglError("cannot make the OpenGL context current"));
   }
 
-  // Framebuffers: a multisampled one to draw into, a single-sample one to read back.
+  // Framebuffers: a multisampled one to draw into, a single-sample one to read back; the same
+  // ones as last time when the size, samples and attachments agree.
   const int samples = std::max(1, options.samples);
   const int colors = options.albedo ? 2 : 1;  // colour attachments: lit (and albedo)
-  GLuint fbo[2], color_rb[4], depth_rb[2];
-  glGenFramebuffers(2, fbo);
-  glGenRenderbuffers(4, color_rb);
-  glGenRenderbuffers(2, depth_rb);
-  auto release = [&]() {
-    glDeleteFramebuffers(2, fbo);
-    glDeleteRenderbuffers(4, color_rb);
-    glDeleteRenderbuffers(2, depth_rb);
-  };
   const GLenum attachments[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-  for (int i = 0; i < 2; ++i) {
-    const int n = i == 0 ? samples : 0;
-    glBindFramebuffer(GL_FRAMEBUFFER, fbo[i]);
-    for (int c = 0; c < colors; ++c) {
-      glBindRenderbuffer(GL_RENDERBUFFER, color_rb[2 * i + c]);
-      glRenderbufferStorageMultisample(GL_RENDERBUFFER, n, GL_RGBA8, W, H);
-      glFramebufferRenderbuffer(GL_FRAMEBUFFER, attachments[c], GL_RENDERBUFFER,
-                                color_rb[2 * i + c]);
+  auto& kept = impl_->kept;
+  auto found = std::find_if(kept.begin(), kept.end(), [&](const Framebuffers& f) {
+    return f.width == W && f.height == H && f.samples == samples && f.colors == colors;
+  });
+  if (found != kept.end()) {
+    std::rotate(found, found + 1, kept.end());  // most recently used last
+  } else {
+    if (kept.size() >= kKeptFramebuffers) {
+      kept.front().Release();
+      kept.erase(kept.begin());
     }
-    glBindRenderbuffer(GL_RENDERBUFFER, depth_rb[i]);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, n, GL_DEPTH_COMPONENT32F, W, H);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_rb[i]);
-    glDrawBuffers(colors, attachments);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-      release();
-      return Status::ProcessingError("offscreen framebuffer is incomplete");
+    Framebuffers fb;
+    fb.width = W, fb.height = H, fb.samples = samples, fb.colors = colors;
+    glGenFramebuffers(2, fb.fbo);
+    glGenRenderbuffers(4, fb.color_rb);
+    glGenRenderbuffers(2, fb.depth_rb);
+    for (int i = 0; i < 2; ++i) {
+      const int n = i == 0 ? samples : 0;
+      glBindFramebuffer(GL_FRAMEBUFFER, fb.fbo[i]);
+      for (int c = 0; c < colors; ++c) {
+        glBindRenderbuffer(GL_RENDERBUFFER, fb.color_rb[2 * i + c]);
+        glRenderbufferStorageMultisample(GL_RENDERBUFFER, n, GL_RGBA8, W, H);
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, attachments[c], GL_RENDERBUFFER,
+                                  fb.color_rb[2 * i + c]);
+      }
+      glBindRenderbuffer(GL_RENDERBUFFER, fb.depth_rb[i]);
+      glRenderbufferStorageMultisample(GL_RENDERBUFFER, n, GL_DEPTH_COMPONENT32F, W, H);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+                                fb.depth_rb[i]);
+      glDrawBuffers(colors, attachments);
+      if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+        fb.Release();
+        return Status::ProcessingError("offscreen framebuffer is incomplete");
+      }
     }
+    kept.push_back(fb);
   }
+  const GLuint* fbo = kept.back().fbo;
   glBindFramebuffer(GL_FRAMEBUFFER, fbo[0]);
   glDrawBuffers(colors, attachments);
   glViewport(0, 0, W, H);
@@ -186,8 +215,6 @@ Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera,
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, W, H, GL_DEPTH_COMPONENT, GL_FLOAT, zbuf.data());
   const GLenum err = glGetError();
-
-  release();
   if (err != GL_NO_ERROR) return Status::ProcessingError("OpenGL error " + std::to_string(err));
 
   result->width = W;
