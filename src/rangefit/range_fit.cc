@@ -373,7 +373,8 @@ Status ScanFitter::Orient(const Mesh& scan, Eigen::Matrix3d* R_out, Views* views
     const Camera probe = FrameBox(ComputeBoundingBox(m.V), View::kFront, 512, 512, 1.05);
     RenderResult rr;
     RenderOptions lit = StudioLighting();
-    lit.samples = 1;  // enough to find a face
+    lit.samples = 1;         // enough to find a face
+    lit.max_anisotropy = 1;  // (anisotropic filtering would double the probe's time)
     Status s = renderer()->Render(m, probe, lit, &rr);
     if (!s.ok()) return s;
     const auto faces = pipeline_->normalizer().FindFaces(rr.color);

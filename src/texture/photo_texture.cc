@@ -661,20 +661,28 @@ Status PhotoTexturer::Apply(const NormalizedPhotos& photos, const Eigen::MatrixX
   int levels = options_.levels;
   if (levels == 0)
     for (int n = N; n > 16; n = (n + 1) / 2) ++levels;
-  std::array<std::vector<Image>, 3> weighted;  // G(region_k) * L(source_k), per level
-  tbb::parallel_for(0, 3, [&](int k) {
-    weighted[k] = LaplacianPyramid(src[k], levels + 1);
+  // The spline sum_k G(region_k) L(source_k), per level, is computed as
+  // front + collapse(sum over the side pieces of G(region_k) L(source_k - front)): the regions'
+  // Gaussian pyramids sum to one and the pyramids are linear, so two pyramids do the work of
+  // three.
+  std::array<std::vector<Image>, 2> weighted;
+  tbb::parallel_for(0, 2, [&](int q) {
+    const int k = q == 0 ? kLeftPiece : kRightPiece;
+    Image difference = src[k];
+    for (size_t p = 0; p < difference.pixels.size(); ++p)
+      difference.pixels[p] -= src[kFrontPiece].pixels[p];
+    weighted[q] = LaplacianPyramid(difference, levels + 1);
     const std::vector<Image> G = GaussianPyramid(region[k], levels + 1);
-    for (size_t l = 0; l < weighted[k].size(); ++l)
-      for (size_t p = 0; p < weighted[k][l].pixels.size(); ++p)
-        weighted[k][l].pixels[p] *= G[l].pixels[p / 3];
+    for (size_t l = 0; l < weighted[q].size(); ++l)
+      for (size_t p = 0; p < weighted[q][l].pixels.size(); ++p)
+        weighted[q][l].pixels[p] *= G[l].pixels[p / 3];
   });
   for (size_t l = 0; l < weighted[0].size(); ++l)
-    for (int k = 1; k < 3; ++k)
-      for (size_t p = 0; p < weighted[0][l].pixels.size(); ++p)
-        weighted[0][l].pixels[p] += weighted[k][l].pixels[p];
+    for (size_t p = 0; p < weighted[0][l].pixels.size(); ++p)
+      weighted[0][l].pixels[p] += weighted[1][l].pixels[p];
   r.image = CollapseLaplacian(weighted[0]);
-  for (float& v : r.image.pixels) v = std::clamp(v, 0.f, 1.f);
+  for (size_t p = 0; p < r.image.pixels.size(); ++p)
+    r.image.pixels[p] = std::clamp(r.image.pixels[p] + src[kFrontPiece].pixels[p], 0.f, 1.f);
 
   // The textured mesh: new coordinates for skin and hair, the generic ones for eyes and teeth.
   Mesh& m = r.mesh;
