@@ -1,0 +1,127 @@
+// batch_bench: throughput of `headclone batch` at several job counts, as JSON on stdout.
+//
+// The input is --copies copies of each Lee Perry-Smith scan (front and full, with the scan's
+// texture beside them) in a temporary folder. Each job count runs the real binary once per
+// --repeat; the figures are the medians: the process's wall time (start-up and model loading
+// included), the time the batch itself reports, and the mean per-scan stage times from
+// batch.json. The speed-ups are against the first job count given (by default -j 1, which runs
+// every scan on one thread: -j N keeps to N cores).
+//
+// Usage: batch_bench [--data DIR] [--copies N] [--jobs 1,2] [--repeat R]
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+namespace fs = std::filesystem;
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+int Run(const std::string& data, int copies, const std::vector<int>& jobs, int repeat) {
+  const fs::path lps = fs::path(data) / "scans" / "lee-perry-smith";
+  const fs::path tmp =
+      fs::temp_directory_path() / ("headclone_batch_bench_" + std::to_string(::getpid()));
+  const fs::path in = tmp / "scans";
+  std::error_code ec;
+  fs::create_directories(in, ec);
+  for (const char* name : {"lps_front_scan.wrl", "lps_full_scan.wrl", "Map-COL.jpg"}) {
+    if (!fs::is_regular_file(lps / name, ec)) {
+      std::fprintf(stderr, "%s: missing (pass --data)\n", (lps / name).c_str());
+      fs::remove_all(tmp, ec);
+      return 3;
+    }
+  }
+  fs::copy_file(lps / "Map-COL.jpg", in / "Map-COL.jpg", ec);
+  for (int c = 0; c < copies; ++c) {
+    fs::copy_file(lps / "lps_front_scan.wrl", in / ("front_" + std::to_string(c) + ".wrl"), ec);
+    fs::copy_file(lps / "lps_full_scan.wrl", in / ("full_" + std::to_string(c) + ".wrl"), ec);
+  }
+  nlohmann::json out;
+  out["scans"] = 2 * copies;
+  out["cores"] = static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN));
+  double base_wall = 0, base_batch = 0;
+  for (size_t ji = 0; ji < jobs.size(); ++ji) {
+    const int j = jobs[ji];
+    std::vector<double> wall, batch;
+    std::map<std::string, std::vector<double>> stages;
+    for (int r = 0; r < repeat; ++r) {
+      const fs::path dir = tmp / ("out_j" + std::to_string(j));
+      fs::remove_all(dir, ec);
+      const std::string cmd = std::string(HEADCLONE_BINARY) + " batch '" + in.string() +
+                              "' --out '" + dir.string() + "' -j " + std::to_string(j) + " --quiet";
+      const auto a = std::chrono::steady_clock::now();
+      const int rc = std::system(cmd.c_str());
+      wall.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+      if (rc != 0) {
+        std::fprintf(stderr, "%s: exit status %d\n", cmd.c_str(), rc);
+        fs::remove_all(tmp, ec);
+        return 4;
+      }
+      std::ifstream f(dir / "batch.json");
+      const nlohmann::json b = nlohmann::json::parse(f, nullptr, false);
+      if (b.is_discarded() || b.value("converted", 0) != 2 * copies) {
+        std::fprintf(stderr, "%s: not every scan converted\n", (dir / "batch.json").c_str());
+        fs::remove_all(tmp, ec);
+        return 4;
+      }
+      batch.push_back(b["seconds"].get<double>());
+      std::map<std::string, double> sum;
+      for (const auto& it : b["items"]) {
+        sum["scan"] += it["seconds"].get<double>();
+        for (const auto& [k, v] : it["stage_seconds"].items()) sum[k] += v.get<double>();
+      }
+      for (const auto& [k, v] : sum) stages[k].push_back(v / (2 * copies));
+    }
+    nlohmann::json o;
+    o["wall_seconds"] = Median(wall);
+    o["batch_seconds"] = Median(batch);
+    o["scans_per_minute"] = 60.0 * 2 * copies / Median(wall);
+    for (const auto& [k, v] : stages) o["mean_seconds_per_scan"][k] = Median(v);
+    if (ji == 0) {
+      base_wall = Median(wall), base_batch = Median(batch);
+    } else {
+      o["speedup_wall"] = base_wall / Median(wall);
+      o["speedup_batch"] = base_batch / Median(batch);
+    }
+    out["jobs"][std::to_string(j)] = o;
+  }
+  fs::remove_all(tmp, ec);
+  std::printf("%s\n", out.dump(2).c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string data = std::string(HEADCLONE_SOURCE_DIR) + "/../shared/data";
+  int copies = 8, repeat = 1;
+  std::vector<int> jobs = {1, 2};
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i];
+    if (a == "--data") data = argv[i + 1];
+    if (a == "--copies") copies = std::max(1, std::atoi(argv[i + 1]));
+    if (a == "--repeat") repeat = std::max(1, std::atoi(argv[i + 1]));
+    if (a == "--jobs") {
+      jobs.clear();
+      std::stringstream ss(argv[i + 1]);
+      for (std::string t; std::getline(ss, t, ',');)
+        if (std::atoi(t.c_str()) > 0) jobs.push_back(std::atoi(t.c_str()));
+      if (jobs.empty()) jobs = {1, 2};
+    }
+  }
+  return Run(data, copies, jobs, repeat);
+}
