@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/generic_head.h"
+#include "pipeline/photo_pipeline.h"
 
 namespace headclone {
 
@@ -26,6 +27,14 @@ nlohmann::json HeadAccuracy(const GenericHead& head, const Eigen::MatrixXd& posi
                             const Mesh& scan, const std::vector<Eigen::Vector3d>& scan_marks,
                             const std::vector<int>& head_marks, const Eigen::Vector3d& scan_nose,
                             double mm_per_unit, const AccuracyOptions& options = {});
+
+/// Texture fidelity (issue #5's protocol): the textured head re-rendered unlit with the cameras
+/// of its photos (RerenderInPhotoView) against those photos, over the face: skin facing the
+/// camera, between the hairline and the chin, across the cheekbones (front) or from the nose tip
+/// back to the tragus (side); for a scan's views, where the scan covers them.
+/// {"front": {psnr_db, ssim, pixels}, "side": {...}}.
+Status TextureFidelity(OffscreenRenderer* renderer, const GenericHead& head, const PhotoHead& r,
+                       nlohmann::json* out);
 
 /// VmHWM of this process in MB.
 double PeakMemoryMb();

@@ -176,33 +176,14 @@ int Run(const std::string& data) {
   for (const auto& [k, v] : pipeline->create_seconds()) out["speed"]["create_part_seconds"][k] = v;
   for (const auto& [k, v] : cold.seconds) out["speed"]["cold_stage_seconds"][k] = v;
 
-  // Texture fidelity (issue #5): the textured head re-rendered unlit with the cameras the
-  // normalization recovered, against the input photos, over the face: skin facing the camera,
-  // between the hairline and the chin, and (side) from the nose tip back to the tragus.
-  for (View v : {View::kFront, View::kSide}) {
-    const bool is_front = v == View::kFront;
-    const Camera pc = PhotoCamera(r, v);
-    Image render, mask;
-    st = RerenderInPhotoView(pipeline->renderer(), r, v, &render, &mask);
-    if (!st.ok()) {
-      std::fprintf(stderr, "%s\n", st.message().c_str());
-      return 4;
-    }
-    auto px = [&](const char* name) {
-      return pc.Project(r.points3d.points.row(head.FindPoint(name)).transpose());
-    };
-    const double top = px("hairline_mid").y(), bottom = px("chin_bottom").y();
-    double left = px("face_cheekbone_r").x(), right = px("face_cheekbone_l").x();
-    if (!is_front) left = px("nose_tip").x(), right = px("tragus_l").x();
-    for (int y = 0; y < mask.height; ++y)
-      for (int x = 0; x < mask.width; ++x)
-        if (y < top || y > bottom || x < std::min(left, right) || x > std::max(left, right))
-          mask.at(x, y, 0) = 0;
-    const ImageFidelity fid =
-        CompareImages(render, is_front ? r.photos.front : r.photos.side, mask);
-    out["texture"][is_front ? "front" : "side"] = {
-        {"psnr_db", fid.psnr_db}, {"ssim", fid.ssim}, {"pixels", fid.pixels}};
+  // Texture fidelity (issue #5): the textured head re-rendered unlit against the photos.
+  nlohmann::json fidelity;
+  if (!(st = TextureFidelity(pipeline->renderer(), head, r, &fidelity)).ok()) {
+    std::fprintf(stderr, "%s\n", st.message().c_str());
+    return 4;
   }
+  out["texture"]["front"] = fidelity["front"];
+  out["texture"]["side"] = fidelity["side"];
   out["texture"]["seam_gradient_ratio"] = r.texture.seam_gradient_ratio;
   out["texture"]["boundary_step_ratio"] = r.texture.boundary_step_ratio;
   out["texture"]["boundary_vertices"] = r.texture.boundary_vertices;

@@ -159,6 +159,12 @@ int Run(const std::string& data, int repeat, const ScanFitOptions& options) {
         HeadAccuracy(head, r.fine, scan, scan_marks, head_marks, nose, mm_per_unit);
     o["accuracy"]["generic_head"] =
         HeadAccuracy(head, head.mesh.V, scan, scan_marks, head_marks, nose, mm_per_unit);
+    // The texture against the scan's own colours: the head re-rendered unlit with the views'
+    // cameras, against the views (photo_bench's protocol).
+    if (!(st = TextureFidelity(fitter->renderer(), head, r.head, &o["texture"])).ok()) {
+      std::fprintf(stderr, "%s: %s\n", name.c_str(), st.message().c_str());
+      return 4;
+    }
     o["speed"] = {{"read_seconds", timed.read_seconds},
                   {"fit_seconds_median", timed.median_seconds},
                   {"stage_seconds", timed.stages}};

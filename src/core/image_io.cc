@@ -96,6 +96,10 @@ Status ReadFromInput(oiio::ImageInput* in, const std::string& what, const ImageR
   return FromImageBuf(buf, what, options, image);
 }
 
+// libpng's PNG_FILTER_UP for every row: libpng's adaptive choice among the five filters takes
+// half as long again for a head's preview, and makes the file 0.5 % smaller.
+constexpr int kPngFilterUp = 0x20;
+
 oiio::ImageBuf ToImageBuf(const Image& image, int bits) {
   oiio::ImageSpec spec(image.width, image.height, image.channels,
                        bits == 16 ? oiio::TypeDesc::UINT16 : oiio::TypeDesc::UINT8);
@@ -169,7 +173,10 @@ Status WriteImage(const std::string& path, const Image& image, const ImageWriteO
   if (jpeg && image.channels == 4) src = ToRgb(image);  // JPEG has no alpha
   oiio::ImageBuf buf = ToImageBuf(src, jpeg ? 8 : options.bits);
   if (jpeg) buf.specmod().attribute("Compression", "jpeg:" + std::to_string(options.jpeg_quality));
-  if (ext == ".png") buf.specmod().attribute("png:compressionLevel", options.png_compression);
+  if (ext == ".png") {
+    buf.specmod().attribute("png:compressionLevel", options.png_compression);
+    buf.specmod().attribute("png:filter", kPngFilterUp);
+  }
   return WriteFileAtomically(path, [&](const std::string& tmp) {
     if (!buf.write(tmp))
       return Status::OutputError(path + ": cannot write image: " + buf.geterror());
@@ -191,7 +198,10 @@ Status EncodeImage(const Image& image, const std::string& format, std::vector<ui
   if (!out) return Status::ProcessingError("no " + format + " encoder: " + oiio::geterror());
   oiio::ImageSpec spec = buf.spec();
   if (jpeg) spec.attribute("Compression", "jpeg:" + std::to_string(options.jpeg_quality));
-  if (!jpeg) spec.attribute("png:compressionLevel", options.png_compression);
+  if (!jpeg) {
+    spec.attribute("png:compressionLevel", options.png_compression);
+    spec.attribute("png:filter", kPngFilterUp);
+  }
   void* ioproxy = &vec;
   spec.attribute("oiio:ioproxy", oiio::TypeDesc::PTR, &ioproxy);
   if (!out->open("a", spec) || !out->write_image(oiio::TypeDesc::UINT8, buf.localpixels()) ||
