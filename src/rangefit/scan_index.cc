@@ -32,7 +32,8 @@ struct KdTree {
   void Knn(const double* q, int n, std::vector<int>* idx, std::vector<double>* d2) const {
     const size_t count = cloud.kdtree_get_point_count();
     const size_t k = std::min<size_t>(n, count);
-    std::vector<unsigned> ids(k);
+    thread_local std::vector<unsigned> ids;  // queries run by the hundred thousand: no allocation
+    ids.resize(k);
     d2->assign(k, 0.0);
     const size_t found = k ? index->knnSearch(q, k, ids.data(), d2->data()) : 0;
     ids.resize(found);
@@ -194,10 +195,10 @@ void SurfaceIndex::BuildTree() {
 SurfaceIndex::Hit SurfaceIndex::Closest(const Eigen::Vector3d& p, int candidates) const {
   Hit hit;
   if (!tree_) return hit;
-  std::vector<int> idx;
-  std::vector<double> d2;
+  thread_local std::vector<int> idx, seen;  // no allocation per query
+  thread_local std::vector<double> d2;
   tree_->Knn(p.data(), std::max(1, candidates), &idx, &d2);
-  std::vector<int> seen;
+  seen.clear();
   for (int i : idx) {
     for (int f : vertex_faces_[used_[i]]) {
       if (std::find(seen.begin(), seen.end(), f) != seen.end()) continue;
