@@ -3,4 +3,5 @@
 # refinement. nanoflann kd-trees stay inside scan_index.cc.
 add_library(headclone_rangefit scan_index.cc range_fit.cc)
 target_include_directories(headclone_rangefit PRIVATE ${NANOFLANN_INCLUDE_DIR})
-target_link_libraries(headclone_rangefit PUBLIC headclone_pipeline PRIVATE opencv_core opencv_imgproc)
+target_link_libraries(headclone_rangefit PUBLIC headclone_pipeline PRIVATE opencv_core opencv_imgproc
+                      TBB::tbb)

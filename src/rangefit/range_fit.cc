@@ -8,6 +8,8 @@
 #include <map>
 #include <opencv2/imgproc.hpp>
 
+#include <tbb/parallel_for.h>
+
 #include "synth/subject_photos.h"
 
 namespace headclone {
@@ -838,6 +840,7 @@ void ScanFitter::Refine(const SurfaceIndex& surface, bool oriented, const Eigen:
   Eigen::SparseMatrix<double> H = topo.H0;
   Eigen::VectorXd rhs(3 * n);
   std::vector<char> pulling(nv, 0);
+  std::vector<SurfaceIndex::Hit> hits(nv), sample_hits;
   Eigen::MatrixXd cur = V;
   for (int round = 0; round < options_.refine_rounds; ++round) {
     std::copy(topo.H0.valuePtr(), topo.H0.valuePtr() + topo.H0.nonZeros(), H.valuePtr());
@@ -846,9 +849,12 @@ void ScanFitter::Refine(const SurfaceIndex& surface, bool oriented, const Eigen:
     // Head vertices toward their closest scan points: point-to-plane plus a point-to-point share,
     // (n n^T + wp I) (x - p).
     const Eigen::MatrixXd normals = ComputeVertexNormals(cur, m.F);
+    tbb::parallel_for(0, nv, [&](int v) {  // the queries in parallel, the sums in order
+      if (topo.pulled[v]) hits[v] = surface.Closest(cur.row(v).transpose());
+    });
     for (int v = 0; v < nv; ++v) {
       if (!topo.pulled[v]) continue;
-      const SurfaceIndex::Hit hit = surface.Closest(cur.row(v).transpose());
+      const SurfaceIndex::Hit& hit = hits[v];
       pulling[v] = hit.distance < options_.refine_max_distance_mm && !hit.on_boundary &&
                    agree(hit.normal, normals.row(v).transpose());
       if (!pulling[v]) continue;
@@ -869,9 +875,14 @@ void ScanFitter::Refine(const SurfaceIndex& surface, bool oriented, const Eigen:
         int face;
       };
       std::vector<Pull> pulls;
-      for (int q : samples) {
+      sample_hits.resize(samples.size());
+      tbb::parallel_for(size_t{0}, samples.size(), [&](size_t i) {
+        sample_hits[i] = head_surface.Closest(surface.V().row(samples[i]).transpose());
+      });
+      for (size_t i = 0; i < samples.size(); ++i) {
+        const int q = samples[i];
         const Eigen::Vector3d p = surface.V().row(q).transpose();
-        const SurfaceIndex::Hit hit = head_surface.Closest(p);
+        const SurfaceIndex::Hit& hit = sample_hits[i];
         if (hit.distance > options_.refine_max_distance_mm || hit.on_boundary) continue;
         const Eigen::Vector3d nq = surface.N().row(q).transpose();
         if (!agree(nq, hit.normal)) continue;
