@@ -7,7 +7,8 @@
 // batch.json. The speed-ups are against the first job count given (by default -j 1, which runs
 // every scan on one thread: -j N keeps to N cores).
 //
-// Usage: batch_bench [--data DIR] [--copies N] [--jobs 1,2] [--repeat R]
+// Usage: batch_bench [--data DIR] [--copies N] [--jobs 1,2] [--repeat R] [--binary PATH]
+// (--binary: another headclone build, to compare two versions on the same machine state)
 
 #include <unistd.h>
 
@@ -31,7 +32,8 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-int Run(const std::string& data, int copies, const std::vector<int>& jobs, int repeat) {
+int Run(const std::string& binary, const std::string& data, int copies,
+        const std::vector<int>& jobs, int repeat) {
   const fs::path lps = fs::path(data) / "scans" / "lee-perry-smith";
   const fs::path tmp =
       fs::temp_directory_path() / ("headclone_batch_bench_" + std::to_string(::getpid()));
@@ -51,6 +53,7 @@ int Run(const std::string& data, int copies, const std::vector<int>& jobs, int r
     fs::copy_file(lps / "lps_full_scan.wrl", in / ("full_" + std::to_string(c) + ".wrl"), ec);
   }
   nlohmann::json out;
+  out["binary"] = binary;
   out["scans"] = 2 * copies;
   out["cores"] = static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN));
   double base_wall = 0, base_batch = 0;
@@ -61,8 +64,8 @@ int Run(const std::string& data, int copies, const std::vector<int>& jobs, int r
     for (int r = 0; r < repeat; ++r) {
       const fs::path dir = tmp / ("out_j" + std::to_string(j));
       fs::remove_all(dir, ec);
-      const std::string cmd = std::string(HEADCLONE_BINARY) + " batch '" + in.string() +
-                              "' --out '" + dir.string() + "' -j " + std::to_string(j) + " --quiet";
+      const std::string cmd = "'" + binary + "' batch '" + in.string() + "' --out '" +
+                              dir.string() + "' -j " + std::to_string(j) + " --quiet";
       const auto a = std::chrono::steady_clock::now();
       const int rc = std::system(cmd.c_str());
       wall.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
@@ -108,11 +111,13 @@ int Run(const std::string& data, int copies, const std::vector<int>& jobs, int r
 
 int main(int argc, char** argv) {
   std::string data = std::string(HEADCLONE_SOURCE_DIR) + "/../shared/data";
+  std::string binary = HEADCLONE_BINARY;
   int copies = 8, repeat = 1;
   std::vector<int> jobs = {1, 2};
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     if (a == "--data") data = argv[i + 1];
+    if (a == "--binary") binary = argv[i + 1];
     if (a == "--copies") copies = std::max(1, std::atoi(argv[i + 1]));
     if (a == "--repeat") repeat = std::max(1, std::atoi(argv[i + 1]));
     if (a == "--jobs") {
@@ -123,5 +128,5 @@ int main(int argc, char** argv) {
       if (jobs.empty()) jobs = {1, 2};
     }
   }
-  return Run(data, copies, jobs, repeat);
+  return Run(binary, data, copies, jobs, repeat);
 }
