@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -31,7 +32,7 @@ namespace fs = std::filesystem;
 struct BatchArgs {
   std::vector<std::string> inputs;
   std::string out, shard;
-  int jobs = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  int jobs = std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, 64);
   bool resume = false;
   ScanFitOptions fit;
   PhotoOutputOptions output;
@@ -160,8 +161,9 @@ void RegisterBatch(CLI::App& app, Context& ctx) {
                   "Scan files, or folders of them (.wrl .iv .obj .glb .ply)")
       ->required();
   cmd->add_option("--out", args->out, "Output folder")->required();
-  cmd->add_option("-j,--jobs", args->jobs,
-                  "Scans converted at once, each on one thread (the default: one per core)")
+  cmd->add_option(
+         "-j,--jobs", args->jobs,
+         "Scans converted at once, each on one thread (the default: one per core, at most 64)")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
   cmd->add_flag("--resume", args->resume,
