@@ -100,11 +100,9 @@ int ValueIndex(const Eigen::SparseMatrix<double>& M, int row, int col) {
   const int* it = std::lower_bound(begin, end, row);
   return it != end && *it == row ? static_cast<int>(it - M.innerIndexPtr()) : -1;
 }
-}  // namespace
 
-namespace {
-// Relative residual of each round's solve: its solution lies within about 0.001 mm of the exact
-// one (a sparse Cholesky factorization, 20 times slower here, gives the same accuracy figures).
+// Relative residual of each round's solve. The fits it gives have the accuracy figures of an
+// exact solve (a sparse Cholesky factorization: 0.3-0.5 s a round here, against about 15 ms).
 constexpr double kRefineTolerance = 1e-6;
 
 // Conjugate gradients on a symmetric positive definite matrix stored as its lower triangle (3 x 3
