@@ -115,8 +115,8 @@ Status WritePhotoOutputs(const std::string& folder, const GenericHead& head, con
   const BoundingBox box = ComputeBoundingBox(r.mesh.V);
   RenderOptions ro;
   ro.ambient = 1.f, ro.diffuse = 0.f;
-  ro.max_anisotropy =
-      1;  // thumbnails: llvmpipe's anisotropic filtering would take 2.3 times as long
+  // Thumbnails: with llvmpipe's anisotropic filtering they would take 2.3 times as long.
+  ro.max_anisotropy = 1;
   for (View v : {View::kFront, View::kSide, View::kThreeQuarter, View::kBack}) {
     RenderResult rr;
     s = renderer->Render(r.mesh, FrameBox(box, v, th, th, 1.1), ro, &rr);

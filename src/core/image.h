@@ -52,8 +52,8 @@ Status ReadImage(const std::string& path, Image* image, const ImageReadOptions& 
 struct ImageWriteOptions {
   int jpeg_quality = 95;  ///< 1..100, for .jpg/.jpeg
   int bits = 8;           ///< 8 or 16 (16 only for PNG and TIFF)
-  /// zlib level of PNG files, 0..9. The default 1 (zlib's fastest) writes a head's preview
-  /// about four times as fast as level 6 for files about a tenth larger.
+  /// zlib level of PNG files, 0..9. The default 1 is zlib's fastest; its default 6 makes a
+  /// head's preview a sixth smaller.
   int png_compression = 1;
 };
 

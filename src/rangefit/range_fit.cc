@@ -83,6 +83,7 @@ struct ScanFitter::Topology {
   // The refinement's normal equations (see Refine), precomputed: the unknowns are the movable
   // vertices' coordinates, interleaved (3 i + axis).
   std::vector<char> movable, pulled;  // skin and hair move; the skin the scan may pull
+  std::vector<char> anchored;         // not pulled, held softly to the DFFD: hair, ears, back
   int pulled_count = 0;
   std::vector<int> unknown;    // per vertex: its index among the unknowns, or -1
   std::vector<int> fit_faces;  // faces of pulled vertices only (scan points pull on these)
@@ -165,11 +166,13 @@ void ScanFitter::PrecomputeRefinement(Topology* topo) const {
   const int nv = m.num_vertices();
   topo->movable.assign(nv, 0);
   topo->pulled.assign(nv, 0);
+  topo->anchored.assign(nv, 0);
   topo->unknown.assign(nv, -1);
   int n = 0;
   for (int v = 0; v < nv; ++v) {
     topo->movable[v] = (topo->skin[v] || topo->hair[v]) && !topo->neighbours[v].empty();
     topo->pulled[v] = topo->movable[v] && topo->skin[v] && !topo->held[v] && !topo->no_data[v];
+    topo->anchored[v] = topo->movable[v] && !topo->pulled[v] && (topo->held[v] || topo->hair[v]);
     topo->pulled_count += topo->pulled[v];
     if (topo->movable[v]) topo->unknown[v] = n++;
   }
@@ -196,10 +199,9 @@ void ScanFitter::PrecomputeRefinement(Topology* topo) const {
       for (const auto& [j, cj] : row)
         if (topo->unknown[i] >= 0 && topo->unknown[j] >= 0)
           for (int a = 0; a < 3; ++a) add(topo->unknown[i], topo->unknown[j], a, a, ws * ci * cj);
-    const bool hold = !topo->pulled[v] && (topo->held[v] || topo->hair[v]);
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b)
-        add(topo->unknown[v], topo->unknown[v], a, b, hold && a == b ? wh : 0);
+        add(topo->unknown[v], topo->unknown[v], a, b, topo->anchored[v] && a == b ? wh : 0);
   }
   for (int f : topo->fit_faces)
     for (int k = 0; k < 3; ++k)
@@ -825,8 +827,7 @@ void ScanFitter::Refine(const SurfaceIndex& surface, bool oriented, const Eigen:
     rhs0.segment<3>(3 * topo.unknown[v]) += ws * r;
     for (int j : nb)
       if (topo.unknown[j] >= 0) rhs0.segment<3>(3 * topo.unknown[j]) -= ws / nb.size() * r;
-    if (!topo.pulled[v] && (topo.held[v] || topo.hair[v]))
-      rhs0.segment<3>(3 * topo.unknown[v]) += wh * coarse.row(v).transpose();
+    if (topo.anchored[v]) rhs0.segment<3>(3 * topo.unknown[v]) += wh * coarse.row(v).transpose();
   }
   // Surfaces pull only when they face the same way (within 60 degrees): with the scan's winding
   // known, the inside of the lips or the nostrils never pulls the outside of the head.
@@ -909,13 +910,13 @@ void ScanFitter::Refine(const SurfaceIndex& surface, bool oriented, const Eigen:
     for (int v = 0; v < nv; ++v)
       if (topo.unknown[v] >= 0) cur.row(v) = x.segment<3>(3 * topo.unknown[v]).transpose();
   }
+  tbb::parallel_for(0, nv, [&](int v) {
+    if (pulling[v]) hits[v] = surface.Closest(cur.row(v).transpose());
+  });
   double ss = 0;
   int count = 0;
-  for (int v = 0; v < nv; ++v) {
-    if (!topo.pulled[v] || !pulling[v]) continue;
-    const SurfaceIndex::Hit hit = surface.Closest(cur.row(v).transpose());
-    ss += hit.distance * hit.distance, ++count;
-  }
+  for (int v = 0; v < nv; ++v)
+    if (pulling[v]) ss += hits[v].distance * hits[v].distance, ++count;
   sum->refined_vertices = count;
   sum->refine_rms_mm = count ? std::sqrt(ss / count) : 0;
   V = cur;
