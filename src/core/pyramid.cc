@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <type_traits>
 
 namespace headclone {
 
@@ -45,17 +46,29 @@ Image Pass(const Image& in, bool along_x, bool reduce, int out_n, const std::arr
   }
   Image out(w, h, ch);
   if (along_x) {
-    tbb::parallel_for(0, h, [&](int y) {
-      const float* row = in.pixels.data() + static_cast<size_t>(y) * in.width * ch;
-      float* o = out.pixels.data() + static_cast<size_t>(y) * w * ch;
-      for (int i = 0; i < w; ++i) {
-        const Taps& t = taps[i];
-        for (int j = 0; j < t.n; ++j) {
-          const float* s = row + static_cast<size_t>(t.src[j]) * ch;
-          for (int c = 0; c < ch; ++c) o[i * ch + c] += t.weight[j] * s[c];
+    // One row: the channel count a constant where it is known (the compiler unrolls the taps).
+    auto rows = [&](auto channels) {
+      constexpr int kC = decltype(channels)::value;
+      const int c_n = kC > 0 ? kC : ch;
+      tbb::parallel_for(0, h, [&](int y) {
+        const float* row = in.pixels.data() + static_cast<size_t>(y) * in.width * c_n;
+        float* o = out.pixels.data() + static_cast<size_t>(y) * w * c_n;
+        for (int i = 0; i < w; ++i, o += c_n) {
+          const Taps& t = taps[i];
+          for (int j = 0; j < t.n; ++j) {
+            const float* s = row + static_cast<size_t>(t.src[j]) * c_n;
+            const float wt = t.weight[j];
+            for (int c = 0; c < c_n; ++c) o[c] += wt * s[c];
+          }
         }
-      }
-    });
+      });
+    };
+    if (ch == 3)
+      rows(std::integral_constant<int, 3>());
+    else if (ch == 1)
+      rows(std::integral_constant<int, 1>());
+    else
+      rows(std::integral_constant<int, 0>());
   } else {
     const size_t stride = static_cast<size_t>(w) * ch;
     tbb::parallel_for(0, h, [&](int i) {
@@ -89,31 +102,31 @@ Image Expand(const Image& image, int width, int height, double a) {
   return Pass(h, false, false, height, k);
 }
 
-std::vector<Image> GaussianPyramid(const Image& image, int levels, double a) {
-  std::vector<Image> g = {image};
+std::vector<Image> GaussianPyramid(Image image, int levels, double a) {
+  std::vector<Image> g;
+  g.reserve(std::max(levels, 1));
+  g.push_back(std::move(image));
   while (static_cast<int>(g.size()) < levels && (g.back().width > 1 || g.back().height > 1))
     g.push_back(Reduce(g.back(), a));
   return g;
 }
 
-std::vector<Image> LaplacianPyramid(const Image& image, int levels, double a) {
-  std::vector<Image> g = GaussianPyramid(image, levels, a);
-  std::vector<Image> l(g.size());
-  for (size_t i = 0; i + 1 < g.size(); ++i) {
-    const Image e = Expand(g[i + 1], g[i].width, g[i].height, a);
-    l[i] = g[i];
+std::vector<Image> LaplacianPyramid(Image image, int levels, double a) {
+  // The Gaussian levels become the Laplacian ones in place: L_i = G_i - EXPAND(G_{i+1}), from
+  // the finest up (G_{i+1} is still whole when L_i is made).
+  std::vector<Image> l = GaussianPyramid(std::move(image), levels, a);
+  for (size_t i = 0; i + 1 < l.size(); ++i) {
+    const Image e = Expand(l[i + 1], l[i].width, l[i].height, a);
     for (size_t p = 0; p < l[i].pixels.size(); ++p) l[i].pixels[p] -= e.pixels[p];
   }
-  l.back() = g.back();
   return l;
 }
 
 Image CollapseLaplacian(const std::vector<Image>& laplacian, double a) {
   Image s = laplacian.back();
   for (int i = static_cast<int>(laplacian.size()) - 2; i >= 0; --i) {
-    Image e = Expand(s, laplacian[i].width, laplacian[i].height, a);
-    for (size_t p = 0; p < e.pixels.size(); ++p) e.pixels[p] += laplacian[i].pixels[p];
-    s = std::move(e);
+    s = Expand(s, laplacian[i].width, laplacian[i].height, a);
+    for (size_t p = 0; p < s.pixels.size(); ++p) s.pixels[p] += laplacian[i].pixels[p];
   }
   return s;
 }

@@ -21,11 +21,12 @@ Image Reduce(const Image& image, double a = 0.4);
 /// EXPAND to exactly width x height (the finer level's size).
 Image Expand(const Image& image, int width, int height, double a = 0.4);
 
-/// G_0 = image, G_l = REDUCE(G_{l-1}); `levels` levels in all (stops early at 1 pixel).
-std::vector<Image> GaussianPyramid(const Image& image, int levels, double a = 0.4);
+/// G_0 = image, G_l = REDUCE(G_{l-1}); `levels` levels in all (stops early at 1 pixel). The
+/// pyramids take the image by value: pass an image that is not needed any more with std::move.
+std::vector<Image> GaussianPyramid(Image image, int levels, double a = 0.4);
 
 /// L_l = G_l - EXPAND(G_{l+1}), L_top = G_top.
-std::vector<Image> LaplacianPyramid(const Image& image, int levels, double a = 0.4);
+std::vector<Image> LaplacianPyramid(Image image, int levels, double a = 0.4);
 
 /// S_top = L_top, S_l = L_l + EXPAND(S_{l+1}); returns S_0 (exact inverse of LaplacianPyramid).
 Image CollapseLaplacian(const std::vector<Image>& laplacian, double a = 0.4);

@@ -671,8 +671,8 @@ Status PhotoTexturer::Apply(const NormalizedPhotos& photos, const Eigen::MatrixX
     Image difference = src[k];
     for (size_t p = 0; p < difference.pixels.size(); ++p)
       difference.pixels[p] -= src[kFrontPiece].pixels[p];
-    weighted[q] = LaplacianPyramid(difference, levels + 1);
-    const std::vector<Image> G = GaussianPyramid(region[k], levels + 1);
+    weighted[q] = LaplacianPyramid(std::move(difference), levels + 1);
+    const std::vector<Image> G = GaussianPyramid(std::move(region[k]), levels + 1);
     for (size_t l = 0; l < weighted[q].size(); ++l)
       for (size_t p = 0; p < weighted[q][l].pixels.size(); ++p)
         weighted[q][l].pixels[p] *= G[l].pixels[p / 3];
