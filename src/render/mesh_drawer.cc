@@ -4,6 +4,8 @@
 #include <GL/gl.h>
 #include <GL/glext.h>
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -121,24 +123,51 @@ void MeshDrawer::Draw(const Mesh& mesh, const Camera& camera, const RenderOption
   const bool uv = mesh.has_uvs();
   const bool colors = mesh.C.rows() == mesh.V.rows() && mesh.C.rows() > 0;
   const size_t nf = mesh.F.rows();
-  std::vector<float> data;
-  data.reserve(nf * 3 * 11);
+  // The faces grouped by part (in order within each), then 11 floats a corner written in
+  // parallel: position, normal, UV, colour.
+  const bool by_part = mesh.face_part.size() == static_cast<int>(nf);
+  std::vector<int> order;
   std::vector<std::pair<int, int>> ranges(mesh.parts.size(), {0, 0});  // first corner, count
-  for (size_t p = 0; p < mesh.parts.size(); ++p) {
-    ranges[p].first = static_cast<int>(data.size() / 11);
+  if (by_part) {
+    std::vector<int> first(mesh.parts.size() + 1, 0);
     for (size_t f = 0; f < nf; ++f) {
-      if (mesh.face_part.size() == static_cast<int>(nf) && mesh.face_part[f] != static_cast<int>(p))
-        continue;
-      for (int k = 0; k < 3; ++k) {
-        const int v = mesh.F(f, k);
-        for (int c = 0; c < 3; ++c) data.push_back(static_cast<float>(mesh.V(v, c)));
-        for (int c = 0; c < 3; ++c) data.push_back(static_cast<float>(N(v, c)));
-        data.push_back(uv ? static_cast<float>(mesh.UV(mesh.FUV(f, k), 0)) : 0.f);
-        data.push_back(uv ? static_cast<float>(mesh.UV(mesh.FUV(f, k), 1)) : 0.f);
-        for (int c = 0; c < 3; ++c) data.push_back(colors ? mesh.C(v, c) : 1.f);
-      }
+      const int p = mesh.face_part[f];
+      if (p >= 0 && p < static_cast<int>(mesh.parts.size())) ++first[p + 1];
     }
-    ranges[p].second = static_cast<int>(data.size() / 11) - ranges[p].first;
+    for (size_t p = 0; p < mesh.parts.size(); ++p) first[p + 1] += first[p];
+    order.resize(first.back());
+    std::vector<int> next(first.begin(), first.end() - 1);
+    for (size_t f = 0; f < nf; ++f) {
+      const int p = mesh.face_part[f];
+      if (p >= 0 && p < static_cast<int>(mesh.parts.size())) order[next[p]++] = static_cast<int>(f);
+    }
+    for (size_t p = 0; p < mesh.parts.size(); ++p)
+      ranges[p] = {3 * first[p], 3 * (first[p + 1] - first[p])};
+  } else if (!mesh.parts.empty()) {  // every part draws every face
+    order.resize(nf);
+    for (size_t f = 0; f < nf; ++f) order[f] = static_cast<int>(f);
+  }
+  const size_t drawn = by_part ? order.size() : order.size() * mesh.parts.size();
+  std::vector<float> data(drawn * 3 * 11);
+  tbb::parallel_for(size_t{0}, order.size(), [&](size_t i) {
+    const int f = order[i];
+    for (int k = 0; k < 3; ++k) {
+      const int v = mesh.F(f, k);
+      float* d = data.data() + (3 * i + k) * 11;
+      for (int c = 0; c < 3; ++c) d[c] = static_cast<float>(mesh.V(v, c));
+      for (int c = 0; c < 3; ++c) d[3 + c] = static_cast<float>(N(v, c));
+      d[6] = uv ? static_cast<float>(mesh.UV(mesh.FUV(f, k), 0)) : 0.f;
+      d[7] = uv ? static_cast<float>(mesh.UV(mesh.FUV(f, k), 1)) : 0.f;
+      for (int c = 0; c < 3; ++c) d[8 + c] = colors ? mesh.C(v, c) : 1.f;
+    }
+  });
+  if (!by_part) {
+    const size_t corners = 3 * order.size();
+    for (size_t p = 0; p < mesh.parts.size(); ++p) {
+      ranges[p] = {static_cast<int>(p * corners), static_cast<int>(corners)};
+      if (p > 0)
+        std::copy(data.begin(), data.begin() + corners * 11, data.begin() + p * corners * 11);
+    }
   }
 
   // Near/far planes that enclose the mesh.

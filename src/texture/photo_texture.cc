@@ -170,22 +170,28 @@ void IntersectCoverage(const Image& coverage, double erosion, Image* mask) {
   if (coverage.empty() || coverage.width != mask->width || coverage.height != mask->height) return;
   const int e = static_cast<int>(std::ceil(erosion));
   const int w = mask->width, h = mask->height;
-  // Erosion as two passes of a running minimum (rows, then columns), edges clamped.
+  // Erosion as two passes (rows, then columns) of a window of 2e + 1 pixels clipped to the image,
+  // each from running counts of the pixels that do not show the subject.
   std::vector<char> rows(static_cast<size_t>(w) * h);
+  tbb::parallel_for(0, h, [&](int v) {
+    std::vector<int> missing(w + 1, 0);  // missing[u]: pixels before u that do not show it
+    for (int u = 0; u < w; ++u) missing[u + 1] = missing[u] + (coverage.at(u, v, 0) < 0.5f);
+    for (int u = 0; u < w; ++u)
+      rows[static_cast<size_t>(v) * w + u] =
+          missing[std::min(w, u + e + 1)] == missing[std::max(0, u - e)];
+  });
+  // Per column, the rows (after the first pass) that do not show it, counted from the top.
+  std::vector<int> missing(static_cast<size_t>(h + 1) * w, 0);
   for (int v = 0; v < h; ++v)
-    for (int u = 0; u < w; ++u) {
-      bool shown = true;
-      for (int du = -e; du <= e && shown; ++du)
-        shown = coverage.at(std::clamp(u + du, 0, w - 1), v, 0) >= 0.5f;
-      rows[static_cast<size_t>(v) * w + u] = shown;
-    }
-  for (int v = 0; v < h; ++v)
-    for (int u = 0; u < w; ++u) {
-      bool shown = true;
-      for (int dv = -e; dv <= e && shown; ++dv)
-        shown = rows[static_cast<size_t>(std::clamp(v + dv, 0, h - 1)) * w + u];
-      if (!shown) mask->at(u, v, 0) = 0.f;
-    }
+    for (int u = 0; u < w; ++u)
+      missing[static_cast<size_t>(v + 1) * w + u] =
+          missing[static_cast<size_t>(v) * w + u] + !rows[static_cast<size_t>(v) * w + u];
+  tbb::parallel_for(0, h, [&](int v) {
+    const size_t below = static_cast<size_t>(std::min(h, v + e + 1)) * w;
+    const size_t above = static_cast<size_t>(std::max(0, v - e)) * w;
+    for (int u = 0; u < w; ++u)
+      if (missing[below + u] != missing[above + u]) mask->at(u, v, 0) = 0.f;
+  });
 }
 
 // Pull-push: pixels with weight 0 get the colour of their neighbourhood from a masked Gaussian
@@ -196,17 +202,21 @@ void FillFromNeighbours(Image* image, const Image& weight) {
   const int ch = image->channels, f = 4;
   const int lw = (image->width + f - 1) / f, lh = (image->height + f - 1) / f;
   Image P0(lw, lh, ch, 0.f), W0(lw, lh, 1, 0.f);
-  for (int y = 0; y < image->height; ++y) {
-    for (int x = 0; x < image->width; ++x) {
-      const float w = weight.at(x, y, 0);
-      if (w <= 0) continue;
-      W0.at(x / f, y / f, 0) += w;
-      for (int c = 0; c < ch; ++c) P0.at(x / f, y / f, c) += w * image->at(x, y, c);
+  tbb::parallel_for(0, lh, [&](int by) {  // one row of blocks
+    for (int y = by * f; y < std::min(image->height, (by + 1) * f); ++y) {
+      for (int x = 0; x < image->width; ++x) {
+        const float w = weight.at(x, y, 0);
+        if (w <= 0) continue;
+        W0.at(x / f, by, 0) += w;
+        for (int c = 0; c < ch; ++c) P0.at(x / f, by, c) += w * image->at(x, y, c);
+      }
     }
-  }
+  });
   for (float& v : W0.pixels) v /= f * f;
   for (float& v : P0.pixels) v /= f * f;
-  std::vector<Image> P = {P0}, W = {W0};
+  std::vector<Image> P, W;
+  P.push_back(std::move(P0));
+  W.push_back(std::move(W0));
   while (W.back().width > 1 || W.back().height > 1) {
     P.push_back(Reduce(P.back()));
     W.push_back(Reduce(W.back()));
