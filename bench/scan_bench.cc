@@ -98,6 +98,7 @@ int Run(const std::string& data, int repeat, const ScanFitOptions& options) {
   }
   nlohmann::json out;
   out["setup_seconds"] = Since(t0);
+  for (const auto& [k, v] : fitter->pipeline().create_seconds()) out["setup_part_seconds"][k] = v;
   const std::vector<std::string> marks = {"eye_outer_corner_l", "eye_outer_corner_r",
                                           "nose_tip",           "chin_bottom",
                                           "lip_corner_l",       "lip_corner_r"};

@@ -10,6 +10,10 @@ namespace headclone {
 /// Measured (docs/range_scans.md): with one arena a batch of 8 LPS scans at -j 2 takes 8.9–10.1 s
 /// instead of 11.6 s, and a worker thread's texture stage no longer runs 45 % slower than the
 /// main thread's (its own arena faulted 2.3 times as many pages).
+///
+/// The heap's first gigabyte is set aside at once, untouched, and marked for transparent huge
+/// pages: where the kernel grants them on request (transparent_hugepage "madvise" or "always"),
+/// one fault maps 2 MB instead of 4 kB. Blocks beyond it come from the heap's ordinary growth.
 void UseOneRetainingHeap();
 
 }  // namespace headclone
