@@ -2,10 +2,11 @@
 //
 // The input is --copies copies of each Lee Perry-Smith scan (front and full, with the scan's
 // texture beside them) in a temporary folder. Each job count runs the real binary once per
-// --repeat; the figures are the medians: the process's wall time (start-up and model loading
-// included), the time the batch itself reports, and the mean per-scan stage times from
-// batch.json. The speed-ups are against the first job count given (by default -j 1, which runs
-// every scan on one thread: -j N keeps to N cores).
+// --repeat, the job counts taking turns; the figures are the medians: the process's wall time
+// (start-up and model loading included), the time the batch itself reports, and the mean
+// per-scan stage times from batch.json. The speed-ups are against the first job count given (by
+// default -j 1, which runs every scan on one thread: -j N keeps to N cores), the median of each
+// repeat's own ratio.
 //
 // Usage: batch_bench [--data DIR] [--copies N] [--jobs 1,2] [--repeat R] [--binary PATH]
 // (--binary: another headclone build, to compare two versions on the same machine state)
@@ -56,19 +57,21 @@ int Run(const std::string& binary, const std::string& data, int copies,
   out["binary"] = binary;
   out["scans"] = 2 * copies;
   out["cores"] = static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN));
-  double base_wall = 0, base_batch = 0;
-  for (size_t ji = 0; ji < jobs.size(); ++ji) {
-    const int j = jobs[ji];
-    std::vector<double> wall, batch;
-    std::map<std::string, std::vector<double>> stages;
-    for (int r = 0; r < repeat; ++r) {
+  // The job counts take turns within each repeat, so that a change in the machine's speed (other
+  // virtual machines on the host) falls on all of them alike; each repeat's speed-up is its own
+  // ratio, and the figures are medians over the repeats.
+  std::map<int, std::vector<double>> wall, batch;
+  std::map<int, std::map<std::string, std::vector<double>>> stages;
+  for (int r = 0; r < repeat; ++r) {
+    for (const int j : jobs) {
       const fs::path dir = tmp / ("out_j" + std::to_string(j));
       fs::remove_all(dir, ec);
       const std::string cmd = "'" + binary + "' batch '" + in.string() + "' --out '" +
                               dir.string() + "' -j " + std::to_string(j) + " --quiet";
       const auto a = std::chrono::steady_clock::now();
       const int rc = std::system(cmd.c_str());
-      wall.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+      wall[j].push_back(
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
       if (rc != 0) {
         std::fprintf(stderr, "%s: exit status %d\n", cmd.c_str(), rc);
         fs::remove_all(tmp, ec);
@@ -81,24 +84,32 @@ int Run(const std::string& binary, const std::string& data, int copies,
         fs::remove_all(tmp, ec);
         return 4;
       }
-      batch.push_back(b["seconds"].get<double>());
+      batch[j].push_back(b["seconds"].get<double>());
       std::map<std::string, double> sum;
       for (const auto& it : b["items"]) {
         sum["scan"] += it["seconds"].get<double>();
         for (const auto& [k, v] : it["stage_seconds"].items()) sum[k] += v.get<double>();
       }
-      for (const auto& [k, v] : sum) stages[k].push_back(v / (2 * copies));
+      for (const auto& [k, v] : sum) stages[j][k].push_back(v / (2 * copies));
     }
+  }
+  const int base = jobs[0];
+  for (const int j : jobs) {
     nlohmann::json o;
-    o["wall_seconds"] = Median(wall);
-    o["batch_seconds"] = Median(batch);
-    o["scans_per_minute"] = 60.0 * 2 * copies / Median(wall);
-    for (const auto& [k, v] : stages) o["mean_seconds_per_scan"][k] = Median(v);
-    if (ji == 0) {
-      base_wall = Median(wall), base_batch = Median(batch);
-    } else {
-      o["speedup_wall"] = base_wall / Median(wall);
-      o["speedup_batch"] = base_batch / Median(batch);
+    o["wall_seconds"] = Median(wall[j]);
+    o["batch_seconds"] = Median(batch[j]);
+    o["batch_seconds_all"] = batch[j];
+    o["scans_per_minute"] = 60.0 * 2 * copies / Median(wall[j]);
+    for (const auto& [k, v] : stages[j]) o["mean_seconds_per_scan"][k] = Median(v);
+    if (j != base) {
+      std::vector<double> by_wall, by_batch;
+      for (int r = 0; r < repeat; ++r) {
+        by_wall.push_back(wall[base][r] / wall[j][r]);
+        by_batch.push_back(batch[base][r] / batch[j][r]);
+      }
+      o["speedup_wall"] = Median(by_wall);
+      o["speedup_batch"] = Median(by_batch);
+      o["speedup_batch_all"] = by_batch;
     }
     out["jobs"][std::to_string(j)] = o;
   }

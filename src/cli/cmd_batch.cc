@@ -205,6 +205,15 @@ void RegisterBatch(CLI::App& app, Context& ctx) {
           todo.push_back(i);
         }
       }
+      // The largest files first (a scan's time grows with its size): the workers then finish
+      // close together instead of one converting the last large scan alone.
+      std::vector<uintmax_t> bytes(items.size(), 0);
+      for (size_t i : todo) {
+        const uintmax_t n = fs::file_size(items[i].input, ec);
+        bytes[i] = ec ? 0 : n;
+      }
+      std::stable_sort(todo.begin(), todo.end(),
+                       [&](size_t a, size_t b) { return bytes[a] > bytes[b]; });
       // -j N keeps to N cores (what a scheduler allots): each scan runs on its own thread (its
       // parallel loops in an arena of one), and Mesa's rasterizer gets N threads unless
       // LP_NUM_THREADS says otherwise (read when the first context is made, below).

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 
 namespace headclone {
 
@@ -33,9 +34,9 @@ Eigen::Vector2d ViewFrame::ToPixel(const Eigen::Vector2d& m) const {
 }
 
 struct PhotoNormalizer::Impl {
-  dlib::frontal_face_detector detector = dlib::get_frontal_face_detector();
-  dlib::shape_predictor predictor;
-  cv::CascadeClassifier profile;  // trained on profiles facing image left
+  dlib::frontal_face_detector detector;  // each normalizer its own: detection uses its buffers
+  std::shared_ptr<const dlib::shape_predictor> predictor;  // read only: shared by the clones
+  cv::CascadeClassifier profile;                           // trained on profiles facing image left
 };
 
 PhotoNormalizer::~PhotoNormalizer() = default;
@@ -67,7 +68,10 @@ Status PhotoNormalizer::Create(const NormalizeOptions& options,
   n->impl_ = std::make_unique<Impl>();
   n->options_ = options;
   try {
-    dlib::deserialize(options.landmark_model) >> n->impl_->predictor;
+    n->impl_->detector = dlib::get_frontal_face_detector();
+    auto predictor = std::make_shared<dlib::shape_predictor>();
+    dlib::deserialize(options.landmark_model) >> *predictor;
+    n->impl_->predictor = std::move(predictor);
   } catch (const std::exception& e) {
     return Status::InputError(options.landmark_model +
                               ": cannot load the landmark model: " + e.what());
@@ -494,7 +498,7 @@ Status PhotoNormalizer::Normalize(const GenericHead& head, const Image& front_in
                               " faces; headclone needs one person");
   }
   auto landmarks = [&](const dlib::array2d<dlib::rgb_pixel>& im, const dlib::rectangle& box) {
-    const auto shape = impl_->predictor(im, box);
+    const auto shape = (*impl_->predictor)(im, box);
     for (int i = 0; i < 68; ++i)
       r.front_m.landmarks[i] = {shape.part(i).x() + 0.5, shape.part(i).y() + 0.5};
     r.front_m.face_box = {static_cast<int>(box.left()), static_cast<int>(box.top()),

@@ -109,8 +109,8 @@ class PhotoNormalizer {
   static Status Create(const NormalizeOptions& options,
                        std::unique_ptr<PhotoNormalizer>* normalizer);
   ~PhotoNormalizer();
-  /// Another normalizer with copies of the loaded models (dlib's detector is not to be shared
-  /// between threads; copying is much cheaper than loading).
+  /// Another normalizer for another thread: its own copy of the face detector (dlib's detector is
+  /// not to be shared between threads), the landmark model shared (it is only read).
   Status Clone(std::unique_ptr<PhotoNormalizer>* normalizer) const;
   /// `side` may be empty (front only). Errors: no face, several faces, a side photo without a
   /// profile silhouette.
