@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
+#include <vector>
 
 #include "core/atomic_file.h"
 #include "core/image.h"
@@ -100,14 +102,29 @@ Status ReadFromInput(oiio::ImageInput* in, const std::string& what, const ImageR
 // half as long again for a head's preview, and makes the file 0.5 % smaller.
 constexpr int kPngFilterUp = 0x20;
 
-oiio::ImageBuf ToImageBuf(const Image& image, int bits) {
-  oiio::ImageSpec spec(image.width, image.height, image.channels,
+// Integer samples of a float image, rounded to nearest and clamped (NaN as 0), as OpenImageIO's
+// own conversion does, with the alpha channel dropped when `rgb_only`.
+template <typename T>
+std::vector<T> Quantize(const Image& image, bool rgb_only) {
+  const int in_c = image.channels, out_c = rgb_only && in_c == 4 ? 3 : in_c;
+  const size_t n = static_cast<size_t>(image.width) * image.height;
+  std::vector<T> out(n * out_c);
+  constexpr float kMax = static_cast<float>(std::numeric_limits<T>::max());
+  for (size_t i = 0; i < n; ++i)
+    for (int c = 0; c < out_c; ++c) {
+      const float v = image.pixels[i * in_c + c];
+      out[i * out_c + c] = static_cast<T>(v == v ? std::clamp(v * kMax + 0.5f, 0.f, kMax) : 0.f);
+    }
+  return out;
+}
+
+// The spec of an image written with `bits` per sample (alpha dropped when `rgb_only`).
+oiio::ImageSpec WriteSpec(const Image& image, int bits, bool rgb_only) {
+  const int channels = rgb_only && image.channels == 4 ? 3 : image.channels;
+  oiio::ImageSpec spec(image.width, image.height, channels,
                        bits == 16 ? oiio::TypeDesc::UINT16 : oiio::TypeDesc::UINT8);
-  if (image.channels == 4) spec.alpha_channel = 3;
-  oiio::ImageBuf buf(spec);
-  buf.set_pixels(oiio::ROI(0, image.width, 0, image.height, 0, 1, 0, image.channels),
-                 oiio::TypeDesc::FLOAT, image.pixels.data());
-  return buf;
+  if (channels == 4) spec.alpha_channel = 3;
+  return spec;
 }
 
 Status CheckWritable(const Image& image, const std::string& what, const ImageWriteOptions& o) {
@@ -168,15 +185,22 @@ Status WriteImage(const std::string& path, const Image& image, const ImageWriteO
     return Status::InvalidArgument(path + ": unsupported image extension '" + ext +
                                    "' (use .png, .jpg or .tif)");
   }
-  const bool jpeg = ext == ".jpg" || ext == ".jpeg";
-  Image src = image;
-  if (jpeg && image.channels == 4) src = ToRgb(image);  // JPEG has no alpha
-  oiio::ImageBuf buf = ToImageBuf(src, jpeg ? 8 : options.bits);
-  if (jpeg) buf.specmod().attribute("Compression", "jpeg:" + std::to_string(options.jpeg_quality));
+  const bool jpeg = ext == ".jpg" || ext == ".jpeg";  // (JPEG has no alpha)
+  const int bits = jpeg ? 8 : options.bits;
+  oiio::ImageSpec spec = WriteSpec(image, bits, jpeg);
+  std::vector<uint8_t> bytes;
+  std::vector<uint16_t> words;
+  if (bits == 16)
+    words = Quantize<uint16_t>(image, jpeg);
+  else
+    bytes = Quantize<uint8_t>(image, jpeg);
+  if (jpeg) spec.attribute("Compression", "jpeg:" + std::to_string(options.jpeg_quality));
   if (ext == ".png") {
-    buf.specmod().attribute("png:compressionLevel", options.png_compression);
-    buf.specmod().attribute("png:filter", kPngFilterUp);
+    spec.attribute("png:compressionLevel", options.png_compression);
+    spec.attribute("png:filter", kPngFilterUp);
   }
+  // The buffer wraps the samples (no copy).
+  oiio::ImageBuf buf(spec, bits == 16 ? static_cast<void*>(words.data()) : bytes.data());
   return WriteFileAtomically(path, [&](const std::string& tmp) {
     if (!buf.write(tmp))
       return Status::OutputError(path + ": cannot write image: " + buf.geterror());
@@ -190,13 +214,15 @@ Status EncodeImage(const Image& image, const std::string& format, std::vector<ui
   if (!s.ok()) return s;
   const bool jpeg = format == "jpeg";
   if (!jpeg && format != "png") return Status::InvalidArgument("cannot encode image as " + format);
-  Image src = jpeg ? ToRgb(image) : image;
-  oiio::ImageBuf buf = ToImageBuf(src, 8);
+  Image rgb;  // embedded JPEGs are RGB: grey replicated, alpha dropped
+  if (jpeg && image.channels != 3) rgb = ToRgb(image);
+  const Image& src = rgb.empty() ? image : rgb;
+  const std::vector<uint8_t> samples = Quantize<uint8_t>(src, false);
   oiio::Filesystem::IOVecOutput vec(*bytes);
   bytes->clear();
   auto out = oiio::ImageOutput::create(jpeg ? "a.jpg" : "a.png");
   if (!out) return Status::ProcessingError("no " + format + " encoder: " + oiio::geterror());
-  oiio::ImageSpec spec = buf.spec();
+  oiio::ImageSpec spec = WriteSpec(src, 8, false);
   if (jpeg) spec.attribute("Compression", "jpeg:" + std::to_string(options.jpeg_quality));
   if (!jpeg) {
     spec.attribute("png:compressionLevel", options.png_compression);
@@ -204,7 +230,7 @@ Status EncodeImage(const Image& image, const std::string& format, std::vector<ui
   }
   void* ioproxy = &vec;
   spec.attribute("oiio:ioproxy", oiio::TypeDesc::PTR, &ioproxy);
-  if (!out->open("a", spec) || !out->write_image(oiio::TypeDesc::UINT8, buf.localpixels()) ||
+  if (!out->open("a", spec) || !out->write_image(oiio::TypeDesc::UINT8, samples.data()) ||
       !out->close()) {
     return Status::ProcessingError("cannot encode " + format + ": " + out->geterror());
   }
