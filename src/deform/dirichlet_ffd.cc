@@ -5,12 +5,18 @@
 #include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Delaunay_triangulation_cell_base_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Random.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 #include <CGAL/natural_neighbor_coordinates_3.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <random>
+#include <utility>
+#include <vector>
 
 namespace headclone {
 
@@ -21,6 +27,92 @@ using CellBase = CGAL::Delaunay_triangulation_cell_base_3<Kernel>;
 using Tds = CGAL::Triangulation_data_structure_3<VertexBase, CellBase>;
 using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds>;
 using Point = Kernel::Point_3;
+
+// Sibson's coordinates of q, unnormalized, and their sum: the volume each natural neighbour's
+// Voronoi cell gives up to q's (Watson's construction over the cells whose circumspheres hold q),
+// as CGAL::sibson_natural_neighbor_coordinates_3 computes them. CGAL sums the pieces in the
+// order of its cells' memory addresses, which differ from run to run when other threads
+// allocate meanwhile (the last bits of the weights then differ); here the cells are visited in
+// the order of their vertices' indices, so every run gives the same weights. False when q lies
+// outside the hull.
+bool SibsonCoordinates(const Delaunay& dt, const Point& q, Delaunay::Cell_handle hint,
+                       std::vector<std::pair<int, double>>* coords, double* norm) {
+  using Cell = Delaunay::Cell_handle;
+  using Vertex = Delaunay::Vertex_handle;
+  coords->clear();
+  *norm = 0;
+  Delaunay::Locate_type lt;
+  int li, lj;
+  const Cell located = dt.locate(q, lt, li, lj, hint);
+  if (lt == Delaunay::VERTEX) {
+    coords->emplace_back(located->vertex(li)->info(), 1.0);
+    *norm = 1;
+    return true;
+  }
+  if (dt.is_infinite(located)) return false;
+  std::vector<Cell> conflict;
+  dt.find_conflicts(q, located, CGAL::Emptyset_iterator(), std::back_inserter(conflict));
+  std::vector<std::pair<std::array<int, 4>, Cell>> cells;
+  for (const Cell& c : conflict) {
+    if (dt.is_infinite(c)) return false;
+    std::array<int, 4> key;
+    for (int k = 0; k < 4; ++k) key[k] = c->vertex(k)->info();
+    std::sort(key.begin(), key.end());
+    cells.emplace_back(key, c);
+  }
+  std::sort(cells.begin(), cells.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::sort(conflict.begin(), conflict.end());  // (membership only)
+  auto in_conflict = [&](const Cell& c) {
+    return std::binary_search(conflict.begin(), conflict.end(), c);
+  };
+  const auto volume = dt.geom_traits().compute_volume_3_object();
+  std::map<int, double> coordinate;  // by vertex index
+  for (const auto& [key, c1] : cells) {
+    const Point C1 = dt.dual(c1);
+    for (int i = 0; i < 4; ++i) {
+      const Cell c2 = c1->neighbor(i);
+      const bool inside = in_conflict(c2);
+      if (inside && dt.is_infinite(c2)) return false;
+      const Point C_1 = inside ? C1
+                               : CGAL::construct_circumcenter<Delaunay>(Delaunay::Facet(c1, i), q,
+                                                                        dt.geom_traits());
+      const Point C2 = inside ? dt.dual(c2) : C1;
+      for (int j = 1; j < 4; ++j) {
+        const Vertex vP = c1->vertex((i + j) & 3);
+        const Vertex vR = c1->vertex(dt.next_around_edge(i, (i + j) & 3));
+        const Point mid_pq = CGAL::midpoint(vP->point(), q);
+        const Point mid_pr = CGAL::midpoint(vP->point(), vR->point());
+        double add;
+        if (inside) {  // a facet inside the cavity
+          add = volume(C2, C1, mid_pr, mid_pq);
+        } else {  // a facet on its boundary: turn around the edge vR vP to the cavity's far side
+          Cell c3 = c1;
+          int next_index = dt.next_around_edge((i + j) & 3, i);
+          Cell next = c3->neighbor(next_index);
+          while (in_conflict(next)) {
+            c3 = next;
+            next_index = dt.next_around_edge(c3->index(vR), c3->index(vP));
+            next = c3->neighbor(next_index);
+          }
+          if (dt.is_infinite(c3)) return false;
+          const Point C3 = dt.dual(c3);
+          const Point C_3 = CGAL::construct_circumcenter<Delaunay>(Delaunay::Facet(c3, next_index),
+                                                                   q, dt.geom_traits());
+          add = volume(C_1, C1, mid_pr, mid_pq);
+          add -= volume(C_1, C_3, mid_pr, mid_pq);
+          add += volume(C3, C_3, mid_pr, mid_pq);
+        }
+        coordinate[vP->info()] += add;
+      }
+    }
+  }
+  for (const auto& [v, w] : coordinate) {
+    coords->emplace_back(v, w);
+    *norm += w;
+  }
+  return true;
+}
 }  // namespace
 
 Status DirichletFfdOptions::Check() const {
@@ -83,6 +175,10 @@ Status DirichletFfd::Precompute(const Eigen::MatrixXd& controls, const Eigen::Ma
                        j);
   }
   for (int i = 0; i < nb; ++i) nodes.emplace_back(Point(box(i, 0), box(i, 1), box(i, 2)), nc + i);
+  // The range insertion orders the points by a spatial sort that draws on CGAL's default random
+  // generator, which is seeded from the clock: a fixed seed makes the triangulation, and with it
+  // the summation order of every weight, the same in every run.
+  CGAL::get_default_random() = CGAL::Random(0);
   Delaunay dt(nodes.begin(), nodes.end());
   if (dt.dimension() != 3)
     return Status::ProcessingError("DFFD control points are degenerate (flat)");
@@ -94,7 +190,7 @@ Status DirichletFfd::Precompute(const Eigen::MatrixXd& controls, const Eigen::Ma
 
   std::vector<Eigen::Triplet<double>> triplets;
   triplets.reserve(static_cast<size_t>(np) * 16);
-  std::vector<std::pair<Delaunay::Vertex_handle, Kernel::FT>> coords;
+  std::vector<std::pair<int, double>> coords;  // (node index, unnormalized weight)
   int bound_count = 0;
   Delaunay::Cell_handle hint;
   for (int i = 0; i < np; ++i) {
@@ -103,16 +199,13 @@ Status DirichletFfd::Precompute(const Eigen::MatrixXd& controls, const Eigen::Ma
       ++bound_count;
       continue;
     }
-    coords.clear();
-    Kernel::FT norm = 0;
+    double norm = 0;
     const Point q(points(i, 0), points(i, 1), points(i, 2));
-    const auto result =
-        CGAL::sibson_natural_neighbor_coordinates_3(dt, q, std::back_inserter(coords), norm, hint);
-    if (!result.third || !(norm > 0)) {
+    if (!SibsonCoordinates(dt, q, hint, &coords, &norm) || !(norm > 0)) {
       return Status::ProcessingError("DFFD point " + std::to_string(i) +
                                      " lies outside the control hull");
     }
-    for (const auto& [v, w] : coords) triplets.emplace_back(i, v->info(), w / norm);
+    for (const auto& [v, w] : coords) triplets.emplace_back(i, v, w / norm);
     hint = dt.locate(q, hint);  // consecutive points are near each other: a good start for the next
   }
   ffd->weights_.resize(np, nc + nb);

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <random>
+#include <vector>
 
 #include "core/generic_head.h"
 #include "deform/restore_parts.h"
@@ -59,6 +60,31 @@ TEST(DirichletFfd, AffineMotionOfAllNodesIsReproducedExactly) {
   const Eigen::MatrixXd box_d = motion(ffd.box_points());
   const Eigen::MatrixXd moved = ffd.Apply(motion(C), &box_d);
   EXPECT_LE((moved - (P + motion(P))).cwiseAbs().maxCoeff(), 1e-8);
+}
+
+TEST(DirichletFfd, WeightsAreTheSameWhereverTheHeapPutsTheTriangulation) {
+  // The generic head's own controls and vertices (symmetric: many cospherical points).
+  GenericHead head;
+  ASSERT_TRUE(LoadGenericHead(DefaultGenericModelsFolder(), &head).ok());
+  Eigen::MatrixXd C(head.points.size(), 3);
+  for (size_t i = 0; i < head.points.size(); ++i)
+    C.row(static_cast<int>(i)) = head.PointPosition(static_cast<int>(i)).transpose();
+  const Eigen::MatrixXd& P = head.mesh.V;
+  DirichletFfd first, second;
+  ASSERT_TRUE(DirichletFfd::Precompute(C, P, {}, DirichletFfdOptions(), &first).ok());
+  // Holes of many sizes in the heap: the second triangulation's cells land elsewhere, in another
+  // order of addresses.
+  std::vector<std::vector<char>> blocks;
+  for (int k = 0; k < 4000; ++k) blocks.emplace_back(48 + (k * 7919) % 3000, 'x');
+  for (size_t k = 0; k < blocks.size(); k += 2) std::vector<char>().swap(blocks[k]);
+  ASSERT_TRUE(DirichletFfd::Precompute(C, P, {}, DirichletFfdOptions(), &second).ok());
+  const auto& a = first.weights();
+  const auto& b = second.weights();
+  ASSERT_EQ(a.nonZeros(), b.nonZeros());
+  int differing = 0;
+  for (int k = 0; k < a.nonZeros(); ++k)
+    differing += a.valuePtr()[k] != b.valuePtr()[k] || a.innerIndexPtr()[k] != b.innerIndexPtr()[k];
+  EXPECT_EQ(differing, 0) << "of " << a.nonZeros() << " weights";
 }
 
 TEST(DirichletFfd, BoundPointsFollowTheirControlExactly) {
