@@ -281,23 +281,10 @@ TEST(Cli, ScanRefusesMalformedScansAndWritesNothing) {
 // The files of an output folder that do not record timings, byte for byte.
 std::map<std::string, std::string> Deterministic(const std::string& folder) {
   std::map<std::string, std::string> out;
-  for (const char* f : {"head.obj", "head.wrl", "texture.jpg", "features.json"})
+  for (const char* f : {"head.glb", "head.obj", "head.wrl", "head.iv", "texture.jpg",
+                        "features.json", "preview.png"})
     out[f] = testing::ReadText(folder + "/" + f);
   return out;
-}
-
-// The largest difference between two glb heads: positions, texture coordinates, morph targets.
-double GlbDifference(const std::string& a, const std::string& b) {
-  Mesh x, y;
-  if (!ReadMesh(a, &x).ok() || !ReadMesh(b, &y).ok()) return 1e300;
-  if (x.V.rows() != y.V.rows() || x.UV.rows() != y.UV.rows() || x.F != y.F ||
-      x.morph_targets.size() != y.morph_targets.size())
-    return 1e300;
-  double d = (x.V - y.V).cwiseAbs().maxCoeff();
-  if (x.UV.rows() > 0) d = std::max(d, (x.UV - y.UV).cwiseAbs().maxCoeff());
-  for (size_t t = 0; t < x.morph_targets.size(); ++t)
-    d = std::max(d, (x.morph_targets[t].dV - y.morph_targets[t].dV).cwiseAbs().maxCoeff());
-  return d;
 }
 
 TEST(Cli, BatchConvertsGoodScansReportsBadOnesResumesAndShards) {
@@ -344,14 +331,12 @@ TEST(Cli, BatchConvertsGoodScansReportsBadOnesResumesAndShards) {
   EXPECT_EQ(testing::ReadText(dir.path("resumed/a/report.json")), a_before);  // not redone
   EXPECT_FALSE(fs::exists(dir.path("resumed/.b.partial")));
   {
-    // File by file (gtest's diff of two large files would take all the memory there is). The
-    // glb's floats may differ in the last bits of values that are zero in exact arithmetic
-    // (measured: 7e-15 in morph targets), depending on what else the process read before.
+    // File by file, byte for byte (gtest's diff of two large files would take all the memory
+    // there is): a conversion does not depend on what else the process did before.
     const auto resumed = Deterministic(dir.path("resumed/b")),
                all = Deterministic(dir.path("all/b"));
     for (const auto& [name, bytes] : all)
       EXPECT_TRUE(resumed.at(name) == bytes) << name << " differs after --resume";
-    EXPECT_LT(GlbDifference(dir.path("resumed/b/head.glb"), dir.path("all/b/head.glb")), 1e-9);
   }
 
   // Shards: a deterministic share each, together everything once.
