@@ -143,12 +143,12 @@ void MeshDrawer::Draw(const Mesh& mesh, const Camera& camera, const RenderOption
     }
     for (size_t p = 0; p < mesh.parts.size(); ++p)
       ranges[p] = {3 * first[p], 3 * (first[p + 1] - first[p])};
-  } else if (!mesh.parts.empty()) {  // every part draws every face
+  } else {  // every part draws every face
     order.resize(nf);
     for (size_t f = 0; f < nf; ++f) order[f] = static_cast<int>(f);
+    for (auto& r : ranges) r = {0, static_cast<int>(3 * nf)};
   }
-  const size_t drawn = by_part ? order.size() : order.size() * mesh.parts.size();
-  std::vector<float> data(drawn * 3 * 11);
+  std::vector<float> data(order.size() * 3 * 11);
   tbb::parallel_for(size_t{0}, order.size(), [&](size_t i) {
     const int f = order[i];
     for (int k = 0; k < 3; ++k) {
@@ -161,14 +161,6 @@ void MeshDrawer::Draw(const Mesh& mesh, const Camera& camera, const RenderOption
       for (int c = 0; c < 3; ++c) d[8 + c] = colors ? mesh.C(v, c) : 1.f;
     }
   });
-  if (!by_part) {
-    const size_t corners = 3 * order.size();
-    for (size_t p = 0; p < mesh.parts.size(); ++p) {
-      ranges[p] = {static_cast<int>(p * corners), static_cast<int>(corners)};
-      if (p > 0)
-        std::copy(data.begin(), data.begin() + corners * 11, data.begin() + p * corners * 11);
-    }
-  }
 
   // Near/far planes that enclose the mesh.
   double zmin = std::numeric_limits<double>::infinity(), zmax = -zmin;
