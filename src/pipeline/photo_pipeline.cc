@@ -111,7 +111,12 @@ Status PhotoPipeline::Create(const GenericHead& head, const PhotoPipelineOptions
   NormalizeCalibration nc;
   nc.side_height_bias_mm = normalized.side_m.height_residual_mm;
   p->normalizer_->SetCalibration(nc);
-  if (!(s = p->normalizer_->Normalize(head, photos.front, photos.side, &normalized)).ok()) {
+  // The same photos again: the face is where the detector found it the first time.
+  const Eigen::Vector4i face = normalized.front_m.face_box;
+  const bool upright = !normalized.front_m.roll_corrected;
+  if (!(s = p->normalizer_->Normalize(head, photos.front, photos.side, &normalized,
+                                      upright ? &face : nullptr))
+           .ok()) {
     return Status::ProcessingError("calibration on the generic head failed: " + s.message());
   }
   DetectedFeatures detected;
