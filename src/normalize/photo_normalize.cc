@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <future>
 #include <memory>
 
 namespace headclone {
@@ -67,15 +68,20 @@ Status PhotoNormalizer::Create(const NormalizeOptions& options,
   std::unique_ptr<PhotoNormalizer> n(new PhotoNormalizer);
   n->impl_ = std::make_unique<Impl>();
   n->options_ = options;
+  // The face detector is decoded (dlib's compressed copy: 0.4-0.5 s) on a thread of its own while
+  // the landmark model loads.
+  std::future<dlib::frontal_face_detector> detector =
+      std::async(std::launch::async, [] { return dlib::get_frontal_face_detector(); });
   try {
-    n->impl_->detector = dlib::get_frontal_face_detector();
     auto predictor = std::make_shared<dlib::shape_predictor>();
     dlib::deserialize(options.landmark_model) >> *predictor;
     n->impl_->predictor = std::move(predictor);
   } catch (const std::exception& e) {
+    detector.wait();
     return Status::InputError(options.landmark_model +
                               ": cannot load the landmark model: " + e.what());
   }
+  n->impl_->detector = detector.get();
   if (options.profile_detector && (!std::filesystem::is_regular_file(options.profile_cascade, ec) ||
                                    !n->impl_->profile.load(options.profile_cascade))) {
     return Status::InputError(options.profile_cascade +
