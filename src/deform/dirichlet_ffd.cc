@@ -34,8 +34,9 @@ using Point = Kernel::Point_3;
 // order of its cells' memory addresses, which differ from run to run when other threads
 // allocate meanwhile (the last bits of the weights then differ); here the cells are visited in
 // the order of their vertices' indices, so every run gives the same weights. False when q lies
-// outside the hull.
-bool SibsonCoordinates(const Delaunay& dt, const Point& q, Delaunay::Cell_handle hint,
+// outside the hull. `hint` (where to start looking for q) becomes the cell that contains q: a
+// good start for a point near it.
+bool SibsonCoordinates(const Delaunay& dt, const Point& q, Delaunay::Cell_handle* hint,
                        std::vector<std::pair<int, double>>* coords, double* norm) {
   using Cell = Delaunay::Cell_handle;
   using Vertex = Delaunay::Vertex_handle;
@@ -43,7 +44,8 @@ bool SibsonCoordinates(const Delaunay& dt, const Point& q, Delaunay::Cell_handle
   *norm = 0;
   Delaunay::Locate_type lt;
   int li, lj;
-  const Cell located = dt.locate(q, lt, li, lj, hint);
+  const Cell located = dt.locate(q, lt, li, lj, *hint);
+  *hint = located;
   if (lt == Delaunay::VERTEX) {
     coords->emplace_back(located->vertex(li)->info(), 1.0);
     *norm = 1;
@@ -201,12 +203,12 @@ Status DirichletFfd::Precompute(const Eigen::MatrixXd& controls, const Eigen::Ma
     }
     double norm = 0;
     const Point q(points(i, 0), points(i, 1), points(i, 2));
-    if (!SibsonCoordinates(dt, q, hint, &coords, &norm) || !(norm > 0)) {
+    // (consecutive points are near each other: each starts from the last one's cell)
+    if (!SibsonCoordinates(dt, q, &hint, &coords, &norm) || !(norm > 0)) {
       return Status::ProcessingError("DFFD point " + std::to_string(i) +
                                      " lies outside the control hull");
     }
     for (const auto& [v, w] : coords) triplets.emplace_back(i, v, w / norm);
-    hint = dt.locate(q, hint);  // consecutive points are near each other: a good start for the next
   }
   ffd->weights_.resize(np, nc + nb);
   ffd->weights_.setFromTriplets(triplets.begin(), triplets.end());
