@@ -25,9 +25,9 @@ std::string EglError(const char* what) {
   return std::string(what) + buf;
 }
 
-// A multisampled framebuffer to draw into and a single-sample one to read back, kept for the next
-// render of the same size (allocating and first touching tens of megabytes cost more than many
-// renders do).
+// A multisampled framebuffer to draw into and a single-sample one to read back (one single-sample
+// framebuffer for both without anti-aliasing), kept for the next render of the same size
+// (allocating and first touching tens of megabytes cost more than many renders do).
 struct Framebuffers {
   int width = 0, height = 0, samples = 0, colors = 0;
   GLuint fbo[2] = {0, 0}, color_rb[4] = {0, 0, 0, 0}, depth_rb[2] = {0, 0};
@@ -139,8 +139,11 @@ Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera,
   }
 
   // Framebuffers: a multisampled one to draw into, a single-sample one to read back; the same
-  // ones as last time when the size, samples and attachments agree.
+  // ones as last time when the size, samples and attachments agree. One sample is drawn into the
+  // single-sample framebuffer itself: a multisampled renderbuffer of one sample is one of the
+  // smallest count the driver has (4 on llvmpipe), which is not what "1" asks for.
   const int samples = std::max(1, options.samples);
+  const bool resolve = samples > 1;
   const int colors = options.albedo ? 2 : 1;  // colour attachments: lit (and albedo)
   const GLenum attachments[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
   auto& kept = impl_->kept;
@@ -159,7 +162,7 @@ Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera,
     glGenFramebuffers(2, fb.fbo);
     glGenRenderbuffers(4, fb.color_rb);
     glGenRenderbuffers(2, fb.depth_rb);
-    for (int i = 0; i < 2; ++i) {
+    for (int i = resolve ? 0 : 1; i < 2; ++i) {
       const int n = i == 0 ? samples : 0;
       glBindFramebuffer(GL_FRAMEBUFFER, fb.fbo[i]);
       for (int c = 0; c < colors; ++c) {
@@ -181,7 +184,8 @@ Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera,
     kept.push_back(fb);
   }
   const GLuint* fbo = kept.back().fbo;
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo[0]);
+  const GLuint draw_fbo = resolve ? fbo[0] : fbo[1];
+  glBindFramebuffer(GL_FRAMEBUFFER, draw_fbo);
   glDrawBuffers(colors, attachments);
   glViewport(0, 0, W, H);
   glClearColor(options.background.x(), options.background.y(), options.background.z(), 1.f);
@@ -195,14 +199,16 @@ Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera,
   impl_->drawer->Draw(mesh, camera, options, &near_plane, &far_plane);
 
   // Resolve and read back.
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo[0]);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo[1]);
-  for (int c = 0; c < colors; ++c) {  // each attachment resolved on its own
-    glReadBuffer(attachments[c]);
-    glDrawBuffer(attachments[c]);
-    glBlitFramebuffer(0, 0, W, H, 0, 0, W, H, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  if (resolve) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo[0]);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo[1]);
+    for (int c = 0; c < colors; ++c) {  // each attachment resolved on its own
+      glReadBuffer(attachments[c]);
+      glDrawBuffer(attachments[c]);
+      glBlitFramebuffer(0, 0, W, H, 0, 0, W, H, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    }
+    glBlitFramebuffer(0, 0, W, H, 0, 0, W, H, GL_DEPTH_BUFFER_BIT, GL_NEAREST);
   }
-  glBlitFramebuffer(0, 0, W, H, 0, 0, W, H, GL_DEPTH_BUFFER_BIT, GL_NEAREST);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo[1]);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
   Image color = ReadFramebufferColor(W, H);

@@ -18,7 +18,9 @@ struct RenderOptions {
   /// Light direction toward the light in camera coordinates (x right, y up, z toward the viewer).
   Eigen::Vector3f light_direction{-0.55f, 0.5f, 0.8f};
   bool use_textures = true;  ///< false: draw every material in its base colour
-  int samples = 4;           ///< MSAA samples (1 disables anti-aliasing)
+  /// MSAA samples; 1 disables anti-aliasing. Other counts the driver lacks are rounded up to the
+  /// next it has (llvmpipe has 4 only).
+  int samples = 4;
   /// Anisotropic texture filtering (1 = off). Sharper photo textures; costly on llvmpipe, so the
   /// interactive viewer turns it down.
   int max_anisotropy = 8;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include "support/fixtures.h"
 
 namespace headclone {
@@ -52,6 +54,34 @@ TEST_F(Renderer, BoxSilhouetteAndDepthMatchTheCamera) {
   EXPECT_NEAR(r.DepthAt(100, 50), cam.Depth({0, 0, 2}), 0.05);
   EXPECT_FLOAT_EQ(r.color.at(5, 5, 0), 0.f);         // background
   EXPECT_NEAR(r.color.at(100, 50, 0), 0.8f, 0.01f);  // default grey material
+}
+
+// A slanted edge: one sample gives pixels that are either the box or the backdrop; the default
+// anti-aliasing blends the pixels the edge crosses. (A one-sample multisampled renderbuffer is
+// 4x on llvmpipe, which blended both.)
+TEST_F(Renderer, OneSampleDrawsHardEdgesAndTheDefaultBlendsThem) {
+  Mesh box = testing::MakeBox({-10, -10, -2}, {10, 10, 2});
+  Camera cam;
+  cam.width = cam.height = 100;
+  cam.rotation = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                 ViewRotation(View::kFront);
+  cam.pixels_per_unit = 3.0;
+  cam.distance = 50;
+  auto blended = [&](int samples) {
+    RenderOptions o = Flat();
+    o.samples = samples;
+    RenderResult r;
+    EXPECT_TRUE(renderer_->Render(box, cam, o, &r).ok());
+    int n = 0;
+    for (int y = 0; y < 100; ++y)
+      for (int x = 0; x < 100; ++x) {
+        const float v = r.color.at(x, y, 0);
+        n += v > 0.02f && v < 0.78f;  // neither backdrop (0) nor the grey box (0.8)
+      }
+    return n;
+  };
+  EXPECT_EQ(blended(1), 0);
+  EXPECT_GT(blended(4), 100);  // the four edges, each about 60 pixels long
 }
 
 TEST_F(Renderer, TexturesAppearUprightAndUnflipped) {
