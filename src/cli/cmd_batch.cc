@@ -163,7 +163,8 @@ void RegisterBatch(CLI::App& app, Context& ctx) {
   cmd->add_option("--out", args->out, "Output folder")->required();
   cmd->add_option(
          "-j,--jobs", args->jobs,
-         "Scans converted at once, each on one thread (the default: one per core, at most 64)")
+         "Scans converted at once; the batch keeps to this many cores (the default: one per "
+         "core, at most 64)")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
   cmd->add_flag("--resume", args->resume,
@@ -214,9 +215,12 @@ void RegisterBatch(CLI::App& app, Context& ctx) {
       }
       std::stable_sort(todo.begin(), todo.end(),
                        [&](size_t a, size_t b) { return bytes[a] > bytes[b]; });
-      // -j N keeps to N cores (what a scheduler allots): each scan runs on its own thread (its
-      // parallel loops in an arena of one), and Mesa's rasterizer gets N threads unless
-      // LP_NUM_THREADS says otherwise (read when the first context is made, below).
+      // -j N keeps to N cores (what a scheduler allots): N workers, each converting one scan at
+      // a time on its own thread, share one arena of N threads for their parallel loops (a
+      // worker waiting for its loop's last piece helps with the other's; once the inputs run
+      // out, the last scans get the cores the finished workers leave), and Mesa's rasterizer
+      // gets N threads unless LP_NUM_THREADS says otherwise (read when the first context is
+      // made, below).
       if (!std::getenv("LP_NUM_THREADS"))
         setenv("LP_NUM_THREADS", std::to_string(args->jobs).c_str(), 1);
       GenericHead head;
@@ -261,10 +265,8 @@ void RegisterBatch(CLI::App& app, Context& ctx) {
           progress.Done(it);
         }
       };
-      auto work = [&](const ScanFitter* fitter) {
-        tbb::task_arena one_thread(1);
-        one_thread.execute([&]() { convert(fitter); });
-      };
+      tbb::task_arena cores(args->jobs);
+      auto work = [&](const ScanFitter* fitter) { cores.execute([&]() { convert(fitter); }); };
       std::vector<std::thread> threads;
       std::vector<Status> thread_status(std::max(0, args->jobs - 1));
       const int extra = std::min<int>(args->jobs, static_cast<int>(todo.size())) - 1;
