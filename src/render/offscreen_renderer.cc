@@ -37,7 +37,7 @@ struct Framebuffers {
     glDeleteRenderbuffers(2, depth_rb);
   }
 };
-constexpr size_t kKeptFramebuffers = 3;  // a scan's probe, views and previews
+constexpr size_t kKeptFramebuffers = 4;  // a scan's probe, front and side views, previews
 
 }  // namespace
 

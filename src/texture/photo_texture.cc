@@ -348,10 +348,11 @@ inline void SampleRgb(const Image& im, double x, double y, float* out) {
   }
 }
 
-// Calls fn(x, y, b) for every texel whose centre lies inside the triangle q (texel units), b the
-// centre's barycentric weights of q[0], q[1], q[2].
+// Calls fn(x, y, b) for every texel of rows [row_begin, row_end) whose centre lies inside the
+// triangle q (texel units), b the centre's barycentric weights of q[0], q[1], q[2].
 template <class Fn>
-void RasterizeTriangle(const std::array<Eigen::Vector2d, 3>& q, int n, Fn&& fn) {
+void RasterizeTriangle(const std::array<Eigen::Vector2d, 3>& q, int n, Fn&& fn, int row_begin = 0,
+                       int row_end = std::numeric_limits<int>::max()) {
   const double area = (q[1] - q[0]).x() * (q[2] - q[0]).y() - (q[1] - q[0]).y() * (q[2] - q[0]).x();
   if (std::abs(area) < 1e-12) return;
   const int x0 =
@@ -359,9 +360,9 @@ void RasterizeTriangle(const std::array<Eigen::Vector2d, 3>& q, int n, Fn&& fn) 
   const int x1 =
       std::min(n - 1, static_cast<int>(std::ceil(std::max({q[0].x(), q[1].x(), q[2].x()}))));
   const int y0 =
-      std::max(0, static_cast<int>(std::floor(std::min({q[0].y(), q[1].y(), q[2].y()}))));
-  const int y1 =
-      std::min(n - 1, static_cast<int>(std::ceil(std::max({q[0].y(), q[1].y(), q[2].y()}))));
+      std::max(row_begin, static_cast<int>(std::floor(std::min({q[0].y(), q[1].y(), q[2].y()}))));
+  const int y1 = std::min(std::min(n, row_end) - 1,
+                          static_cast<int>(std::ceil(std::max({q[0].y(), q[1].y(), q[2].y()}))));
   for (int y = y0; y <= y1; ++y) {
     for (int x = x0; x <= x1; ++x) {
       const Eigen::Vector2d c(x + 0.5, y + 0.5);
@@ -374,6 +375,11 @@ void RasterizeTriangle(const std::array<Eigen::Vector2d, 3>& q, int n, Fn&& fn) 
     }
   }
 }
+
+// Bands of rows for rasterizing many triangles in parallel: each band draws every triangle in
+// order, so a texel two triangles cover gets what one pass in that order would give it.
+constexpr int kBandRows = 32;
+int Bands(int n) { return (n + kBandRows - 1) / kBandRows; }
 
 float Luma(const Image& im, int x, int y) {
   return 0.299f * im.at(x, y, 0) + 0.587f * im.at(x, y, 1) + 0.114f * im.at(x, y, 2);
@@ -470,24 +476,31 @@ Status PhotoTexturer::Apply(const NormalizedPhotos& photos, const Eigen::MatrixX
   std::vector<float> texel_cos(static_cast<size_t>(N) * N, 1.f);
   const Eigen::Vector3d view_dir[3] = {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX(),
                                        -Eigen::Vector3d::UnitX()};
-  for (size_t k = 0; k < textured_faces_.size(); ++k) {
+  std::vector<std::array<Eigen::Vector2d, 3>> texel_q(textured_faces_.size());
+  std::vector<float> face_cos(textured_faces_.size());
+  tbb::parallel_for(size_t{0}, textured_faces_.size(), [&](size_t k) {
     const int f = textured_faces_[k];
-    std::array<Eigen::Vector2d, 3> q;
     for (int j = 0; j < 3; ++j) {
       const Eigen::Vector2d& a = st[uv_of.at({mesh.F(f, j), piece[k]})];
-      q[j] = {(a.x() - s0) / (s1 - s0) * N, (t1 - a.y()) / (t1 - t0) * N};
+      texel_q[k][j] = {(a.x() - s0) / (s1 - s0) * N, (t1 - a.y()) / (t1 - t0) * N};
     }
     const Eigen::Vector3d e1 = (P.row(mesh.F(f, 1)) - P.row(mesh.F(f, 0))).transpose();
     const Eigen::Vector3d e2 = (P.row(mesh.F(f, 2)) - P.row(mesh.F(f, 0))).transpose();
     const double len = e1.cross(e2).norm();
-    const float cosine =
-        len > 0 ? static_cast<float>(e1.cross(e2).dot(view_dir[piece[k]]) / len) : 0.f;
-    RasterizeTriangle(q, N, [&](int x, int y, const Eigen::Vector3d&) {
-      const size_t i = static_cast<size_t>(y) * N + x;
-      texel_piece[i] = static_cast<int8_t>(piece[k]);
-      texel_cos[i] = cosine;
-    });
-  }
+    face_cos[k] = len > 0 ? static_cast<float>(e1.cross(e2).dot(view_dir[piece[k]]) / len) : 0.f;
+  });
+  tbb::parallel_for(0, Bands(N), [&](int band) {
+    for (size_t k = 0; k < textured_faces_.size(); ++k) {
+      RasterizeTriangle(
+          texel_q[k], N,
+          [&](int x, int y, const Eigen::Vector3d&) {
+            const size_t i = static_cast<size_t>(y) * N + x;
+            texel_piece[i] = static_cast<int8_t>(piece[k]);
+            texel_cos[i] = face_cos[k];
+          },
+          band * kBandRows, (band + 1) * kBandRows);
+    }
+  });
 
   // The three sources resampled onto the whole mosaic, each with its validity. Surface the
   // photo sees at a grazing angle counts as not shown (filled instead of stretched).
@@ -600,26 +613,43 @@ Status PhotoTexturer::Apply(const NormalizedPhotos& photos, const Eigen::MatrixX
     constexpr float kNone = -std::numeric_limits<float>::infinity();
     const int M = (N + 1) / 2;
     std::array<std::vector<float>, 3> surface, weight;
-    tbb::parallel_for(0, 3, [&](int k) {
-      std::vector<float>& d = surface[k];
-      d.assign(static_cast<size_t>(M) * M, kNone);
-      weight[k].assign(d.size(), 0.f);
-      for (const int f : textured_faces_) {
-        std::array<Eigen::Vector2d, 3> q;
-        Eigen::Vector3d value, w;
+    struct PieceFace {
+      std::array<Eigen::Vector2d, 3> q;
+      Eigen::Vector3d value, w;
+    };
+    const size_t nf = textured_faces_.size();
+    std::vector<PieceFace> faces(3 * nf);  // piece k's view of face i at 3 i + k
+    tbb::parallel_for(size_t{0}, nf, [&](size_t i) {
+      const int f = textured_faces_[i];
+      for (int k = 0; k < 3; ++k) {
+        PieceFace& pf = faces[3 * i + k];
         for (int j = 0; j < 3; ++j) {
           const Eigen::Vector3d p = P.row(mesh.F(f, j)).transpose();
-          q[j] = {(PieceS(k, p, seam_lines) - s0) / (s1 - s0) * M, (t1 - p.y()) / (t1 - t0) * M};
-          value[j] = k == kFrontPiece ? p.z() : k == kLeftPiece ? p.x() : -p.x();
-          w[j] = w_vertex[mesh.F(f, j)];
+          pf.q[j] = {(PieceS(k, p, seam_lines) - s0) / (s1 - s0) * M, (t1 - p.y()) / (t1 - t0) * M};
+          pf.value[j] = k == kFrontPiece ? p.z() : k == kLeftPiece ? p.x() : -p.x();
+          pf.w[j] = w_vertex[mesh.F(f, j)];
         }
-        RasterizeTriangle(q, M, [&](int x, int y, const Eigen::Vector3d& b) {
-          const float v = static_cast<float>(b.dot(value));
-          const size_t i = static_cast<size_t>(y) * M + x;
-          if (v <= d[i]) return;
-          d[i] = v;
-          weight[k][i] = static_cast<float>(b.dot(w));
-        });
+      }
+    });
+    for (int k = 0; k < 3; ++k) {
+      surface[k].assign(static_cast<size_t>(M) * M, kNone);
+      weight[k].assign(surface[k].size(), 0.f);
+    }
+    tbb::parallel_for(0, 3 * Bands(M), [&](int task) {
+      const int k = task % 3, band = task / 3;
+      std::vector<float>& d = surface[k];
+      for (size_t i = 0; i < nf; ++i) {
+        const PieceFace& pf = faces[3 * i + k];
+        RasterizeTriangle(
+            pf.q, M,
+            [&](int x, int y, const Eigen::Vector3d& b) {
+              const float v = static_cast<float>(b.dot(pf.value));
+              const size_t t = static_cast<size_t>(y) * M + x;
+              if (v <= d[t]) return;
+              d[t] = v;
+              weight[k][t] = static_cast<float>(b.dot(pf.w));
+            },
+            band * kBandRows, (band + 1) * kBandRows);
       }
     });
     std::array<Image, 3> blended = src;
