@@ -236,19 +236,26 @@ void MeshDrawer::Draw(const Mesh& mesh, const Camera& camera, const RenderOption
                 c.channels == m.texture.channels && c.checksum == sum)
               textures[mi] = c.id;
           if (!textures[mi]) {
-            const Image rgb = ToRgb(m.texture);
-            std::vector<unsigned char> px(static_cast<size_t>(rgb.width) * rgb.height * 3);
-            // OpenGL's first row is v = 0, the bottom of the image.
-            for (int y = 0; y < rgb.height; ++y)
-              for (int x = 0; x < rgb.width; ++x)
-                for (int c = 0; c < 3; ++c)
-                  px[(static_cast<size_t>(rgb.height - 1 - y) * rgb.width + x) * 3 + c] =
-                      static_cast<unsigned char>(std::lround(255.f * rgb.at(x, y, c)));
+            const Image& t = m.texture;
+            std::vector<unsigned char> px(static_cast<size_t>(t.width) * t.height * 3);
+            // RGB bytes (grey repeated), rounded to nearest: the float product plus one half in
+            // double is exact, so this is lround's rounding without a call per sample. OpenGL's
+            // first row is v = 0, the bottom of the image.
+            tbb::parallel_for(0, t.height, [&](int y) {
+              const float* in = &t.pixels[static_cast<size_t>(y) * t.width * t.channels];
+              unsigned char* out = &px[static_cast<size_t>(t.height - 1 - y) * t.width * 3];
+              for (int x = 0; x < t.width; ++x)
+                for (int c = 0; c < 3; ++c) {
+                  const float v = 255.f * in[x * t.channels + (t.channels == 1 ? 0 : c)];
+                  out[3 * x + c] = static_cast<unsigned char>(
+                      std::clamp(static_cast<double>(v) + 0.5, 0.0, 255.0));
+                }
+            });
             glGenTextures(1, &textures[mi]);
             glBindTexture(GL_TEXTURE_2D, textures[mi]);
             glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-            glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, rgb.width, rgb.height, 0, GL_RGB,
-                         GL_UNSIGNED_BYTE, px.data());
+            glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, t.width, t.height, 0, GL_RGB, GL_UNSIGNED_BYTE,
+                         px.data());
             glGenerateMipmap(GL_TEXTURE_2D);
             glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
             glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
