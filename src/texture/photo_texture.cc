@@ -439,7 +439,7 @@ Status PhotoTexturer::Apply(const NormalizedPhotos& photos, const Eigen::MatrixX
 
   // Pieces of the textured faces, and the mosaic rectangle that holds all their coordinates.
   std::vector<int> piece(textured_faces_.size());
-  std::map<std::pair<int, int>, int> uv_of;  // (vertex, piece) -> new UV row
+  std::vector<int> uv_of(3 * static_cast<size_t>(mesh.num_vertices()), -1);  // 3 v + piece -> row
   std::vector<Eigen::Vector2d> st;
   for (size_t k = 0; k < textured_faces_.size(); ++k) {
     const int f = textured_faces_[k];
@@ -453,7 +453,8 @@ Status PhotoTexturer::Apply(const NormalizedPhotos& photos, const Eigen::MatrixX
     const int f = textured_faces_[k];
     for (int j = 0; j < 3; ++j) {
       const int v = mesh.F(f, j);
-      if (uv_of.emplace(std::make_pair(v, piece[k]), static_cast<int>(st.size())).second) {
+      if (int& row = uv_of[3 * v + piece[k]]; row < 0) {
+        row = static_cast<int>(st.size());
         const Eigen::Vector3d p = P.row(v).transpose();
         st.emplace_back(PieceS(piece[k], p, seam_lines), p.y());
       }
@@ -481,7 +482,7 @@ Status PhotoTexturer::Apply(const NormalizedPhotos& photos, const Eigen::MatrixX
   tbb::parallel_for(size_t{0}, textured_faces_.size(), [&](size_t k) {
     const int f = textured_faces_[k];
     for (int j = 0; j < 3; ++j) {
-      const Eigen::Vector2d& a = st[uv_of.at({mesh.F(f, j), piece[k]})];
+      const Eigen::Vector2d& a = st[uv_of[3 * mesh.F(f, j) + piece[k]]];
       texel_q[k][j] = {(a.x() - s0) / (s1 - s0) * N, (t1 - a.y()) / (t1 - t0) * N};
     }
     const Eigen::Vector3d e1 = (P.row(mesh.F(f, 1)) - P.row(mesh.F(f, 0))).transpose();
@@ -750,7 +751,7 @@ Status PhotoTexturer::Apply(const NormalizedPhotos& photos, const Eigen::MatrixX
   for (const auto& q : st) uv.emplace_back((q.x() - s0) / (s1 - s0), (q.y() - t0) / (t1 - t0));
   for (size_t k = 0; k < textured_faces_.size(); ++k) {
     const int f = textured_faces_[k];
-    for (int j = 0; j < 3; ++j) FUV(f, j) = base + uv_of.at({mesh.F(f, j), piece[k]});
+    for (int j = 0; j < 3; ++j) FUV(f, j) = base + uv_of[3 * mesh.F(f, j) + piece[k]];
   }
   m.UV.resize(static_cast<int>(uv.size()), 2);
   for (size_t i = 0; i < uv.size(); ++i) m.UV.row(static_cast<int>(i)) = uv[i].transpose();
@@ -825,17 +826,23 @@ Status PhotoTexturer::Apply(const NormalizedPhotos& photos, const Eigen::MatrixX
     };
     double step = 0, inside = 0;
     long n_step = 0, n_inside = 0;
-    for (auto it = uv_of.begin(); it != uv_of.end(); ++it) {
-      auto next = std::next(it);
-      if (next == uv_of.end() || next->first.first != it->first.first) continue;
-      step += std::abs(luma_at(st[it->second]) - luma_at(st[next->second]));
-      ++n_step;
+    for (size_t v = 0; v < uv_of.size() / 3; ++v) {  // a vertex's rows, piece by piece
+      int previous = -1;
+      for (int k = 0; k < 3; ++k) {
+        const int row = uv_of[3 * v + k];
+        if (row < 0) continue;
+        if (previous >= 0) {
+          step += std::abs(luma_at(st[previous]) - luma_at(st[row]));
+          ++n_step;
+        }
+        previous = row;
+      }
     }
     for (size_t k = 0; k < textured_faces_.size(); ++k) {
       const int f = textured_faces_[k];
       for (int j = 0; j < 3; ++j) {
-        const Eigen::Vector2d& a = st[uv_of.at({mesh.F(f, j), piece[k]})];
-        const Eigen::Vector2d& b = st[uv_of.at({mesh.F(f, (j + 1) % 3), piece[k]})];
+        const Eigen::Vector2d& a = st[uv_of[3 * mesh.F(f, j) + piece[k]]];
+        const Eigen::Vector2d& b = st[uv_of[3 * mesh.F(f, (j + 1) % 3) + piece[k]]];
         inside += std::abs(luma_at(a) - luma_at(b));
         ++n_inside;
       }
