@@ -14,6 +14,7 @@
 #include <string>
 
 #include "animation/animation.h"
+#include "bench_args.h"
 #include "render/offscreen_renderer.h"
 
 namespace headclone {
@@ -110,12 +111,10 @@ int Run(const std::string& data, int repeat) {
 int main(int argc, char** argv) {
   std::string data = std::string(HEADCLONE_SOURCE_DIR) + "/../shared/data";
   int repeat = 20;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i];
-    if (a == "--data")
-      data = argv[i + 1];
-    else if (a == "--repeat")
-      repeat = std::max(1, std::atoi(argv[i + 1]));
-  }
+  using namespace headclone::bench;
+  int exit_code = 0;
+  if (!ParseBenchArgs(argc, argv, "Usage: animation_bench [--data DIR] [--repeat N]",
+                      {TextOption("--data", &data), IntOption("--repeat", &repeat, 1)}, &exit_code))
+    return exit_code;
   return headclone::Run(data, repeat);
 }

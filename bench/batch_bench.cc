@@ -25,6 +25,8 @@
 #include <string>
 #include <vector>
 
+#include "bench_args.h"
+
 namespace {
 namespace fs = std::filesystem;
 
@@ -125,19 +127,27 @@ int main(int argc, char** argv) {
   std::string binary = HEADCLONE_BINARY;
   int copies = 8, repeat = 1;
   std::vector<int> jobs = {1, 2};
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i];
-    if (a == "--data") data = argv[i + 1];
-    if (a == "--binary") binary = argv[i + 1];
-    if (a == "--copies") copies = std::max(1, std::atoi(argv[i + 1]));
-    if (a == "--repeat") repeat = std::max(1, std::atoi(argv[i + 1]));
-    if (a == "--jobs") {
-      jobs.clear();
-      std::stringstream ss(argv[i + 1]);
-      for (std::string t; std::getline(ss, t, ',');)
-        if (std::atoi(t.c_str()) > 0) jobs.push_back(std::atoi(t.c_str()));
-      if (jobs.empty()) jobs = {1, 2};
-    }
-  }
+  using namespace headclone::bench;
+  const BenchOption job_list{"--jobs",
+                             [&jobs](const std::string& v) {
+                               jobs.clear();
+                               std::stringstream ss(v);
+                               for (std::string t; std::getline(ss, t, ',');) {
+                                 int n = 0;
+                                 if (!IntOption("", &n, 1).set(t)) return false;
+                                 jobs.push_back(n);
+                               }
+                               return !jobs.empty();
+                             },
+                             "job counts >= 1 separated by commas"};
+  int exit_code = 0;
+  if (!ParseBenchArgs(
+          argc, argv,
+          "Usage: batch_bench [--data DIR] [--copies N] [--jobs 1,2] [--repeat R] "
+          "[--binary PATH]",
+          {TextOption("--data", &data), TextOption("--binary", &binary),
+           IntOption("--copies", &copies, 1), IntOption("--repeat", &repeat, 1), job_list},
+          &exit_code))
+    return exit_code;
   return Run(binary, data, copies, jobs, repeat);
 }

@@ -10,13 +10,17 @@
 #include <string>
 #include <vector>
 
+#include "bench_args.h"
 #include "core/generic_head.h"
 #include "deform/dirichlet_ffd.h"
 
 int main(int argc, char** argv) {
   using namespace headclone;
   int repeat = 5;
-  if (argc == 3 && std::string(argv[1]) == "--repeat") repeat = std::max(1, std::atoi(argv[2]));
+  int exit_code = 0;
+  if (!bench::ParseBenchArgs(argc, argv, "Usage: dffd_bench [--repeat N]",
+                             {bench::IntOption("--repeat", &repeat, 1)}, &exit_code))
+    return exit_code;
   GenericHead head;
   Status s = LoadGenericHead(DefaultGenericModelsFolder(), &head);
   if (!s.ok()) {

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "bench_args.h"
 #include "core/memory.h"
 #include "editor/edit_session.h"
 
@@ -126,9 +127,10 @@ int main(int argc, char** argv) {
   headclone::UseOneRetainingHeap();  // as the CLI does
   std::string data = std::string(HEADCLONE_SOURCE_DIR) + "/../shared/data";
   int repeat = 5;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (std::string(argv[i]) == "--data") data = argv[i + 1];
-    if (std::string(argv[i]) == "--repeat") repeat = std::max(1, std::atoi(argv[i + 1]));
-  }
+  using namespace headclone::bench;
+  int exit_code = 0;
+  if (!ParseBenchArgs(argc, argv, "Usage: editor_bench [--data DIR] [--repeat N]",
+                      {TextOption("--data", &data), IntOption("--repeat", &repeat, 1)}, &exit_code))
+    return exit_code;
   return headclone::Run(data, repeat);
 }

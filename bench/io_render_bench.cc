@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_args.h"
 #include "core/generic_head.h"
 #include "core/mesh_io.h"
 #include "render/offscreen_renderer.h"
@@ -89,7 +90,11 @@ int Run(int repeat) {
 
 int main(int argc, char** argv) {
   int repeat = 5;
-  if (argc == 3 && std::string(argv[1]) == "--repeat") repeat = std::max(1, std::atoi(argv[2]));
+  int exit_code = 0;
+  if (!headclone::bench::ParseBenchArgs(argc, argv, "Usage: io_render_bench [--repeat N]",
+                                        {headclone::bench::IntOption("--repeat", &repeat, 1)},
+                                        &exit_code))
+    return exit_code;
   try {
     return headclone::Run(repeat);
   } catch (const headclone::StatusError& e) {

@@ -25,6 +25,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "bench_args.h"
 #include "core/memory.h"
 #include "core/mesh_io.h"
 #include "head_accuracy.h"
@@ -200,6 +201,10 @@ int Run(const std::string& data) {
 int main(int argc, char** argv) {
   headclone::UseOneRetainingHeap();  // as the CLI does
   std::string data = std::string(HEADCLONE_SOURCE_DIR) + "/../shared/data";
-  if (argc == 3 && std::string(argv[1]) == "--data") data = argv[2];
+  int exit_code = 0;
+  if (!headclone::bench::ParseBenchArgs(argc, argv, "Usage: photo_bench [--data DIR]",
+                                        {headclone::bench::TextOption("--data", &data)},
+                                        &exit_code))
+    return exit_code;
   return headclone::Run(data);
 }

@@ -9,7 +9,7 @@
 // Speed: fit time per scan (warm median of --repeat runs; reading the file separately), for both
 // LPS scans and for the full scan subdivided twice (about 142k vertices).
 //
-// Usage: scan_bench [--data DIR] [--repeat N]
+// Usage: scan_bench [--data DIR] [--repeat N] [--smoothness W] [--rounds N] [--point-weight W]
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "bench_args.h"
 #include "core/memory.h"
 #include "core/mesh_io.h"
 #include "head_accuracy.h"
@@ -205,13 +206,16 @@ int main(int argc, char** argv) {
   std::string data = std::string(HEADCLONE_SOURCE_DIR) + "/../shared/data";
   int repeat = 5;
   headclone::ScanFitOptions options;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i];
-    if (a == "--data") data = argv[i + 1];
-    if (a == "--repeat") repeat = std::max(1, std::atoi(argv[i + 1]));
-    if (a == "--smoothness") options.refine_smoothness = std::atof(argv[i + 1]);
-    if (a == "--rounds") options.refine_rounds = std::atoi(argv[i + 1]);
-    if (a == "--point-weight") options.refine_point_weight = std::atof(argv[i + 1]);
-  }
+  using namespace headclone::bench;
+  int exit_code = 0;
+  if (!ParseBenchArgs(argc, argv,
+                      "Usage: scan_bench [--data DIR] [--repeat N] [--smoothness W] [--rounds N] "
+                      "[--point-weight W]",
+                      {TextOption("--data", &data), IntOption("--repeat", &repeat, 1),
+                       RealOption("--smoothness", &options.refine_smoothness),
+                       IntOption("--rounds", &options.refine_rounds, 0),
+                       RealOption("--point-weight", &options.refine_point_weight)},
+                      &exit_code))
+    return exit_code;
   return headclone::Run(data, repeat, options);
 }
