@@ -140,8 +140,8 @@ Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera,
 
   // Framebuffers: a multisampled one to draw into, a single-sample one to read back; the same
   // ones as last time when the size, samples and attachments agree. One sample is drawn into the
-  // single-sample framebuffer itself: a multisampled renderbuffer of one sample is one of the
-  // smallest count the driver has (4 on llvmpipe), which is not what "1" asks for.
+  // single-sample framebuffer itself: a multisampled renderbuffer asked for one sample gets the
+  // driver's smallest count (4 on llvmpipe), which is not what "1" asks for.
   const int samples = std::max(1, options.samples);
   const bool resolve = samples > 1;
   const int colors = options.albedo ? 2 : 1;  // colour attachments: lit (and albedo)
