@@ -37,9 +37,7 @@ Status WriteVideo(const std::string& path, const std::vector<Image>& frames, dou
     cv::Mat bgr(im.height, im.width, CV_8UC3);
     for (int y = 0; y < im.height; ++y)
       for (int x = 0; x < im.width; ++x)
-        for (int c = 0; c < 3; ++c)
-          bgr.at<cv::Vec3b>(y, x)[2 - c] =
-              static_cast<unsigned char>(std::lround(255 * std::clamp(im.at(x, y, c), 0.f, 1.f)));
+        for (int c = 0; c < 3; ++c) bgr.at<cv::Vec3b>(y, x)[2 - c] = ToByte(im.at(x, y, c));
     writer.write(bgr);
   }
   writer.release();

@@ -32,6 +32,14 @@ struct Image {
   float Sample(double x, double y, int c) const;
 };
 
+/// A sample as a byte: 255 v rounded to nearest, halves up (std::lround's result for 0 <= v <= 1:
+/// the float product plus one half is exact in double), clamped to 0..255, NaN as 0. Inline, for
+/// per-pixel loops (no libm call per sample).
+inline uint8_t ToByte(float v) {
+  const double x = static_cast<double>(255.f * v) + 0.5;
+  return x > 0 ? static_cast<uint8_t>(x < 255.0 ? x : 255.0) : 0;
+}
+
 /// Returns an RGB copy (grey replicated, alpha dropped).
 Image ToRgb(const Image& image);
 

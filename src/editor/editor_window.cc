@@ -117,8 +117,8 @@ GLuint UploadPhoto(const Image& img) {
   for (int y = 0; y < img.height; ++y)
     for (int x = 0; x < img.width; ++x)
       for (int c = 0; c < 3; ++c)
-        px[(static_cast<size_t>(y) * img.width + x) * 3 + c] = static_cast<unsigned char>(
-            std::lround(255.f * std::clamp(img.at(x, y, img.channels >= 3 ? c : 0), 0.f, 1.f)));
+        px[(static_cast<size_t>(y) * img.width + x) * 3 + c] =
+            ToByte(img.at(x, y, img.channels >= 3 ? c : 0));
   GLuint tex = 0;
   glGenTextures(1, &tex);
   glBindTexture(GL_TEXTURE_2D, tex);

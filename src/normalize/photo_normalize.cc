@@ -119,10 +119,7 @@ dlib::array2d<dlib::rgb_pixel> ToDlib(const Image& img) {
   dlib::array2d<dlib::rgb_pixel> d(img.height, img.width);
   for (int y = 0; y < img.height; ++y)
     for (int x = 0; x < img.width; ++x) {
-      auto c = [&](int k) {
-        return static_cast<unsigned char>(
-            std::lround(255 * img.at(x, y, std::min(k, img.channels - 1))));
-      };
+      auto c = [&](int k) { return ToByte(img.at(x, y, std::min(k, img.channels - 1))); };
       d[y][x] = dlib::rgb_pixel(c(0), c(1), c(2));
     }
   return d;

@@ -238,18 +238,13 @@ void MeshDrawer::Draw(const Mesh& mesh, const Camera& camera, const RenderOption
           if (!textures[mi]) {
             const Image& t = m.texture;
             std::vector<unsigned char> px(static_cast<size_t>(t.width) * t.height * 3);
-            // RGB bytes (grey repeated), rounded to nearest: the float product plus one half in
-            // double is exact, so this is lround's rounding without a call per sample. OpenGL's
-            // first row is v = 0, the bottom of the image.
+            // RGB bytes (grey repeated). OpenGL's first row is v = 0, the bottom of the image.
             tbb::parallel_for(0, t.height, [&](int y) {
               const float* in = &t.pixels[static_cast<size_t>(y) * t.width * t.channels];
               unsigned char* out = &px[static_cast<size_t>(t.height - 1 - y) * t.width * 3];
               for (int x = 0; x < t.width; ++x)
-                for (int c = 0; c < 3; ++c) {
-                  const float v = 255.f * in[x * t.channels + (t.channels == 1 ? 0 : c)];
-                  out[3 * x + c] = static_cast<unsigned char>(
-                      std::clamp(static_cast<double>(v) + 0.5, 0.0, 255.0));
-                }
+                for (int c = 0; c < 3; ++c)
+                  out[3 * x + c] = ToByte(in[x * t.channels + (t.channels == 1 ? 0 : c)]);
             });
             glGenTextures(1, &textures[mi]);
             glBindTexture(GL_TEXTURE_2D, textures[mi]);

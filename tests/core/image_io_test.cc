@@ -1,6 +1,7 @@
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "core/image.h"
@@ -9,6 +10,20 @@
 namespace headclone {
 namespace {
 namespace fs = std::filesystem;
+
+TEST(ImageIo, ToByteRoundsAsLroundDoesAndClamps) {
+  for (int i = 0; i <= 100000; ++i) {
+    const float v = i / 100000.f;
+    ASSERT_EQ(ToByte(v), std::lround(255.f * v)) << v;
+  }
+  for (int k = 0; k < 255; ++k) {  // the halfway points round up, as lround's do
+    const float v = (k + 0.5f) / 255.f;
+    EXPECT_EQ(ToByte(v), std::lround(255.f * v)) << k;
+  }
+  EXPECT_EQ(ToByte(-0.3f), 0);
+  EXPECT_EQ(ToByte(1.7f), 255);
+  EXPECT_EQ(ToByte(std::nanf("")), 0);
+}
 
 TEST(ImageIo, PngRoundTripIsExactAt8Bits) {
   testing::TempDir dir;
