@@ -14,3 +14,14 @@ add_custom_target(generic_head_docs
   COMMAND render_generic_head_docs ${PROJECT_SOURCE_DIR}/generic_models ${PROJECT_SOURCE_DIR}/docs/images
   DEPENDS render_generic_head_docs
   COMMENT "Rendering docs/images/generic_head_*.png")
+
+# dlib's face detector in its plain serialization, for PhotoNormalizer (NormalizeOptions::
+# face_detector): built from the dlib the project links, never committed.
+add_executable(make_face_detector make_face_detector.cc)
+target_link_libraries(make_face_detector PRIVATE dlib::dlib)
+add_custom_command(OUTPUT ${HEADCLONE_FACE_DETECTOR_FILE}
+  COMMAND make_face_detector ${HEADCLONE_FACE_DETECTOR_FILE}
+  DEPENDS make_face_detector
+  COMMENT "Writing dlib's face detector to ${HEADCLONE_FACE_DETECTOR_FILE}")
+add_custom_target(face_detector ALL DEPENDS ${HEADCLONE_FACE_DETECTOR_FILE})
+add_dependencies(headclone_normalize face_detector)

@@ -15,6 +15,8 @@
 
 namespace headclone {
 
+std::string DefaultFaceDetectorFile() { return HEADCLONE_FACE_DETECTOR_FILE; }
+
 Status NormalizeOptions::Check() const {
   if (!(background_threshold > 0 && background_threshold < 1)) {
     return Status::InvalidArgument("background_threshold must be in (0, 1)");
@@ -65,13 +67,31 @@ Status PhotoNormalizer::Create(const NormalizeOptions& options,
     return Status::InputError(options.landmark_model +
                               ": landmark model not found (Debian package libdlib-data)");
   }
+  const std::string& detector_file = options.face_detector;
+  if (!detector_file.empty() && !std::filesystem::is_regular_file(detector_file, ec)) {
+    return Status::InputError(detector_file +
+                              ": face detector not found (the build writes it; an empty "
+                              "face_detector decodes the copy inside dlib)");
+  }
   std::unique_ptr<PhotoNormalizer> n(new PhotoNormalizer);
   n->impl_ = std::make_unique<Impl>();
   n->options_ = options;
-  // The face detector is decoded (dlib's compressed copy: 0.4-0.5 s) on a thread of its own while
-  // the landmark model loads.
-  std::future<dlib::frontal_face_detector> detector =
-      std::async(std::launch::async, [] { return dlib::get_frontal_face_detector(); });
+  // The face detector is read (or decoded from dlib's compressed copy) on a thread of its own
+  // while the landmark model loads.
+  std::future<Status> detector = std::async(std::launch::async, [&]() -> Status {
+    if (detector_file.empty()) {
+      n->impl_->detector = dlib::get_frontal_face_detector();
+      return Status::Ok();
+    }
+    try {
+      dlib::deserialize(detector_file) >> n->impl_->detector;
+    } catch (const std::exception& e) {
+      return Status::InputError(detector_file + ": cannot load the face detector: " + e.what());
+    }
+    if (n->impl_->detector.num_detectors() == 0)
+      return Status::InputError(detector_file + ": the face detector has no filters");
+    return Status::Ok();
+  });
   try {
     auto predictor = std::make_shared<dlib::shape_predictor>();
     dlib::deserialize(options.landmark_model) >> *predictor;
@@ -81,7 +101,7 @@ Status PhotoNormalizer::Create(const NormalizeOptions& options,
     return Status::InputError(options.landmark_model +
                               ": cannot load the landmark model: " + e.what());
   }
-  n->impl_->detector = detector.get();
+  if (Status d = detector.get(); !d.ok()) return d;
   if (options.profile_detector && (!std::filesystem::is_regular_file(options.profile_cascade, ec) ||
                                    !n->impl_->profile.load(options.profile_cascade))) {
     return Status::InputError(options.profile_cascade +

@@ -17,8 +17,16 @@
 
 namespace headclone {
 
+/// The face detector file the build writes (tools/make_face_detector): dlib's frontal face
+/// detector in dlib's plain serialization.
+std::string DefaultFaceDetectorFile();
+
 struct NormalizeOptions {
   std::string landmark_model = "/usr/share/dlib/shape_predictor_68_face_landmarks.dat";
+  /// dlib's frontal face detector, serialized: it loads in milliseconds, where decoding the
+  /// compressed copy inside dlib takes 0.4-0.5 s of CPU in every process. Empty: that copy is
+  /// decoded (the same detector).
+  std::string face_detector = DefaultFaceDetectorFile();
   /// OpenCV's profile-face cascade (Debian package opencv-data), run on the side photo both ways
   /// round: it tells which way the profile faces when the silhouette cannot, and bounds the rows
   /// where the nose tip is looked for.

@@ -226,6 +226,43 @@ TEST_F(PhotoPath, AMissingDetectorModelIsNamed) {
   EXPECT_NE(s.message().find("opencv-data"), std::string::npos) << s.message();
 }
 
+// The build's serialized face detector is dlib's own: on the generic head's photo and on a
+// subject's it finds the same faces, with the same confidences, as the copy decoded from dlib.
+TEST_F(PhotoPath, TheSerializedFaceDetectorFindsWhatDlibsOwnCopyFinds) {
+  NormalizeOptions from_file, decoded;
+  decoded.face_detector.clear();
+  ASSERT_FALSE(from_file.face_detector.empty());
+  std::unique_ptr<PhotoNormalizer> a, b;
+  ASSERT_TRUE(PhotoNormalizer::Create(from_file, &a).ok());
+  ASSERT_TRUE(PhotoNormalizer::Create(decoded, &b).ok());
+  SubjectPhotos generic, subject_photos;
+  ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(), head_->mesh, 1024, &generic).ok());
+  RandomSubject subject;
+  ASSERT_TRUE(generator_.Make(11, {}, &subject).ok());
+  ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(), subject.mesh, 768, &subject_photos).ok());
+  for (const Image* photo : {&generic.front, &subject_photos.front}) {
+    const auto fa = a->FindFaces(*photo), fb = b->FindFaces(*photo);
+    ASSERT_EQ(fa.size(), 1u);
+    ASSERT_EQ(fb.size(), 1u);
+    EXPECT_EQ(fa[0].box, fb[0].box);
+    EXPECT_EQ(fa[0].confidence, fb[0].confidence);
+  }
+}
+
+TEST_F(PhotoPath, AMissingOrBrokenFaceDetectorFileIsNamed) {
+  testing::TempDir dir;
+  const std::string broken = dir.path("broken.dat");
+  testing::WriteText(broken, "not a dlib object detector");
+  for (const std::string& file : {dir.path("missing.dat"), broken}) {
+    NormalizeOptions o;
+    o.face_detector = file;
+    std::unique_ptr<PhotoNormalizer> n;
+    const Status s = PhotoNormalizer::Create(o, &n);
+    EXPECT_EQ(s.code(), StatusCode::kInputError) << file;
+    EXPECT_NE(s.message().find(file), std::string::npos) << s.message();
+  }
+}
+
 TEST_F(PhotoPath, AHeadTurnedAboutTheVerticalIsMeasuredAndTurnedBack) {
   RandomSubject subject;
   ASSERT_TRUE(generator_.Make(4, {}, &subject).ok());

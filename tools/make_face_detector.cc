@@ -1,0 +1,38 @@
+// make_face_detector OUT: dlib's frontal face detector (the HOG detector that dlib ships as a
+// compressed string inside the library) decoded once and written in dlib's plain serialization.
+// The build runs it; PhotoNormalizer then loads OUT in milliseconds instead of decoding the
+// compressed copy (0.4-0.5 s of CPU) in every process.
+
+#include <dlib/image_processing/frontal_face_detector.h>
+
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <string>
+#include <system_error>
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: make_face_detector OUT\n");
+    return 2;
+  }
+  const std::filesystem::path out = argv[1];
+  const std::filesystem::path tmp = out.string() + ".tmp";
+  std::error_code ec;
+  if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path(), ec);
+  try {
+    dlib::frontal_face_detector detector = dlib::get_frontal_face_detector();
+    dlib::serialize(tmp.string()) << detector;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", tmp.c_str(), e.what());
+    std::filesystem::remove(tmp, ec);
+    return 1;
+  }
+  std::filesystem::rename(tmp, out, ec);
+  if (ec) {
+    std::fprintf(stderr, "%s: %s\n", out.c_str(), ec.message().c_str());
+    std::filesystem::remove(tmp, ec);
+    return 1;
+  }
+  return 0;
+}
