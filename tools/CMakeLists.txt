@@ -18,7 +18,7 @@ add_custom_target(generic_head_docs
 # dlib's face detector in its plain serialization, for PhotoNormalizer (NormalizeOptions::
 # face_detector): built from the dlib the project links, never committed.
 add_executable(make_face_detector make_face_detector.cc)
-target_link_libraries(make_face_detector PRIVATE dlib::dlib)
+target_link_libraries(make_face_detector PRIVATE headclone_core dlib::dlib)
 add_custom_command(OUTPUT ${HEADCLONE_FACE_DETECTOR_FILE}
   COMMAND make_face_detector ${HEADCLONE_FACE_DETECTOR_FILE}
   DEPENDS make_face_detector

@@ -11,27 +11,28 @@
 #include <string>
 #include <system_error>
 
+#include "core/atomic_file.h"
+
 int main(int argc, char** argv) {
+  using headclone::Status;
   if (argc != 2) {
     std::fprintf(stderr, "usage: make_face_detector OUT\n");
     return 2;
   }
   const std::filesystem::path out = argv[1];
-  const std::filesystem::path tmp = out.string() + ".tmp";
   std::error_code ec;
   if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path(), ec);
-  try {
-    dlib::frontal_face_detector detector = dlib::get_frontal_face_detector();
-    dlib::serialize(tmp.string()) << detector;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: %s\n", tmp.c_str(), e.what());
-    std::filesystem::remove(tmp, ec);
-    return 1;
-  }
-  std::filesystem::rename(tmp, out, ec);
-  if (ec) {
-    std::fprintf(stderr, "%s: %s\n", out.c_str(), ec.message().c_str());
-    std::filesystem::remove(tmp, ec);
+  const Status s = headclone::WriteFileAtomically(out.string(), [&](const std::string& tmp) {
+    try {
+      dlib::frontal_face_detector detector = dlib::get_frontal_face_detector();
+      dlib::serialize(tmp) << detector;
+    } catch (const std::exception& e) {
+      return Status::OutputError(tmp + ": " + e.what());
+    }
+    return Status::Ok();
+  });
+  if (!s.ok()) {
+    std::fprintf(stderr, "%s\n", s.message().c_str());
     return 1;
   }
   return 0;
