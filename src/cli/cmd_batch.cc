@@ -19,6 +19,7 @@
 #include "cli/command.h"
 #include "cli/scan_job.h"
 #include "core/atomic_file.h"
+#include "render/offscreen_renderer.h"
 
 namespace headclone::cli {
 
@@ -215,14 +216,19 @@ void RegisterBatch(CLI::App& app, Context& ctx) {
       }
       std::stable_sort(todo.begin(), todo.end(),
                        [&](size_t a, size_t b) { return bytes[a] > bytes[b]; });
-      // -j N keeps to N cores (what a scheduler allots): N workers, each converting one scan at
-      // a time on its own thread, share one arena of N threads for their parallel loops (a
-      // worker waiting for its loop's last piece helps with the other's; once the inputs run
-      // out, the last scans get the cores the finished workers leave), and Mesa's rasterizer
-      // gets N threads unless LP_NUM_THREADS says otherwise (read when the first context is
-      // made, below).
+      // -j N keeps to N cores (what a scheduler allots): min(N, inputs) workers, each converting
+      // one scan at a time on its own thread with its parallel loops in an arena of its own
+      // (N / workers threads: the worker's thread alone when there are N workers, so that a
+      // loop's pieces stay on the core whose caches hold its scan; docs/range_scans.md has the
+      // measurements).
+      // Their renderers are spread over the EGL displays (OffscreenRenderer::Displays: two with
+      // Mesa's software device, each a rasterizer of its own, so that one worker's renders do
+      // not queue behind the other's), and each display's rasterizer gets N / displays threads
+      // unless LP_NUM_THREADS says otherwise (read when a display's first context is made).
+      const int workers = std::max(1, std::min<int>(args->jobs, static_cast<int>(todo.size())));
+      const int displays = std::min(OffscreenRenderer::Displays(), workers);
       if (!std::getenv("LP_NUM_THREADS"))
-        setenv("LP_NUM_THREADS", std::to_string(args->jobs).c_str(), 1);
+        setenv("LP_NUM_THREADS", std::to_string(std::max(1, args->jobs / displays)).c_str(), 1);
       GenericHead head;
       Status s = LoadGenericHead(DefaultGenericModelsFolder(), &head);
       if (!s.ok()) return Fail(ctx, s);
@@ -237,19 +243,33 @@ void RegisterBatch(CLI::App& app, Context& ctx) {
       Progress progress(static_cast<int>(todo.size()), ctx.flags.quiet);
       std::atomic<size_t> next{0};
       std::mutex first_mu;
+      // The last scan's loops run in an arena of N threads (isolated: its thread waiting in a
+      // loop takes only that loop's pieces), where TBB's pool thread helps as soon as a core
+      // comes free: three full LPS scans at -j 2, the third took 0.78-0.79 s instead of
+      // 0.94-1.01 s.
+      tbb::task_arena all_cores(args->jobs);
       auto convert = [&](const ScanFitter* fitter) {
+        tbb::task_arena own_cores(std::max(1, args->jobs / workers));
         for (size_t k = next++; k < todo.size(); k = next++) {
           Item& it = items[todo[k]];
           const auto a = std::chrono::steady_clock::now();
           const fs::path partial = fs::path(args->out) / ("." + it.name + ".partial");
           const fs::path final_dir = fs::path(args->out) / it.name;
           ScanJobResult jr;
-          Mesh scan;
-          Status st = ReadScan(it.input, &scan);
-          jr.seconds["read"] =
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
-          if (st.ok())
-            st = ConvertScan(*fitter, head, it.input, scan, partial.string(), args->output, &jr);
+          Status st;
+          auto one = [&]() {
+            Mesh scan;
+            st = ReadScan(it.input, &scan);
+            const double read_seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+            if (st.ok())
+              st = ConvertScan(*fitter, head, it.input, scan, partial.string(), args->output, &jr);
+            jr.seconds["read"] = read_seconds;  // (ConvertScan's result holds its own stages)
+          };
+          if (workers > 1 && k + 1 == todo.size())
+            all_cores.execute([&]() { tbb::this_task_arena::isolate(one); });
+          else
+            own_cores.execute(one);
           std::error_code e;
           if (st.ok()) {
             fs::remove_all(final_dir, e);
@@ -265,22 +285,19 @@ void RegisterBatch(CLI::App& app, Context& ctx) {
           progress.Done(it);
         }
       };
-      tbb::task_arena cores(args->jobs);
-      auto work = [&](const ScanFitter* fitter) { cores.execute([&]() { convert(fitter); }); };
       std::vector<std::thread> threads;
-      std::vector<Status> thread_status(std::max(0, args->jobs - 1));
-      const int extra = std::min<int>(args->jobs, static_cast<int>(todo.size())) - 1;
-      for (int w = 0; w < extra; ++w) {
+      std::vector<Status> thread_status(workers - 1);
+      for (int w = 1; w < workers; ++w) {  // worker 0 (this thread) has the first fitter
         threads.emplace_back([&, w]() {
           std::unique_ptr<ScanFitter> mine;
           {
             std::lock_guard<std::mutex> lock(first_mu);
-            thread_status[w] = first->Clone(&mine);
+            thread_status[w - 1] = first->Clone(&mine, w % displays);
           }
-          if (thread_status[w].ok()) work(mine.get());
+          if (thread_status[w - 1].ok()) convert(mine.get());
         });
       }
-      if (!todo.empty()) work(first.get());
+      if (!todo.empty()) convert(first.get());
       for (auto& t : threads) t.join();
       for (const auto& ts : thread_status)
         if (!ts.ok()) spdlog::warn("a worker could not start: {}", ts.message());

@@ -129,7 +129,7 @@ Status PhotoPipeline::Create(const GenericHead& head, const PhotoPipelineOptions
   return Status::Ok();
 }
 
-Status PhotoPipeline::Clone(std::unique_ptr<PhotoPipeline>* out) const {
+Status PhotoPipeline::Clone(std::unique_ptr<PhotoPipeline>* out, int render_display) const {
   std::unique_ptr<PhotoPipeline> p(new PhotoPipeline);
   p->head_ = head_;
   p->options_ = options_;
@@ -139,7 +139,7 @@ Status PhotoPipeline::Clone(std::unique_ptr<PhotoPipeline>* out) const {
   p->silhouette_lever_ = silhouette_lever_;
   p->yaw_bias_degrees_ = yaw_bias_degrees_;
   Status s = normalizer_->Clone(&p->normalizer_);
-  if (s.ok()) s = OffscreenRenderer::Create(&p->renderer_);
+  if (s.ok()) s = OffscreenRenderer::Create(&p->renderer_, render_display);
   if (!s.ok()) return s;
   *out = std::move(p);
   return Status::Ok();

@@ -56,8 +56,9 @@ class PhotoPipeline {
   static Status Create(const GenericHead& head, const PhotoPipelineOptions& options,
                        std::unique_ptr<PhotoPipeline>* pipeline);
   /// Another pipeline for another thread: its own renderer (EGL context, current on the calling
-  /// thread) and detector copies; the DFFD weights and the calibration are copied, not redone.
-  Status Clone(std::unique_ptr<PhotoPipeline>* pipeline) const;
+  /// thread, on EGL display `render_display`: see OffscreenRenderer::Displays) and detector
+  /// copies; the DFFD weights and the calibration are copied, not redone.
+  Status Clone(std::unique_ptr<PhotoPipeline>* pipeline, int render_display = 0) const;
   /// `side` may be empty (front only: depth from the typical-face relation, with a warning).
   Status Run(const Image& front, const Image& side, PhotoHead* result) const;
   /// As Run, with the feature points given (an edited features.json) instead of detected: only

@@ -316,12 +316,12 @@ Status ScanFitter::Create(const GenericHead& head, const ScanFitOptions& options
   return Status::Ok();
 }
 
-Status ScanFitter::Clone(std::unique_ptr<ScanFitter>* out) const {
+Status ScanFitter::Clone(std::unique_ptr<ScanFitter>* out, int render_display) const {
   std::unique_ptr<ScanFitter> f(new ScanFitter);
   f->head_ = head_;
   f->options_ = options_;
   f->topology_ = topology_;
-  Status s = pipeline_->Clone(&f->pipeline_);
+  Status s = pipeline_->Clone(&f->pipeline_, render_display);
   if (!s.ok()) return s;
   *out = std::move(f);
   return Status::Ok();

@@ -103,9 +103,10 @@ class ScanFitter {
  public:
   static Status Create(const GenericHead& head, const ScanFitOptions& options,
                        std::unique_ptr<ScanFitter>* fitter);
-  /// Another fitter for another thread (call it from that thread): its own renderer and
-  /// detector, the rest shared or copied.
-  Status Clone(std::unique_ptr<ScanFitter>* fitter) const;
+  /// Another fitter for another thread (call it from that thread): its own renderer (on EGL
+  /// display `render_display`: see OffscreenRenderer::Displays) and detector, the rest shared
+  /// or copied.
+  Status Clone(std::unique_ptr<ScanFitter>* fitter, int render_display = 0) const;
   /// `scan` in any units; textured, vertex-coloured or plain.
   Status Run(const Mesh& scan, ScanHead* result) const;
   OffscreenRenderer* renderer() const { return pipeline_->renderer(); }

@@ -12,7 +12,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
+#include <string>
 #include <vector>
 
 namespace headclone {
@@ -38,6 +40,38 @@ struct Framebuffers {
   }
 };
 constexpr size_t kKeptFramebuffers = 4;  // a scan's probe, front and side views, previews
+
+// The EGL displays renderers can be made on: the surfaceless platform's, and the display of
+// Mesa's software device (EGL_EXT_platform_device) when there is one. Each display is a Mesa
+// screen with its own rasterizer; llvmpipe rasterizes one scene at a time per screen, so the
+// renders of contexts on one display queue behind each other and those on two do not.
+const std::vector<EGLDisplay>& EglDisplays() {
+  static const std::vector<EGLDisplay> displays = [] {
+    std::vector<EGLDisplay> d;
+    d.push_back(eglGetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr));
+    const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+    auto query_devices =
+        reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+    auto device_string = reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(
+        eglGetProcAddress("eglQueryDeviceStringEXT"));
+    if (!client || !std::strstr(client, "EGL_EXT_platform_device") || !query_devices ||
+        !device_string)
+      return d;
+    EGLDeviceEXT devices[16];
+    EGLint n = 0;
+    if (!query_devices(16, devices, &n)) return d;
+    for (EGLint i = 0; i < n; ++i) {
+      const char* ext = device_string(devices[i], EGL_EXTENSIONS);
+      if (!ext || !std::strstr(ext, "EGL_MESA_device_software")) continue;
+      const EGLDisplay display =
+          eglGetPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
+      if (display != EGL_NO_DISPLAY && display != d[0]) d.push_back(display);
+      break;
+    }
+    return d;
+  }();
+  return displays;
+}
 
 }  // namespace
 
@@ -79,10 +113,16 @@ OffscreenRenderer::OffscreenRenderer(std::unique_ptr<Impl> impl) : impl_(std::mo
 OffscreenRenderer::~OffscreenRenderer() = default;
 std::string OffscreenRenderer::RendererName() const { return impl_->name; }
 
-Status OffscreenRenderer::Create(std::unique_ptr<OffscreenRenderer>* renderer) {
+int OffscreenRenderer::Displays() { return static_cast<int>(EglDisplays().size()); }
+
+Status OffscreenRenderer::Create(std::unique_ptr<OffscreenRenderer>* renderer, int display) {
+  const std::vector<EGLDisplay>& displays = EglDisplays();
+  if (display < 0 || display >= static_cast<int>(displays.size()))
+    return Status::InvalidArgument("render display " + std::to_string(display) +
+                                   " does not exist (this machine has " +
+                                   std::to_string(displays.size()) + ")");
   auto impl = std::make_unique<Impl>();
-  impl->display =
-      eglGetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+  impl->display = displays[display];
   if (impl->display == EGL_NO_DISPLAY) {
     return Status::ProcessingError(EglError("no EGL surfaceless display (install libegl-mesa0)"));
   }

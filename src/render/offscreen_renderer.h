@@ -46,8 +46,15 @@ struct RenderResult {
 /// Owns an EGL context and framebuffer; create once, render many times from the same thread.
 class OffscreenRenderer {
  public:
-  /// Creates a renderer; fails with a readable message when no EGL/OpenGL is available.
-  static Status Create(std::unique_ptr<OffscreenRenderer>* renderer);
+  /// Creates a renderer on EGL display `display` (0 <= display < Displays()); fails with a
+  /// readable message when no EGL/OpenGL is available.
+  static Status Create(std::unique_ptr<OffscreenRenderer>* renderer, int display = 0);
+  /// How many EGL displays renderers can be spread over: 1 (the surfaceless platform's), or 2
+  /// when Mesa's software EGL device is there too. Each display is a Mesa screen with a
+  /// rasterizer of its own (LP_NUM_THREADS threads, read when the display's first renderer is
+  /// made): renders of renderers on one display queue for its rasterizer, those on two displays
+  /// run side by side. Images are the same on every display.
+  static int Displays();
   ~OffscreenRenderer();
   OffscreenRenderer(const OffscreenRenderer&) = delete;
   OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <thread>
 
 #include "support/fixtures.h"
 
@@ -243,5 +244,50 @@ TEST(RendererLifetime, TwoRenderersInOneProcessOutliveEachOther) {
       b->Render(box, FrameBox(ComputeBoundingBox(box.V), View::kFront, 32, 32), RenderOptions(), &r)
           .ok());
 }
+
+// Mesa's software EGL device gives a second display (a second screen, with a rasterizer of its
+// own); a machine without one has the surfaceless display only. Renders are the same on each,
+// also while renderers on the displays render at once from two threads.
+TEST(RendererDisplays, EveryDisplayRendersTheSameImageAlsoAtOnce) {
+  const int displays = OffscreenRenderer::Displays();
+  ASSERT_GE(displays, 1);
+  ASSERT_LE(displays, 2);
+  std::unique_ptr<OffscreenRenderer> none;
+  EXPECT_EQ(OffscreenRenderer::Create(&none, displays).code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(OffscreenRenderer::Create(&none, -1).code(), StatusCode::kInvalidArgument);
+
+  const Mesh head = testing::MakeTwoPartTexturedMesh();
+  const Camera cam = FrameBox(ComputeBoundingBox(head.V), View::kThreeQuarter, 160, 120, 1.1);
+  RenderOptions o;
+  o.albedo = true;
+  auto same = [](const RenderResult& a, const RenderResult& b) {
+    return a.color.pixels == b.color.pixels && a.albedo.pixels == b.albedo.pixels &&
+           a.depth == b.depth;
+  };
+  std::unique_ptr<OffscreenRenderer> first;
+  ASSERT_TRUE(OffscreenRenderer::Create(&first, 0).ok());
+  RenderResult reference;
+  ASSERT_TRUE(first->Render(head, cam, o, &reference).ok());
+  ASSERT_GT(reference.color.pixels.size(), 0u);
+  first.reset();
+
+  std::vector<int> mismatches(2, -1);
+  auto render_many = [&](int thread) {
+    std::unique_ptr<OffscreenRenderer> r;
+    if (!OffscreenRenderer::Create(&r, thread % displays).ok()) return;
+    int bad = 0;
+    for (int i = 0; i < 12; ++i) {
+      RenderResult rr;
+      bad += !r->Render(head, cam, o, &rr).ok() || !same(rr, reference);
+    }
+    mismatches[thread] = bad;
+  };
+  std::thread a(render_many, 0), b(render_many, 1);
+  a.join();
+  b.join();
+  EXPECT_EQ(mismatches[0], 0);
+  EXPECT_EQ(mismatches[1], 0);
+}
+
 }  // namespace
 }  // namespace headclone
