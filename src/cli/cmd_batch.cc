@@ -12,6 +12,7 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include <tbb/task_arena.h>
@@ -73,16 +74,56 @@ std::vector<std::string> ExpandInputs(const std::vector<std::string>& inputs) {
   return out;
 }
 
-// Output folder names: the file's stem, "-2", "-3" ... for repeats (in input order).
+// The batch's own names in --out, which no scan's folder may take.
+bool IsReservedName(const std::string& name) {
+  const std::string shard_prefix = "batch-shard-";
+  return name == "batch.json" || (name.rfind(shard_prefix, 0) == 0 && name.size() > 5 &&
+                                  name.compare(name.size() - 5, 5, ".json") == 0);
+}
+
+// A folder name for a file's stem that can only name a new folder directly inside --out: leading
+// dots become '_' ('.' and '..' would be --out itself and its parent, and a hidden name could be
+// taken for the batch's own ".NAME.partial" folders), as do control characters and separators.
+std::string SafeFolderName(const std::string& stem) {
+  std::string out;
+  for (const char ch : stem) {
+    const auto c = static_cast<unsigned char>(ch);
+    out += (c < 0x20 || c == 0x7f || c == '/' || c == '\\') ? '_' : ch;
+  }
+  for (size_t k = 0; k < out.size() && out[k] == '.'; ++k) out[k] = '_';
+  return out.empty() ? "scan" : out;
+}
+
+// Output folder names: the file's safe stem, "-2", "-3" ... for repeats (in input order), never
+// one of the batch's own names and never a name given to an earlier input.
 std::vector<std::string> FolderNames(const std::vector<std::string>& inputs) {
-  std::map<std::string, int> seen;
+  std::set<std::string> used;
   std::vector<std::string> out;
   for (const auto& in : inputs) {
-    const std::string stem = fs::path(in).stem().string();
-    const int k = ++seen[stem];
-    out.push_back(k == 1 ? stem : fmt::format("{}-{}", stem, k));
+    const std::string base = SafeFolderName(fs::path(in).stem().string());
+    std::string name = base;
+    for (int k = 2; used.count(name) || IsReservedName(name); ++k)
+      name = fmt::format("{}-{}", base, k);
+    used.insert(name);
+    out.push_back(name);
   }
   return out;
+}
+
+// What may be replaced at OUT/NAME: nothing (absent), or a folder an earlier batch wrote (it has
+// report.json) or an empty one. A file, a link or somebody else's folder is left alone and the
+// input fails with this message.
+Status CheckReplaceable(const fs::path& final_dir) {
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(final_dir, ec);
+  if (ec || st.type() == fs::file_type::not_found) return Status::Ok();
+  const bool ours =
+      st.type() == fs::file_type::directory &&
+      (fs::is_regular_file(final_dir / "report.json", ec) || fs::is_empty(final_dir, ec));
+  if (ours) return Status::Ok();
+  return Status::OutputError(final_dir.string() +
+                             ": exists and is not an output folder of headclone (no "
+                             "report.json); it is left as it is, so this input is not converted");
 }
 
 bool ParseShard(const std::string& s, int* index, int* count) {
@@ -196,13 +237,23 @@ void RegisterBatch(CLI::App& app, Context& ctx) {
       if (ec)
         return Fail(ctx, Status::OutputError(args->out +
                                              ": cannot create the output folder: " + ec.message()));
-      // Finished outputs are skipped with --resume; leftovers of interrupted runs are removed.
+      // One batch (or scan) at a time on a folder: a second one is refused at once.
+      FolderLock lock;
+      Status locked = FolderLock::Acquire(args->out, "batch", &lock);
+      if (!locked.ok()) return Fail(ctx, locked);
+      // Finished outputs are skipped with --resume; leftovers of interrupted runs (the
+      // ".NAME.partial" folders this batch's names give, nothing else) are removed. An input
+      // whose folder name is taken by something that is not an earlier output fails here.
       std::vector<size_t> todo;
       for (size_t i = 0; i < items.size(); ++i) {
         const fs::path final_dir = fs::path(args->out) / items[i].name;
         fs::remove_all(fs::path(args->out) / ("." + items[i].name + ".partial"), ec);
         if (args->resume && fs::is_regular_file(final_dir / "report.json", ec)) {
           items[i].status = "skipped";
+        } else if (Status r = CheckReplaceable(final_dir); !r.ok()) {
+          items[i].status = "failed";
+          items[i].error = r.message();
+          items[i].exit_code = ExitCodeFor(r);
         } else {
           todo.push_back(i);
         }
@@ -237,7 +288,10 @@ void RegisterBatch(CLI::App& app, Context& ctx) {
       fit.refine = !args->no_refine;
       std::unique_ptr<ScanFitter> first;
       if (!todo.empty() && !(s = ScanFitter::Create(head, fit, &first)).ok()) return Fail(ctx, s);
-      const int skipped = static_cast<int>(items.size() - todo.size());
+      const int skipped = static_cast<int>(std::count_if(
+          items.begin(), items.end(), [](const Item& it) { return it.status == "skipped"; }));
+      for (const Item& it : items)
+        if (it.status == "failed") spdlog::error("{}", it.error);
       if (!ctx.flags.quiet && skipped)
         spdlog::info("{} of {} inputs already converted (--resume)", skipped, items.size());
       Progress progress(static_cast<int>(todo.size()), ctx.flags.quiet);
@@ -271,6 +325,7 @@ void RegisterBatch(CLI::App& app, Context& ctx) {
           else
             own_cores.execute(one);
           std::error_code e;
+          if (st.ok()) st = CheckReplaceable(final_dir);
           if (st.ok()) {
             fs::remove_all(final_dir, e);
             fs::rename(partial, final_dir, e);

@@ -2,12 +2,17 @@
 #include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
+#include <filesystem>
+
 #include "cli/command.h"
 #include "cli/scan_job.h"
+#include "core/atomic_file.h"
 
 namespace headclone::cli {
 
 namespace {
+namespace fs = std::filesystem;
+
 struct ScanArgs {
   std::string input, out;
   ScanFitOptions fit;
@@ -34,7 +39,8 @@ void AddScanFitOptions(CLI::App* cmd, ScanFitOptions* fit, PhotoOutputOptions* o
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
   cmd->add_flag("--no-fine-fit", *no_fine, "Skip the paper's fine fit (coarse DFFD only)");
-  cmd->add_flag("--no-refine", *no_refine, "Skip the Ceres refinement after the fine fit");
+  cmd->add_flag("--no-refine", *no_refine,
+                "Skip the surface refinement (a conjugate-gradient solve) after the fine fit");
 }
 
 void RegisterScan(CLI::App& app, Context& ctx) {
@@ -65,9 +71,21 @@ void RegisterScan(CLI::App& app, Context& ctx) {
       fit.refine = !args->no_refine;
       std::unique_ptr<ScanFitter> fitter;
       if (!(s = ScanFitter::Create(head, fit, &fitter)).ok()) return Fail(ctx, s);
+      // One batch or scan at a time on a folder (a second one is refused at once); a folder this
+      // run created goes again when the run fails.
+      std::error_code ec;
+      const bool created = !fs::exists(args->out, ec);
+      fs::create_directories(args->out, ec);
+      if (ec)
+        return Fail(ctx, Status::OutputError(args->out +
+                                             ": cannot create the output folder: " + ec.message()));
+      FolderLock lock;
+      if (!(s = FolderLock::Acquire(args->out, "scan", &lock)).ok()) return Fail(ctx, s);
       ScanJobResult jr;
-      if (!(s = ConvertScan(*fitter, head, args->input, scan, args->out, args->output, &jr)).ok())
+      if (!(s = ConvertScan(*fitter, head, args->input, scan, args->out, args->output, &jr)).ok()) {
+        if (created) fs::remove_all(args->out, ec);
         return Fail(ctx, s);
+      }
       for (const auto& w : jr.warnings) spdlog::warn("{}", w);
       spdlog::info("wrote {} ({})", args->out, fmt::join(kPhotoOutputFiles, ", "));
       PrintJson(ctx, jr.report);

@@ -1,10 +1,14 @@
 #include "core/atomic_file.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cctype>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -45,7 +49,8 @@ Status WriteFileAtomically(const std::string& path,
   }
   fs::rename(tmp, dest, ec);
   if (ec) {
-    fs::remove(tmp, ec);
+    std::error_code cleanup;  // (its own code: the rename's error is the one to report)
+    fs::remove(tmp, cleanup);
     return Status::OutputError(path + ": cannot rename temporary file into place: " + ec.message());
   }
   return Status::Ok();
@@ -60,6 +65,53 @@ Status WriteTextFileAtomically(const std::string& path, const std::string& conte
     if (!out) return Status::OutputError(path + ": write failed (disk full?)");
     return Status::Ok();
   });
+}
+
+FolderLock::~FolderLock() {
+  if (fd_ >= 0) ::close(fd_);  // closing the descriptor releases the lock
+}
+
+FolderLock::FolderLock(FolderLock&& other) noexcept : fd_(other.fd_) { other.fd_ = -1; }
+
+FolderLock& FolderLock::operator=(FolderLock&& other) noexcept {
+  if (this != &other) {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = other.fd_;
+    other.fd_ = -1;
+  }
+  return *this;
+}
+
+Status FolderLock::Acquire(const std::string& folder, const std::string& what, FolderLock* lock) {
+  const std::string file = (fs::path(folder) / kLockFileName).string();
+  const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+  if (fd < 0) {
+    return Status::OutputError(folder + ": cannot open the lock file " + kLockFileName + ": " +
+                               std::strerror(errno));
+  }
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    std::string holder;
+    char buf[64] = {};
+    if (err == EWOULDBLOCK && ::pread(fd, buf, sizeof(buf) - 1, 0) > 0) holder = buf;
+    ::close(fd);
+    while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
+    if (err == EWOULDBLOCK) {
+      return Status::OutputError(
+          folder + ": the output folder is in use by another headclone " +
+          (holder.empty() ? std::string("process") : "process (" + holder + ")") +
+          "; wait for it to finish or choose another --out");
+    }
+    return Status::OutputError(folder + ": cannot lock " + kLockFileName + ": " +
+                               std::strerror(err));
+  }
+  const std::string mine = "pid " + std::to_string(::getpid()) + ", " + what + "\n";
+  if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, mine.data(), mine.size(), 0) < 0) {
+    // The lock holds without the note; the note only makes the other process's message clearer.
+  }
+  *lock = FolderLock();
+  lock->fd_ = fd;
+  return Status::Ok();
 }
 
 std::string LowerExtension(const std::string& path) {

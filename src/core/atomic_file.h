@@ -18,6 +18,29 @@ Status WriteFileAtomically(const std::string& path,
 /// Writes a whole string (text formats) atomically.
 Status WriteTextFileAtomically(const std::string& path, const std::string& contents);
 
+/// An exclusive lock on an output folder (flock on FOLDER/.headclone.lock), held while the object
+/// lives: a second batch or scan on the same folder is refused at once instead of racing the
+/// first one's renames. The kernel releases it when the process ends, also after SIGKILL, so a
+/// stale lock file never blocks a rerun. The lock file stays in the folder (it is empty of data).
+class FolderLock {
+ public:
+  static constexpr const char* kLockFileName = ".headclone.lock";
+
+  FolderLock() = default;
+  ~FolderLock();
+  FolderLock(FolderLock&& other) noexcept;
+  FolderLock& operator=(FolderLock&& other) noexcept;
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+  /// Locks `folder` (which must exist); `what` ("batch", "scan") goes into the lock file for the
+  /// message another process gets. An output error when the folder is locked already.
+  static Status Acquire(const std::string& folder, const std::string& what, FolderLock* lock);
+
+ private:
+  int fd_ = -1;
+};
+
 /// Lower-case extension with the dot (".wrl"), or "" when there is none.
 std::string LowerExtension(const std::string& path);
 

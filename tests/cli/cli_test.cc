@@ -355,5 +355,70 @@ TEST(Cli, BatchConvertsGoodScansReportsBadOnesResumesAndShards) {
             2);
 }
 
+TEST(Cli, BatchNeverDeletesOutsideItsOwnFoldersWhateverTheInputsAreCalled) {
+  testing::TempDir dir;
+  // Stems "..", "." and dot-leading names once named --out's parent, --out itself and hidden
+  // folders; "batch.json" would take the report's name.
+  WriteGenericScan(dir, "in/...obj");
+  WriteGenericScan(dir, "in/..obj");
+  WriteGenericScan(dir, "in/.hidden.obj");
+  WriteGenericScan(dir, "in/batch.json.obj");
+  fs::create_directories(dir.path("out"));
+  testing::WriteText(dir.path("out/keep.txt"), "already in --out");
+  testing::WriteText(dir.path("beside.txt"), "beside --out");
+  const std::string files = dir.path("in/...obj") + " " + dir.path("in/..obj") + " " +
+                            dir.path("in/.hidden.obj") + " " + dir.path("in/batch.json.obj");
+  RunResult r =
+      Headclone("--json batch " + files + " --out " + dir.path("out") + " -j 2 --texture-size 256");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(testing::ReadText(dir.path("beside.txt")), "beside --out");
+  EXPECT_EQ(testing::ReadText(dir.path("out/keep.txt")), "already in --out");
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  std::vector<std::string> outputs;
+  for (const auto& it : j["items"]) {
+    const fs::path out = it["output"].get<std::string>();
+    EXPECT_EQ(out.parent_path(), fs::path(dir.path("out"))) << out;
+    EXPECT_NE(out.filename().string()[0], '.') << out;
+    EXPECT_TRUE(fs::exists(out / "report.json")) << out;
+    outputs.push_back(out.filename().string());
+  }
+  std::sort(outputs.begin(), outputs.end());
+  EXPECT_EQ(outputs, (std::vector<std::string>{"_", "__", "_hidden", "batch.json-2"}));
+  EXPECT_TRUE(fs::is_regular_file(dir.path("out/batch.json")));
+
+  // Run again: the earlier outputs are replaced, a folder of somebody else's under a scan's name
+  // is not (that input fails, the folder is kept), and the rest convert.
+  fs::create_directories(dir.path("again/_"));
+  testing::WriteText(dir.path("again/_/notes.txt"), "not headclone's");
+  r = Headclone("--json batch " + dir.path("in/..obj") + " " + dir.path("in/...obj") + " --out " +
+                dir.path("again") + " --texture-size 256");
+  EXPECT_EQ(r.code, 5) << r.out;
+  EXPECT_EQ(testing::ReadText(dir.path("again/_/notes.txt")), "not headclone's");
+  EXPECT_FALSE(fs::exists(dir.path("again/_/report.json")));
+  EXPECT_TRUE(fs::exists(dir.path("again/__/report.json")));
+  const nlohmann::json again = nlohmann::json::parse(r.out);
+  EXPECT_EQ(again["failed"], 1);
+  EXPECT_EQ(again["converted"], 1);
+}
+
+TEST(Cli, ASecondBatchOrScanOnAFolderInUseIsRefusedAtOnce) {
+  if (std::system("command -v flock > /dev/null 2>&1") != 0) GTEST_SKIP() << "no flock(1)";
+  testing::TempDir dir;
+  const std::string scan = WriteGenericScan(dir, "in/a.obj");
+  fs::create_directories(dir.path("out"));
+  // flock(1) holds the folder's lock, as a running batch does, while headclone starts.
+  for (const std::string& cmd : std::vector<std::string>{"batch " + scan, "scan " + scan}) {
+    const RunResult r = testing::RunCommand("flock " + dir.path("out/.headclone.lock") + " " +
+                                            HEADCLONE_BINARY + " --json " + cmd + " --out " +
+                                            dir.path("out") + " --texture-size 256 2>/dev/null");
+    EXPECT_EQ(r.code, 5) << cmd << ": " << r.out;
+    const auto j = nlohmann::json::parse(r.out, nullptr, false);
+    ASSERT_TRUE(j.is_object()) << r.out;
+    EXPECT_NE(j["error"].get<std::string>().find("in use"), std::string::npos) << j["error"];
+    EXPECT_FALSE(fs::exists(dir.path("out/a")));
+    EXPECT_FALSE(fs::exists(dir.path("out/report.json")));
+  }
+}
+
 }  // namespace
 }  // namespace headclone
