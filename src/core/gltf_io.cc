@@ -4,10 +4,14 @@
 #include <tiny_gltf.h>
 
 #include <Eigen/Geometry>
+#include <cctype>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "core/atomic_file.h"
@@ -273,6 +277,149 @@ Status WriteGlb(const std::string& path, const Mesh& mesh, const MeshWriteOption
 
 namespace {
 
+// A .glb is read whole into memory (tinygltf parses it there): 1 GiB at the most.
+constexpr uintmax_t kMaxGlbBytes = uintmax_t{1} << 30;
+
+bool ReadWhole(const std::string& file, uintmax_t size, std::vector<unsigned char>* out,
+               std::string* error) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    *error = "cannot open";
+    return false;
+  }
+  out->resize(static_cast<size_t>(size));
+  in.read(reinterpret_cast<char*>(out->data()), static_cast<std::streamsize>(size));
+  if (in.gcount() != static_cast<std::streamsize>(size)) {
+    *error = "cannot read (the file changed while it was read?)";
+    return false;
+  }
+  return true;
+}
+
+// The folder a .glb may take external buffers and images from, and why a file was refused.
+struct GlbFolder {
+  std::string base;
+  std::string refused;
+};
+
+// tinygltf looks for an external file at "BASE/URI" and then at "./URI" (the working directory):
+// only a regular file inside BASE, also once links are followed, is ever opened. The URIs were
+// already checked by CheckGlbJson; this holds whatever tinygltf makes of them.
+bool Confined(const std::string& file, const GlbFolder& folder) {
+  const fs::path rel = fs::path(file).lexically_normal().lexically_relative(
+      fs::path(folder.base).lexically_normal());
+  if (rel.empty() || *rel.begin() == ".." || *rel.begin() == ".") return false;
+  for (const auto& c : rel)
+    if (c == "..") return false;
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return false;
+  const fs::path real = fs::weakly_canonical(file, ec);
+  const fs::path real_base = fs::weakly_canonical(folder.base, ec);
+  const fs::path real_rel = real.lexically_relative(real_base);
+  return !ec && !real_rel.empty() && *real_rel.begin() != "..";
+}
+
+bool ConfinedFileExists(const std::string& file, void* user) {
+  return Confined(file, *static_cast<GlbFolder*>(user));
+}
+
+std::string KeepFilePath(const std::string& file, void*) { return file; }  // no ~ or $VAR
+
+bool ConfinedReadWholeFile(std::vector<unsigned char>* out, std::string* err,
+                           const std::string& file, void* user) {
+  auto* folder = static_cast<GlbFolder*>(user);
+  if (!Confined(file, *folder)) {
+    folder->refused = "external file '" + file +
+                      "' refused: outside the model's folder or not a "
+                      "regular file";
+    *err = folder->refused;
+    return false;
+  }
+  std::error_code ec;
+  const uintmax_t size = fs::file_size(file, ec);
+  if (ec || size > kMaxGlbBytes) {
+    *err = ec ? ec.message() : "larger than 1 GiB";
+    return false;
+  }
+  return ReadWhole(file, size, out, err);
+}
+
+bool RefuseWriteWholeFile(std::string* err, const std::string&, const std::vector<unsigned char>&,
+                          void*) {
+  *err = "headclone's glTF reader writes nothing";
+  return false;
+}
+
+// %XX escapes undone, as tinygltf does before it opens a URI.
+std::string PercentDecoded(const std::string& uri) {
+  std::string out;
+  for (size_t i = 0; i < uri.size(); ++i) {
+    if (uri[i] == '%' && i + 2 < uri.size() &&
+        std::isxdigit(static_cast<unsigned char>(uri[i + 1])) &&
+        std::isxdigit(static_cast<unsigned char>(uri[i + 2]))) {
+      out += static_cast<char>(std::stoi(uri.substr(i + 1, 2), nullptr, 16));
+      i += 2;
+    } else {
+      out += uri[i];
+    }
+  }
+  return out;
+}
+
+// The extensions a file may require that this reader handles (it reads materials' base colour
+// and ignores how a viewer would shade them; quantized attributes are normalized integers).
+const std::set<std::string> kReadableRequiredExtensions = {"KHR_materials_unlit",
+                                                           "KHR_mesh_quantization"};
+
+// Before tinygltf sees the file (it opens external URIs while it parses): every buffer and image
+// URI follows the texture rules (ResolveFileReference: beside the model, no "..", no scheme but
+// data:), and a required extension this reader does not implement is named instead of failing
+// later with tinygltf's "Invalid byteLength". A file whose JSON chunk cannot be found here is
+// left to tinygltf, which then refuses it.
+Status CheckGlbJson(const std::string& path, const std::vector<unsigned char>& bytes) {
+  auto u32 = [&](size_t at) {
+    uint32_t v;
+    std::memcpy(&v, bytes.data() + at, 4);
+    return v;
+  };
+  if (bytes.size() < 20 || std::memcmp(bytes.data(), "glTF", 4) != 0 ||
+      u32(16) != 0x4E4F534Au)  // "JSON"
+    return Status::Ok();
+  const size_t length = u32(12);
+  if (length > bytes.size() - 20) return Status::Ok();
+  const nlohmann::json j =
+      nlohmann::json::parse(bytes.begin() + 20, bytes.begin() + 20 + length, nullptr, false);
+  if (!j.is_object()) return Status::Ok();
+  if (auto r = j.find("extensionsRequired"); r != j.end() && r->is_array()) {
+    std::string missing;
+    for (const auto& e : *r) {
+      if (!e.is_string() || kReadableRequiredExtensions.count(e.get<std::string>())) continue;
+      missing += (missing.empty() ? "" : ", ") + e.get<std::string>();
+    }
+    if (!missing.empty()) {
+      return Status::InputError(path + ": requires the glTF extension(s) " + missing +
+                                ", which headclone does not read (export the file without "
+                                "mesh compression)");
+    }
+  }
+  for (const char* list : {"buffers", "images"}) {
+    const auto arr = j.find(list);
+    if (arr == j.end() || !arr->is_array()) continue;
+    for (size_t i = 0; i < arr->size(); ++i) {
+      const auto& item = (*arr)[i];
+      if (!item.is_object() || !item.contains("uri") || !item["uri"].is_string()) continue;
+      const std::string uri = item["uri"].get<std::string>();
+      if (uri.rfind("data:", 0) == 0) continue;
+      std::string resolved;
+      const std::string what = std::string(list == std::string("buffers") ? "buffer " : "image ") +
+                               std::to_string(i) + "'s URI";
+      Status s = ResolveFileReference(path, what, PercentDecoded(uri), &resolved);
+      if (!s.ok()) return s;
+    }
+  }
+  return Status::Ok();
+}
+
 // Keeps encoded image bytes; headclone decodes them itself (through OpenImageIO).
 bool KeepImageBytes(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
                     const unsigned char* bytes, int size, void*) {
@@ -372,12 +519,21 @@ struct AccessorReader {
       Fail("buffer view " + std::to_string(acc.bufferView) + " has no buffer");
     }
     const auto& buffer = model.buffers[view.buffer];
-    const size_t elem = tinygltf::GetComponentSizeInBytes(acc.componentType) *
-                        tinygltf::GetNumComponentsInType(acc.type);
+    const int csize = tinygltf::GetComponentSizeInBytes(acc.componentType);
+    const int ncomp = tinygltf::GetNumComponentsInType(acc.type);
+    if (csize <= 0 || ncomp <= 0)
+      Fail("accessor " + std::to_string(index) + " has an unknown component or element type");
+    const size_t elem = static_cast<size_t>(csize) * static_cast<size_t>(ncomp);
     const size_t stride = Stride(acc, index);
-    const size_t need = acc.count == 0 ? 0 : (acc.count - 1) * stride + elem;
-    if (view.byteOffset + view.byteLength > buffer.data.size() ||
-        acc.byteOffset + need > view.byteLength) {
+    // Every bound checked without overflow: offsets and counts come from the file.
+    const size_t size = buffer.data.size();
+    bool inside = view.byteOffset <= size && view.byteLength <= size - view.byteOffset &&
+                  acc.byteOffset <= view.byteLength;
+    if (inside && acc.count > 0) {
+      inside = acc.count - 1 <= (std::numeric_limits<size_t>::max() - elem) / stride &&
+               (acc.count - 1) * stride + elem <= view.byteLength - acc.byteOffset;
+    }
+    if (!inside) {
       Fail("accessor " + std::to_string(index) +
            " reaches past the end of its buffer (truncated file?)");
     }
@@ -448,13 +604,36 @@ Eigen::Matrix4d NodeMatrix(const tinygltf::Node& n) {
 Status ReadGlb(const std::string& path, Mesh* out, const MeshReadOptions& options) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) return Status::InputError(path + ": no such file");
+  const uintmax_t size = fs::file_size(path, ec);
+  if (ec) return Status::InputError(path + ": cannot read: " + ec.message());
+  if (size > kMaxGlbBytes) {
+    return Status::InputError(path + ": " + std::to_string(size >> 20) + " MiB, more than the " +
+                              std::to_string(kMaxGlbBytes >> 20) + " MiB a .glb may have");
+  }
+  std::vector<unsigned char> bytes;
+  std::string read_error;
+  if (!ReadWhole(path, size, &bytes, &read_error))
+    return Status::InputError(path + ": " + read_error);
+  if (bytes.empty()) return Status::InputError(path + ": file is empty");
+  Status s = CheckGlbJson(path, bytes);
+  if (!s.ok()) return s;
+
+  GlbFolder folder;
+  folder.base = fs::path(path).parent_path().string();
+  if (folder.base.empty()) folder.base = ".";
+  tinygltf::FsCallbacks callbacks{ConfinedFileExists, KeepFilePath, ConfinedReadWholeFile,
+                                  RefuseWriteWholeFile, &folder};
   tinygltf::TinyGLTF loader;
+  loader.SetFsCallbacks(callbacks);
   loader.SetImageLoader(KeepImageBytes, nullptr);
   tinygltf::Model model;
   std::string err, warn;
-  if (!loader.LoadBinaryFromFile(&model, &err, &warn, path)) {
+  if (!loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
+                                   static_cast<unsigned int>(bytes.size()), folder.base)) {
+    if (!folder.refused.empty()) return Status::InputError(path + ": " + folder.refused);
     return Status::InputError(path + ": not a valid glTF binary: " + (err.empty() ? warn : err));
   }
+  bytes = {};
   Mesh mesh;
   try {
     AccessorReader reader{model, path};
@@ -496,12 +675,9 @@ Status ReadGlb(const std::string& path, Mesh* out, const MeshReadOptions& option
     std::map<std::pair<int, int>, int> block;  // (position accessor, node) -> vertex offset
     int targets_mesh = -1, targets_offset = 0, targets_count = 0, targets_pos_acc = -1;
 
-    std::function<void(int, const Eigen::Matrix4d&)> visit = [&](int ni,
-                                                                 const Eigen::Matrix4d& parent) {
-      if (ni < 0 || ni >= static_cast<int>(model.nodes.size()))
-        reader.Fail("node index out of range");
+    // One node's meshes, in the world frame M.
+    auto add_node = [&](int ni, const Eigen::Matrix4d& M) {
       const auto& node = model.nodes[ni];
-      const Eigen::Matrix4d M = parent * NodeMatrix(node);
       if (node.mesh >= 0) {
         if (node.mesh >= static_cast<int>(model.meshes.size()))
           reader.Fail("mesh index out of range");
@@ -546,7 +722,10 @@ Status ReadGlb(const std::string& path, Mesh* out, const MeshReadOptions& option
             if (auto c = prim.attributes.find("COLOR_0"); c != prim.attributes.end()) {
               const auto& acc = reader.Get(c->second);
               const int comps = tinygltf::GetNumComponentsInType(acc.type);
+              if (comps != 3 && comps != 4) reader.Fail("COLOR_0 is neither VEC3 nor VEC4");
               const auto col = reader.Floats(c->second, comps);
+              if (col.size() != static_cast<size_t>(nv) * comps)
+                reader.Fail("COLOR_0 count differs from POSITION");
               C.resize(base);
               for (int i = 0; i < nv; ++i)
                 C.emplace_back(col[i * comps], col[i * comps + 1], col[i * comps + 2]);
@@ -589,16 +768,47 @@ Status ReadGlb(const std::string& path, Mesh* out, const MeshReadOptions& option
           }
         }
       }
-      for (int child : node.children) visit(child, M);
+    };
+    // The node hierarchy, depth first in the file's order, without recursion (a chain of nodes
+    // may be as long as the file allows). glTF's hierarchy is a forest: a node reached a second
+    // time (two parents, a cycle, a root listed twice) is refused, so every node is read once
+    // and a file cannot make the walk exponential.
+    std::vector<char> reached(model.nodes.size(), 0);
+    std::vector<std::pair<int, Eigen::Matrix4d>> pending;
+    auto walk = [&](int root) {
+      pending.emplace_back(root, Eigen::Matrix4d::Identity());
+      while (!pending.empty()) {
+        const auto [ni, parent] = pending.back();
+        pending.pop_back();
+        if (ni < 0 || ni >= static_cast<int>(model.nodes.size()))
+          reader.Fail("node index " + std::to_string(ni) + " out of range");
+        if (reached[ni]) {
+          reader.Fail("node " + std::to_string(ni) +
+                      " is reached twice (a node with two parents or a cycle; glTF's node "
+                      "hierarchy must be a tree)");
+        }
+        reached[ni] = 1;
+        const auto& node = model.nodes[ni];
+        const Eigen::Matrix4d M = parent * NodeMatrix(node);
+        add_node(ni, M);
+        for (auto c = node.children.rbegin(); c != node.children.rend(); ++c)
+          pending.emplace_back(*c, M);
+      }
     };
     const int scene = model.defaultScene >= 0 ? model.defaultScene : 0;
-    if (model.scenes.empty()) {
+    if (model.scenes.empty()) {  // every node that is nobody's child is a root
+      std::vector<char> is_child(model.nodes.size(), 0);
+      for (const auto& n : model.nodes)
+        for (int c : n.children)
+          if (c >= 0 && c < static_cast<int>(model.nodes.size())) is_child[c] = 1;
       for (size_t i = 0; i < model.nodes.size(); ++i)
-        visit(static_cast<int>(i), Eigen::Matrix4d::Identity());
+        if (!is_child[i]) walk(static_cast<int>(i));
+      for (size_t i = 0; i < model.nodes.size(); ++i)
+        if (!reached[i]) reader.Fail("node " + std::to_string(i) + " is in a cycle");
     } else {
       if (scene >= static_cast<int>(model.scenes.size()))
         reader.Fail("default scene does not exist");
-      for (int ni : model.scenes[scene].nodes) visit(ni, Eigen::Matrix4d::Identity());
+      for (int ni : model.scenes[scene].nodes) walk(ni);
     }
     if (V.empty()) reader.Fail("contains no triangle mesh");
 
@@ -679,7 +889,7 @@ Status ReadGlb(const std::string& path, Mesh* out, const MeshReadOptions& option
   }
   if (options.merge_parts && mesh.parts.size() > 1) MergeParts(&mesh);
   EnsureParts(&mesh);
-  Status s = ValidateMesh(mesh, path);
+  s = ValidateMesh(mesh, path);
   if (!s.ok()) return s;
   *out = std::move(mesh);
   return Status::Ok();

@@ -44,16 +44,16 @@ Status WriteMesh(const std::string& path, const Mesh& mesh, const MeshWriteOptio
                                  "' (writable: .wrl, .iv, .obj, .glb)");
 }
 
-Status ResolveTextureReference(const std::string& model_path, const std::string& reference,
-                               std::string* resolved) {
+Status ResolveFileReference(const std::string& model_path, const std::string& what,
+                            const std::string& reference, std::string* resolved) {
   auto refuse = [&](const std::string& why) {
-    return Status::InputError(model_path + ": texture reference '" + reference +
-                              "' refused: " + why);
+    return Status::InputError(model_path + ": " + what + " '" + reference + "' refused: " + why);
   };
   if (reference.empty()) return refuse("empty");
+  if (reference.find('\0') != std::string::npos) return refuse("it contains a NUL character");
   if (reference.find("://") != std::string::npos || reference.rfind("//", 0) == 0 ||
       reference.rfind("data:", 0) == 0 || reference.rfind("file:", 0) == 0) {
-    return refuse("URLs are not followed; put the texture beside the model");
+    return refuse("URLs are not followed; put the file beside the model");
   }
   const fs::path ref(reference);
   if (ref.is_absolute() || reference[0] == '/' || reference[0] == '\\' ||
@@ -63,8 +63,28 @@ Status ResolveTextureReference(const std::string& model_path, const std::string&
   for (const auto& component : ref) {
     if (component == "..") return refuse("'..' would leave the model's folder");
   }
-  *resolved = (fs::path(model_path).parent_path() / ref).lexically_normal().string();
+  const fs::path folder = fs::path(model_path).parent_path();
+  const fs::path full = (folder / ref).lexically_normal();
+  std::error_code ec;
+  const fs::file_status st = fs::status(full, ec);
+  if (!ec && st.type() != fs::file_type::not_found) {
+    // Only a regular file is opened (a FIFO or a device would block or never end), and only one
+    // that stays inside the folder once links are followed.
+    if (st.type() != fs::file_type::regular) return refuse("not a regular file");
+    const fs::path real = fs::weakly_canonical(full, ec);
+    const fs::path real_folder = fs::weakly_canonical(folder.empty() ? "." : folder, ec);
+    const fs::path rel = real.lexically_relative(real_folder);
+    if (ec || rel.empty() || *rel.begin() == "..") {
+      return refuse("a link that leads outside the model's folder");
+    }
+  }
+  *resolved = full.string();
   return Status::Ok();
+}
+
+Status ResolveTextureReference(const std::string& model_path, const std::string& reference,
+                               std::string* resolved) {
+  return ResolveFileReference(model_path, "texture reference", reference, resolved);
 }
 
 std::string TextureFormatOf(const Material& material, const MeshWriteOptions& options) {

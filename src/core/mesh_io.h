@@ -70,6 +70,13 @@ Status WriteMesh(const std::string& path, const Mesh& mesh, const MeshWriteOptio
 Status ResolveTextureReference(const std::string& model_path, const std::string& reference,
                                std::string* resolved);
 
+/// The rule behind ResolveTextureReference for any file a model names (a glTF buffer, an image, a
+/// VRML url): relative to the model's folder, no "..", no scheme, and, when it exists, a regular
+/// file that stays inside the folder once links are followed (never a FIFO or a device). `what`
+/// names the reference in the message ("texture reference", "buffer 0's URI").
+Status ResolveFileReference(const std::string& model_path, const std::string& what,
+                            const std::string& reference, std::string* resolved);
+
 // Per-format entry points (ReadMesh/WriteMesh dispatch to these).
 Status ReadInventorOrVrml(const std::string& path, Mesh* mesh, const MeshReadOptions& options);
 Status ReadObj(const std::string& path, Mesh* mesh, const MeshReadOptions& options);

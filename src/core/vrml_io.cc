@@ -25,8 +25,12 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <set>
@@ -83,6 +87,7 @@ struct Collector {
   std::set<std::string> part_names;
   bool any_uv = false;
   int shape_counter = 0;
+  long node_visits = 0;
   Status status;
 
   // "IndexedFaceSet 'name'" (or '#N') for messages; counts the shapes.
@@ -194,6 +199,12 @@ struct Collector {
       ++face_no;
     };
     for (int i = 0; i < nci; ++i) {
+      if (ci[i] < -1 || (indexed_uv && i < nti && ti[i] < -1)) {
+        throw StatusError{Status::InputError(
+            path + ": " + what + ": " + (ci[i] < -1 ? "coordIndex" : "texCoordIndex") + " entry " +
+            std::to_string(i) + " is " + std::to_string(ci[i] < -1 ? ci[i] : ti[i]) +
+            " (only -1 may end a face)")};
+      }
       if (ci[i] < 0) {
         if (indexed_uv && i < nti && ti[i] >= 0) {
           throw StatusError{Status::InputError(path + ": " + what + ": face " +
@@ -228,6 +239,134 @@ struct Collector {
     flush();
   }
 };
+
+// ------------------------------------------------------------------ before Coin sees the file
+
+// Nesting of { and [ that a file may have: Coin's parser recurses once per level and overflows
+// the stack somewhere past 6,000 nested nodes (a Transform is two levels); real files have tens.
+constexpr int kMaxNesting = 1000;
+// Nodes one traversal may visit: DEF/USE can make a small file a graph with exponentially many
+// paths; a scan's file has a few hundred nodes.
+constexpr long kMaxNodeVisits = 2'000'000;
+// Fields whose strings Coin opens as files while it parses (ImageTexture, Inline, Anchor,
+// AudioClip, MovieTexture url; Texture2, Image filename; Texture3 filenames; File name).
+const std::set<std::string> kFileFields = {"url", "filename", "filenames", "name"};
+
+std::string Excerpt(const std::string& s) { return s.size() <= 80 ? s : s.substr(0, 77) + "..."; }
+
+// Checks the text of a VRML97 or Inventor file before Coin parses it, because Coin opens the files
+// its URLs name itself while parsing (a FIFO there blocks forever, a path outside the folder is
+// read) and recurses once per nesting level: every string a file field holds follows
+// ResolveFileReference's rules, the nesting stays within kMaxNesting, and no number is beyond
+// float range (Coin reads those as 0). Compressed and binary files are refused: their strings
+// cannot be checked here.
+Status PrescanText(const std::string& path) {
+  std::error_code ec;
+  const uintmax_t size = fs::file_size(path, ec);
+  if (ec) return Status::InputError(path + ": cannot read: " + ec.message());
+  if (size > (uintmax_t{1} << 31))
+    return Status::InputError(path + ": larger than 2 GiB, more than a VRML file may have");
+  std::string t(static_cast<size_t>(size), '\0');
+  {
+    std::ifstream in(path, std::ios::binary);
+    in.read(t.data(), static_cast<std::streamsize>(size));
+    if (!in || in.gcount() != static_cast<std::streamsize>(size))
+      return Status::InputError(path + ": cannot read");
+  }
+  if (t.size() >= 2 && static_cast<unsigned char>(t[0]) == 0x1f &&
+      static_cast<unsigned char>(t[1]) == 0x8b)
+    return Status::InputError(path + ": gzip-compressed; decompress it first (gunzip)");
+  if (t.rfind("BZh", 0) == 0)
+    return Status::InputError(path + ": bzip2-compressed; decompress it first (bunzip2)");
+  const std::string first_line = t.substr(0, t.find('\n'));
+  if (first_line.rfind("#Inventor", 0) == 0 && first_line.find("binary") != std::string::npos)
+    return Status::InputError(path + ": a binary Open Inventor file; save it as ASCII");
+
+  int depth = 0, line = 1;
+  bool watch = false, in_list = false;  // after a file field / inside its [ ] list
+  std::string field;
+  auto check = [&](const std::string& value) {
+    std::string resolved;
+    return ResolveFileReference(path, fmt::format("line {}: {}", line, field), value, &resolved);
+  };
+  auto is_delim = [](char c) {
+    return std::isspace(static_cast<unsigned char>(c)) || c == '{' || c == '}' || c == '[' ||
+           c == ']' || c == '"' || c == ',' || c == '#';
+  };
+  const size_t n = t.size();
+  for (size_t i = 0; i < n;) {
+    const char c = t[i];
+    if (c == '\n') {
+      ++line;
+      ++i;
+    } else if (c == '#') {
+      while (i < n && t[i] != '\n') ++i;
+    } else if (c == '"') {
+      std::string value;
+      const int start_line = line;
+      for (++i; i < n && t[i] != '"'; ++i) {
+        if (t[i] == '\\' && i + 1 < n) ++i;
+        if (t[i] == '\n') ++line;
+        value += t[i];
+      }
+      if (i >= n) return Status::Ok();  // unterminated: Coin's parser reports it
+      ++i;
+      if (watch) {
+        const int here = line;
+        line = start_line;
+        Status s = check(value);
+        line = here;
+        if (!s.ok()) return s;
+        if (!in_list) watch = false;
+      }
+    } else if (c == '{' || c == '[') {
+      if (++depth > kMaxNesting) {
+        return Status::InputError(fmt::format(
+            "{}: line {}: nested more than {} levels deep ({{ and [), more than headclone reads",
+            path, line, kMaxNesting));
+      }
+      if (c == '[' && watch) {
+        in_list = true;
+      } else {
+        watch = in_list = false;
+      }
+      ++i;
+    } else if (c == '}' || c == ']') {
+      if (depth > 0) --depth;
+      if (c == ']' || in_list) watch = in_list = false;
+      ++i;
+    } else if (std::isspace(static_cast<unsigned char>(c)) || c == ',') {
+      ++i;
+    } else {
+      const size_t b = i;
+      while (i < n && !is_delim(t[i])) ++i;
+      const std::string word = t.substr(b, i - b);
+      // A number beyond float range (it needs an exponent or 39 digits).
+      if ((std::isdigit(static_cast<unsigned char>(word[0])) || word[0] == '-' || word[0] == '+' ||
+           word[0] == '.') &&
+          (word.size() > 38 || word.find_first_of("eE") != std::string::npos)) {
+        char* end = nullptr;
+        const double v = std::strtod(word.c_str(), &end);
+        if (end == word.c_str() + word.size() &&
+            (std::fabs(v) > std::numeric_limits<float>::max() || std::isinf(v))) {
+          return Status::InputError(
+              fmt::format("{}: line {}: the number {} is beyond the range "
+                          "of a float",
+                          path, line, Excerpt(word)));
+        }
+      }
+      if (watch) {  // an unquoted string (Inventor allows them)
+        Status s = check(word);
+        if (!s.ok()) return s;
+        if (!in_list) watch = false;
+      } else {
+        watch = kFileFields.count(word) > 0;
+        if (watch) field = word;
+      }
+    }
+  }
+  return Status::Ok();
+}
 
 // Looks up the Shape node above a VRML geometry and reads its appearance.
 ShapeInfo VrmlShapeInfo(const SoFullPath* path, SoNode* geometry) {
@@ -371,12 +510,26 @@ SoCallbackAction::Response OnInventorFaceSet(void* data, SoCallbackAction* actio
   });
 }
 
+SoCallbackAction::Response CountNode(void* data, SoCallbackAction*, const SoNode*) {
+  auto* c = static_cast<Collector*>(data);
+  if (!c->status.ok()) return SoCallbackAction::ABORT;
+  if (++c->node_visits > kMaxNodeVisits) {
+    c->status = Status::InputError(fmt::format(
+        "{}: more than {} nodes to traverse (a DEF'd node USEd inside itself many times?)", c->path,
+        kMaxNodeVisits));
+    return SoCallbackAction::ABORT;
+  }
+  return SoCallbackAction::CONTINUE;
+}
+
 }  // namespace
 
 Status ReadInventorOrVrml(const std::string& path, Mesh* mesh, const MeshReadOptions& options) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) return Status::InputError(path + ": no such file");
   if (fs::file_size(path, ec) == 0) return Status::InputError(path + ": file is empty");
+
+  if (Status s = PrescanText(path); !s.ok()) return s;
 
   std::lock_guard<std::mutex> lock(coin_mutex);
   static const bool initialized = [] {
@@ -405,6 +558,7 @@ Status ReadInventorOrVrml(const std::string& path, Mesh* mesh, const MeshReadOpt
   c.path = path;
   c.options = options;
   SoCallbackAction action;
+  action.addPreCallback(SoNode::getClassTypeId(), CountNode, &c);
   action.addPreCallback(SoVRMLIndexedFaceSet::getClassTypeId(), OnVrmlFaceSet, &c);
   action.addPreCallback(SoVRMLPointSet::getClassTypeId(), OnVrmlPointSet, &c);
   action.addPreCallback(SoIndexedFaceSet::getClassTypeId(), OnInventorFaceSet, &c);
