@@ -27,7 +27,7 @@ target_link_libraries(core_test PRIVATE PkgConfig::OIIO nlohmann_json::nlohmann_
 headclone_test(render_test render/offscreen_renderer_test.cc)
 target_link_libraries(render_test PRIVATE headclone_render)
 
-headclone_test(cli_test cli/cli_test.cc)
+headclone_test(cli_test cli/cli_test.cc cli/bad_input_catalogue_test.cc)
 add_dependencies(cli_test headclone)
 target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json)
 

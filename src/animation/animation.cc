@@ -282,19 +282,22 @@ void MpaRig::BuildPlayback() {
   }
   touched_neutral_.resize(touched_.size(), 3);
   for (size_t t = 0; t < touched_.size(); ++t) touched_neutral_.row(t) = neutral_.row(touched_[t]);
-  scratch_ = touched_neutral_;
-  w_.assign(actions_.size(), 0);
 }
 
 void MpaRig::Evaluate(const Eigen::VectorXd& intensities, Eigen::MatrixXd* V) const {
+  // Scratch of the calling thread (kept between calls: no allocation per frame), so that
+  // threads sharing one rig do not write into each other's buffers.
+  thread_local Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> scratch;
+  thread_local std::vector<double> weights, cosines, sines;
   if (V->rows() != neutral_.rows() || V->cols() != 3) *V = neutral_;
   const int n = std::min<int>(num_mpas(), static_cast<int>(intensities.size()));
+  weights.resize(num_mpas());
   for (int i = 0; i < num_mpas(); ++i)
-    w_[i] = i < n ? std::clamp(intensities[i], range_[i].first, range_[i].second) : 0.0;
-  scratch_ = touched_neutral_;
-  double* s = scratch_.data();
+    weights[i] = i < n ? std::clamp(intensities[i], range_[i].first, range_[i].second) : 0.0;
+  scratch = touched_neutral_;
+  double* s = scratch.data();
   for (int i = 0; i < num_mpas(); ++i) {
-    const float w = static_cast<float>(w_[i]);
+    const float w = static_cast<float>(weights[i]);
     if (w == 0) continue;
     const std::vector<int>& idx = disp_local_[i];
     const std::vector<Eigen::Vector3f>& d = disp_[i];
@@ -304,19 +307,19 @@ void MpaRig::Evaluate(const Eigen::VectorXd& intensities, Eigen::MatrixXd* V) co
     }
   }
   for (const Group& g : groups_) {
-    const double a = w_[g.action] * g.angle_radians;
+    const double a = weights[g.action] * g.angle_radians;
     if (a == 0) continue;
-    cos_.resize(g.levels.size());
-    sin_.resize(g.levels.size());
+    cosines.resize(g.levels.size());
+    sines.resize(g.levels.size());
     for (size_t l = 0; l < g.levels.size(); ++l) {
-      cos_[l] = std::cos(a * g.levels[l]);
-      sin_[l] = std::sin(a * g.levels[l]);
+      cosines[l] = std::cos(a * g.levels[l]);
+      sines[l] = std::sin(a * g.levels[l]);
     }
     for (size_t k = 0; k < g.local.size(); ++k) {
       // Rodrigues: p' = c q + s (k x q) + (1 - c)(k . q) k, q = p - pivot.
       double* p = s + 3 * g.local[k];
       const Eigen::Vector3d q = Eigen::Vector3d(p[0], p[1], p[2]) - g.pivot;
-      const double c = cos_[g.level[k]], sn = sin_[g.level[k]];
+      const double c = cosines[g.level[k]], sn = sines[g.level[k]];
       const Eigen::Vector3d r =
           g.pivot + c * q + sn * g.axis.cross(q) + (1 - c) * g.axis.dot(q) * g.axis;
       p[0] = r.x(), p[1] = r.y(), p[2] = r.z();
@@ -372,12 +375,20 @@ Status ParseFapStream(const std::string& text, const std::string& what, FapStrea
     for (std::string t; h >> t;) tok.push_back(t);
     if (tok.size() < 4) return fail("header needs version, name, frame rate and frame count");
     char* end = nullptr;
-    s.fps = std::strtod(tok[tok.size() - 2].c_str(), &end);
-    if (*end != 0 || !(s.fps > 0 && s.fps <= 1000))
-      return fail("frame rate is not a number in 0..1000");
+    const std::string& rate = tok[tok.size() - 2];
+    s.fps = std::strtod(rate.c_str(), &end);
+    // A plain decimal (strtod also takes "inf", "nan" and hexadecimal floats).
+    if (*end != 0 || rate.find_first_not_of("0123456789.+-eE") != std::string::npos ||
+        !(s.fps > 0 && s.fps <= 1000))
+      return fail("frame rate '" + rate + "' is not a number in 0..1000");
     const long frames = std::strtol(tok.back().c_str(), &end, 10);
     if (*end != 0 || frames < 1 || frames > 1000000)
       return fail("frame count is not a positive integer");
+    // Each frame takes a mask line of 68 bits (a character each at the least): a header may not
+    // promise more frames than the text can hold (the frames are allocated before they are read).
+    if (static_cast<double>(frames) * 68 > static_cast<double>(text.size()))
+      return fail("the header promises " + std::to_string(frames) + " frames; the file is too " +
+                  "short to hold them");
     s.name = tok[1];
     for (size_t i = 2; i + 2 < tok.size(); ++i) s.name += " " + tok[i];  // names with spaces
     s.values = Eigen::MatrixXd::Constant(frames, 69, std::numeric_limits<double>::quiet_NaN());

@@ -98,8 +98,6 @@ class MpaRig {
   std::vector<std::vector<int>> disp_local_;        // per action: local indices
   std::vector<std::vector<Eigen::Vector3f>> disp_;  // per action: offsets (float: half the traffic)
   std::vector<Group> groups_;
-  mutable Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> scratch_;
-  mutable std::vector<double> w_, cos_, sin_;
 };
 
 /// The head's FAPU in mm (ES, IRISD, ENS, MNS, MW) measured from its feature points the way the

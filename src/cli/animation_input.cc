@@ -1,5 +1,6 @@
 #include "cli/animation_input.h"
 
+#include <cmath>
 #include <filesystem>
 
 #include "core/mesh_io.h"
@@ -14,6 +15,7 @@ Status LoadAnimatableHead(const GenericHead& generic, const std::string& path, M
                           MpaRig* rig) {
   std::error_code ec;
   std::string file = path;
+  if (!fs::exists(path, ec)) return Status::InputError(path + ": no such file or folder");
   if (fs::is_directory(path, ec)) {
     file = (fs::path(path) / "head.wrl").string();
     if (!fs::exists(file, ec))
@@ -34,6 +36,14 @@ Status LoadAnimatableHead(const GenericHead& generic, const std::string& path, M
 
 }  // namespace
 
+Status CheckFrameCount(const std::string& source, double frames) {
+  if (frames <= kMaxAnimationFrames) return Status::Ok();
+  return Status::InvalidArgument(source + ": " + std::to_string(static_cast<long long>(frames)) +
+                                 " frames at this frame rate, more than the " +
+                                 std::to_string(kMaxAnimationFrames) +
+                                 " a clip may have; choose a lower --fps");
+}
+
 Status LoadAnimationInput(const std::string& head_path, const std::string& fap,
                           const std::string& script, double fps, AnimationInput* in) {
   GenericHead generic;
@@ -47,10 +57,12 @@ Status LoadAnimationInput(const std::string& head_path, const std::string& fap,
     if (!(s = ReadFapStream(fap, &stream)).ok()) return s;
     FapMapper mapper;
     if (!(s = FapMapper::Create(generic, &mapper)).ok()) return s;
-    in->weights = SampleFapStream(mapper, stream);
     if (fps <= 0) in->fps = stream.fps;
+    const double frames = std::max(1.0, std::floor(stream.num_frames() / stream.fps * in->fps));
+    if (!(s = CheckFrameCount(fap, frames)).ok()) return s;
+    in->weights = SampleFapStream(mapper, stream);
     if (in->fps != stream.fps) {  // resample the stream's frames to the requested rate
-      const int n = std::max(1, static_cast<int>(in->weights.rows() / stream.fps * in->fps));
+      const int n = static_cast<int>(frames);
       Eigen::MatrixXd r(n, in->weights.cols());
       for (int i = 0; i < n; ++i)
         r.row(i) = in->weights.row(
@@ -61,6 +73,7 @@ Status LoadAnimationInput(const std::string& head_path, const std::string& fap,
   } else if (!script.empty()) {
     AnimationScript sc;
     if (!(s = ReadAnimationScript(generic, script, &sc)).ok()) return s;
+    if (!(s = CheckFrameCount(script, std::ceil(sc.length * in->fps) + 1)).ok()) return s;
     in->weights = SampleScript(sc, in->fps, in->rig.num_mpas());
     in->source = script;
   }

@@ -17,6 +17,14 @@ struct AnimationInput {
   std::string source;  ///< the stream or script path
 };
 
+/// Frames one clip may have (100,000: over an hour at 25 fps, 7 minutes at 240): the intensities
+/// are held in memory, and a slow stream resampled to a high rate would otherwise ask for more
+/// memory than there is.
+constexpr int kMaxAnimationFrames = 100000;
+
+/// An invalid-argument error naming `source` when `frames` exceeds kMaxAnimationFrames.
+Status CheckFrameCount(const std::string& source, double frames);
+
 /// `fps` 0 keeps the stream's own rate (25 for scripts); otherwise the clip is resampled to it.
 Status LoadAnimationInput(const std::string& head, const std::string& fap,
                           const std::string& script, double fps, AnimationInput* input);

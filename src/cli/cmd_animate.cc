@@ -23,32 +23,72 @@ struct AnimateArgs {
   double fps = 0;
 };
 
-Status WriteVideo(const std::string& path, const std::vector<Image>& frames, double fps) {
-  const fs::path p(path);
-  const std::string ext = p.extension().string();
-  if (ext != ".mp4" && ext != ".avi")
-    return Status::InvalidArgument(path + ": the video must be .mp4 or .avi");
-  const fs::path tmp = p.parent_path() / ("." + p.stem().string() + ".partial" + ext);
-  const int fourcc = ext == ".mp4" ? cv::VideoWriter::fourcc('m', 'p', '4', 'v')
-                                   : cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
-  cv::VideoWriter writer(tmp.string(), fourcc, fps, cv::Size(frames[0].width, frames[0].height));
-  if (!writer.isOpened()) return Status::OutputError(path + ": cannot open a video writer");
-  for (const Image& im : frames) {
-    cv::Mat bgr(im.height, im.width, CV_8UC3);
+// Pixels one run may render (frames x size x size): 4,096 frames at 2048 px, 65,536 at 512.
+constexpr double kMaxAnimationPixels = 17179869184.0;  // 2^34
+
+// A video written frame by frame as the frames are rendered (no frame is kept in memory) into a
+// temporary file beside it, renamed into place when complete and removed otherwise.
+class VideoFile {
+ public:
+  ~VideoFile() {
+    if (!tmp_.empty()) {
+      writer_.release();
+      std::error_code ec;
+      fs::remove(tmp_, ec);
+    }
+  }
+
+  // `out`: the frames' folder, made before the video is opened (the video may go into it).
+  static Status CheckName(const std::string& path, const std::string& out) {
+    const std::string ext = fs::path(path).extension().string();
+    if (ext != ".mp4" && ext != ".avi")
+      return Status::InvalidArgument(path + ": the video must be .mp4 or .avi");
+    std::error_code ec;
+    const fs::path parent = fs::path(path).parent_path();
+    const bool into_out =
+        parent.lexically_normal() == fs::path(out).lexically_normal() ||
+        (parent.lexically_normal() / "") == (fs::path(out).lexically_normal() / "");
+    if (!parent.empty() && !into_out && !fs::is_directory(parent, ec))
+      return Status::OutputError(path + ": folder '" + parent.string() + "' does not exist");
+    if (fs::is_directory(path, ec)) return Status::OutputError(path + ": is a folder");
+    return Status::Ok();
+  }
+
+  // (CheckName first.)
+  Status Open(const std::string& path, double fps, int width, int height) {
+    const fs::path p(path);
+    path_ = path;
+    tmp_ = p.parent_path() / ("." + p.stem().string() + ".partial" + p.extension().string());
+    const int fourcc = p.extension() == ".mp4" ? cv::VideoWriter::fourcc('m', 'p', '4', 'v')
+                                               : cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
+    if (!writer_.open(tmp_.string(), fourcc, fps, cv::Size(width, height)))
+      return Status::OutputError(path + ": cannot open a video writer");
+    return Status::Ok();
+  }
+
+  void Write(const Image& im) {
+    bgr_.create(im.height, im.width, CV_8UC3);
     for (int y = 0; y < im.height; ++y)
       for (int x = 0; x < im.width; ++x)
-        for (int c = 0; c < 3; ++c) bgr.at<cv::Vec3b>(y, x)[2 - c] = ToByte(im.at(x, y, c));
-    writer.write(bgr);
+        for (int c = 0; c < 3; ++c) bgr_.at<cv::Vec3b>(y, x)[2 - c] = ToByte(im.at(x, y, c));
+    writer_.write(bgr_);
   }
-  writer.release();
-  std::error_code ec;
-  fs::rename(tmp, p, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    return Status::OutputError(path + ": cannot be written");
+
+  Status Finish() {
+    writer_.release();
+    std::error_code ec;
+    fs::rename(tmp_, path_, ec);
+    if (ec) return Status::OutputError(path_ + ": cannot be written: " + ec.message());
+    tmp_.clear();
+    return Status::Ok();
   }
-  return Status::Ok();
-}
+
+ private:
+  std::string path_;
+  fs::path tmp_;
+  cv::VideoWriter writer_;
+  cv::Mat bgr_;
+};
 }  // namespace
 
 void RegisterAnimate(CLI::App& app, Context& ctx) {
@@ -75,7 +115,7 @@ void RegisterAnimate(CLI::App& app, Context& ctx) {
       ->capture_default_str();
   cmd->add_option("--fps", args->fps,
                   "Frames per second (default: the stream's own rate; scripts 25)")
-      ->check(CLI::Range(1.0, 240.0));
+      ->check(FiniteRange(1.0, 240.0));
   cmd->add_option("--video", args->video, "Also write the frames as a video (.mp4 or .avi)");
   cmd->callback([&ctx, args]() {
     ctx.run = [&ctx, args]() {
@@ -84,9 +124,19 @@ void RegisterAnimate(CLI::App& app, Context& ctx) {
       View view;
       if (!ParseView(args->view, &view))
         return Fail(ctx, Status::InvalidArgument("unknown view '" + args->view + "'"));
+      Status s;
+      if (!args->video.empty() && !(s = VideoFile::CheckName(args->video, args->out)).ok())
+        return Fail(ctx, s);
       AnimationInput in;
-      Status s = LoadAnimationInput(args->head, args->fap, args->script, args->fps, &in);
-      if (!s.ok()) return Fail(ctx, s);
+      if (!(s = LoadAnimationInput(args->head, args->fap, args->script, args->fps, &in)).ok())
+        return Fail(ctx, s);
+      const double pixels = static_cast<double>(in.weights.rows()) * args->size * args->size;
+      if (pixels > kMaxAnimationPixels) {
+        return Fail(ctx, Status::InvalidArgument(fmt::format(
+                             "{} frames of {} px are {:.3g} pixels to render, more than {:.3g}: "
+                             "choose a smaller --size or --fps",
+                             in.weights.rows(), args->size, pixels, kMaxAnimationPixels)));
+      }
       const Mesh& head = in.head;
       const MpaRig& rig = in.rig;
       const Eigen::MatrixXd& weights = in.weights;
@@ -94,13 +144,17 @@ void RegisterAnimate(CLI::App& app, Context& ctx) {
       const std::string& source = in.source;
       std::error_code ec;
       fs::create_directories(args->out, ec);
-      if (ec) return Fail(ctx, Status::OutputError(args->out + ": cannot create the folder"));
+      if (ec)
+        return Fail(ctx,
+                    Status::OutputError(args->out + ": cannot create the folder: " + ec.message()));
       std::unique_ptr<OffscreenRenderer> renderer;
       if (!(s = OffscreenRenderer::Create(&renderer)).ok()) return Fail(ctx, s);
       const Camera cam = FrameBox(ComputeBoundingBox(head.V), view, args->size, args->size, 1.1);
       Mesh frame = head;
       frame.morph_targets.clear();
-      std::vector<Image> frames;
+      VideoFile video;
+      if (!args->video.empty() && !(s = video.Open(args->video, fps, args->size, args->size)).ok())
+        return Fail(ctx, s);
       for (int f = 0; f < weights.rows(); ++f) {
         rig.Evaluate(weights.row(f).transpose(), &frame.V);
         frame.N.resize(0, 3);
@@ -109,10 +163,9 @@ void RegisterAnimate(CLI::App& app, Context& ctx) {
         const std::string name = fmt::format("frame_{:04d}.png", f);
         if (!(s = WriteImage((fs::path(args->out) / name).string(), rr.color)).ok())
           return Fail(ctx, s);
-        if (!args->video.empty()) frames.push_back(std::move(rr.color));
+        if (!args->video.empty()) video.Write(rr.color);
       }
-      if (!args->video.empty() && !(s = WriteVideo(args->video, frames, fps)).ok())
-        return Fail(ctx, s);
+      if (!args->video.empty() && !(s = video.Finish()).ok()) return Fail(ctx, s);
       // The head with one morph target per MPA and the clip of their weights.
       Mesh clip = head;
       if (clip.morph_targets.empty()) clip.morph_targets = rig.MorphTargets();

@@ -55,6 +55,9 @@ void RegisterDemo(CLI::App& app, Context& ctx) {
         return Fail(ctx, s);
       std::error_code ec;
       std::filesystem::create_directories(args->out, ec);
+      if (ec)
+        return Fail(ctx, Status::OutputError(args->out +
+                                             ": cannot create the output folder: " + ec.message()));
       if (!(s = WriteImage(args->out + "/subject_front.png", photos.front)).ok())
         return Fail(ctx, s);
       if (!(s = WriteImage(args->out + "/subject_side.png", photos.side)).ok()) return Fail(ctx, s);

@@ -59,8 +59,10 @@ void RegisterPhotos(CLI::App& app, Context& ctx) {
         s = pipeline->Run(front, side, &result);
       }
       if (!s.ok()) {
-        const std::string which =
-            s.message().find("side photo") != std::string::npos ? args->side : args->front;
+        const std::string which = s.message().rfind("features:", 0) == 0 ? args->features
+                                  : s.message().find("side photo") != std::string::npos
+                                      ? args->side
+                                      : args->front;
         return Fail(ctx, Status(s.code(), which + ": " + s.message()));
       }
       for (const auto& w : result.warnings) spdlog::warn("{}", w);

@@ -22,6 +22,10 @@ enum ExitCode : int {
 
 int ExitCodeFor(const Status& status);
 
+/// CLI::Range for floating-point options that also refuses NaN and infinities (CLI::Range lets
+/// NaN through: every comparison with it is false).
+CLI::Validator FiniteRange(double min, double max);
+
 struct GlobalFlags {
   bool json = false;     ///< machine-readable summary on stdout
   bool quiet = false;    ///< only errors on stderr

@@ -2,6 +2,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <iostream>
 
 #include "cli/command.h"
@@ -27,6 +28,18 @@ int ExitCodeFor(const Status& status) {
       return kExitOutput;
   }
   return kExitInternal;
+}
+
+CLI::Validator FiniteRange(double min, double max) {
+  return CLI::Validator(
+      [min, max](std::string& text) -> std::string {
+        double v = 0;
+        if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v) || v < min || v > max)
+          return "Value " + text + " not in range [" + CLI::detail::to_string(min) + " - " +
+                 CLI::detail::to_string(max) + "]";
+        return std::string();
+      },
+      "FLOAT in [" + CLI::detail::to_string(min) + " - " + CLI::detail::to_string(max) + "]");
 }
 
 int Fail(const Context& ctx, const Status& status) {
@@ -84,7 +97,36 @@ int main(int argc, char** argv) {
   } catch (const CLI::Success& e) {
     return app.exit(e);  // --help, --version
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
+    // The parse stopped before the flags were stored: --json is looked for by hand, so that a
+    // usage error is a JSON summary too (docs/cli.md), and an unknown subcommand is named.
+    bool json = false;
+    std::string first;  // the first word that is not an option
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      json = json || a == "--json";
+      if (first.empty() && !a.empty() && a[0] != '-') first = a;
+    }
+    std::string message = e.what();
+    if (!first.empty()) {
+      bool known = false;
+      std::string names;
+      const CLI::App& all = app;
+      for (const CLI::App* sub : all.get_subcommands([](const CLI::App*) { return true; })) {
+        known = known || sub->get_name() == first;
+        names += (names.empty() ? "" : ", ") + sub->get_name();
+      }
+      if (!known) message = "unknown subcommand '" + first + "' (subcommands: " + names + ")";
+    }
+    if (message == e.what()) {
+      app.exit(e);
+    } else {
+      std::cerr << message << "\nRun with --help for more information.\n";
+    }
+    if (json) {
+      std::cout
+          << nlohmann::json{{"ok", false}, {"error", message}, {"exit_code", kExitUsage}}.dump(2)
+          << "\n";
+    }
     return kExitUsage;
   }
   spdlog::set_level(ctx.flags.quiet     ? spdlog::level::err

@@ -1,6 +1,9 @@
 #include "cli/photo_outputs.h"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
 #include <filesystem>
 
 #include "animation/animation.h"
@@ -34,15 +37,13 @@ const std::vector<std::string> kPhotoOutputFiles = {"head.glb",      "head.wrl",
                                                     "head.obj",      "head.mtl",    "texture.jpg",
                                                     "features.json", "report.json", "preview.png"};
 
-Status WritePhotoOutputs(const std::string& folder, const GenericHead& head, const PhotoHead& r,
-                         OffscreenRenderer* renderer, const PhotoOutputOptions& options,
-                         const nlohmann::json& extra, nlohmann::json* report_out) {
-  std::error_code ec;
-  fs::create_directories(folder, ec);
-  if (ec) return Status::OutputError(folder + ": cannot create the output folder: " + ec.message());
+namespace {
+
+// Every file into `folder` (which exists), each atomically.
+Status WriteAllInto(const std::string& folder, const GenericHead& head, const PhotoHead& r,
+                    OffscreenRenderer* renderer, const PhotoOutputOptions& options,
+                    const nlohmann::json& extra, nlohmann::json* report_out) {
   const fs::path dir(folder);
-  if (options.jpeg_quality < 1 || options.jpeg_quality > 100)
-    return Status::InvalidArgument("texture quality must be in 1..100");
   // Every model references (or embeds) one texture.jpg and the generic eye and teeth textures.
   MeshWriteOptions wo;
   wo.texture_names_from_materials = true;
@@ -191,6 +192,61 @@ Status WritePhotoOutputs(const std::string& folder, const GenericHead& head, con
   s = WriteTextFileAtomically((dir / "report.json").string(), report.dump(2) + "\n");
   if (report_out) *report_out = report;
   return s;
+}
+
+}  // namespace
+
+Status WritePhotoOutputs(const std::string& folder, const GenericHead& head, const PhotoHead& r,
+                         OffscreenRenderer* renderer, const PhotoOutputOptions& options,
+                         const nlohmann::json& extra, nlohmann::json* report_out) {
+  if (options.jpeg_quality < 1 || options.jpeg_quality > 100)
+    return Status::InvalidArgument("texture quality must be in 1..100");
+  std::error_code ec;
+  const bool created = !fs::exists(folder, ec);
+  fs::create_directories(folder, ec);
+  if (ec) return Status::OutputError(folder + ": cannot create the output folder: " + ec.message());
+  // The files are written into a hidden folder inside `folder` and moved into place once all of
+  // them are there (report.json last: it marks a complete output), so that a failure on the way
+  // (a full disk, a renderer error) leaves no new file behind.
+  static std::atomic<int> counter{0};
+  const fs::path staging = fs::path(folder) / (".headclone-partial-" + std::to_string(::getpid()) +
+                                               "-" + std::to_string(counter++));
+  fs::create_directory(staging, ec);
+  if (ec) return Status::OutputError(folder + ": cannot create a folder in it: " + ec.message());
+  nlohmann::json report;
+  Status s = WriteAllInto(staging.string(), head, r, renderer, options, extra, &report);
+  if (s.ok()) {
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(staging, ec))
+      if (e.path().filename() != "report.json") files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    files.push_back(staging / "report.json");
+    // A folder where a file goes would stop the moves half way: refused before the first.
+    for (const fs::path& f : files) {
+      if (fs::is_directory(fs::path(folder) / f.filename(), ec)) {
+        s = Status::OutputError((fs::path(folder) / f.filename()).string() +
+                                ": is a folder; the file cannot take its place");
+        break;
+      }
+    }
+    for (const fs::path& f : files) {
+      if (!s.ok()) break;
+      fs::rename(f, fs::path(folder) / f.filename(), ec);
+      if (ec) {
+        s = Status::OutputError((fs::path(folder) / f.filename()).string() +
+                                ": cannot move into place: " + ec.message());
+        break;
+      }
+    }
+  }
+  std::error_code cleanup;
+  fs::remove_all(staging, cleanup);
+  if (!s.ok()) {
+    if (created) fs::remove_all(folder, cleanup);
+    return s;
+  }
+  if (report_out) *report_out = std::move(report);
+  return Status::Ok();
 }
 
 }  // namespace headclone::cli

@@ -1,9 +1,13 @@
 #include "cli/scan_job.h"
 
+#include <spdlog/spdlog.h>
+
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <chrono>
 
 #include "core/mesh_io.h"
+#include "core/pyramid.h"
 
 namespace headclone::cli {
 
@@ -14,9 +18,22 @@ double Since(std::chrono::steady_clock::time_point t) {
 }  // namespace
 
 Status ReadScan(const std::string& input, Mesh* scan) {
-  Status s = ReadMesh(input, scan);
+  MeshReadOptions options;
+  options.image.max_pixels = kMaxScanTexturePixels;
+  Status s = ReadMesh(input, scan, options);
   if (!s.ok()) return s;
   if (scan->num_faces() == 0) return Status::InputError(input + ": the scan has no faces");
+  // The fit renders the scan's texture and samples it for the head's: more than
+  // kMaxScanTextureSide a side adds memory (each copy a float image), not detail.
+  for (Material& m : scan->materials) {
+    if (m.texture.empty() || std::max(m.texture.width, m.texture.height) <= kMaxScanTextureSide)
+      continue;
+    const int w = m.texture.width, h = m.texture.height;
+    while (std::max(m.texture.width, m.texture.height) > kMaxScanTextureSide)
+      m.texture = Reduce(m.texture);
+    spdlog::warn("{}: texture '{}' ({}x{}) reduced to {}x{} for fitting", input, m.texture_name, w,
+                 h, m.texture.width, m.texture.height);
+  }
   return Status::Ok();
 }
 
@@ -30,6 +47,11 @@ Status ConvertScan(const ScanFitter& fitter, const GenericHead& head, const std:
   auto t = std::chrono::steady_clock::now();
   for (const auto& [k, v] : r.head.seconds) jr.seconds[k] = v;
   jr.warnings = r.head.warnings;
+  if (r.summary.refine_capped_rounds > 0) {
+    jr.warnings.push_back("surface refinement: the solver stopped at its iteration cap in " +
+                          std::to_string(r.summary.refine_capped_rounds) +
+                          " round(s) before reaching its tolerance");
+  }
   // The similarity from the scan's own coordinates to the head's (a rotation, a uniform scale
   // and a translation), fitted exactly on the scan's vertices.
   const Eigen::Matrix4d T = Eigen::umeyama(scan.V.transpose(), r.scan_in_head.transpose(), true);
@@ -66,6 +88,7 @@ Status ConvertScan(const ScanFitter& fitter, const GenericHead& head, const std:
        {{"enabled", fitter.options().refine},
         {"vertices_pulled", sm.refined_vertices},
         {"solver_iterations", sm.refine_iterations},
+        {"solver_capped_rounds", sm.refine_capped_rounds},
         {"rms_distance_mm", sm.refine_rms_mm}}}};
   t = std::chrono::steady_clock::now();
   if (!(s = WritePhotoOutputs(folder, head, r.head, fitter.renderer(), output, extra, &jr.report))

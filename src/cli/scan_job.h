@@ -17,7 +17,13 @@ struct ScanJobResult {
   std::vector<std::string> warnings;
 };
 
-/// Reads a scan (any mesh format) and checks that it has faces. Errors name the file.
+/// A scan's texture may have at most 8192 x 8192 pixels (decoded as floats: 805 MB) and is
+/// reduced (halved with the pyramid's filter) until it has at most 4096 a side.
+constexpr int64_t kMaxScanTexturePixels = int64_t{8192} * 8192;
+constexpr int kMaxScanTextureSide = 4096;
+
+/// Reads a scan (any mesh format) and checks that it has faces; large textures are reduced (see
+/// kMaxScanTextureSide, with a warning). Errors name the file.
 Status ReadScan(const std::string& input, Mesh* scan);
 
 /// Fits `scan` (read from `input`) and writes the outputs into `folder` (created when missing).

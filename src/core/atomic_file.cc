@@ -16,6 +16,9 @@ namespace headclone {
 namespace fs = std::filesystem;
 
 namespace {
+// The system's text for the last error (iostreams keep errno as the failing call set it).
+std::string ErrnoText() { return errno ? std::strerror(errno) : "unknown error (disk full?)"; }
+
 std::string TempPathFor(const fs::path& path) {
   static std::atomic<int> counter{0};
   // Keep the extension last: some writers (OpenImageIO) pick the format from it.
@@ -58,11 +61,12 @@ Status WriteFileAtomically(const std::string& path,
 
 Status WriteTextFileAtomically(const std::string& path, const std::string& contents) {
   return WriteFileAtomically(path, [&](const std::string& tmp) {
+    errno = 0;
     std::ofstream out(tmp, std::ios::binary);
-    if (!out) return Status::OutputError(path + ": cannot open for writing");
+    if (!out) return Status::OutputError(path + ": cannot open for writing: " + ErrnoText());
     out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
     out.close();
-    if (!out) return Status::OutputError(path + ": write failed (disk full?)");
+    if (!out) return Status::OutputError(path + ": write failed: " + ErrnoText());
     return Status::Ok();
   });
 }

@@ -700,6 +700,7 @@ Status ReadGlb(const std::string& path, Mesh* out, const MeshReadOptions& option
               const Eigen::Vector4d q =
                   M * Eigen::Vector4d(p[i * 3], p[i * 3 + 1], p[i * 3 + 2], 1);
               V.emplace_back(q.x(), q.y(), q.z());
+              CheckMeshSize(path, V.size(), F.size(), options);
             }
             if (auto n = prim.attributes.find("NORMAL"); n != prim.attributes.end()) {
               const auto nr = reader.Floats(n->second, 3);
@@ -764,6 +765,7 @@ Status ReadGlb(const std::string& path, Mesh* out, const MeshReadOptions& option
               }
             }
             F.emplace_back(base + idx[k], base + idx[k + 1], base + idx[k + 2]);
+            CheckMeshSize(path, V.size(), F.size(), options);
             face_part.push_back(part);
           }
         }

@@ -3,8 +3,10 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -94,6 +96,16 @@ Status ReadFromInput(oiio::ImageInput* in, const std::string& what, const ImageR
   oiio::ImageBuf buf(spec);
   if (!in->read_image(0, 0, 0, spec.nchannels, spec.format, buf.localpixels())) {
     return Status::InputError(what + ": cannot decode image: " + in->geterror());
+  }
+  // libjpeg decodes a cut file to its end with grey rows and only warns ("Premature end of JPEG
+  // file"): such an image is refused; other decoder warnings are passed on.
+  if (in->has_error()) {
+    const std::string warning = in->geterror();
+    std::string lower = warning;
+    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (lower.find("premature end") != std::string::npos)
+      return Status::InputError(what + ": truncated image (" + warning + ")");
+    spdlog::warn("{}: {}", what, warning);
   }
   return FromImageBuf(buf, what, options, image);
 }

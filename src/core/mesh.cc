@@ -215,7 +215,10 @@ std::vector<std::array<int, 3>> TriangulatePolygon(const Eigen::MatrixXd& V,
     normal += Eigen::Vector3d((a.y() - b.y()) * (a.z() + b.z()), (a.z() - b.z()) * (a.x() + b.x()),
                               (a.x() - b.x()) * (a.y() + b.y()));
   }
-  if (normal.norm() == 0) {  // degenerate: fan
+  // Ear clipping costs up to the cube of the corners: a polygon of more than kMaxEarClipCorners
+  // (no scan or modeller writes one; a hostile file can) is fanned instead, in linear time.
+  constexpr int kMaxEarClipCorners = 512;
+  if (normal.norm() == 0 || n > kMaxEarClipCorners) {  // degenerate or huge: fan
     for (int i = 1; i + 1 < n; ++i) tris.push_back({0, i, i + 1});
     return tris;
   }

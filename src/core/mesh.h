@@ -103,7 +103,8 @@ void EnsureParts(Mesh* mesh);
 void AppendMesh(const Mesh& other, Mesh* mesh);
 
 /// Triangulates a simple polygon given by indices into V (ear clipping in the polygon's best-fit
-/// plane; a fan for convex ones). Returns the triangles as triples of positions in `poly`.
+/// plane; a fan for convex ones, and for polygons of more than 512 corners, whose ear clipping
+/// would take minutes). Returns the triangles as triples of positions in `poly`.
 std::vector<std::array<int, 3>> TriangulatePolygon(const Eigen::MatrixXd& V,
                                                    const std::vector<int>& poly);
 

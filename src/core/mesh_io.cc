@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string_view>
@@ -13,6 +15,9 @@ namespace headclone {
 namespace fs = std::filesystem;
 
 Status ReadMesh(const std::string& path, Mesh* mesh, const MeshReadOptions& options) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec))
+    return Status::InputError(path + ": is a folder, not a mesh file");
   const std::string ext = LowerExtension(path);
   Status s;
   if (ext == ".wrl" || ext == ".iv" || ext == ".vrml") {
@@ -42,6 +47,19 @@ Status WriteMesh(const std::string& path, const Mesh& mesh, const MeshWriteOptio
   if (ext == ".glb") return WriteGlb(path, mesh, options);
   return Status::InvalidArgument(path + ": unsupported output format '" + ext +
                                  "' (writable: .wrl, .iv, .obj, .glb)");
+}
+
+void CheckMeshSize(const std::string& path, size_t vertices, size_t faces,
+                   const MeshReadOptions& options) {
+  if (static_cast<int64_t>(vertices) > options.max_vertices) {
+    throw StatusError{Status::InputError(path + ": more than " +
+                                         std::to_string(options.max_vertices) +
+                                         " vertices, more than headclone reads")};
+  }
+  if (static_cast<int64_t>(faces) > options.max_faces) {
+    throw StatusError{Status::InputError(path + ": more than " + std::to_string(options.max_faces) +
+                                         " triangles, more than headclone reads")};
+  }
 }
 
 Status ResolveFileReference(const std::string& model_path, const std::string& what,
@@ -157,11 +175,14 @@ Status WriteTexturesBeside(const std::string& model_path, const Mesh& mesh,
     }
     if (s.ok()) {
       s = WriteFileAtomically(full, [&](const std::string& tmp) {
+        errno = 0;
         std::ofstream out(tmp, std::ios::binary);
         out.write(reinterpret_cast<const char*>(bytes->data()),
                   static_cast<std::streamsize>(bytes->size()));
         out.close();
-        return out ? Status::Ok() : Status::OutputError(full + ": cannot write the texture");
+        return out ? Status::Ok()
+                   : Status::OutputError(full + ": cannot write the texture: " +
+                                         (errno ? std::strerror(errno) : "unknown error"));
       });
     }
     if (!s.ok()) {

@@ -23,7 +23,16 @@ struct MeshReadOptions {
   /// missing texture file is not an error.
   bool load_textures = true;
   ImageReadOptions image;  ///< limits for texture images
+  /// Vertices and triangles a reader accepts: a larger mesh is refused while it is read, before
+  /// it takes the memory (20 million vertices are about 2 GB as a headclone mesh).
+  int64_t max_vertices = 20'000'000;
+  int64_t max_faces = 40'000'000;
 };
+
+/// Throws StatusError (an input error naming `path`) when `vertices` or `faces` pass the limits
+/// of `options`. The readers call it as their meshes grow.
+void CheckMeshSize(const std::string& path, size_t vertices, size_t faces,
+                   const MeshReadOptions& options);
 
 /// Reads .wrl (VRML97), .iv (Inventor), .obj, .glb or .ply (read only) by extension. Errors name
 /// the file and, where the format has lines, the line.

@@ -159,6 +159,7 @@ Status ReadObj(const std::string& path, Mesh* mesh, const MeshReadOptions& optio
       if (t[0] == "v") {
         if (t.size() < 4) throw LineError{n, "vertex needs 3 coordinates"};
         V.emplace_back(ParseDouble(t[1], n), ParseDouble(t[2], n), ParseDouble(t[3], n));
+        CheckMeshSize(path, V.size(), F.size(), options);
         if (t.size() >= 7) {
           C.emplace_back(ParseDouble(t[4], n), ParseDouble(t[5], n), ParseDouble(t[6], n));
         }
@@ -196,6 +197,7 @@ Status ReadObj(const std::string& path, Mesh* mesh, const MeshReadOptions& optio
             FUV.emplace_back(tpoly[tri[0]], tpoly[tri[1]], tpoly[tri[2]]);
           face_part.push_back(current_part);
         }
+        CheckMeshSize(path, V.size(), F.size(), options);
       } else if (t[0] == "g" || t[0] == "o") {
         group = t.size() >= 2 ? std::string(t[1]) : "default";
         current_part = -1;

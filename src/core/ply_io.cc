@@ -235,6 +235,7 @@ Status ReadPly(const std::string& path, Mesh* mesh, const MeshReadOptions& optio
             }
           }
           V.emplace_back(vals[x], vals[y], vals[z]);
+          CheckMeshSize(path, V.size(), F.size(), options);
           if (r >= 0 && g >= 0 && b >= 0) {
             const float s = IsInteger(e.props[r].type) ? 1.f / 255 : 1.f;
             C.emplace_back(s * vals[r], s * vals[g], s * vals[b]);
@@ -274,6 +275,7 @@ Status ReadPly(const std::string& path, Mesh* mesh, const MeshReadOptions& optio
           // A fan: scan faces are triangles or small convex polygons.
           for (size_t j = 1; j + 1 < poly.size(); ++j) {
             F.emplace_back(poly[0], poly[j], poly[j + 1]);
+            CheckMeshSize(path, V.size(), F.size(), options);
             if (tc.size() == 2 * poly.size()) {
               for (size_t c : {size_t{0}, j, j + 1}) UVc.emplace_back(tc[2 * c], tc[2 * c + 1]);
             }

@@ -88,6 +88,13 @@ struct Collector {
   bool any_uv = false;
   int shape_counter = 0;
   long node_visits = 0;
+  std::map<std::string, std::string> original_of;  // absolute path Coin saw -> the file's text
+
+  // The reference as the file wrote it (the pre-scan gave Coin absolute paths).
+  std::string OriginalReference(const std::string& seen) const {
+    const auto it = original_of.find(seen);
+    return it == original_of.end() ? seen : it->second;
+  }
   Status status;
 
   // "IndexedFaceSet 'name'" (or '#N') for messages; counts the shapes.
@@ -137,6 +144,7 @@ struct Collector {
       }
       matrix.multVecMatrix(p, q);
       V.emplace_back(q[0], q[1], q[2]);
+      CheckMeshSize(path, V.size(), F.size(), options);
     }
     vertex_block[{key, mkey}] = offset;
     return offset;
@@ -183,6 +191,7 @@ struct Collector {
         for (auto t : TriangulatePolygon(PV, local)) {
           if (!ccw) std::swap(t[1], t[2]);
           F.emplace_back(vbase + poly[t[0]], vbase + poly[t[1]], vbase + poly[t[2]]);
+          CheckMeshSize(path, V.size(), F.size(), options);
           if (indexed_uv || per_vertex_uv) {
             const std::vector<int>& tp = indexed_uv ? tpoly : poly;
             FUV.emplace_back(uvbase + tp[t[0]], uvbase + tp[t[1]], uvbase + tp[t[2]]);
@@ -260,7 +269,8 @@ std::string Excerpt(const std::string& s) { return s.size() <= 80 ? s : s.substr
 // ResolveFileReference's rules, the nesting stays within kMaxNesting, and no number is beyond
 // float range (Coin reads those as 0). Compressed and binary files are refused: their strings
 // cannot be checked here.
-Status PrescanText(const std::string& path) {
+Status PrescanText(const std::string& path, std::string* for_coin,
+                   std::map<std::string, std::string>* original_of) {
   std::error_code ec;
   const uintmax_t size = fs::file_size(path, ec);
   if (ec) return Status::InputError(path + ": cannot read: " + ec.message());
@@ -279,15 +289,38 @@ Status PrescanText(const std::string& path) {
   if (t.rfind("BZh", 0) == 0)
     return Status::InputError(path + ": bzip2-compressed; decompress it first (bunzip2)");
   const std::string first_line = t.substr(0, t.find('\n'));
+  // (Coin takes a memory buffer without a header for Inventor: the header is checked here.)
+  if (first_line.rfind("#VRML V", 0) != 0 && first_line.rfind("#Inventor V", 0) != 0)
+    return Status::InputError(path + ": not a VRML97 or Open Inventor file (bad header)");
   if (first_line.rfind("#Inventor", 0) == 0 && first_line.find("binary") != std::string::npos)
     return Status::InputError(path + ": a binary Open Inventor file; save it as ASCII");
 
   int depth = 0, line = 1;
   bool watch = false, in_list = false;  // after a file field / inside its [ ] list
   std::string field;
-  auto check = [&](const std::string& value) {
+  // Checks a file field's string at t[from, to) and has Coin see it as the absolute path it
+  // resolves to (Coin tries a name as given, in the working folder, before the model's folder).
+  struct Replacement {
+    size_t from, to;
+    std::string text;
+  };
+  std::vector<Replacement> replacements;
+  auto check = [&](const std::string& value, size_t from, size_t to) {
     std::string resolved;
-    return ResolveFileReference(path, fmt::format("line {}: {}", line, field), value, &resolved);
+    Status s =
+        ResolveFileReference(path, fmt::format("line {}: {}", line, field), value, &resolved);
+    if (!s.ok()) return s;
+    std::error_code e;
+    const std::string absolute = fs::absolute(resolved, e).lexically_normal().string();
+    std::string quoted = "\"";
+    for (const char ch : absolute) {
+      if (ch == '"' || ch == '\\') quoted += '\\';
+      quoted += ch;
+    }
+    quoted += '"';
+    replacements.push_back({from, to, quoted});
+    (*original_of)[absolute] = value;
+    return Status::Ok();
   };
   auto is_delim = [](char c) {
     return std::isspace(static_cast<unsigned char>(c)) || c == '{' || c == '}' || c == '[' ||
@@ -304,17 +337,18 @@ Status PrescanText(const std::string& path) {
     } else if (c == '"') {
       std::string value;
       const int start_line = line;
+      const size_t from = i;
       for (++i; i < n && t[i] != '"'; ++i) {
         if (t[i] == '\\' && i + 1 < n) ++i;
         if (t[i] == '\n') ++line;
         value += t[i];
       }
-      if (i >= n) return Status::Ok();  // unterminated: Coin's parser reports it
+      if (i >= n) break;  // unterminated: Coin's parser reports it
       ++i;
       if (watch) {
         const int here = line;
         line = start_line;
-        Status s = check(value);
+        Status s = check(value, from, i);
         line = here;
         if (!s.ok()) return s;
         if (!in_list) watch = false;
@@ -356,7 +390,7 @@ Status PrescanText(const std::string& path) {
         }
       }
       if (watch) {  // an unquoted string (Inventor allows them)
-        Status s = check(word);
+        Status s = check(word, b, i);
         if (!s.ok()) return s;
         if (!in_list) watch = false;
       } else {
@@ -365,6 +399,14 @@ Status PrescanText(const std::string& path) {
       }
     }
   }
+  for_coin->clear();
+  size_t at = 0;
+  for (const Replacement& r : replacements) {
+    for_coin->append(t, at, r.from - at);
+    *for_coin += r.text;
+    at = r.to;
+  }
+  for_coin->append(t, at, std::string::npos);
   return Status::Ok();
 }
 
@@ -445,7 +487,8 @@ SoCallbackAction::Response OnVrmlFaceSet(void* data, SoCallbackAction* action, c
   return Guarded(data, [&](Collector* c) {
     auto* ifs = const_cast<SoVRMLIndexedFaceSet*>(static_cast<const SoVRMLIndexedFaceSet*>(node));
     const auto* path = static_cast<const SoFullPath*>(action->getCurPath());
-    const ShapeInfo info = VrmlShapeInfo(path, ifs);
+    ShapeInfo info = VrmlShapeInfo(path, ifs);
+    info.texture_ref = c->OriginalReference(info.texture_ref);
     const std::string what = c->ShapeLabel(info);
     auto* coord = static_cast<SoVRMLCoordinate*>(ifs->coord.getValue());
     if (!coord || !coord->isOfType(SoVRMLCoordinate::getClassTypeId()) ||
@@ -488,7 +531,8 @@ SoCallbackAction::Response OnInventorFaceSet(void* data, SoCallbackAction* actio
   return Guarded(data, [&](Collector* c) {
     auto* ifs = static_cast<const SoIndexedFaceSet*>(node);
     const auto* path = static_cast<const SoFullPath*>(action->getCurPath());
-    const ShapeInfo info = InventorShapeInfo(path, const_cast<SoNode*>(node));
+    ShapeInfo info = InventorShapeInfo(path, const_cast<SoNode*>(node));
+    info.texture_ref = c->OriginalReference(info.texture_ref);
     const std::string what = c->ShapeLabel(info);
     const int nv = action->getNumCoordinates();
     if (nv == 0) {
@@ -510,9 +554,17 @@ SoCallbackAction::Response OnInventorFaceSet(void* data, SoCallbackAction* actio
   });
 }
 
-SoCallbackAction::Response CountNode(void* data, SoCallbackAction*, const SoNode*) {
+SoCallbackAction::Response CountNode(void* data, SoCallbackAction* action, const SoNode*) {
   auto* c = static_cast<Collector*>(data);
   if (!c->status.ok()) return SoCallbackAction::ABORT;
+  // A node that USEs itself (or an ancestor) makes the graph a cycle: Coin would recurse until
+  // the stack overflows. No acyclic file gets deeper than its nesting, which the pre-scan bounds.
+  if (action->getCurPath()->getLength() > kMaxNesting) {
+    c->status = Status::InputError(fmt::format(
+        "{}: the scene graph is a cycle or deeper than {} nodes (a node USEd inside itself?)",
+        c->path, kMaxNesting));
+    return SoCallbackAction::ABORT;
+  }
   if (++c->node_visits > kMaxNodeVisits) {
     c->status = Status::InputError(fmt::format(
         "{}: more than {} nodes to traverse (a DEF'd node USEd inside itself many times?)", c->path,
@@ -529,12 +581,18 @@ Status ReadInventorOrVrml(const std::string& path, Mesh* mesh, const MeshReadOpt
   if (!fs::is_regular_file(path, ec)) return Status::InputError(path + ": no such file");
   if (fs::file_size(path, ec) == 0) return Status::InputError(path + ": file is empty");
 
-  if (Status s = PrescanText(path); !s.ok()) return s;
+  std::string text;
+  std::map<std::string, std::string> original_of;
+  if (Status s = PrescanText(path, &text, &original_of); !s.ok()) return s;
 
   std::lock_guard<std::mutex> lock(coin_mutex);
   static const bool initialized = [] {
     SoDB::init();
     SoVRMLImageTexture::setDelayFetchURL(TRUE);  // we load textures ourselves
+    // Coin still opens Inventor Texture2 files while parsing, trying the name as given (in the
+    // working folder) and in its directory list: it is handed absolute names (PrescanText) and
+    // an empty list, so it opens nothing but the files the pre-scan checked.
+    SoInput::clearDirectories();
     SoDebugError::setHandlerCallback(LogDebugError, nullptr);
     return true;
   }();
@@ -543,7 +601,7 @@ Status ReadInventorOrVrml(const std::string& path, Mesh* mesh, const MeshReadOpt
   std::string read_errors;
   SoReadError::setHandlerCallback(CollectReadError, &read_errors);
   SoInput input;
-  if (!input.openFile(path.c_str(), TRUE)) return Status::InputError(path + ": cannot open");
+  input.setBuffer(text.data(), text.size());  // the checked text, file references absolute
   if (!input.isValidFile()) {
     return Status::InputError(path + ": not a VRML97 or Open Inventor file (bad header)");
   }
@@ -555,6 +613,7 @@ Status ReadInventorOrVrml(const std::string& path, Mesh* mesh, const MeshReadOpt
   }
   root->ref();
   Collector c;
+  c.original_of = std::move(original_of);
   c.path = path;
   c.options = options;
   SoCallbackAction action;

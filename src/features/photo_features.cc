@@ -422,6 +422,9 @@ void RoundFeaturePixels(DetectedFeatures* f) {
   }
 }
 
+// No photo is a million pixels across (ImageReadOptions allows 100 megapixels).
+constexpr double kMaxFeaturePixel = 1e6;
+
 Status ReadFeaturesJson(const std::string& path, const GenericHead& head, DetectedFeatures* out) {
   std::ifstream in(path);
   if (!in) return Status::InputError(path + ": cannot open");
@@ -450,6 +453,11 @@ Status ReadFeaturesJson(const std::string& path, const GenericHead& head, Detect
         if (!std::isfinite(x) || !std::isfinite(y)) {
           return Status::InputError(path + ": point '" + name + "' has a non-finite " + key +
                                     " position");
+        }
+        if (std::abs(x) > kMaxFeaturePixel || std::abs(y) > kMaxFeaturePixel) {
+          return Status::InputError(path + ": point '" + name + "' has a " + key +
+                                    " position beyond any photo (" + std::to_string(x) + ", " +
+                                    std::to_string(y) + ")");
         }
         *in_view = true;
         *px = {x, y};

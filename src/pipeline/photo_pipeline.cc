@@ -172,6 +172,23 @@ Status PhotoPipeline::RunWithFeatures(const Image& front, const Image& side,
   Status s = normalizer_->Normalize(*head_, front, side, &r.photos);
   if (!s.ok()) return s;
   r.seconds["normalize"] = Since(t);
+  // Given points (an edited features.json) must lie on or near their photos: a point more than a
+  // photo's size outside it is a broken file, not an edit.
+  for (size_t i = 0; i < features.points.size(); ++i) {
+    const DetectedPoint& d = features.points[i];
+    auto outside = [](const Eigen::Vector2d& px, const Image& im) {
+      return px.x() < -im.width || px.x() > 2.0 * im.width || px.y() < -im.height ||
+             px.y() > 2.0 * im.height;
+    };
+    const char* view = d.in_front && outside(d.front_px, r.photos.front) ? "front"
+                       : d.in_side && r.photos.has_side && outside(d.side_px, r.photos.side)
+                           ? "side"
+                           : nullptr;
+    if (view) {
+      return Status::InputError("features: point '" + head_->points[i].name +
+                                "' lies far outside the " + view + " photo");
+    }
+  }
   r.features = features;
   if (!(s = Rebuild(&r)).ok()) return s;
   *out = std::move(r);

@@ -65,7 +65,8 @@ Status ScanFitOptions::Check() const {
   if (refine_rounds < 1 || refine_rounds > 20)
     return Status::InvalidArgument("refinement rounds must be in 1..20");
   if (!(refine_smoothness > 0) || !(refine_point_weight >= 0) || !(refine_hold_weight > 0))
-    return Status::InvalidArgument("refinement weights must be positive");
+    return Status::InvalidArgument(
+        "refinement weights: smoothness and hold must be positive, the point weight >= 0");
   return Status::Ok();
 }
 
@@ -105,6 +106,9 @@ int ValueIndex(const Eigen::SparseMatrix<double>& M, int row, int col) {
 // Relative residual of each round's solve. The fits it gives have the accuracy figures of an
 // exact solve (a sparse Cholesky factorization: 0.3-0.5 s a round here, against about 15 ms).
 constexpr double kRefineTolerance = 1e-6;
+// Iterations a round's solve may take before it stops short of its tolerance (counted in
+// ScanFitSummary::refine_capped_rounds).
+constexpr int kRefineMaxIterations = 2000;
 
 // Conjugate gradients on a symmetric positive definite matrix stored as its lower triangle (3 x 3
 // blocks, `diag_at` as in the Topology), preconditioned by the inverses of its diagonal blocks,
@@ -911,7 +915,10 @@ void ScanFitter::Refine(const SurfaceIndex& surface, bool oriented, const Eigen:
     Eigen::VectorXd x(3 * n);
     for (int v = 0; v < nv; ++v)
       if (topo.unknown[v] >= 0) x.segment<3>(3 * topo.unknown[v]) = cur.row(v).transpose();
-    sum->refine_iterations += BlockJacobiCg(H, topo.diag_at, rhs, kRefineTolerance, 2000, &x);
+    const int iterations =
+        BlockJacobiCg(H, topo.diag_at, rhs, kRefineTolerance, kRefineMaxIterations, &x);
+    sum->refine_iterations += iterations;
+    sum->refine_capped_rounds += iterations >= kRefineMaxIterations;
     for (int v = 0; v < nv; ++v)
       if (topo.unknown[v] >= 0) cur.row(v) = x.segment<3>(3 * topo.unknown[v]).transpose();
   }

@@ -50,9 +50,10 @@ struct ScanFitOptions {
   int depth_neighbours = 6;
   /// Search for orientations other than the scan's own axes when no face is found in them.
   bool find_orientation = true;
-  /// Fine fit (paper 2.3.2): a feature point is kept when its DFFD position lies within this
-  /// distance (mm of the generic head) of the scan.
+  /// Fine fit (paper 2.3.2): on or off.
   bool fine_fit = true;
+  /// Fine fit: a feature point is kept when its DFFD position lies within this distance (mm of
+  /// the generic head) of the scan.
   double fine_tolerance_mm = 6.0;
   /// Fine fit: vertices are moved onto the scan vertices within this radius (mm) of them.
   double fine_radius_mm = 10.0;
@@ -61,10 +62,10 @@ struct ScanFitOptions {
   bool refine = true;
   int refine_rounds = 4;
   double refine_max_distance_mm = 8.0;
-  double refine_smoothness = 0.25;  ///< weight of the Laplacian term (data weight is 1)
-  double refine_point_weight = 0.1;
+  double refine_smoothness = 0.25;   ///< weight of the Laplacian term (data weight is 1)
+  double refine_point_weight = 0.1;  ///< point-to-point share beside point-to-plane
   /// Weight of the soft hold of hair, ears and the back of the head to their DFFD places.
-  double refine_hold_weight = 0.1;  ///< point-to-point share beside point-to-plane
+  double refine_hold_weight = 0.1;
   Status Check() const;
 };
 
@@ -81,8 +82,11 @@ struct ScanFitSummary {
   int fine_triangles = 0, fine_big_triangles = 0, fine_vertices = 0;
   int refined_vertices = 0;   ///< vertices with a data term in the last round
   int refine_iterations = 0;  ///< conjugate-gradient iterations over all rounds
-  double refine_rms_mm = 0;   ///< their RMS distance to the scan after the last round
-  bool open_scan = false;     ///< the scan has an open boundary (a partial scan)
+  /// Rounds whose conjugate gradient stopped at kRefineMaxIterations before its tolerance (the
+  /// result is still used; report.json says so).
+  int refine_capped_rounds = 0;
+  double refine_rms_mm = 0;  ///< their RMS distance to the scan after the last round
+  bool open_scan = false;    ///< the scan has an open boundary (a partial scan)
 };
 
 struct ScanHead {

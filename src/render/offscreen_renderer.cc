@@ -183,6 +183,13 @@ Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera,
   // single-sample framebuffer itself: a multisampled renderbuffer asked for one sample gets the
   // driver's smallest count (4 on llvmpipe), which is not what "1" asks for.
   const int samples = std::max(1, options.samples);
+  GLint max_samples = 1;
+  glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  if (samples > std::max(1, max_samples)) {
+    return Status::InvalidArgument("render samples: this OpenGL (" + impl_->name +
+                                   ") draws at most " + std::to_string(max_samples) + ", not " +
+                                   std::to_string(samples));
+  }
   const bool resolve = samples > 1;
   const int colors = options.albedo ? 2 : 1;  // colour attachments: lit (and albedo)
   const GLenum attachments[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};

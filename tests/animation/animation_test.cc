@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <thread>
 
 #include "core/mesh_io.h"
 #include "render/offscreen_renderer.h"
@@ -43,6 +44,33 @@ TEST_F(Animation, IntensityZeroGivesTheNeutralHeadExactly) {
   EXPECT_GT((V - head_->mesh.V).cwiseAbs().maxCoeff(), 1.0);
   rig.Evaluate(Eigen::VectorXd::Zero(rig.num_mpas()), &V);
   EXPECT_EQ((V - head_->mesh.V).cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST_F(Animation, TwoThreadsSharingOneRigGetTheirOwnResults) {
+  MpaRig rig;
+  ASSERT_TRUE(MpaRig::Create(*head_, head_->mesh, &rig).ok());
+  // Each thread plays its own intensities; every result must equal the one computed alone.
+  std::vector<Eigen::VectorXd> w(2);
+  std::vector<Eigen::MatrixXd> alone(2);
+  for (int t = 0; t < 2; ++t) {
+    w[t] = Eigen::VectorXd::Constant(rig.num_mpas(), t == 0 ? 0.9 : -0.6);
+    rig.Evaluate(w[t], &alone[t]);
+  }
+  ASSERT_GT((alone[0] - alone[1]).cwiseAbs().maxCoeff(), 1.0);
+  std::vector<int> wrong(2, 0);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 2; ++t) {
+    threads.emplace_back([&, t]() {
+      Eigen::MatrixXd V;
+      for (int k = 0; k < 300; ++k) {
+        rig.Evaluate(w[t], &V);
+        wrong[t] += V != alone[t];
+      }
+    });
+  }
+  for (auto& th : threads) th.join();
+  EXPECT_EQ(wrong[0], 0);
+  EXPECT_EQ(wrong[1], 0);
 }
 
 TEST_F(Animation, EachActionMovesOnlyItsRegionAndItsDriverTheRightWay) {

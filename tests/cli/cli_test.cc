@@ -1,5 +1,6 @@
 // The headclone binary as a user runs it: exit codes, --json summaries, outputs.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <array>
 #include <cstdio>
@@ -34,6 +35,20 @@ TEST(Cli, BadArgumentsExitWithTwo) {
   EXPECT_EQ(Headclone("info").code, 2);
   EXPECT_EQ(Headclone("render x.obj -o y.png --size 3").code, 2);
   EXPECT_EQ(Headclone("render x.obj -o y.png --view top").code, 2);
+  // --json gives a summary for usage errors too, and an unknown subcommand is named.
+  RunResult r = Headclone("--json frobnicate");
+  EXPECT_EQ(r.code, 2);
+  nlohmann::json j = nlohmann::json::parse(r.out, nullptr, false);
+  ASSERT_TRUE(j.is_object()) << r.out;
+  EXPECT_EQ(j["ok"], false);
+  EXPECT_EQ(j["exit_code"], 2);
+  EXPECT_NE(j["error"].get<std::string>().find("unknown subcommand 'frobnicate'"),
+            std::string::npos)
+      << j["error"];
+  r = Headclone("--json render x.obj -o y.png --size 3");
+  j = nlohmann::json::parse(r.out, nullptr, false);
+  ASSERT_TRUE(j.is_object()) << r.out;
+  EXPECT_NE(j["error"].get<std::string>().find("--size"), std::string::npos) << j["error"];
 }
 
 TEST(Cli, InfoReportsCountsAsJson) {
@@ -353,6 +368,88 @@ TEST(Cli, BatchConvertsGoodScansReportsBadOnesResumesAndShards) {
                                             dir.path("in/bad.wrl")}));
   EXPECT_EQ(Headclone("batch " + dir.path("in") + " --out " + dir.path("x") + " --shard 2/2").code,
             2);
+}
+
+TEST(Cli, BatchKilledAtAnyMomentResumesToTheSameOutputs) {
+  testing::TempDir dir;
+  for (const char* n : {"in/a.obj", "in/b.obj", "in/c.obj"}) WriteGenericScan(dir, n);
+  const std::string batch = std::string(HEADCLONE_BINARY) + " --quiet batch " + dir.path("in") +
+                            " -j 2 --texture-size 256 --out ";
+  ASSERT_EQ(testing::RunCommand(batch + dir.path("ref") + " > /dev/null 2>&1").code, 0);
+  // SIGKILL at several moments (start-up, during the first scans, during the writes, near the
+  // end), then --resume: every output as in the uninterrupted batch, no leftovers.
+  for (const char* delay : {"0.2", "1.5", "3", "4.5", "6"}) {
+    SCOPED_TRACE(std::string("killed after ") + delay + " s");
+    const std::string out = dir.path(std::string("k") + delay);
+    const RunResult killed =
+        testing::RunCommand("(" + batch + out + " > /dev/null 2>&1 & pid=$!; sleep " + delay +
+                            "; kill -9 $pid 2>/dev/null; wait $pid) > /dev/null 2>&1");
+    (void)killed;  // it may have finished before the kill
+    const RunResult r = testing::RunCommand(batch + out + " --resume > /dev/null 2>&1");
+    ASSERT_EQ(r.code, 0);
+    for (const char* n : {"a", "b", "c"}) {
+      const auto got = Deterministic(out + "/" + n), want = Deterministic(dir.path("ref/") + n);
+      for (const auto& [name, bytes] : want)
+        EXPECT_TRUE(got.at(name) == bytes) << n << "/" << name << " differs";
+    }
+    const nlohmann::json j = nlohmann::json::parse(testing::ReadText(out + "/batch.json"));
+    EXPECT_EQ(j["failed"], 0);
+    EXPECT_EQ(j["converted"].get<int>() + j["skipped"].get<int>(), 3);
+    for (const auto& e : fs::directory_iterator(out)) {
+      const std::string name = e.path().filename().string();
+      EXPECT_TRUE(name == "a" || name == "b" || name == "c" || name == "batch.json" ||
+                  name == ".headclone.lock")
+          << "left behind: " << name;
+    }
+  }
+}
+
+TEST(Cli, BatchSurvivesTheInputsThatOnceCrashedIt) {
+  testing::TempDir dir;
+  WriteGenericScan(dir, "in/good.obj");
+  // A glb whose node is its own child (SIGSEGV in a recursive walk) and a VRML file of 6,000
+  // nested Transforms (Coin's parser overflowed the stack): each fails alone, the rest converts.
+  nlohmann::json doc = {{"asset", {{"version", "2.0"}}},
+                        {"nodes", {{{"children", {0}}}}},
+                        {"scenes", {{{"nodes", {0}}}}}};
+  testing::WriteText(dir.path("in/cycle.glb"), testing::MakeGlb(doc));
+  std::string deep = "#VRML V2.0 utf8\n";
+  for (int i = 0; i < 6000; ++i) deep += "Transform { children [\n";
+  testing::WriteText(dir.path("in/deep.wrl"), deep);
+  const RunResult r = Headclone("--json batch " + dir.path("in") + " --out " + dir.path("out") +
+                                " -j 2 --texture-size 256");
+  EXPECT_EQ(r.code, 3) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(testing::ReadText(dir.path("out/batch.json")));
+  EXPECT_EQ(j["converted"], 1);
+  EXPECT_EQ(j["failed"], 2);
+  for (const auto& it : j["items"]) {
+    const std::string in = it["input"];
+    if (in.find("good") != std::string::npos) {
+      EXPECT_EQ(it["status"], "ok");
+    } else {
+      EXPECT_EQ(it["status"], "failed");
+      EXPECT_NE(it["error"].get<std::string>().find(fs::path(in).filename().string()),
+                std::string::npos)
+          << it["error"];
+    }
+  }
+}
+
+TEST(Cli, AnInventorTextureIsNeverLookedForInTheWorkingFolder) {
+  testing::TempDir dir;
+  // Coin tries a Texture2 file name in the working folder first: a FIFO there blocked forever.
+  fs::create_directories(dir.path("cwd"));
+  fs::create_directories(dir.path("model"));
+  ASSERT_EQ(mkfifo(dir.path("cwd/tex.png").c_str(), 0600), 0);
+  testing::WriteText(dir.path("model/m.iv"),
+                     "#Inventor V2.1 ascii\nSeparator {\n Texture2 { filename \"tex.png\" }\n "
+                     "Coordinate3 { point [ 0 0 0, 1 0 0, 0 1 0 ] }\n IndexedFaceSet { "
+                     "coordIndex [ 0, 1, 2, -1 ] }\n}\n");
+  const RunResult r =
+      testing::RunCommand("cd " + dir.path("cwd") + " && timeout 30 " + HEADCLONE_BINARY +
+                          " info " + dir.path("model/m.iv") + " 2>&1");
+  EXPECT_EQ(r.code, 3) << r.out;  // 124: timeout's code when it blocked
+  EXPECT_NE(r.out.find(dir.path("model/tex.png")), std::string::npos) << r.out;
 }
 
 TEST(Cli, BatchNeverDeletesOutsideItsOwnFoldersWhateverTheInputsAreCalled) {

@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -19,21 +20,6 @@
 namespace headclone {
 namespace {
 namespace fs = std::filesystem;
-
-// A .glb from a JSON document and a binary chunk (both padded to 4 bytes as glTF asks).
-std::string MakeGlb(const nlohmann::json& doc, const std::string& bin = "") {
-  std::string json = doc.dump();
-  while (json.size() % 4) json += ' ';
-  std::string data = bin;
-  while (data.size() % 4) data += '\0';
-  auto u32 = [](uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
-  std::string out =
-      "glTF" + u32(2) +
-      u32(static_cast<uint32_t>(12 + 8 + json.size() + (data.empty() ? 0 : 8) + data.size())) +
-      u32(static_cast<uint32_t>(json.size())) + u32(0x4E4F534Au) + json;
-  if (!data.empty()) out += u32(static_cast<uint32_t>(data.size())) + u32(0x004E4942u) + data;
-  return out;
-}
 
 // One triangle: three float positions (36 bytes) in buffer 0, optionally more bytes after them.
 std::string TriangleBytes() {
@@ -74,8 +60,8 @@ void ExpectRefused(const Status& s, const std::string& file, const std::string& 
 TEST(HostileGlb, ThePlainTriangleDocumentReads) {  // the control for the cases below
   testing::TempDir dir;
   Mesh m;
-  const Status s =
-      ReadBytes(dir, "ok.glb", MakeGlb(TriangleDoc({{{"mesh", 0}}}, {0}), TriangleBytes()), &m);
+  const Status s = ReadBytes(
+      dir, "ok.glb", testing::MakeGlb(TriangleDoc({{{"mesh", 0}}}, {0}), TriangleBytes()), &m);
   ASSERT_TRUE(s.ok()) << s.message();
   EXPECT_EQ(m.num_vertices(), 3);
   EXPECT_EQ(m.num_faces(), 1);
@@ -90,14 +76,14 @@ TEST(HostileGlb, BufferUrisOutsideTheFolderAreRefusedAndNothingThereIsRead) {
            "file://" + dir.path("secret.bin"), "http://127.0.0.1/secret.bin"}) {
     nlohmann::json doc = TriangleDoc({{{"mesh", 0}}}, {0});
     doc["buffers"][0]["uri"] = uri;
-    const Status s = ReadBytes(dir, "model/m.glb", MakeGlb(doc));
+    const Status s = ReadBytes(dir, "model/m.glb", testing::MakeGlb(doc));
     ExpectRefused(s, "m.glb", "refused");
     EXPECT_NE(s.message().find("buffer 0"), std::string::npos) << s.message();
   }
   // An image URI likewise.
   nlohmann::json doc = TriangleDoc({{{"mesh", 0}}}, {0});
   doc["images"] = {{{"uri", "../../../../etc/hostname"}}};
-  ExpectRefused(ReadBytes(dir, "model/i.glb", MakeGlb(doc, TriangleBytes())), "i.glb",
+  ExpectRefused(ReadBytes(dir, "model/i.glb", testing::MakeGlb(doc, TriangleBytes())), "i.glb",
                 "image 0's URI");
 }
 
@@ -108,32 +94,35 @@ TEST(HostileGlb, ABufferBesideTheModelIsReadButALinkOutOrAFifoIsNot) {
   nlohmann::json doc = TriangleDoc({{{"mesh", 0}}}, {0});
   doc["buffers"][0]["uri"] = "tri.bin";
   Mesh m;
-  const Status ok = ReadBytes(dir, "model/ext.glb", MakeGlb(doc), &m);
+  const Status ok = ReadBytes(dir, "model/ext.glb", testing::MakeGlb(doc), &m);
   ASSERT_TRUE(ok.ok()) << ok.message();
   EXPECT_EQ(m.num_faces(), 1);
 
   testing::WriteText(dir.path("outside.bin"), TriangleBytes());
   fs::create_symlink(dir.path("outside.bin"), dir.path("model/link.bin"));
   doc["buffers"][0]["uri"] = "link.bin";
-  ExpectRefused(ReadBytes(dir, "model/link.glb", MakeGlb(doc)), "link.glb", "outside");
+  ExpectRefused(ReadBytes(dir, "model/link.glb", testing::MakeGlb(doc)), "link.glb", "outside");
 
   ASSERT_EQ(mkfifo(dir.path("model/fifo.bin").c_str(), 0600), 0);
   doc["buffers"][0]["uri"] = "fifo.bin";
   const auto t0 = std::chrono::steady_clock::now();
-  ExpectRefused(ReadBytes(dir, "model/fifo.glb", MakeGlb(doc)), "fifo.glb", "not a regular file");
+  ExpectRefused(ReadBytes(dir, "model/fifo.glb", testing::MakeGlb(doc)), "fifo.glb",
+                "not a regular file");
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));  // no open() blocks
 }
 
 TEST(HostileGlb, NodeCyclesAndSharedChildrenAreRefusedAndLongChainsRead) {
   testing::TempDir dir;
   const std::string bin = TriangleBytes();
-  ExpectRefused(ReadBytes(dir, "self.glb",
-                          MakeGlb(TriangleDoc({{{"mesh", 0}, {"children", {0}}}}, {0}), bin)),
-                "self.glb", "reached twice");
+  ExpectRefused(
+      ReadBytes(dir, "self.glb",
+                testing::MakeGlb(TriangleDoc({{{"mesh", 0}, {"children", {0}}}}, {0}), bin)),
+      "self.glb", "reached twice");
   ExpectRefused(
       ReadBytes(
           dir, "loop.glb",
-          MakeGlb(TriangleDoc({{{"mesh", 0}, {"children", {1}}}, {{"children", {0}}}}, {0}), bin)),
+          testing::MakeGlb(
+              TriangleDoc({{{"mesh", 0}, {"children", {1}}}, {{"children", {0}}}}, {0}), bin)),
       "loop.glb", "reached twice");
   // 41 nodes, each listing the next twice: 2^40 paths through the graph before this check.
   nlohmann::json fan = nlohmann::json::array();
@@ -143,14 +132,14 @@ TEST(HostileGlb, NodeCyclesAndSharedChildrenAreRefusedAndLongChainsRead) {
     fan.push_back(n);
   }
   const auto t0 = std::chrono::steady_clock::now();
-  ExpectRefused(ReadBytes(dir, "fan.glb", MakeGlb(TriangleDoc(fan, {0}), bin)), "fan.glb",
+  ExpectRefused(ReadBytes(dir, "fan.glb", testing::MakeGlb(TriangleDoc(fan, {0}), bin)), "fan.glb",
                 "reached twice");
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));
   // Without a scene, a cycle that no root reaches is refused too.
   nlohmann::json doc = TriangleDoc({{{"mesh", 0}, {"children", {1}}}, {{"children", {0}}}}, {0});
   doc.erase("scenes");
   doc.erase("scene");
-  ExpectRefused(ReadBytes(dir, "noscene.glb", MakeGlb(doc, bin)), "noscene.glb", "cycle");
+  ExpectRefused(ReadBytes(dir, "noscene.glb", testing::MakeGlb(doc, bin)), "noscene.glb", "cycle");
 
   // A chain of 200,000 nodes (a recursive walk overflowed the stack): read, the mesh at its end.
   nlohmann::json chain = nlohmann::json::array();
@@ -159,7 +148,7 @@ TEST(HostileGlb, NodeCyclesAndSharedChildrenAreRefusedAndLongChainsRead) {
     chain.push_back(i + 1 < n ? nlohmann::json{{"children", {i + 1}}}
                               : nlohmann::json{{"mesh", 0}});
   Mesh m;
-  const Status s = ReadBytes(dir, "chain.glb", MakeGlb(TriangleDoc(chain, {0}), bin), &m);
+  const Status s = ReadBytes(dir, "chain.glb", testing::MakeGlb(TriangleDoc(chain, {0}), bin), &m);
   ASSERT_TRUE(s.ok()) << s.message();
   EXPECT_EQ(m.num_faces(), 1);
 }
@@ -176,12 +165,12 @@ TEST(HostileGlb, AccessorsThatDoNotMatchPositionAreRefused) {
     doc["accessors"].push_back(
         {{"bufferView", 1}, {"componentType", 5126}, {"count", count}, {"type", type}});
     doc["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = 1;
-    ExpectRefused(ReadBytes(dir, "color.glb", MakeGlb(doc, bin)), "color.glb", "COLOR_0");
+    ExpectRefused(ReadBytes(dir, "color.glb", testing::MakeGlb(doc, bin)), "color.glb", "COLOR_0");
   }
   // A count whose byte size wraps around 64 bits.
   nlohmann::json doc = TriangleDoc({{{"mesh", 0}}}, {0});
   doc["accessors"][0]["count"] = 1537228672809129302ull;  // * 12 bytes wraps to 8
-  const Status s = ReadBytes(dir, "wrap.glb", MakeGlb(doc, TriangleBytes()));
+  const Status s = ReadBytes(dir, "wrap.glb", testing::MakeGlb(doc, TriangleBytes()));
   EXPECT_EQ(s.code(), StatusCode::kInputError) << s.message();
   EXPECT_NE(s.message().find("wrap.glb"), std::string::npos) << s.message();
 }
@@ -191,7 +180,7 @@ TEST(HostileGlb, RequiredExtensionsThatAreNotReadAreNamed) {
   nlohmann::json doc = TriangleDoc({{{"mesh", 0}}}, {0});
   doc["extensionsUsed"] = {"KHR_draco_mesh_compression", "EXT_meshopt_compression"};
   doc["extensionsRequired"] = doc["extensionsUsed"];
-  const Status s = ReadBytes(dir, "draco.glb", MakeGlb(doc, TriangleBytes()));
+  const Status s = ReadBytes(dir, "draco.glb", testing::MakeGlb(doc, TriangleBytes()));
   ExpectRefused(s, "draco.glb", "KHR_draco_mesh_compression, EXT_meshopt_compression");
 }
 
@@ -278,6 +267,50 @@ TEST(HostileVrml, CompressedAndBinaryFilesAreNamedAsSuch) {
   ExpectRefused(ReadBytes(dir, "z.wrl", std::string("\x1f\x8b\x08\x00", 4) + "xxxx"), "z.wrl",
                 "gzip");
   ExpectRefused(ReadBytes(dir, "b.iv", "#Inventor V2.1 binary\n\x01\x02"), "b.iv", "binary");
+}
+
+TEST(HostileObj, APolygonOfAHundredThousandCornersReadsQuickly) {
+  testing::TempDir dir;
+  std::string text;
+  const int n = 100000;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * i / n;
+    text += "v " + std::to_string(std::cos(a)) + " " + std::to_string(std::sin(a)) + " 0\n";
+  }
+  text += "f";
+  for (int i = 1; i <= n; ++i) text += " " + std::to_string(i);
+  text += "\n";
+  const auto t0 = std::chrono::steady_clock::now();
+  Mesh m;
+  const Status s = ReadBytes(dir, "big.obj", text, &m);
+  ASSERT_TRUE(s.ok()) << s.message();
+  EXPECT_EQ(m.num_faces(), n - 2);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(10));  // 30 s before
+}
+
+TEST(MeshLimits, EveryReaderStopsAtTheVertexAndTriangleLimits) {
+  testing::TempDir dir;
+  const Mesh box = testing::MakeBox({0, 0, 0}, {1, 1, 1});  // 8 vertices, 12 triangles
+  for (const char* ext : {".wrl", ".iv", ".obj", ".glb"}) {
+    const std::string file = dir.path(std::string("box") + ext);
+    ASSERT_TRUE(WriteMesh(file, box).ok()) << ext;
+    MeshReadOptions options;
+    Mesh m;
+    ASSERT_TRUE(ReadMesh(file, &m, options).ok()) << ext;
+    options.max_vertices = 7;
+    ExpectRefused(ReadMesh(file, &m, options), file, "more than 7 vertices");
+    options.max_vertices = 8;
+    options.max_faces = 11;
+    ExpectRefused(ReadMesh(file, &m, options), file, "more than 11 triangles");
+  }
+  testing::WriteText(dir.path("box.ply"),
+                     "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float "
+                     "y\nproperty float z\nelement face 1\nproperty list uchar int "
+                     "vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  MeshReadOptions options;
+  options.max_vertices = 2;
+  Mesh m;
+  ExpectRefused(ReadMesh(dir.path("box.ply"), &m, options), "box.ply", "more than 2 vertices");
 }
 
 // -------------------------------------------------------------------------------- writing

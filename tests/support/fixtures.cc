@@ -209,4 +209,17 @@ nlohmann::json ValidateGlb(const std::string& glb) {
                                nullptr, false);
 }
 
+std::string MakeGlb(const nlohmann::json& doc, const std::string& bin) {
+  std::string json = doc.dump();
+  while (json.size() % 4) json += ' ';
+  std::string data = bin;
+  while (data.size() % 4) data += '\0';
+  auto u32 = [](uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  const size_t total = 12 + 8 + json.size() + (data.empty() ? 0 : 8 + data.size());
+  std::string out = "glTF" + u32(2) + u32(static_cast<uint32_t>(total)) +
+                    u32(static_cast<uint32_t>(json.size())) + u32(0x4E4F534Au) + json;  // "JSON"
+  if (!data.empty()) out += u32(static_cast<uint32_t>(data.size())) + u32(0x004E4942u) + data;
+  return out;
+}
+
 }  // namespace headclone::testing

@@ -45,6 +45,10 @@ class TempDir {
   std::filesystem::path dir_;
 };
 
+/// The bytes of a .glb made of a JSON document and a binary chunk (each padded to 4 bytes as glTF
+/// asks; no binary chunk when `bin` is empty): for files no writer would make.
+std::string MakeGlb(const nlohmann::json& doc, const std::string& bin = "");
+
 /// Writes a text file (test inputs).
 void WriteText(const std::string& path, const std::string& text);
 std::string ReadText(const std::string& path);
