@@ -13,6 +13,16 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-Wall -Wextra)
 
 option(HEADCLONE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(HEADCLONE_BUILD_FUZZERS
+       "Build the libFuzzer harnesses in fuzz/ (clang only; every target of the build dir gets ASan+UBSan)"
+       OFF)
+if(HEADCLONE_BUILD_FUZZERS)
+  # Set before src/ so that the libraries the harnesses link are instrumented too. Only a build
+  # dir configured with the option is affected (tools/run_fuzzers.sh uses build-fuzz/).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g -O1)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Every dependency comes from a Debian package. A missing one stops the configure step with the
 # package to install (tools/setup.sh installs them all).
@@ -31,3 +41,6 @@ if(HEADCLONE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 add_subdirectory(bench)
+if(HEADCLONE_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()

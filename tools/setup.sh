@@ -17,6 +17,7 @@ packages=(
   libcoin-dev
   nlohmann-json3-dev libtinygltf-dev libcli11-dev libspdlog-dev libfmt-dev libtbb-dev
   libimgui-dev
+  clang libclang-rt-14-dev
 )
 
 missing=()

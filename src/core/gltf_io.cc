@@ -402,6 +402,42 @@ Status CheckGlbJson(const std::string& path, const std::vector<unsigned char>& b
                                 "mesh compression)");
     }
   }
+  // Buffer views inside their buffers, and the GLB's own buffer inside its BIN chunk: tinygltf
+  // hands an image's view to the image callback without checking it (a heap over-read).
+  const size_t json_end = 20 + ((length + 3) & ~size_t{3});
+  size_t bin_size = 0;
+  if (json_end + 8 <= bytes.size() && u32(json_end + 4) == 0x004E4942u)  // "BIN\0"
+    bin_size = std::min<size_t>(u32(json_end), bytes.size() - json_end - 8);
+  auto whole = [](const nlohmann::json& v) {
+    return v.is_number_unsigned() ? v.get<uint64_t>() : 0;
+  };
+  std::vector<uint64_t> buffer_size;
+  if (auto b = j.find("buffers"); b != j.end() && b->is_array()) {
+    for (const auto& buf : *b) {
+      const uint64_t n =
+          buf.is_object() && buf.contains("byteLength") ? whole(buf["byteLength"]) : 0;
+      const bool in_glb = buffer_size.empty() && buf.is_object() && !buf.contains("uri");
+      if (in_glb && n > bin_size) {
+        return Status::InputError(path + ": buffer 0 is " + std::to_string(n) +
+                                  " bytes, more than the file's binary chunk (" +
+                                  std::to_string(bin_size) + ")");
+      }
+      buffer_size.push_back(n);
+    }
+  }
+  if (auto views = j.find("bufferViews"); views != j.end() && views->is_array()) {
+    for (size_t i = 0; i < views->size(); ++i) {
+      const auto& v = (*views)[i];
+      if (!v.is_object()) continue;
+      const uint64_t b = v.contains("buffer") ? whole(v["buffer"]) : 0;
+      const uint64_t off = v.contains("byteOffset") ? whole(v["byteOffset"]) : 0;
+      const uint64_t len = v.contains("byteLength") ? whole(v["byteLength"]) : 0;
+      if (b >= buffer_size.size() || off > buffer_size[b] || len > buffer_size[b] - off) {
+        return Status::InputError(path + ": buffer view " + std::to_string(i) +
+                                  " reaches past the end of its buffer (truncated file?)");
+      }
+    }
+  }
   for (const char* list : {"buffers", "images"}) {
     const auto arr = j.find(list);
     if (arr == j.end() || !arr->is_array()) continue;

@@ -33,42 +33,50 @@ bool IsCmyk(const oiio::ImageSpec& spec) {
 // Converts what OpenImageIO decoded (any channel count, any type) into our float layout.
 Status FromImageBuf(const oiio::ImageBuf& buf_in, const std::string& what,
                     const ImageReadOptions& options, Image* image) {
-  oiio::ImageBuf buf = buf_in;
-  if (options.apply_orientation && buf.orientation() != 1) {
-    buf = oiio::ImageBufAlgo::reorient(buf);
-    if (buf.has_error()) return Status::InputError(what + ": cannot apply EXIF orientation");
+  // A copy only when the EXIF orientation turns the image; the pixels are converted to floats
+  // in bands of rows (no float copy of the whole image beside the result).
+  oiio::ImageBuf turned;
+  if (options.apply_orientation && buf_in.orientation() != 1) {
+    turned = oiio::ImageBufAlgo::reorient(buf_in);
+    if (turned.has_error()) return Status::InputError(what + ": cannot apply EXIF orientation");
   }
+  const oiio::ImageBuf& buf = turned.initialized() ? turned : buf_in;
   const oiio::ImageSpec& spec = buf.spec();
   const int w = spec.width, h = spec.height, nc = spec.nchannels;
-  std::vector<float> raw(static_cast<size_t>(w) * h * nc);
-  if (!buf.get_pixels(oiio::ROI(spec.x, spec.x + w, spec.y, spec.y + h, 0, 1, 0, nc),
-                      oiio::TypeDesc::FLOAT, raw.data())) {
-    return Status::InputError(what + ": cannot decode pixels: " + buf.geterror());
-  }
   const bool cmyk = IsCmyk(spec);
   const bool has_alpha = !cmyk && (nc == 2 || nc >= 4);
   const int out_c = (options.keep_alpha && has_alpha) ? 4 : 3;
   *image = Image(w, h, out_c);
-  for (size_t i = 0, n = static_cast<size_t>(w) * h; i < n; ++i) {
-    const float* p = &raw[i * nc];
-    float* q = &image->pixels[i * out_c];
-    if (cmyk) {
-      // Adobe-style CMYK JPEGs store inverted values; OpenImageIO hands back plain 0..1 ink.
-      const float k = p[3];
-      q[0] = (1.f - p[0]) * (1.f - k);
-      q[1] = (1.f - p[1]) * (1.f - k);
-      q[2] = (1.f - p[2]) * (1.f - k);
-    } else if (nc <= 2) {
-      q[0] = q[1] = q[2] = p[0];
-    } else {
-      q[0] = p[0];
-      q[1] = p[1];
-      q[2] = p[2];
+  constexpr int kBandRows = 64;
+  std::vector<float> raw;
+  for (int y0 = 0; y0 < h; y0 += kBandRows) {
+    const int y1 = std::min(h, y0 + kBandRows);
+    raw.resize(static_cast<size_t>(w) * (y1 - y0) * nc);
+    if (!buf.get_pixels(oiio::ROI(spec.x, spec.x + w, spec.y + y0, spec.y + y1, 0, 1, 0, nc),
+                        oiio::TypeDesc::FLOAT, raw.data())) {
+      return Status::InputError(what + ": cannot decode pixels: " + buf.geterror());
     }
-    if (out_c == 4) q[3] = p[nc == 2 ? 1 : 3];
-    for (int c = 0; c < out_c; ++c) {
-      if (!std::isfinite(q[c])) q[c] = 0.f;
-      q[c] = std::clamp(q[c], 0.f, 1.f);
+    for (size_t i = static_cast<size_t>(w) * y0, n = static_cast<size_t>(w) * y1; i < n; ++i) {
+      const float* p = &raw[(i - static_cast<size_t>(w) * y0) * nc];
+      float* q = &image->pixels[i * out_c];
+      if (cmyk) {
+        // Adobe-style CMYK JPEGs store inverted values; OpenImageIO hands back plain 0..1 ink.
+        const float k = p[3];
+        q[0] = (1.f - p[0]) * (1.f - k);
+        q[1] = (1.f - p[1]) * (1.f - k);
+        q[2] = (1.f - p[2]) * (1.f - k);
+      } else if (nc <= 2) {
+        q[0] = q[1] = q[2] = p[0];
+      } else {
+        q[0] = p[0];
+        q[1] = p[1];
+        q[2] = p[2];
+      }
+      if (out_c == 4) q[3] = p[nc == 2 ? 1 : 3];
+      for (int c = 0; c < out_c; ++c) {
+        if (!std::isfinite(q[c])) q[c] = 0.f;
+        q[c] = std::clamp(q[c], 0.f, 1.f);
+      }
     }
   }
   return Status::Ok();

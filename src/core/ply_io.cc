@@ -73,7 +73,7 @@ class Body {
   double Read(Type t) {
     if (f_ == Format::kAscii) {
       std::string tok;
-      if (!(in_ >> tok)) throw StatusError(Status::InputError(path_ + ": the file ends early"));
+      if (!(in_ >> tok)) throw StatusError{Status::InputError(path_ + ": the file ends early")};
       try {
         size_t used = 0;
         const double v = std::stod(tok, &used);
@@ -81,13 +81,13 @@ class Body {
         return v;
       } catch (const std::exception&) {
         if (tok == "nan" || tok == "NaN") return std::nan("");
-        throw StatusError(Status::InputError(path_ + ": '" + tok + "' is not a number"));
+        throw StatusError{Status::InputError(path_ + ": '" + tok + "' is not a number")};
       }
     }
     unsigned char b[8];
     const int n = Size(t);
     if (!in_.read(reinterpret_cast<char*>(b), n))
-      throw StatusError(Status::InputError(path_ + ": the file ends early"));
+      throw StatusError{Status::InputError(path_ + ": the file ends early")};
     if ((f_ == Format::kBig) == (std::endian::native == std::endian::little))
       std::reverse(b, b + n);
     switch (t) {

@@ -85,6 +85,7 @@ struct Collector {
   std::map<std::string, int> material_of_key;
   TextureCache texture_cache;
   std::set<std::string> part_names;
+  std::map<std::string, int> next_suffix;
   bool any_uv = false;
   int shape_counter = 0;
   long node_visits = 0;
@@ -107,7 +108,9 @@ struct Collector {
   std::string UniquePartName(std::string name) {
     if (name.empty()) name = "shape" + std::to_string(shape_counter);
     std::string candidate = name;
-    for (int k = 2; part_names.count(candidate); ++k) candidate = name + "_" + std::to_string(k);
+    // The next suffix to try per name: many shapes of one name (a USEd shape) stay linear.
+    int& k = next_suffix.emplace(name, 2).first->second;
+    for (; part_names.count(candidate); ++k) candidate = name + "_" + std::to_string(k);
     part_names.insert(candidate);
     return candidate;
   }
@@ -324,7 +327,7 @@ Status PrescanText(const std::string& path, std::string* for_coin,
   };
   auto is_delim = [](char c) {
     return std::isspace(static_cast<unsigned char>(c)) || c == '{' || c == '}' || c == '[' ||
-           c == ']' || c == '"' || c == ',' || c == '#';
+           c == ']' || c == '"' || c == ',' || c == '#' || c == '=';
   };
   const size_t n = t.size();
   for (size_t i = 0; i < n;) {
@@ -371,6 +374,9 @@ Status PrescanText(const std::string& path, std::string* for_coin,
       ++i;
     } else if (std::isspace(static_cast<unsigned char>(c)) || c == ',') {
       ++i;
+    } else if (c == '=') {  // an Inventor field connection (Coin leaks when its parse fails)
+      return Status::InputError(fmt::format(
+          "{}: line {}: field connections ('=') are not read; remove them", path, line));
     } else {
       const size_t b = i;
       while (i < n && !is_delim(t[i])) ++i;

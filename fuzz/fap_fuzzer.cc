@@ -1,0 +1,12 @@
+// Feeds MPEG-4 FAP text streams to headclone::ParseFapStream (animation.cc).
+
+#include <string>
+
+#include "animation/animation.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  headclone::FapStream stream;
+  (void)headclone::ParseFapStream(text, "fuzz input", &stream);
+  return 0;
+}
