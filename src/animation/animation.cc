@@ -424,6 +424,14 @@ Status ParseFapStream(const std::string& text, const std::string& what, FapStrea
       if (fap == 1) {
         k += 4;  // viseme: select1, select2, blend, def (visemes come from scripts)
       } else if (fap == 2) {
+        // expression_select1, intensity1, select2, intensity2 (ISO 14496-2: selects 0..6,
+        // intensities 0..63); anything else is refused before it is made an int.
+        for (int e = 0; e < 4; ++e) {
+          const double v = vals[k + e], top = e % 2 == 0 ? 6 : 63;
+          if (!(v >= 0 && v <= top))
+            return fail("expression value " + std::to_string(v) + " is outside 0.." +
+                        std::to_string(static_cast<int>(top)));
+        }
         s.expression[f] = {static_cast<int>(vals[k]), static_cast<int>(vals[k + 1]),
                            static_cast<int>(vals[k + 2]), static_cast<int>(vals[k + 3])};
         k += 6;
