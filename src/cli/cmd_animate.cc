@@ -46,8 +46,7 @@ class VideoFile {
     std::error_code ec;
     const fs::path parent = fs::path(path).parent_path();
     const bool into_out =
-        parent.lexically_normal() == fs::path(out).lexically_normal() ||
-        (parent.lexically_normal() / "") == (fs::path(out).lexically_normal() / "");
+        (parent / "").lexically_normal() == (fs::path(out) / "").lexically_normal();
     if (!parent.empty() && !into_out && !fs::is_directory(parent, ec))
       return Status::OutputError(path + ": folder '" + parent.string() + "' does not exist");
     if (fs::is_directory(path, ec)) return Status::OutputError(path + ": is a folder");
@@ -142,11 +141,7 @@ void RegisterAnimate(CLI::App& app, Context& ctx) {
       const Eigen::MatrixXd& weights = in.weights;
       const double fps = in.fps;
       const std::string& source = in.source;
-      std::error_code ec;
-      fs::create_directories(args->out, ec);
-      if (ec)
-        return Fail(ctx,
-                    Status::OutputError(args->out + ": cannot create the folder: " + ec.message()));
+      if (!(s = MakeOutputFolder(args->out)).ok()) return Fail(ctx, s);
       std::unique_ptr<OffscreenRenderer> renderer;
       if (!(s = OffscreenRenderer::Create(&renderer)).ok()) return Fail(ctx, s);
       const Camera cam = FrameBox(ComputeBoundingBox(head.V), view, args->size, args->size, 1.1);

@@ -232,11 +232,8 @@ void RegisterBatch(CLI::App& app, Context& ctx) {
         it.name = names[i];
         items.push_back(std::move(it));
       }
+      if (Status made = MakeOutputFolder(args->out); !made.ok()) return Fail(ctx, made);
       std::error_code ec;
-      fs::create_directories(args->out, ec);
-      if (ec)
-        return Fail(ctx, Status::OutputError(args->out +
-                                             ": cannot create the output folder: " + ec.message()));
       // One batch (or scan) at a time on a folder: a second one is refused at once.
       FolderLock lock;
       Status locked = FolderLock::Acquire(args->out, "batch", &lock);

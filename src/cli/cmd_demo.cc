@@ -8,6 +8,7 @@
 
 #include "cli/command.h"
 #include "cli/photo_outputs.h"
+#include "core/atomic_file.h"
 #include "synth/random_subject.h"
 #include "synth/subject_photos.h"
 
@@ -53,11 +54,7 @@ void RegisterDemo(CLI::App& app, Context& ctx) {
       SubjectPhotos photos;
       if (!(s = RenderSubjectPhotos(renderer, subject.mesh, args->size, &photos)).ok())
         return Fail(ctx, s);
-      std::error_code ec;
-      std::filesystem::create_directories(args->out, ec);
-      if (ec)
-        return Fail(ctx, Status::OutputError(args->out +
-                                             ": cannot create the output folder: " + ec.message()));
+      if (!(s = MakeOutputFolder(args->out)).ok()) return Fail(ctx, s);
       if (!(s = WriteImage(args->out + "/subject_front.png", photos.front)).ok())
         return Fail(ctx, s);
       if (!(s = WriteImage(args->out + "/subject_side.png", photos.side)).ok()) return Fail(ctx, s);

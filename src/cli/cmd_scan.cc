@@ -73,16 +73,13 @@ void RegisterScan(CLI::App& app, Context& ctx) {
       if (!(s = ScanFitter::Create(head, fit, &fitter)).ok()) return Fail(ctx, s);
       // One batch or scan at a time on a folder (a second one is refused at once); a folder this
       // run created goes again when the run fails.
-      std::error_code ec;
-      const bool created = !fs::exists(args->out, ec);
-      fs::create_directories(args->out, ec);
-      if (ec)
-        return Fail(ctx, Status::OutputError(args->out +
-                                             ": cannot create the output folder: " + ec.message()));
+      bool created = false;
+      if (!(s = MakeOutputFolder(args->out, &created)).ok()) return Fail(ctx, s);
       FolderLock lock;
       if (!(s = FolderLock::Acquire(args->out, "scan", &lock)).ok()) return Fail(ctx, s);
       ScanJobResult jr;
       if (!(s = ConvertScan(*fitter, head, args->input, scan, args->out, args->output, &jr)).ok()) {
+        std::error_code ec;
         if (created) fs::remove_all(args->out, ec);
         return Fail(ctx, s);
       }

@@ -201,10 +201,9 @@ Status WritePhotoOutputs(const std::string& folder, const GenericHead& head, con
                          const nlohmann::json& extra, nlohmann::json* report_out) {
   if (options.jpeg_quality < 1 || options.jpeg_quality > 100)
     return Status::InvalidArgument("texture quality must be in 1..100");
+  bool created = false;
+  if (Status made = MakeOutputFolder(folder, &created); !made.ok()) return made;
   std::error_code ec;
-  const bool created = !fs::exists(folder, ec);
-  fs::create_directories(folder, ec);
-  if (ec) return Status::OutputError(folder + ": cannot create the output folder: " + ec.message());
   // The files are written into a hidden folder inside `folder` and moved into place once all of
   // them are there (report.json last: it marks a complete output), so that a failure on the way
   // (a full disk, a renderer error) leaves no new file behind.

@@ -71,6 +71,15 @@ Status WriteTextFileAtomically(const std::string& path, const std::string& conte
   });
 }
 
+Status MakeOutputFolder(const std::string& folder, bool* created) {
+  std::error_code ec;
+  const bool existed = fs::exists(folder, ec);
+  fs::create_directories(folder, ec);
+  if (ec) return Status::OutputError(folder + ": cannot create the output folder: " + ec.message());
+  if (created) *created = !existed;
+  return Status::Ok();
+}
+
 FolderLock::~FolderLock() {
   if (fd_ >= 0) ::close(fd_);  // closing the descriptor releases the lock
 }

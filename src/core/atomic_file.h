@@ -18,6 +18,10 @@ Status WriteFileAtomically(const std::string& path,
 /// Writes a whole string (text formats) atomically.
 Status WriteTextFileAtomically(const std::string& path, const std::string& contents);
 
+/// Creates an output folder (and its parents) when missing; `*created` (optional) tells whether
+/// this call made it. An output error with the system's reason otherwise.
+Status MakeOutputFolder(const std::string& folder, bool* created = nullptr);
+
 /// An exclusive lock on an output folder (flock on FOLDER/.headclone.lock), held while the object
 /// lives: a second batch or scan on the same folder is refused at once instead of racing the
 /// first one's renames. The kernel releases it when the process ends, also after SIGKILL, so a

@@ -280,22 +280,6 @@ namespace {
 // A .glb is read whole into memory (tinygltf parses it there): 1 GiB at the most.
 constexpr uintmax_t kMaxGlbBytes = uintmax_t{1} << 30;
 
-bool ReadWhole(const std::string& file, uintmax_t size, std::vector<unsigned char>* out,
-               std::string* error) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    *error = "cannot open";
-    return false;
-  }
-  out->resize(static_cast<size_t>(size));
-  in.read(reinterpret_cast<char*>(out->data()), static_cast<std::streamsize>(size));
-  if (in.gcount() != static_cast<std::streamsize>(size)) {
-    *error = "cannot read (the file changed while it was read?)";
-    return false;
-  }
-  return true;
-}
-
 // The folder a .glb may take external buffers and images from, and why a file was refused.
 struct GlbFolder {
   std::string base;
@@ -312,11 +296,7 @@ bool Confined(const std::string& file, const GlbFolder& folder) {
   for (const auto& c : rel)
     if (c == "..") return false;
   std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) return false;
-  const fs::path real = fs::weakly_canonical(file, ec);
-  const fs::path real_base = fs::weakly_canonical(folder.base, ec);
-  const fs::path real_rel = real.lexically_relative(real_base);
-  return !ec && !real_rel.empty() && *real_rel.begin() != "..";
+  return fs::is_regular_file(file, ec) && StaysInside(file, folder.base);
 }
 
 bool ConfinedFileExists(const std::string& file, void* user) {
@@ -335,13 +315,14 @@ bool ConfinedReadWholeFile(std::vector<unsigned char>* out, std::string* err,
     *err = folder->refused;
     return false;
   }
-  std::error_code ec;
-  const uintmax_t size = fs::file_size(file, ec);
-  if (ec || size > kMaxGlbBytes) {
-    *err = ec ? ec.message() : "larger than 1 GiB";
+  std::string bytes;
+  const Status s = ReadWholeFile(file, kMaxGlbBytes, "a glTF buffer", &bytes);
+  if (!s.ok()) {
+    *err = s.message();
     return false;
   }
-  return ReadWhole(file, size, out, err);
+  out->assign(bytes.begin(), bytes.end());
+  return true;
 }
 
 bool RefuseWriteWholeFile(std::string* err, const std::string&, const std::vector<unsigned char>&,
@@ -376,7 +357,7 @@ const std::set<std::string> kReadableRequiredExtensions = {"KHR_materials_unlit"
 // data:), and a required extension this reader does not implement is named instead of failing
 // later with tinygltf's "Invalid byteLength". A file whose JSON chunk cannot be found here is
 // left to tinygltf, which then refuses it.
-Status CheckGlbJson(const std::string& path, const std::vector<unsigned char>& bytes) {
+Status CheckGlbJson(const std::string& path, const std::string& bytes) {
   auto u32 = [&](size_t at) {
     uint32_t v;
     std::memcpy(&v, bytes.data() + at, 4);
@@ -640,18 +621,11 @@ Eigen::Matrix4d NodeMatrix(const tinygltf::Node& n) {
 Status ReadGlb(const std::string& path, Mesh* out, const MeshReadOptions& options) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) return Status::InputError(path + ": no such file");
-  const uintmax_t size = fs::file_size(path, ec);
-  if (ec) return Status::InputError(path + ": cannot read: " + ec.message());
-  if (size > kMaxGlbBytes) {
-    return Status::InputError(path + ": " + std::to_string(size >> 20) + " MiB, more than the " +
-                              std::to_string(kMaxGlbBytes >> 20) + " MiB a .glb may have");
-  }
-  std::vector<unsigned char> bytes;
-  std::string read_error;
-  if (!ReadWhole(path, size, &bytes, &read_error))
-    return Status::InputError(path + ": " + read_error);
+  std::string bytes;
+  Status s = ReadWholeFile(path, kMaxGlbBytes, "a .glb", &bytes);
+  if (!s.ok()) return s;
   if (bytes.empty()) return Status::InputError(path + ": file is empty");
-  Status s = CheckGlbJson(path, bytes);
+  s = CheckGlbJson(path, bytes);
   if (!s.ok()) return s;
 
   GlbFolder folder;
@@ -664,7 +638,8 @@ Status ReadGlb(const std::string& path, Mesh* out, const MeshReadOptions& option
   loader.SetImageLoader(KeepImageBytes, nullptr);
   tinygltf::Model model;
   std::string err, warn;
-  if (!loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
+  if (!loader.LoadBinaryFromMemory(&model, &err, &warn,
+                                   reinterpret_cast<const unsigned char*>(bytes.data()),
                                    static_cast<unsigned int>(bytes.size()), folder.base)) {
     if (!folder.refused.empty()) return Status::InputError(path + ": " + folder.refused);
     return Status::InputError(path + ": not a valid glTF binary: " + (err.empty() ? warn : err));

@@ -62,6 +62,31 @@ void CheckMeshSize(const std::string& path, size_t vertices, size_t faces,
   }
 }
 
+bool StaysInside(const std::string& file, const std::string& folder) {
+  std::error_code ec;
+  const fs::path real = fs::weakly_canonical(file, ec);
+  if (ec) return false;
+  const fs::path rel = real.lexically_relative(fs::weakly_canonical(folder, ec));
+  return !ec && !rel.empty() && *rel.begin() != "..";
+}
+
+Status ReadWholeFile(const std::string& path, uintmax_t max_bytes, const std::string& what,
+                     std::string* bytes) {
+  std::error_code ec;
+  const uintmax_t size = fs::file_size(path, ec);
+  if (ec) return Status::InputError(path + ": cannot read: " + ec.message());
+  if (size > max_bytes) {
+    return Status::InputError(path + ": " + std::to_string(size >> 20) + " MiB, more than the " +
+                              std::to_string(max_bytes >> 20) + " MiB " + what + " may have");
+  }
+  bytes->assign(static_cast<size_t>(size), '\0');
+  std::ifstream in(path, std::ios::binary);
+  in.read(bytes->data(), static_cast<std::streamsize>(size));
+  if (!in || in.gcount() != static_cast<std::streamsize>(size))
+    return Status::InputError(path + ": cannot read (the file changed while it was read?)");
+  return Status::Ok();
+}
+
 Status ResolveFileReference(const std::string& model_path, const std::string& what,
                             const std::string& reference, std::string* resolved) {
   auto refuse = [&](const std::string& why) {
@@ -89,12 +114,8 @@ Status ResolveFileReference(const std::string& model_path, const std::string& wh
     // Only a regular file is opened (a FIFO or a device would block or never end), and only one
     // that stays inside the folder once links are followed.
     if (st.type() != fs::file_type::regular) return refuse("not a regular file");
-    const fs::path real = fs::weakly_canonical(full, ec);
-    const fs::path real_folder = fs::weakly_canonical(folder.empty() ? "." : folder, ec);
-    const fs::path rel = real.lexically_relative(real_folder);
-    if (ec || rel.empty() || *rel.begin() == "..") {
+    if (!StaysInside(full.string(), folder.empty() ? "." : folder.string()))
       return refuse("a link that leads outside the model's folder");
-    }
   }
   *resolved = full.string();
   return Status::Ok();

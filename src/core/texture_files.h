@@ -32,6 +32,15 @@ Status WriteTexturesBeside(const std::string& model_path, const Mesh& mesh,
 /// Removes the texture files a failed write left.
 void RemoveTextureFiles(const TextureFiles& files);
 
+/// True when `file` (which exists) lies inside `folder` once links are followed: the one check
+/// behind every reference a model may make (ResolveFileReference, the glTF file callbacks).
+bool StaysInside(const std::string& file, const std::string& folder);
+
+/// Reads a whole file of at most `max_bytes`; errors name the file (`what` names the limit's
+/// owner in the message, e.g. "a .glb").
+Status ReadWholeFile(const std::string& path, uintmax_t max_bytes, const std::string& what,
+                     std::string* bytes);
+
 /// Textures a reader has decoded, by resolved path (several shapes often share one file).
 using TextureCache = std::map<std::string, Image>;
 

@@ -274,18 +274,8 @@ std::string Excerpt(const std::string& s) { return s.size() <= 80 ? s : s.substr
 // cannot be checked here.
 Status PrescanText(const std::string& path, std::string* for_coin,
                    std::map<std::string, std::string>* original_of) {
-  std::error_code ec;
-  const uintmax_t size = fs::file_size(path, ec);
-  if (ec) return Status::InputError(path + ": cannot read: " + ec.message());
-  if (size > (uintmax_t{1} << 31))
-    return Status::InputError(path + ": larger than 2 GiB, more than a VRML file may have");
-  std::string t(static_cast<size_t>(size), '\0');
-  {
-    std::ifstream in(path, std::ios::binary);
-    in.read(t.data(), static_cast<std::streamsize>(size));
-    if (!in || in.gcount() != static_cast<std::streamsize>(size))
-      return Status::InputError(path + ": cannot read");
-  }
+  std::string t;
+  if (Status s = ReadWholeFile(path, uintmax_t{1} << 31, "a VRML file", &t); !s.ok()) return s;
   if (t.size() >= 2 && static_cast<unsigned char>(t[0]) == 0x1f &&
       static_cast<unsigned char>(t[1]) == 0x8b)
     return Status::InputError(path + ": gzip-compressed; decompress it first (gunzip)");
