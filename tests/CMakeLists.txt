@@ -41,7 +41,7 @@ headclone_test(features_test features/structured_snake_test.cc)
 target_link_libraries(features_test PRIVATE headclone_features)
 
 headclone_test(pipeline_test pipeline/photo_pipeline_test.cc)
-target_link_libraries(pipeline_test PRIVATE headclone_pipeline headclone_synth)
+target_link_libraries(pipeline_test PRIVATE headclone_pipeline headclone_synth headclone_eval)
 
 headclone_test(texture_test texture/photo_texture_test.cc)
 target_link_libraries(texture_test PRIVATE headclone_pipeline headclone_texture headclone_synth)
@@ -51,7 +51,7 @@ target_link_libraries(animation_test PRIVATE headclone_animation headclone_viewe
                       headclone_synth)
 
 headclone_test(rangefit_test rangefit/range_fit_test.cc)
-target_link_libraries(rangefit_test PRIVATE headclone_rangefit headclone_synth)
+target_link_libraries(rangefit_test PRIVATE headclone_rangefit headclone_synth headclone_eval)
 
 headclone_test(editor_test editor/edit_session_test.cc)
 add_dependencies(editor_test headclone)

@@ -3,7 +3,7 @@ add_executable(headclone main.cc cmd_info.cc cmd_convert.cc cmd_render.cc cmd_ph
                          cmd_animate.cc cmd_view.cc cmd_edit.cc animation_input.cc photo_outputs.cc
                          cmd_scan.cc cmd_batch.cc scan_job.cc)
 target_compile_definitions(headclone PRIVATE HEADCLONE_VERSION="${PROJECT_VERSION}")
-target_link_libraries(headclone PRIVATE headclone_core headclone_render headclone_pipeline headclone_synth headclone_animation headclone_viewer headclone_rangefit headclone_editor
+target_link_libraries(headclone PRIVATE headclone_core headclone_render headclone_pipeline headclone_synth headclone_eval headclone_animation headclone_viewer headclone_rangefit headclone_editor
                       opencv_core opencv_videoio CLI11::CLI11
                       nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt TBB::tbb)
 set_target_properties(headclone PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

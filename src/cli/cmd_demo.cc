@@ -9,8 +9,9 @@
 #include "cli/command.h"
 #include "cli/photo_outputs.h"
 #include "core/atomic_file.h"
+#include "eval/shape_error.h"
+#include "render/studio_photos.h"
 #include "synth/random_subject.h"
-#include "synth/subject_photos.h"
 
 namespace headclone::cli {
 
@@ -20,6 +21,13 @@ struct DemoArgs {
   unsigned seed = 1;
   int size = 1024;
 };
+
+// MeasureShapeError as {"median", "p90", "max"}.
+nlohmann::json ShapeErrorJson(const GenericHead& head, const Eigen::MatrixXd& a,
+                              const Eigen::MatrixXd& b) {
+  const ShapeError e = MeasureShapeError(head, a, b);
+  return {{"median", e.median}, {"p90", e.p90}, {"max", e.max}};
+}
 }  // namespace
 
 void RegisterDemo(CLI::App& app, Context& ctx) {

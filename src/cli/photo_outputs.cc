@@ -27,12 +27,6 @@ Image Fit512(const Image& img) {
 }
 }  // namespace
 
-nlohmann::json ShapeErrorJson(const GenericHead& head, const Eigen::MatrixXd& a,
-                              const Eigen::MatrixXd& b) {
-  const ShapeError e = MeasureShapeError(head, a, b);
-  return {{"median", e.median}, {"p90", e.p90}, {"max", e.max}};
-}
-
 const std::vector<std::string> kPhotoOutputFiles = {"head.glb",      "head.wrl",    "head.iv",
                                                     "head.obj",      "head.mtl",    "texture.jpg",
                                                     "features.json", "report.json", "preview.png"};

@@ -9,7 +9,6 @@
 
 #include "pipeline/photo_pipeline.h"
 #include "render/offscreen_renderer.h"
-#include "synth/shape_error.h"
 
 namespace headclone::cli {
 
@@ -25,9 +24,5 @@ Status WritePhotoOutputs(const std::string& folder, const GenericHead& head,
                          const PhotoHead& result, OffscreenRenderer* renderer,
                          const PhotoOutputOptions& options, const nlohmann::json& report_extra,
                          nlohmann::json* report);
-
-/// MeasureShapeError (synth/shape_error.h) as {"median", "p90", "max"}.
-nlohmann::json ShapeErrorJson(const GenericHead& head, const Eigen::MatrixXd& a,
-                              const Eigen::MatrixXd& b);
 
 }  // namespace headclone::cli

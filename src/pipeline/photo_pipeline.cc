@@ -3,7 +3,7 @@
 #include <chrono>
 #include <future>
 
-#include "synth/subject_photos.h"
+#include "render/studio_photos.h"
 
 namespace headclone {
 
@@ -90,7 +90,7 @@ Status PhotoPipeline::Create(const GenericHead& head, const PhotoPipelineOptions
     }
     s = PhotoTexturer::Create(head, options.texture, &p->texturer_);
   }
-  // Calibration on the generic head's own photos (the studio set-up of synth/subject_photos).
+  // Calibration on the generic head's own photos (the studio set-up of render/studio_photos).
   if (s.ok()) s = OffscreenRenderer::Create(&p->renderer_);
   lap("renderer");
   SubjectPhotos photos;

@@ -10,7 +10,7 @@
 
 #include <tbb/parallel_for.h>
 
-#include "synth/subject_photos.h"
+#include "render/studio_photos.h"
 
 namespace headclone {
 

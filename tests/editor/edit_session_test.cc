@@ -12,7 +12,7 @@
 #include "features/structured_snake.h"
 #include "support/fixtures.h"
 #include "synth/random_subject.h"
-#include "synth/subject_photos.h"
+#include "render/studio_photos.h"
 
 namespace headclone {
 namespace {

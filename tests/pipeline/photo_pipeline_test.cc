@@ -8,8 +8,8 @@
 
 #include "support/fixtures.h"
 #include "synth/random_subject.h"
-#include "synth/shape_error.h"
-#include "synth/subject_photos.h"
+#include "eval/shape_error.h"
+#include "render/studio_photos.h"
 
 namespace headclone {
 namespace {

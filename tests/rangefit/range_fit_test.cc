@@ -12,7 +12,7 @@
 #include "rangefit/scan_index.h"
 #include "support/fixtures.h"
 #include "synth/random_subject.h"
-#include "synth/shape_error.h"
+#include "eval/shape_error.h"
 
 namespace headclone {
 namespace {

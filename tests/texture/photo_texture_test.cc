@@ -11,7 +11,7 @@
 
 #include "pipeline/photo_pipeline.h"
 #include "support/generic_head_suite.h"
-#include "synth/subject_photos.h"
+#include "render/studio_photos.h"
 
 namespace headclone {
 namespace {

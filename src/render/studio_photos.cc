@@ -1,4 +1,4 @@
-#include "synth/subject_photos.h"
+#include "render/studio_photos.h"
 
 namespace headclone {
 

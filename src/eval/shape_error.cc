@@ -1,4 +1,4 @@
-#include "synth/shape_error.h"
+#include "eval/shape_error.h"
 
 #include <algorithm>
 
