@@ -34,9 +34,7 @@ target_compile_definitions(editor_bench PRIVATE HEADCLONE_SOURCE_DIR="${PROJECT_
 target_link_libraries(editor_bench PRIVATE headclone_editor nlohmann_json::nlohmann_json)
 
 #   build/bench/batch_bench [--data ../shared/data] [--copies 8] [--jobs 1,2] [--repeat 1]
-#   (`headclone batch` throughput on copies of the LPS scans, through the real binary)
+#   (the scan batch's throughput on copies of the LPS scans; --binary PATH runs another build)
 add_executable(batch_bench batch_bench.cc)
-target_compile_definitions(batch_bench PRIVATE HEADCLONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                           HEADCLONE_BINARY="$<TARGET_FILE:headclone>")
-target_link_libraries(batch_bench PRIVATE nlohmann_json::nlohmann_json)
-add_dependencies(batch_bench headclone)
+target_compile_definitions(batch_bench PRIVATE HEADCLONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(batch_bench PRIVATE headclone_jobs nlohmann_json::nlohmann_json)

@@ -1,16 +1,21 @@
-// batch_bench: throughput of `headclone batch` at several job counts, as JSON on stdout.
+// batch_bench: throughput of the scan batch (jobs/scan_batch.h, `headclone batch`) at several job
+// counts, as JSON on stdout.
 //
 // The input is --copies copies of each Lee Perry-Smith scan (front and full, with the scan's
-// texture beside them) in a temporary folder. Each job count runs the real binary once per
-// --repeat, the job counts taking turns; the figures are the medians: the process's wall time
-// (start-up and model loading included), the time the batch itself reports, and the mean
-// per-scan stage times from batch.json. The speed-ups are against the first job count given (by
-// default -j 1, which runs every scan on one thread: -j N keeps to N cores), the median of each
-// repeat's own ratio.
+// texture beside them) in a temporary folder. Each job count runs the batch once per --repeat,
+// the job counts taking turns, each run in a process of its own (a fork calling RunScanBatch; the
+// Mesa rasterizers, TBB's pool and LP_NUM_THREADS are per process, as for `headclone batch`);
+// the figures are the medians: the process's wall time (model loading included), the time the
+// batch itself reports, and the mean per-scan stage times from batch.json. The speed-ups are
+// against the first job count given (by default -j 1, which runs every scan on one thread: -j N
+// keeps to N cores), the median of each repeat's own ratio.
 //
 // Usage: batch_bench [--data DIR] [--copies N] [--jobs 1,2] [--repeat R] [--binary PATH]
-// (--binary: another headclone build, to compare two versions on the same machine state)
+// (--binary: run that headclone build's `batch` instead, to compare two versions on the same
+// machine state)
 
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -26,9 +31,45 @@
 #include <vector>
 
 #include "bench_args.h"
+#include "jobs/scan_batch.h"
+
+extern char** environ;
 
 namespace {
 namespace fs = std::filesystem;
+
+// One batch over `in` into `dir` at -j `jobs`, in a child process: `binary`'s `batch` when
+// given, else a fork calling RunScanBatch. Returns the child's exit status.
+int RunBatch(const std::string& binary, const fs::path& in, const fs::path& dir, int jobs) {
+  if (binary.empty()) {
+    const pid_t pid = ::fork();
+    if (pid < 0) return -1;
+    if (pid == 0) {
+      headclone::ScanBatchOptions o;
+      o.inputs = {in.string()};
+      o.out = dir.string();
+      o.jobs = jobs;
+      headclone::ScanBatchSummary summary;
+      const headclone::Status s = headclone::RunScanBatch(o, {}, &summary);
+      if (!s.ok()) std::fprintf(stderr, "%s\n", s.message().c_str());
+      ::_exit(s.ok() ? summary.WorstExitCode() : headclone::ExitCodeFor(s));
+    }
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  const std::string j = std::to_string(jobs);
+  std::vector<std::string> argv_s = {binary,       "batch", in.string(), "--out",
+                                     dir.string(), "-j",    j,           "--quiet"};
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  if (::posix_spawn(&pid, binary.c_str(), nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
 
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -56,7 +97,7 @@ int Run(const std::string& binary, const std::string& data, int copies,
     fs::copy_file(lps / "lps_full_scan.wrl", in / ("full_" + std::to_string(c) + ".wrl"), ec);
   }
   nlohmann::json out;
-  out["binary"] = binary;
+  out["binary"] = binary.empty() ? "in-process (RunScanBatch)" : binary;
   out["scans"] = 2 * copies;
   out["cores"] = static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN));
   // The job counts take turns within each repeat, so that a change in the machine's speed (other
@@ -68,14 +109,12 @@ int Run(const std::string& binary, const std::string& data, int copies,
     for (const int j : jobs) {
       const fs::path dir = tmp / ("out_j" + std::to_string(j));
       fs::remove_all(dir, ec);
-      const std::string cmd = "'" + binary + "' batch '" + in.string() + "' --out '" +
-                              dir.string() + "' -j " + std::to_string(j) + " --quiet";
       const auto a = std::chrono::steady_clock::now();
-      const int rc = std::system(cmd.c_str());
+      const int rc = RunBatch(binary, in, dir, j);
       wall[j].push_back(
           std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
       if (rc != 0) {
-        std::fprintf(stderr, "%s: exit status %d\n", cmd.c_str(), rc);
+        std::fprintf(stderr, "batch -j %d into %s: exit status %d\n", j, dir.c_str(), rc);
         fs::remove_all(tmp, ec);
         return 4;
       }
@@ -124,7 +163,7 @@ int Run(const std::string& binary, const std::string& data, int copies,
 
 int main(int argc, char** argv) {
   std::string data = std::string(HEADCLONE_SOURCE_DIR) + "/../shared/data";
-  std::string binary = HEADCLONE_BINARY;
+  std::string binary;  // empty: the batch of this build, in-process
   int copies = 8, repeat = 1;
   std::vector<int> jobs = {1, 2};
   using namespace headclone::bench;

@@ -7,9 +7,9 @@
 #include <iostream>
 
 #include "cli/command.h"
-#include "cli/photo_outputs.h"
 #include "core/atomic_file.h"
 #include "eval/shape_error.h"
+#include "jobs/head_outputs.h"
 #include "render/studio_photos.h"
 #include "synth/random_subject.h"
 
@@ -91,8 +91,7 @@ void RegisterDemo(CLI::App& app, Context& ctx) {
                              {"points", detection}}},
                            {"shape_error_mm", {{"fitted", fitted}, {"generic_head", generic}}}};
       nlohmann::json report;
-      s = WritePhotoOutputs(args->out, head, result, renderer, PhotoOutputOptions(), extra,
-                            &report);
+      s = WriteHeadOutputs(args->out, head, result, renderer, HeadOutputOptions(), extra, &report);
       if (!s.ok()) return Fail(ctx, s);
       if (!ctx.flags.json) {
         std::cout << fmt::format(

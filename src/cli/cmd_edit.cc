@@ -5,7 +5,7 @@
 #include <algorithm>
 
 #include "cli/command.h"
-#include "cli/photo_outputs.h"
+#include "jobs/head_outputs.h"
 #include "editor/editor_window.h"
 
 namespace headclone::cli {
@@ -16,7 +16,7 @@ struct EditArgs {
   int width = 1600, height = 720, frames = 0;
   bool no_vsync = false;
   PhotoPipelineOptions pipeline;
-  PhotoOutputOptions output;
+  HeadOutputOptions output;
 };
 }  // namespace
 
@@ -94,12 +94,12 @@ void RegisterEdit(CLI::App& app, Context& ctx) {
         Status st = OffscreenRenderer::Create(&renderer);
         if (!st.ok()) return st;
         nlohmann::json report;
-        st = WritePhotoOutputs(args->out, head, result, renderer.get(), args->output,
+        st = WriteHeadOutputs(args->out, head, result, renderer.get(), args->output,
                                {{"front", args->front}, {"side", args->side}, {"edited", true}},
                                &report);
         if (st.ok())
           *message = "saved " + args->out + " (" +
-                     fmt::format("{}", fmt::join(kPhotoOutputFiles, ", ")) + ")";
+                     fmt::format("{}", fmt::join(kHeadOutputFiles, ", ")) + ")";
         return st;
       };
       EditorSummary summary;

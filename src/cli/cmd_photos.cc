@@ -3,7 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include "cli/command.h"
-#include "cli/photo_outputs.h"
+#include "jobs/head_outputs.h"
 
 namespace headclone::cli {
 
@@ -11,7 +11,7 @@ namespace {
 struct PhotosArgs {
   std::string front, side, out, features;
   PhotoPipelineOptions pipeline;
-  PhotoOutputOptions output;
+  HeadOutputOptions output;
 };
 }  // namespace
 
@@ -67,10 +67,10 @@ void RegisterPhotos(CLI::App& app, Context& ctx) {
       }
       for (const auto& w : result.warnings) spdlog::warn("{}", w);
       nlohmann::json report;
-      s = WritePhotoOutputs(args->out, head, result, pipeline->renderer(), args->output,
+      s = WriteHeadOutputs(args->out, head, result, pipeline->renderer(), args->output,
                             {{"front", args->front}, {"side", args->side}}, &report);
       if (!s.ok()) return Fail(ctx, s);
-      spdlog::info("wrote {} ({})", args->out, fmt::join(kPhotoOutputFiles, ", "));
+      spdlog::info("wrote {} ({})", args->out, fmt::join(kHeadOutputFiles, ", "));
       PrintJson(ctx, report);
       return static_cast<int>(kExitOk);
     };

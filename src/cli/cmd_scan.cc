@@ -1,28 +1,25 @@
-// headclone scan SCAN --out DIR: one range scan -> an animatable head of the generic topology.
+// headclone scan SCAN --out DIR: one range scan -> an animatable head of the generic topology
+// (jobs/scan_job.h); this file parses the flags and prints.
 #include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
-#include <filesystem>
-
 #include "cli/command.h"
-#include "cli/scan_job.h"
-#include "core/atomic_file.h"
+#include "cli/scan_flags.h"
+#include "jobs/scan_job.h"
 
 namespace headclone::cli {
 
 namespace {
-namespace fs = std::filesystem;
-
 struct ScanArgs {
   std::string input, out;
   ScanFitOptions fit;
-  PhotoOutputOptions output;
+  HeadOutputOptions output;
   bool no_fine = false, no_refine = false;
 };
 }  // namespace
 
-void AddScanFitOptions(CLI::App* cmd, ScanFitOptions* fit, PhotoOutputOptions* output,
-                       bool* no_fine, bool* no_refine) {
+void AddScanFitOptions(CLI::App* cmd, ScanFitOptions* fit, HeadOutputOptions* output, bool* no_fine,
+                       bool* no_refine) {
   cmd->add_option("--texture-size", fit->pipeline.texture.size,
                   "Width and height of texture.jpg in pixels")
       ->check(CLI::Range(256, 8192))
@@ -61,30 +58,15 @@ void RegisterScan(CLI::App& app, Context& ctx) {
   AddScanFitOptions(cmd, &args->fit, &args->output, &args->no_fine, &args->no_refine);
   cmd->callback([&ctx, args]() {
     ctx.run = [&ctx, args]() {
-      Mesh scan;  // read first: a bad file is refused before the models load
-      Status s = ReadScan(args->input, &scan);
-      if (!s.ok()) return Fail(ctx, s);
-      GenericHead head;
-      if (!(s = LoadGenericHead(DefaultGenericModelsFolder(), &head)).ok()) return Fail(ctx, s);
-      ScanFitOptions fit = args->fit;
-      fit.fine_fit = !args->no_fine;
-      fit.refine = !args->no_refine;
-      std::unique_ptr<ScanFitter> fitter;
-      if (!(s = ScanFitter::Create(head, fit, &fitter)).ok()) return Fail(ctx, s);
-      // One batch or scan at a time on a folder (a second one is refused at once); a folder this
-      // run created goes again when the run fails.
-      bool created = false;
-      if (!(s = MakeOutputFolder(args->out, &created)).ok()) return Fail(ctx, s);
-      FolderLock lock;
-      if (!(s = FolderLock::Acquire(args->out, "scan", &lock)).ok()) return Fail(ctx, s);
-      ScanJobResult jr;
-      if (!(s = ConvertScan(*fitter, head, args->input, scan, args->out, args->output, &jr)).ok()) {
-        std::error_code ec;
-        if (created) fs::remove_all(args->out, ec);
-        return Fail(ctx, s);
-      }
+      ScanJobOptions o;
+      o.fit = args->fit;
+      o.output = args->output;
+      o.fit.fine_fit = !args->no_fine;
+      o.fit.refine = !args->no_refine;
+      ScanJobSummary jr;
+      if (Status s = RunScanJob(args->input, args->out, o, &jr); !s.ok()) return Fail(ctx, s);
       for (const auto& w : jr.warnings) spdlog::warn("{}", w);
-      spdlog::info("wrote {} ({})", args->out, fmt::join(kPhotoOutputFiles, ", "));
+      spdlog::info("wrote {} ({})", args->out, fmt::join(kHeadOutputFiles, ", "));
       PrintJson(ctx, jr.report);
       return static_cast<int>(kExitOk);
     };

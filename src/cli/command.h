@@ -1,5 +1,6 @@
 #pragma once
-// Shared plumbing of the headclone subcommands: exit codes, global flags, JSON summaries.
+// Shared plumbing of the headclone subcommands: global flags, failures and JSON summaries (the
+// exit codes are core/status.h's ExitCode).
 
 #include <CLI/CLI.hpp>
 #include <functional>
@@ -9,18 +10,6 @@
 #include "core/status.h"
 
 namespace headclone::cli {
-
-/// Exit codes, documented in docs/cli.md.
-enum ExitCode : int {
-  kExitOk = 0,
-  kExitInternal = 1,    ///< a bug: an unexpected exception
-  kExitUsage = 2,       ///< bad arguments or options
-  kExitInput = 3,       ///< an input file is missing, unreadable or malformed
-  kExitProcessing = 4,  ///< the input was read but a stage failed on it
-  kExitOutput = 5,      ///< an output could not be written
-};
-
-int ExitCodeFor(const Status& status);
 
 /// CLI::Range for floating-point options that also refuses NaN and infinities (CLI::Range lets
 /// NaN through: every comparison with it is false).

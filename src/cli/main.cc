@@ -14,22 +14,6 @@
 
 namespace headclone::cli {
 
-int ExitCodeFor(const Status& status) {
-  switch (status.code()) {
-    case StatusCode::kOk:
-      return kExitOk;
-    case StatusCode::kInvalidArgument:
-      return kExitUsage;
-    case StatusCode::kInputError:
-      return kExitInput;
-    case StatusCode::kProcessingError:
-      return kExitProcessing;
-    case StatusCode::kOutputError:
-      return kExitOutput;
-  }
-  return kExitInternal;
-}
-
 CLI::Validator FiniteRange(double min, double max) {
   return CLI::Validator(
       [min, max](std::string& text) -> std::string {
@@ -62,6 +46,7 @@ void PrintJson(const Context& ctx, nlohmann::json summary) {
 }  // namespace headclone::cli
 
 int main(int argc, char** argv) {
+  using namespace headclone;
   using namespace headclone::cli;
   headclone::UseOneRetainingHeap();
   auto logger = spdlog::stderr_color_mt("headclone");

@@ -3,7 +3,7 @@
 //
 // Bad input (an unreadable photo, a malformed VRML file) is an expected outcome, not a crash: the
 // functions that touch user data return a Status whose message names the file and, where it has
-// one, the line. The CLI maps the code to a documented exit code (docs/cli.md).
+// one, the line. Its code maps to a documented exit code (ExitCodeFor, docs/cli.md).
 
 #include <stdexcept>
 #include <string>
@@ -42,6 +42,33 @@ class Status {
   StatusCode code_ = StatusCode::kOk;
   std::string message_;
 };
+
+/// The process exit codes (docs/cli.md): what a failed Status ends headclone with, and what
+/// batch.json records for each input.
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitInternal = 1,    ///< a bug: an unexpected exception
+  kExitUsage = 2,       ///< bad arguments or options
+  kExitInput = 3,       ///< an input file is missing, unreadable or malformed
+  kExitProcessing = 4,  ///< the input was read but a stage failed on it
+  kExitOutput = 5,      ///< an output could not be written
+};
+
+inline int ExitCodeFor(const Status& status) {
+  switch (status.code()) {
+    case StatusCode::kOk:
+      return kExitOk;
+    case StatusCode::kInvalidArgument:
+      return kExitUsage;
+    case StatusCode::kInputError:
+      return kExitInput;
+    case StatusCode::kProcessingError:
+      return kExitProcessing;
+    case StatusCode::kOutputError:
+      return kExitOutput;
+  }
+  return kExitInternal;
+}
 
 /// Thrown inside readers and writers and turned into a Status at the public boundary. Never
 /// escapes a function that returns Status.

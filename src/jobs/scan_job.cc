@@ -1,21 +1,28 @@
-#include "cli/scan_job.h"
+#include "jobs/scan_job.h"
 
 #include <spdlog/spdlog.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 
+#include "core/atomic_file.h"
 #include "core/mesh_io.h"
 #include "core/pyramid.h"
 
-namespace headclone::cli {
+namespace headclone {
 
 namespace {
 double Since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 }  // namespace
+
+Status ScanJobOptions::Check() const {
+  Status s = fit.Check();
+  return s.ok() ? output.Check() : s;
+}
 
 Status ReadScan(const std::string& input, Mesh* scan) {
   MeshReadOptions options;
@@ -38,9 +45,9 @@ Status ReadScan(const std::string& input, Mesh* scan) {
 }
 
 Status ConvertScan(const ScanFitter& fitter, const GenericHead& head, const std::string& input,
-                   const Mesh& scan, const std::string& folder, const PhotoOutputOptions& output,
-                   ScanJobResult* result) {
-  ScanJobResult jr;
+                   const Mesh& scan, const std::string& folder, const HeadOutputOptions& output,
+                   ScanJobSummary* result) {
+  ScanJobSummary jr;
   ScanHead r;
   Status s = fitter.Run(scan, &r);
   if (!s.ok()) return Status(s.code(), input + ": " + s.message());
@@ -91,7 +98,7 @@ Status ConvertScan(const ScanFitter& fitter, const GenericHead& head, const std:
         {"solver_capped_rounds", sm.refine_capped_rounds},
         {"rms_distance_mm", sm.refine_rms_mm}}}};
   t = std::chrono::steady_clock::now();
-  if (!(s = WritePhotoOutputs(folder, head, r.head, fitter.renderer(), output, extra, &jr.report))
+  if (!(s = WriteHeadOutputs(folder, head, r.head, fitter.renderer(), output, extra, &jr.report))
            .ok())
     return s;
   jr.seconds["write"] = Since(t);
@@ -99,4 +106,26 @@ Status ConvertScan(const ScanFitter& fitter, const GenericHead& head, const std:
   return Status::Ok();
 }
 
-}  // namespace headclone::cli
+Status RunScanJob(const std::string& input, const std::string& folder,
+                  const ScanJobOptions& options, ScanJobSummary* summary) {
+  Status s = options.Check();
+  if (!s.ok()) return s;
+  Mesh scan;
+  if (!(s = ReadScan(input, &scan)).ok()) return s;
+  GenericHead head;
+  if (!(s = LoadGenericHead(DefaultGenericModelsFolder(), &head)).ok()) return s;
+  std::unique_ptr<ScanFitter> fitter;
+  if (!(s = ScanFitter::Create(head, options.fit, &fitter)).ok()) return s;
+  bool created = false;
+  if (!(s = MakeOutputFolder(folder, &created)).ok()) return s;
+  FolderLock lock;
+  if (!(s = FolderLock::Acquire(folder, "scan", &lock)).ok()) return s;
+  if (!(s = ConvertScan(*fitter, head, input, scan, folder, options.output, summary)).ok()) {
+    std::error_code ec;
+    if (created) std::filesystem::remove_all(folder, ec);
+    return s;
+  }
+  return Status::Ok();
+}
+
+}  // namespace headclone

@@ -1,4 +1,4 @@
-#include "cli/photo_outputs.h"
+#include "jobs/head_outputs.h"
 
 #include <unistd.h>
 
@@ -11,7 +11,7 @@
 #include "core/mesh_io.h"
 #include "core/pyramid.h"
 
-namespace headclone::cli {
+namespace headclone {
 namespace fs = std::filesystem;
 
 namespace {
@@ -27,15 +27,21 @@ Image Fit512(const Image& img) {
 }
 }  // namespace
 
-const std::vector<std::string> kPhotoOutputFiles = {"head.glb",      "head.wrl",    "head.iv",
-                                                    "head.obj",      "head.mtl",    "texture.jpg",
-                                                    "features.json", "report.json", "preview.png"};
+Status HeadOutputOptions::Check() const {
+  if (jpeg_quality < 1 || jpeg_quality > 100)
+    return Status::InvalidArgument("texture quality must be in 1..100");
+  return Status::Ok();
+}
+
+const std::vector<std::string> kHeadOutputFiles = {"head.glb",      "head.wrl",    "head.iv",
+                                                   "head.obj",      "head.mtl",    "texture.jpg",
+                                                   "features.json", "report.json", "preview.png"};
 
 namespace {
 
 // Every file into `folder` (which exists), each atomically.
 Status WriteAllInto(const std::string& folder, const GenericHead& head, const PhotoHead& r,
-                    OffscreenRenderer* renderer, const PhotoOutputOptions& options,
+                    OffscreenRenderer* renderer, const HeadOutputOptions& options,
                     const nlohmann::json& extra, nlohmann::json* report_out) {
   const fs::path dir(folder);
   // Every model references (or embeds) one texture.jpg and the generic eye and teeth textures.
@@ -182,7 +188,7 @@ Status WriteAllInto(const std::string& folder, const GenericHead& head, const Ph
                               {"side_profile", profile},        {"front_snake", front_snake},
                               {"side_snake", side_snake}};
   report["mesh"] = {{"vertices", r.mesh.num_vertices()}, {"triangles", r.mesh.num_faces()}};
-  report["outputs"] = kPhotoOutputFiles;
+  report["outputs"] = kHeadOutputFiles;
   s = WriteTextFileAtomically((dir / "report.json").string(), report.dump(2) + "\n");
   if (report_out) *report_out = report;
   return s;
@@ -190,11 +196,10 @@ Status WriteAllInto(const std::string& folder, const GenericHead& head, const Ph
 
 }  // namespace
 
-Status WritePhotoOutputs(const std::string& folder, const GenericHead& head, const PhotoHead& r,
-                         OffscreenRenderer* renderer, const PhotoOutputOptions& options,
-                         const nlohmann::json& extra, nlohmann::json* report_out) {
-  if (options.jpeg_quality < 1 || options.jpeg_quality > 100)
-    return Status::InvalidArgument("texture quality must be in 1..100");
+Status WriteHeadOutputs(const std::string& folder, const GenericHead& head, const PhotoHead& r,
+                        OffscreenRenderer* renderer, const HeadOutputOptions& options,
+                        const nlohmann::json& extra, nlohmann::json* report_out) {
+  if (Status checked = options.Check(); !checked.ok()) return checked;
   bool created = false;
   if (Status made = MakeOutputFolder(folder, &created); !made.ok()) return made;
   std::error_code ec;
@@ -242,4 +247,4 @@ Status WritePhotoOutputs(const std::string& folder, const GenericHead& head, con
   return Status::Ok();
 }
 
-}  // namespace headclone::cli
+}  // namespace headclone
