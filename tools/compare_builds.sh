@@ -45,7 +45,7 @@ run_jobs() {  # BINARY OUT
     fi
   fi
   if [ -f "$pair/front.png" ]; then
-    "$hc" -q photos "$pair/front.png" "$pair/side.png" --out "$out/lps_photos"
+    "$hc" -q photos --front "$pair/front.png" --side "$pair/side.png" --out "$out/lps_photos"
   fi
 }
 
