@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Proves that a restructuring changed no output: runs two headclone binaries on the same jobs and
 # compares every file they write, byte for byte. JSON files are compared with their timings left
-# out (keys named seconds, *_seconds, stage_seconds, create_seconds: they differ run to run), and
-# "output"/"input" paths are made relative to each run's folder.
+# out (keys named seconds, seconds_*, *_seconds: they differ run to run), and
+# "output"/"input" paths are made relative to each run's folder; the lock files (a process id)
+# are not compared.
 #
 #   tools/compare_builds.sh OLD_BINARY [NEW_BINARY] [--quick]
 #
@@ -63,7 +64,7 @@ import json, os, sys
 old_root, new_root = sys.argv[1], sys.argv[2]
 
 def is_timing(key):
-    return key == "seconds" or key.endswith("_seconds")
+    return key == "seconds" or key.endswith("_seconds") or key.startswith("seconds_")
 
 def clean(value, root):
     if isinstance(value, dict):
@@ -73,6 +74,22 @@ def clean(value, root):
     if isinstance(value, str) and value.startswith(root):
         return value[len(root):]
     return value
+
+def diff_paths(a, b, path=""):
+    if isinstance(a, dict) and isinstance(b, dict):
+        out = []
+        for k in sorted(set(a) | set(b)):
+            if k not in a or k not in b:
+                out.append(f"{path}/{k} (only in {'old' if k in a else 'new'})")
+            else:
+                out += diff_paths(a[k], b[k], f"{path}/{k}")
+        return out
+    if isinstance(a, list) and isinstance(b, list) and len(a) == len(b):
+        out = []
+        for i, (x, y) in enumerate(zip(a, b)):
+            out += diff_paths(x, y, f"{path}[{i}]")
+        return out
+    return [] if a == b else [f"{path}: {json.dumps(a)[:60]} -> {json.dumps(b)[:60]}"]
 
 def files(root):
     out = set()
@@ -87,9 +104,17 @@ for rel in sorted(a ^ b):
     bad.append(f"only in {'old' if rel in a else 'new'}: {rel}")
 for rel in sorted(a & b):
     pa, pb = os.path.join(old_root, rel), os.path.join(new_root, rel)
+    if os.path.basename(rel) == ".headclone.lock":
+        continue  # the running process's id
     if rel.endswith(".json"):
         with open(pa) as fa, open(pb) as fb:
-            same = clean(json.load(fa), old_root) == clean(json.load(fb), new_root)
+            ja, jb = clean(json.load(fa), old_root), clean(json.load(fb), new_root)
+        same = ja == jb
+        if not same:
+            paths = diff_paths(ja, jb)
+            bad.append(f"differs: {rel}: " + "; ".join(paths[:5]) +
+                       (f" (+{len(paths) - 5} more)" if len(paths) > 5 else ""))
+            continue
     else:
         with open(pa, "rb") as fa, open(pb, "rb") as fb:
             same = fa.read() == fb.read()
