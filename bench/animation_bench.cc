@@ -13,7 +13,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "animation/animation.h"
+#include "animation/fap_mapper.h"
+#include "animation/mpa_rig.h"
 #include "bench_args.h"
 #include "render/offscreen_renderer.h"
 

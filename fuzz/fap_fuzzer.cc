@@ -1,8 +1,8 @@
-// Feeds MPEG-4 FAP text streams to headclone::ParseFapStream (animation.cc).
+// Feeds MPEG-4 FAP text streams to headclone::ParseFapStream (fap_stream.cc).
 
 #include <string>
 
-#include "animation/animation.h"
+#include "animation/fap_stream.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -1,8 +1,8 @@
-// Feeds expression scripts to headclone::ParseAnimationScript (animation.cc) with the generic head.
+// Feeds expression scripts to headclone::ParseAnimationScript (animation_script.cc) with the generic head.
 
 #include <string>
 
-#include "animation/animation.h"
+#include "animation/animation_script.h"
 #include "fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -1,3 +1,6 @@
-#animation : MPAs carried to any head of the generic topology, FAP streams, expressions, scripts.
-add_library(headclone_animation animation.cc)
-    target_link_libraries(headclone_animation PUBLIC headclone_core)
+# animation: the MPAs carried to any head of the generic topology (mpa_rig, with the
+# pseudo-muscles' FFD lattices in muscle_ffd), FAP streams (fap_stream) and their mapping onto the
+# MPAs (fap_mapper), named expressions and visemes (expressions), timed scripts (animation_script).
+add_library(headclone_animation muscle_ffd.cc mpa_rig.cc fap_stream.cc fap_mapper.cc
+                                expressions.cc animation_script.cc)
+target_link_libraries(headclone_animation PUBLIC headclone_core)

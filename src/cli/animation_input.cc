@@ -3,6 +3,8 @@
 #include <cmath>
 #include <filesystem>
 
+#include "animation/animation_script.h"
+#include "animation/fap_mapper.h"
 #include "core/mesh_io.h"
 
 namespace headclone::cli {

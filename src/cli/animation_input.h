@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "animation/animation.h"
+#include "animation/mpa_rig.h"
 
 namespace headclone::cli {
 

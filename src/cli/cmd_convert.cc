@@ -1,7 +1,7 @@
 // headclone convert IN OUT: between .wrl, .iv, .obj and .glb, textures carried along.
 #include <spdlog/spdlog.h>
 
-#include "animation/animation.h"
+#include "animation/mpa_rig.h"
 #include "cli/command.h"
 #include "core/mesh_io.h"
 

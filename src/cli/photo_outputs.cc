@@ -6,7 +6,7 @@
 #include <atomic>
 #include <filesystem>
 
-#include "animation/animation.h"
+#include "animation/mpa_rig.h"
 #include "core/atomic_file.h"
 #include "core/mesh_io.h"
 #include "core/pyramid.h"

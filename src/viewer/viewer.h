@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "animation/animation.h"
+#include "animation/mpa_rig.h"
 #include "core/mesh.h"
 
 namespace headclone {

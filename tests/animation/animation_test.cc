@@ -1,17 +1,19 @@
 // MPAs, FAP streams, expressions and scripts on the generic head and on synthetic subjects.
-#include "animation/animation.h"
-#include "viewer/viewer.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 #include <thread>
 
+#include "animation/animation_script.h"
+#include "animation/expressions.h"
+#include "animation/fap_mapper.h"
+#include "animation/mpa_rig.h"
 #include "core/mesh_io.h"
 #include "render/offscreen_renderer.h"
 #include "support/fixtures.h"
 #include "support/generic_head_suite.h"
+#include "viewer/viewer.h"
 
 namespace headclone {
 namespace {
