@@ -7,6 +7,7 @@
 #include "cli/command.h"
 #include "cli/photo_outputs.h"
 #include "editor/editor_window.h"
+#include "viewer/editor_gui.h"
 
 namespace headclone::cli {
 

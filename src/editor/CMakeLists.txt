@@ -1,6 +1,7 @@
-# editor: the operator editor (`headclone edit`). edit_session is the editing logic (points,
-# anchors, oversketching, snakes of one contour, undo, rebuilding the head), without a window;
-# editor_window is the GLFW + Dear ImGui window around it.
+# editor: the operator editor (`headclone edit`) without a window. edit_session is the editing
+# logic (points, anchors, oversketching, snakes of one contour, undo, rebuilding the head);
+# editor_window describes the window (its layout, scripted input events, options and summary).
+# The window itself, GLFW + Dear ImGui, is in the GUI module (viewer/editor_gui), which links this.
 add_library(headclone_editor edit_session.cc editor_window.cc)
 target_link_libraries(headclone_editor PUBLIC headclone_pipeline
-                      PRIVATE headclone_viewer nlohmann_json::nlohmann_json)
+                      PRIVATE nlohmann_json::nlohmann_json)

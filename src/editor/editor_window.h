@@ -1,10 +1,10 @@
 #pragma once
-// The operator editor's window (`headclone edit`): GLFW + Dear ImGui around an EditSession. The
-// two normalized photos side by side with the contours and points over them (colour by
-// confidence), and the current head (textured, orbit and zoom), rebuilt on a second thread after
-// each change. Needs a display (Xvfb in tests: `xvfb-run -a`). Scripted runs (tests, the
-// screenshots in docs/editor.md) feed recorded pointer and key events through the same input
-// path the mouse takes.
+// The operator editor's window (`headclone edit`), described without a GUI library: where the
+// two normalized photos and the head are (the layout, with each photo's zoom), the recorded input
+// events of scripted runs (tests, the screenshots in docs/editor.md), the window's options and
+// what a run reports. The window itself (GLFW + Dear ImGui around an EditSession: the photos with
+// the contours and points over them, the head rebuilt on a second thread after each change) is
+// RunEditor in the GUI module, viewer/editor_gui.h.
 
 #include <functional>
 #include <string>
@@ -45,11 +45,12 @@ EditorLayout MakeEditorLayout(int width, int height, int front_width, int front_
 /// changed; a key is pressed for one frame.
 struct ScriptEvent {
   enum class Kind { kMouse, kPress, kRelease, kKey, kWheel };
+  static constexpr int kEscape = 27;
   int frame = 0;
   Kind kind = Kind::kMouse;
   Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< kMouse: window pixels
   int button = 0;                    ///< kPress/kRelease: 0 left, 1 right, 2 middle
-  int key = 0;                       ///< kKey: a GLFW key code
+  int key = 0;                       ///< kKey: a letter 'A'..'Z', ' ' (Space) or kEscape
   bool ctrl = false, shift = false;  ///< kKey modifiers
   double wheel = 0;                  ///< kWheel: notches (up positive)
 };
@@ -85,12 +86,5 @@ struct EditorSummary {
   std::vector<double> update_seconds;
   std::vector<std::string> messages;  ///< what the status line said, in order
 };
-
-/// Whether a window can be opened here (an X display GLFW can use): checked before the models
-/// load, so that a missing display is reported at once.
-bool EditorDisplayAvailable();
-
-/// Opens the window and runs until it is closed (or max_frames).
-Status RunEditor(EditSession* session, const EditorWindowOptions& options, EditorSummary* summary);
 
 }  // namespace headclone
