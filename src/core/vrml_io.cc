@@ -660,29 +660,58 @@ Status ReadInventorOrVrml(const std::string& path, Mesh* mesh, const MeshReadOpt
 namespace {
 
 // Vertex and UV arrays are written once and shared by every part (DEF/USE), so the reader gets the
-// same vertex count back.
-void AppendPoints3(fmt::memory_buffer& out, const Eigen::MatrixXd& P, const char* indent) {
+// same vertex count back. "<indent><node> { point [", a row of P per line, "<indent>] }".
+void AppendPointList(fmt::memory_buffer& out, const char* node, const Eigen::MatrixXd& P,
+                     const std::string& indent) {
+  fmt::format_to(std::back_inserter(out), "{}{} {{ point [\n", indent, node);
   for (int i = 0; i < P.rows(); ++i) {
-    fmt::format_to(std::back_inserter(out), "{}{:.7g} {:.7g} {:.7g}{}\n", indent, P(i, 0), P(i, 1),
-                   P(i, 2), i + 1 < P.rows() ? "," : "");
+    fmt::format_to(std::back_inserter(out), "{}  ", indent);
+    for (int c = 0; c < P.cols(); ++c)
+      fmt::format_to(std::back_inserter(out), "{}{:.7g}", c > 0 ? " " : "", P(i, c));
+    fmt::format_to(std::back_inserter(out), "{}\n", i + 1 < P.rows() ? "," : "");
   }
+  fmt::format_to(std::back_inserter(out), "{}] }}\n", indent);
 }
-void AppendPoints2(fmt::memory_buffer& out, const Eigen::MatrixXd& P, const char* indent) {
-  for (int i = 0; i < P.rows(); ++i) {
-    fmt::format_to(std::back_inserter(out), "{}{:.7g} {:.7g}{}\n", indent, P(i, 0), P(i, 1),
-                   i + 1 < P.rows() ? "," : "");
-  }
-}
-void AppendIndices(fmt::memory_buffer& out, const Eigen::MatrixXi& I,
-                   const Eigen::VectorXi& part_of, int part, const char* indent) {
+
+// "<indent><field> [", the faces of `part` (rows of I, -1 terminated), "<indent>]".
+void AppendIndexList(fmt::memory_buffer& out, const char* field, const Eigen::MatrixXi& I,
+                     const Eigen::VectorXi& part_of, int part, const std::string& indent) {
+  fmt::format_to(std::back_inserter(out), "{}{} [\n", indent, field);
   bool first = true;
   for (int f = 0; f < I.rows(); ++f) {
     if (part_of[f] != part) continue;
-    fmt::format_to(std::back_inserter(out), "{}{}{} {} {} -1", first ? "" : ",\n", indent, I(f, 0),
-                   I(f, 1), I(f, 2));
+    fmt::format_to(std::back_inserter(out), "{}{}  {} {} {} -1", first ? "" : ",\n", indent,
+                   I(f, 0), I(f, 1), I(f, 2));
     first = false;
   }
-  fmt::format_to(std::back_inserter(out), "\n");
+  fmt::format_to(std::back_inserter(out), "\n{}]\n", indent);
+}
+
+// The parts a writer writes: those with faces, and the first always (it carries the shared
+// coordinates).
+bool PartWritten(const Mesh& mesh, size_t p) {
+  return p == 0 || mesh.PartFaceCount(static_cast<int>(p)) > 0;
+}
+
+// What both writers do around their scene: check the mesh, write its textures beside `path`,
+// start the text with the format's `header` line and a comment (the generator, the counts);
+// `scene` appends the rest; the text is written atomically, the textures removed if it fails.
+Status WriteSceneText(const std::string& path, const Mesh& mesh, const MeshWriteOptions& options,
+                      const char* header,
+                      void (*scene)(const Mesh& mesh, const TextureFiles& textures,
+                                    fmt::memory_buffer& out)) {
+  Status s = ValidateMesh(mesh, path);
+  if (!s.ok()) return Status::InvalidArgument(s.message());
+  TextureFiles textures;
+  s = WriteTexturesBeside(path, mesh, options, &textures);
+  if (!s.ok()) return s;
+  fmt::memory_buffer out;
+  fmt::format_to(std::back_inserter(out), "{}\n# {}: {} vertices, {} triangles\n", header,
+                 options.generator, mesh.num_vertices(), mesh.num_faces());
+  scene(mesh, textures, out);
+  s = WriteTextFileAtomically(path, fmt::to_string(out));
+  if (!s.ok()) RemoveTextureFiles(textures);
+  return s;
 }
 
 std::string SafeName(const std::string& name) {
@@ -703,22 +732,14 @@ std::string AppearanceName(const Mesh& mesh, int material) {
   return SafeName("M_" + (n.empty() ? "material" + std::to_string(material) : n));
 }
 
-}  // namespace
-
-Status WriteVrml(const std::string& path, const Mesh& mesh, const MeshWriteOptions& options) {
-  Status s = ValidateMesh(mesh, path);
-  if (!s.ok()) return Status::InvalidArgument(s.message());
-  TextureFiles textures;
-  s = WriteTexturesBeside(path, mesh, options, &textures);
-  if (!s.ok()) return s;
-  fmt::memory_buffer out;
-  fmt::format_to(std::back_inserter(out), "#VRML V2.0 utf8\n# {}: {} vertices, {} triangles\n",
-                 options.generator, mesh.num_vertices(), mesh.num_faces());
+// VRML97: a Shape per part, each with its appearance (DEF on first use, USE after) and an
+// IndexedFaceSet; the first part's defines the shared coordinates.
+void AppendVrmlScene(const Mesh& mesh, const TextureFiles& textures, fmt::memory_buffer& out) {
   const bool uv = mesh.has_uvs();
   std::vector<bool> written_appearance(mesh.materials.size(), false);
   for (size_t p = 0; p < mesh.parts.size(); ++p) {
     const Part& part = mesh.parts[p];
-    if (mesh.PartFaceCount(static_cast<int>(p)) == 0 && p > 0) continue;
+    if (!PartWritten(mesh, p)) continue;
     fmt::format_to(std::back_inserter(out), "DEF {} Shape {{\n", SafeName(part.name));
     if (part.material >= 0 && written_appearance[part.material]) {
       // The appearance node carries the material's name; later parts share it with USE.
@@ -742,57 +763,31 @@ Status WriteVrml(const std::string& path, const Mesh& mesh, const MeshWriteOptio
     fmt::format_to(std::back_inserter(out),
                    "  geometry IndexedFaceSet {{\n    solid FALSE\n    creaseAngle 1.2\n");
     if (p == 0) {
-      fmt::format_to(std::back_inserter(out), "    coord DEF HC_COORD Coordinate {{ point [\n");
-      AppendPoints3(out, mesh.V, "      ");
-      fmt::format_to(std::back_inserter(out), "    ] }}\n");
-      if (uv) {
-        fmt::format_to(std::back_inserter(out),
-                       "    texCoord DEF HC_UV TextureCoordinate {{ point [\n");
-        AppendPoints2(out, mesh.UV, "      ");
-        fmt::format_to(std::back_inserter(out), "    ] }}\n");
-      }
+      AppendPointList(out, "coord DEF HC_COORD Coordinate", mesh.V, "    ");
+      if (uv) AppendPointList(out, "texCoord DEF HC_UV TextureCoordinate", mesh.UV, "    ");
     } else {
       fmt::format_to(std::back_inserter(out), "    coord USE HC_COORD\n");
       if (uv) fmt::format_to(std::back_inserter(out), "    texCoord USE HC_UV\n");
     }
-    fmt::format_to(std::back_inserter(out), "    coordIndex [\n");
-    AppendIndices(out, mesh.F, mesh.face_part, static_cast<int>(p), "      ");
-    fmt::format_to(std::back_inserter(out), "    ]\n");
-    if (uv) {
-      fmt::format_to(std::back_inserter(out), "    texCoordIndex [\n");
-      AppendIndices(out, mesh.FUV, mesh.face_part, static_cast<int>(p), "      ");
-      fmt::format_to(std::back_inserter(out), "    ]\n");
-    }
+    AppendIndexList(out, "coordIndex", mesh.F, mesh.face_part, static_cast<int>(p), "    ");
+    if (uv)
+      AppendIndexList(out, "texCoordIndex", mesh.FUV, mesh.face_part, static_cast<int>(p), "    ");
     fmt::format_to(std::back_inserter(out), "  }}\n}}\n");
   }
-  s = WriteTextFileAtomically(path, fmt::to_string(out));
-  if (!s.ok()) RemoveTextureFiles(textures);
-  return s;
 }
 
-Status WriteInventor(const std::string& path, const Mesh& mesh, const MeshWriteOptions& options) {
-  Status s = ValidateMesh(mesh, path);
-  if (!s.ok()) return Status::InvalidArgument(s.message());
-  TextureFiles textures;
-  s = WriteTexturesBeside(path, mesh, options, &textures);
-  if (!s.ok()) return s;
-  fmt::memory_buffer out;
-  fmt::format_to(std::back_inserter(out), "#Inventor V2.1 ascii\n# {}: {} vertices, {} triangles\n",
-                 options.generator, mesh.num_vertices(), mesh.num_faces());
+// Open Inventor: one Separator with the shared coordinates, then a Separator per part with its
+// material and an IndexedFaceSet.
+void AppendInventorScene(const Mesh& mesh, const TextureFiles& textures, fmt::memory_buffer& out) {
   const bool uv = mesh.has_uvs();
   fmt::format_to(std::back_inserter(out),
                  "Separator {{\n  ShapeHints {{ vertexOrdering COUNTERCLOCKWISE shapeType "
-                 "UNKNOWN_SHAPE_TYPE creaseAngle 1.2 }}\n  Coordinate3 {{ point [\n");
-  AppendPoints3(out, mesh.V, "    ");
-  fmt::format_to(std::back_inserter(out), "  ] }}\n");
-  if (uv) {
-    fmt::format_to(std::back_inserter(out), "  TextureCoordinate2 {{ point [\n");
-    AppendPoints2(out, mesh.UV, "    ");
-    fmt::format_to(std::back_inserter(out), "  ] }}\n");
-  }
+                 "UNKNOWN_SHAPE_TYPE creaseAngle 1.2 }}\n");
+  AppendPointList(out, "Coordinate3", mesh.V, "  ");
+  if (uv) AppendPointList(out, "TextureCoordinate2", mesh.UV, "  ");
   for (size_t p = 0; p < mesh.parts.size(); ++p) {
     const Part& part = mesh.parts[p];
-    if (mesh.PartFaceCount(static_cast<int>(p)) == 0 && p > 0) continue;
+    if (!PartWritten(mesh, p)) continue;
     fmt::format_to(std::back_inserter(out), "  DEF {} Separator {{\n", SafeName(part.name));
     if (part.material >= 0) {
       const Material& m = mesh.materials[part.material];
@@ -804,20 +799,24 @@ Status WriteInventor(const std::string& path, const Mesh& mesh, const MeshWriteO
                        textures.file_of_material[part.material]);
       }
     }
-    fmt::format_to(std::back_inserter(out), "    IndexedFaceSet {{\n      coordIndex [\n");
-    AppendIndices(out, mesh.F, mesh.face_part, static_cast<int>(p), "        ");
-    fmt::format_to(std::back_inserter(out), "      ]\n");
-    if (uv) {
-      fmt::format_to(std::back_inserter(out), "      textureCoordIndex [\n");
-      AppendIndices(out, mesh.FUV, mesh.face_part, static_cast<int>(p), "        ");
-      fmt::format_to(std::back_inserter(out), "      ]\n");
-    }
+    fmt::format_to(std::back_inserter(out), "    IndexedFaceSet {{\n");
+    AppendIndexList(out, "coordIndex", mesh.F, mesh.face_part, static_cast<int>(p), "      ");
+    if (uv)
+      AppendIndexList(out, "textureCoordIndex", mesh.FUV, mesh.face_part, static_cast<int>(p),
+                      "      ");
     fmt::format_to(std::back_inserter(out), "    }}\n  }}\n");
   }
   fmt::format_to(std::back_inserter(out), "}}\n");
-  s = WriteTextFileAtomically(path, fmt::to_string(out));
-  if (!s.ok()) RemoveTextureFiles(textures);
-  return s;
+}
+
+}  // namespace
+
+Status WriteVrml(const std::string& path, const Mesh& mesh, const MeshWriteOptions& options) {
+  return WriteSceneText(path, mesh, options, "#VRML V2.0 utf8", AppendVrmlScene);
+}
+
+Status WriteInventor(const std::string& path, const Mesh& mesh, const MeshWriteOptions& options) {
+  return WriteSceneText(path, mesh, options, "#Inventor V2.1 ascii", AppendInventorScene);
 }
 
 }  // namespace headclone
