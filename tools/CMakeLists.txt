@@ -1,7 +1,21 @@
 # Programs that build the project's own models. The generic head is generated deterministically
 # and its files are committed in generic_models/; `cmake --build build --target generic_models`
-# regenerates them.
-add_executable(make_generic_head make_generic_head.cc)
+# regenerates them. One file per step (generic_head/main.cc describes them): the base surface and
+# its relief, the skin grid with its openings, the eyeballs and teeth, the textures, the assembled
+# mesh, the feature points, the wireframes and the animation structure (MPAs, FAP mappings).
+add_executable(make_generic_head
+  generic_head/relief.cc
+  generic_head/surface.cc
+  generic_head/skin.cc
+  generic_head/parts.cc
+  generic_head/textures.cc
+  generic_head/assembly.cc
+  generic_head/lookup.cc
+  generic_head/feature_points.cc
+  generic_head/wireframes.cc
+  generic_head/mpas.cc
+  generic_head/fap_mappings.cc
+  generic_head/main.cc)
 target_link_libraries(make_generic_head PRIVATE headclone_core)
 add_custom_target(generic_models
   COMMAND make_generic_head ${PROJECT_SOURCE_DIR}/generic_models
