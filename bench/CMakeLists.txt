@@ -1,12 +1,21 @@
 # Benchmarks: JSON on stdout, run by hand (not part of the test suite).
+
+# What every benchmark's main shares (header-only bench_common.h: command line, default data
+# folder, timed runs and medians, errors, JSON output).
+add_library(headclone_bench_common INTERFACE)
+target_include_directories(headclone_bench_common INTERFACE ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(headclone_bench_common INTERFACE
+                           HEADCLONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(headclone_bench_common INTERFACE nlohmann_json::nlohmann_json)
+
 #   build/bench/io_render_bench --repeat 5
 add_executable(io_render_bench io_render_bench.cc)
-target_compile_definitions(io_render_bench PRIVATE HEADCLONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(io_render_bench PRIVATE headclone_core headclone_render nlohmann_json::nlohmann_json)
+target_link_libraries(io_render_bench PRIVATE headclone_core headclone_render
+                      headclone_bench_common)
 
 #   build/bench/dffd_bench --repeat 5
 add_executable(dffd_bench dffd_bench.cc)
-target_link_libraries(dffd_bench PRIVATE headclone_deform nlohmann_json::nlohmann_json)
+target_link_libraries(dffd_bench PRIVATE headclone_deform headclone_bench_common)
 
 # Scan-to-head distances (the accuracy protocol of photo_bench and scan_bench) and peak memory.
 add_library(headclone_bench_support STATIC head_accuracy.cc)
@@ -30,8 +39,7 @@ target_link_libraries(animation_bench PRIVATE headclone_animation headclone_rend
 
 #   build/bench/editor_bench [--data ../shared/data] [--repeat 5]   (the editor's update latency)
 add_executable(editor_bench editor_bench.cc)
-target_compile_definitions(editor_bench PRIVATE HEADCLONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(editor_bench PRIVATE headclone_editor nlohmann_json::nlohmann_json)
+target_link_libraries(editor_bench PRIVATE headclone_editor headclone_bench_common)
 
 #   build/bench/batch_bench [--data ../shared/data] [--copies 8] [--jobs 1,2] [--repeat 1]
 #   (`headclone batch` throughput on copies of the LPS scans, through the real binary)

@@ -1,7 +1,8 @@
 #pragma once
 // The benchmarks' command lines: "--name VALUE" pairs and --help. An unknown name, a missing
 // value or a value that is not a number is reported with the usage line, and the benchmark does
-// not run (exit code 2; --help: the usage, exit code 0).
+// not run (exit code 2; --help: the usage, exit code 0). bench_common.h (RunBench) wraps it for
+// the benchmarks' main()s.
 
 #include <cstdio>
 #include <cstdlib>

@@ -3,30 +3,22 @@
 //
 // Usage: dffd_bench [--repeat N]
 
-#include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include "bench_args.h"
+#include "bench_common.h"
 #include "core/generic_head.h"
 #include "deform/dirichlet_ffd.h"
 
-int main(int argc, char** argv) {
-  using namespace headclone;
-  int repeat = 5;
-  int exit_code = 0;
-  if (!bench::ParseBenchArgs(argc, argv, "Usage: dffd_bench [--repeat N]",
-                             {bench::IntOption("--repeat", &repeat, 1)}, &exit_code))
-    return exit_code;
+namespace headclone {
+namespace {
+
+int Run(int repeat) {
   GenericHead head;
   Status s = LoadGenericHead(DefaultGenericModelsFolder(), &head);
-  if (!s.ok()) {
-    std::fprintf(stderr, "%s\n", s.message().c_str());
-    return 3;
-  }
+  if (!s.ok()) return bench::Fail(s, 3);
   const Eigen::MatrixXd& V = head.mesh.V;
   Eigen::MatrixXd C(head.points.size(), 3);
   std::vector<int> bound(V.rows(), -1);
@@ -34,39 +26,33 @@ int main(int argc, char** argv) {
     C.row(i) = V.row(head.points[i].vertex);
     bound[head.points[i].vertex] = static_cast<int>(i);
   }
-  auto median = [](std::vector<double> t) {
-    std::sort(t.begin(), t.end());
-    return t[t.size() / 2];
-  };
-  std::vector<double> pre, apply;
+  std::vector<double> pre;
   DirichletFfdSummary summary;
   DirichletFfd ffd;
-  for (int r = 0; r < repeat; ++r) {
-    const auto a = std::chrono::steady_clock::now();
-    s = DirichletFfd::Precompute(C, V, bound, DirichletFfdOptions(), &ffd, &summary);
-    pre.push_back(
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count());
-    if (!s.ok()) {
-      std::fprintf(stderr, "%s\n", s.message().c_str());
-      return 4;
-    }
-  }
+  s = bench::TimeRuns(
+      repeat,
+      [&] { return DirichletFfd::Precompute(C, V, bound, DirichletFfdOptions(), &ffd, &summary); },
+      &pre);
+  if (!s.ok()) return bench::Fail(s, 4);
   const Eigen::MatrixXd D = Eigen::MatrixXd::Constant(C.rows(), 3, 1.5);
   Eigen::MatrixXd out;
-  for (int r = 0; r < 50 * repeat; ++r) {
-    const auto a = std::chrono::steady_clock::now();
-    out = ffd.Apply(D);
-    apply.push_back(
-        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - a).count());
-  }
-  nlohmann::json j{{"vertices", V.rows()},
-                   {"controls", summary.controls},
-                   {"box_points", summary.box_points},
-                   {"mean_natural_neighbours", summary.mean_neighbours},
-                   {"precompute_ms", median(pre)},
-                   {"apply_us", median(apply)},
-                   {"weights_nonzeros", ffd.weights().nonZeros()},
-                   {"repeat", repeat}};
-  std::printf("%s\n", j.dump(2).c_str());
-  return 0;
+  const std::vector<double> apply = bench::TimeRuns(50 * repeat, [&] { out = ffd.Apply(D); });
+  return bench::PrintJson({{"vertices", V.rows()},
+                           {"controls", summary.controls},
+                           {"box_points", summary.box_points},
+                           {"mean_natural_neighbours", summary.mean_neighbours},
+                           {"precompute_ms", 1e3 * bench::Median(pre)},
+                           {"apply_us", 1e6 * bench::Median(apply)},
+                           {"weights_nonzeros", ffd.weights().nonZeros()},
+                           {"repeat", repeat}});
+}
+
+}  // namespace
+}  // namespace headclone
+
+int main(int argc, char** argv) {
+  using namespace headclone;
+  int repeat = 5;
+  return bench::RunBench(argc, argv, "Usage: dffd_bench [--repeat N]",
+                         {bench::IntOption("--repeat", &repeat, 1)}, [&] { return Run(repeat); });
 }

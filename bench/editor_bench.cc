@@ -11,29 +11,21 @@
 // Usage: editor_bench [--data DIR] [--repeat N]
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
-#include "bench_args.h"
+#include "bench_common.h"
 #include "core/memory.h"
 #include "editor/edit_session.h"
 
 namespace headclone {
 namespace {
 
-double Seconds(const std::function<void()>& f) {
-  const auto t = std::chrono::steady_clock::now();
-  f();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
+using bench::Median;
+using bench::TimeRun;
 
 int Run(const std::string& data, int repeat) {
   GenericHead head;
@@ -44,13 +36,10 @@ int Run(const std::string& data, int repeat) {
   std::unique_ptr<PhotoPipeline> pipeline;
   if (st.ok()) st = PhotoPipeline::Create(head, PhotoPipelineOptions(), &pipeline);
   std::unique_ptr<EditSession> session;
-  const double open_s = Seconds([&] {
+  const double open_s = TimeRun([&] {
     if (st.ok()) st = EditSession::Create(*pipeline, front, side, nullptr, {}, &session);
   });
-  if (!st.ok()) {
-    std::fprintf(stderr, "%s\n", st.message().c_str());
-    return 3;
-  }
+  if (!st.ok()) return bench::Fail(st, 3);
   const Contour* outline = nullptr;
   for (const Contour& c : head.front.contours)
     if (c.name == "face_outline") outline = &c;
@@ -75,13 +64,10 @@ int Run(const std::string& data, int repeat) {
   for (const auto& [name, edit] : edits) {
     std::vector<double> edit_s, build_s, points_s, deform_s, texture_s;
     for (int r = 0; r < repeat; ++r) {
-      edit_s.push_back(Seconds([&] { st = edit(); }));
-      if (!st.ok()) {
-        std::fprintf(stderr, "%s: %s\n", name.c_str(), st.message().c_str());
-        return 4;
-      }
+      edit_s.push_back(TimeRun([&] { st = edit(); }));
+      if (!st.ok()) return bench::Fail(st, 4, name);
       PhotoHead built;
-      build_s.push_back(Seconds([&] { st = session->BuildHead(session->features(), &built); }));
+      build_s.push_back(TimeRun([&] { st = session->BuildHead(session->features(), &built); }));
       if (!st.ok()) return 4;
       points_s.push_back(built.seconds["points"]);
       deform_s.push_back(built.seconds["deform"]);
@@ -102,13 +88,13 @@ int Run(const std::string& data, int repeat) {
   for (int r = 0; r < repeat; ++r) {
     session->MovePoint(jaw, session->Position(jaw) + Eigen::Vector2d(6, 0));
     PhotoHead built;
-    undo_s.push_back(Seconds([&] {
+    undo_s.push_back(TimeRun([&] {
       session->Undo();
       st = session->BuildHead(session->features(), &built);
     }));
   }
   PhotoHead full;
-  const double save_s = Seconds([&] { st = session->Finalize(session->features(), &full); });
+  const double save_s = TimeRun([&] { st = session->Finalize(session->features(), &full); });
   out["update_seconds_median"] = Median(all);
   out["update_seconds_max"] = all.empty() ? 0 : *std::max_element(all.begin(), all.end());
   out["undo_update_seconds_median"] = Median(undo_s);
@@ -116,21 +102,19 @@ int Run(const std::string& data, int repeat) {
   out["finalize_seconds"] = save_s;
   out["preview_texture_size"] = session->options().preview_texture_size;
   out["repeat"] = repeat;
-  std::printf("%s\n", out.dump(2).c_str());
-  return 0;
+  return bench::PrintJson(out);
 }
 
 }  // namespace
 }  // namespace headclone
 
 int main(int argc, char** argv) {
-  headclone::UseOneRetainingHeap();  // as the CLI does
-  std::string data = std::string(HEADCLONE_SOURCE_DIR) + "/../shared/data";
+  using namespace headclone;
+  UseOneRetainingHeap();  // as the CLI does
+  std::string data = bench::DefaultDataFolder();
   int repeat = 5;
-  using namespace headclone::bench;
-  int exit_code = 0;
-  if (!ParseBenchArgs(argc, argv, "Usage: editor_bench [--data DIR] [--repeat N]",
-                      {TextOption("--data", &data), IntOption("--repeat", &repeat, 1)}, &exit_code))
-    return exit_code;
-  return headclone::Run(data, repeat);
+  return bench::RunBench(
+      argc, argv, "Usage: editor_bench [--data DIR] [--repeat N]",
+      {bench::TextOption("--data", &data), bench::IntOption("--repeat", &repeat, 1)},
+      [&] { return Run(data, repeat); });
 }

@@ -6,8 +6,6 @@
 
 #include <unistd.h>
 
-#include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -15,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "bench_args.h"
+#include "bench_common.h"
 #include "core/generic_head.h"
 #include "core/mesh_io.h"
 #include "render/offscreen_renderer.h"
@@ -25,15 +23,7 @@ namespace {
 namespace fs = std::filesystem;
 
 double MedianMs(int repeat, const std::function<void()>& f) {
-  std::vector<double> t;
-  for (int i = 0; i < repeat; ++i) {
-    const auto a = std::chrono::steady_clock::now();
-    f();
-    t.push_back(
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count());
-  }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
+  return 1e3 * bench::Median(bench::TimeRuns(repeat, f));
 }
 
 int Run(int repeat) {
@@ -41,21 +31,16 @@ int Run(int repeat) {
   out["repeat"] = repeat;
   std::vector<std::pair<std::string, std::string>> inputs = {
       {"generic_head", (fs::path(DefaultGenericModelsFolder()) / kGenericMeshFile).string()}};
-  const fs::path data =
-      fs::path(HEADCLONE_SOURCE_DIR) / ".." / "shared" / "data" / "scans" / "lee-perry-smith";
+  const fs::path data = fs::path(bench::DefaultDataFolder()) / "scans" / "lee-perry-smith";
   if (fs::exists(data)) {
     inputs.emplace_back("lps_front_scan", (data / "lps_front_scan.wrl").string());
     inputs.emplace_back("lps_full_scan", (data / "lps_full_scan.wrl").string());
   }
   std::unique_ptr<OffscreenRenderer> renderer;
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch create;
   Status s = OffscreenRenderer::Create(&renderer);
-  out["renderer_create_ms"] =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  if (!s.ok()) {
-    std::fprintf(stderr, "%s\n", s.message().c_str());
-    return 4;
-  }
+  out["renderer_create_ms"] = 1e3 * create.Seconds();
+  if (!s.ok()) return bench::Fail(s, 4);
   out["renderer"] = renderer->RendererName();
   const fs::path tmp =
       fs::temp_directory_path() / ("headclone_bench_" + std::to_string(::getpid()));
@@ -81,24 +66,15 @@ int Run(int repeat) {
     out["inputs"][name] = j;
   }
   fs::remove_all(tmp);
-  std::printf("%s\n", out.dump(2).c_str());
-  return 0;
+  return bench::PrintJson(out);
 }
 
 }  // namespace
 }  // namespace headclone
 
 int main(int argc, char** argv) {
+  using namespace headclone;
   int repeat = 5;
-  int exit_code = 0;
-  if (!headclone::bench::ParseBenchArgs(argc, argv, "Usage: io_render_bench [--repeat N]",
-                                        {headclone::bench::IntOption("--repeat", &repeat, 1)},
-                                        &exit_code))
-    return exit_code;
-  try {
-    return headclone::Run(repeat);
-  } catch (const headclone::StatusError& e) {
-    std::fprintf(stderr, "%s\n", e.status.message().c_str());
-    return 3;
-  }
+  return bench::RunBench(argc, argv, "Usage: io_render_bench [--repeat N]",
+                         {bench::IntOption("--repeat", &repeat, 1)}, [&] { return Run(repeat); });
 }
