@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
@@ -13,6 +12,7 @@
 #include <thread>
 
 #include "core/atomic_file.h"
+#include "core/stopwatch.h"
 #include "render/offscreen_renderer.h"
 
 namespace headclone {
@@ -20,17 +20,6 @@ namespace headclone {
 namespace {
 
 namespace fs = std::filesystem;
-
-// Seconds since it was made.
-class Stopwatch {
- public:
-  double Seconds() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  }
-
- private:
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-};
 
 const std::vector<std::string> kScanExtensions = {".wrl", ".iv", ".obj", ".glb", ".ply"};
 

@@ -10,14 +10,9 @@
 #include "core/atomic_file.h"
 #include "core/mesh_io.h"
 #include "core/pyramid.h"
+#include "core/stopwatch.h"
 
 namespace headclone {
-
-namespace {
-double Since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-}  // namespace
 
 Status ScanJobOptions::Check() const {
   Status s = fit.Check();
