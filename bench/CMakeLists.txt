@@ -8,19 +8,15 @@ target_link_libraries(io_render_bench PRIVATE headclone_core headclone_render nl
 add_executable(dffd_bench dffd_bench.cc)
 target_link_libraries(dffd_bench PRIVATE headclone_deform nlohmann_json::nlohmann_json)
 
-# Scan-to-head distances (the accuracy protocol of photo_bench and scan_bench) and peak memory.
-add_library(headclone_bench_support STATIC head_accuracy.cc)
-target_link_libraries(headclone_bench_support PUBLIC headclone_rangefit nlohmann_json::nlohmann_json)
-
 #   build/bench/photo_bench [--data ../shared/data]     (accuracy and speed on the LPS renders)
 add_executable(photo_bench photo_bench.cc)
 target_compile_definitions(photo_bench PRIVATE HEADCLONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(photo_bench PRIVATE headclone_pipeline headclone_bench_support)
+target_link_libraries(photo_bench PRIVATE headclone_pipeline headclone_eval)
 
 #   build/bench/scan_bench [--data ../shared/data] [--repeat 5]   (range scans: accuracy, speed)
 add_executable(scan_bench scan_bench.cc)
 target_compile_definitions(scan_bench PRIVATE HEADCLONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(scan_bench PRIVATE headclone_rangefit headclone_bench_support)
+target_link_libraries(scan_bench PRIVATE headclone_rangefit headclone_eval)
 
 #   build/bench/animation_bench [--data ../shared/data] [--repeat 20]   (per-frame playback cost)
 add_executable(animation_bench animation_bench.cc)

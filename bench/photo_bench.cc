@@ -5,7 +5,7 @@
 // the detected outer eye corners, nose tip and chin into scan coordinates. That gives the scale
 // (the outer eye-corner distance is taken as 91 mm) and an initial alignment. Then a similarity
 // ICP of the scan's face points (within 95 mm of the nose tip) against the head's skin, hair and
-// eyes (bench/head_accuracy.h). Reported:
+// eyes (eval/head_accuracy.h). Reported:
 // scan-to-mesh distances, face median and p90 and whole-head median (scan points within 130 mm
 // of the nose tip), in mm and in eye-corner units; the same for the unfitted generic head.
 // Speed: cold (models loaded, calibration; also without the texture stage) and warm per-stage
@@ -28,7 +28,9 @@
 #include "bench_args.h"
 #include "core/memory.h"
 #include "core/mesh_io.h"
-#include "head_accuracy.h"
+#include "eval/head_accuracy.h"
+#include "eval/texture_fidelity.h"
+#include "peak_memory.h"
 #include "pipeline/photo_pipeline.h"
 #include "rangefit/scan_index.h"
 

@@ -22,7 +22,9 @@
 #include "bench_args.h"
 #include "core/memory.h"
 #include "core/mesh_io.h"
-#include "head_accuracy.h"
+#include "eval/head_accuracy.h"
+#include "eval/texture_fidelity.h"
+#include "peak_memory.h"
 #include "rangefit/range_fit.h"
 
 namespace headclone {

@@ -14,7 +14,8 @@
 // silhouette) are filled from the neighbouring head colours by a masked pyramid (pull-push)
 // before merging. Every skin and hair face takes its coordinates from one piece (front, left or
 // right, chosen by the feature lines); texture coordinates are split where pieces meet. Eyes and
-// teeth keep the generic head's own textures.
+// teeth keep the generic head's own textures. The steps, one file each, are listed in
+// texture/mosaic.h.
 
 #include <array>
 #include <string>
@@ -94,13 +95,5 @@ class PhotoTexturer {
   std::array<std::vector<int>, 2> line_points_;  // left, right (indices into head.points)
   std::vector<int> textured_faces_;              // skin and hair faces
 };
-
-/// Peak signal-to-noise ratio (dB, peak 1) and mean SSIM (8x8 windows on luminance) of `a`
-/// against `b` over the pixels where `mask` (one channel) exceeds 0.5.
-struct ImageFidelity {
-  double psnr_db = 0, ssim = 0;
-  int pixels = 0;
-};
-ImageFidelity CompareImages(const Image& a, const Image& b, const Image& mask);
 
 }  // namespace headclone

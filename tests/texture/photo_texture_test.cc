@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "eval/image_fidelity.h"
 #include "pipeline/photo_pipeline.h"
 #include "support/generic_head_suite.h"
 #include "render/studio_photos.h"

@@ -1,0 +1,213 @@
+// The views' frames (paper 2.1): the front frame from the landmarks and the silhouette; the side
+// photo turned to face left, its pitch against the front photo undone and its frame fitted so
+// that heights agree with the front frame's.
+#include <algorithm>
+#include <cmath>
+
+#include "normalize/normalize_steps.h"
+
+namespace headclone::normalize {
+
+Status MeasureFrontFrame(const GenericHead& head, double background_threshold,
+                         NormalizedPhotos* out) {
+  NormalizedPhotos& r = *out;
+  const auto fmask = ForegroundMask(r.front, background_threshold);
+  RowExtents(fmask, r.front.width, r.front.height, &r.front_m.left_edge, &r.front_m.right_edge,
+             &r.front_m.top_row);
+  const auto& L = r.front_m.landmarks;
+  if (r.front_m.roll_corrected) {
+    r.warnings.push_back("front photo: head rolled by " + std::to_string(r.front_m.roll_degrees) +
+                         " degrees; turned upright");
+  }
+  // Front frame: the generic head's top-to-chin height over the photo's, origin at the face's
+  // midline, y0 at the chin.
+  const Eigen::Vector3d g_top = head.PointPosition(head.FindPoint("head_top"));
+  const Eigen::Vector3d g_chin = head.PointPosition(head.FindPoint("chin_bottom"));
+  const double chin_row = L[8].y();
+  const double h_front = chin_row - r.front_m.top_row;
+  if (r.front_m.top_row < 0 || h_front < 20)
+    return Status::InputError("front photo: cannot find the top of the head");
+  ViewFrame& ff = r.front_frame;
+  ff.width = r.front.width;
+  ff.height = r.front.height;
+  ff.mm_per_pixel = (g_top.y() - g_chin.y()) / h_front;
+  const double mid_x = 0.25 * (L[27].x() + L[30].x() + L[33].x() + L[8].x());
+  ff.origin = {mid_x, chin_row};
+  ff.y0 = g_chin.y();
+  return Status::Ok();
+}
+
+namespace {
+
+// Which way does the profile face? Below the chin the face side recedes to the neck much more
+// than the back of the head does to the nape. The profile cascade, both ways round, decides when
+// the silhouette cannot (a beard or a scarf hides the chin's recess), and says so when it
+// disagrees with the silhouette. Sets side_m->was_facing_right and side_m->face_box.
+Status FaceDirection(const SideSilhouette& sil, const ProfileFace& as_is,
+                     const ProfileFace& mirrored, bool profile_detector, SideMeasurements* side_m,
+                     std::vector<std::string>* warnings) {
+  const int hh = sil.last - sil.top;
+  auto band = [&](const std::vector<int>& e, double a, double b, bool want_min) {
+    int best = want_min ? 1 << 30 : -1;
+    for (int y = sil.top + static_cast<int>(a * hh); y <= sil.top + static_cast<int>(b * hh); ++y)
+      if (e[y] >= 0) best = want_min ? std::min(best, e[y]) : std::max(best, e[y]);
+    return best;
+  };
+  const double left_recess = band(sil.left, 0.85, 0.97, true) - band(sil.left, 0.3, 0.6, true);
+  const double right_recess = band(sil.right, 0.3, 0.6, false) - band(sil.right, 0.85, 0.97, false);
+  const bool silhouette_sure = std::abs(right_recess - left_recess) >= 0.02 * hh;
+  const bool cascade_sure = (as_is.weight > 0) != (mirrored.weight > 0);
+  if (silhouette_sure) {
+    side_m->was_facing_right = right_recess > left_recess;
+    if (cascade_sure && (mirrored.weight > 0) != side_m->was_facing_right) {
+      warnings->push_back(
+          "side photo: the profile detector and the silhouette disagree on which way the "
+          "profile faces; the silhouette is followed");
+    }
+  } else if (cascade_sure) {
+    side_m->was_facing_right = mirrored.weight > 0;
+  } else {
+    return Status::InputError("side photo: does not look like a profile (no face side found)");
+  }
+  const ProfileFace& face = side_m->was_facing_right ? mirrored : as_is;
+  if (face.weight > 0) {
+    side_m->face_box = face.box;  // in the photo as normalized (mirrored when it faced right)
+  } else if (profile_detector) {
+    warnings->push_back(
+        "side photo: the profile detector finds no face; the silhouette alone is used");
+  }
+  return Status::Ok();
+}
+
+// The photo mirrored left to right.
+Image Mirrored(const Image& side) {
+  Image m(side.width, side.height, 3);
+  for (int y = 0; y < side.height; ++y)
+    for (int x = 0; x < side.width; ++x)
+      for (int c = 0; c < 3; ++c) m.at(x, y, c) = side.at(side.width - 1 - x, y, c);
+  return m;
+}
+
+// The heights of the profile's marks against the front landmarks they pair with. The top of the
+// head pairs too: it is far behind the nose tip, so the pitch moves it most (the skull is round
+// there, so its highest row moves with the skull, not with one point of it). The chin's lower
+// edge is only checked: a soft or double chin and collars move it in a profile. False when the
+// marks are not found or fewer than 4 pair.
+bool CollectHeightPairs(const SideSilhouette& sil, const FrontMeasurements& front_m,
+                        const Eigen::Vector4i& face_box, const NormalizeCalibration& calibration,
+                        double mm_f, std::map<std::string, Eigen::Vector2d>* marks,
+                        std::vector<HeightPair>* pairs) {
+  pairs->clear();
+  if (!FindProfileMarks(sil, front_m, face_box, marks)) return false;
+  for (const auto& [name, front_row] : FrontRowsOfMarks(front_m)) {
+    const auto it = marks->find(name);
+    if (it == marks->end()) continue;
+    const auto bias = calibration.side_height_bias_mm.find(name);
+    // The bias is a height difference (front - side, mm): in front rows it is -bias / mm.
+    const double b = bias == calibration.side_height_bias_mm.end() ? 0 : bias->second;
+    if (name != "chin") pairs->push_back({name, front_row + b / mm_f, it->second, b});
+  }
+  return pairs->size() >= 4;
+}
+
+// The side frame from the fit (front rows v_f = a + k v_s: the side frame shares the front
+// frame's heights), the per-mark height residuals, and the chin's check (against `hh`, the head
+// height in rows of the side photo as given).
+void FitSideFrame(const HeightFit& fit, const std::vector<HeightPair>& pairs,
+                  const SideSilhouette& sil, const std::map<std::string, Eigen::Vector2d>& marks,
+                  int hh, const Image& side, NormalizedPhotos* out) {
+  NormalizedPhotos& r = *out;
+  const ViewFrame& ff = r.front_frame;
+  const double mm_f = ff.mm_per_pixel;
+  r.side_m.front_edge = sil.left;
+  r.side_m.back_edge = sil.right;
+  r.side_m.top_row = sil.top;
+  r.side_m.marks = marks;
+  const double chin_side = (ff.origin.y() - fit.a) / fit.k;
+  for (const HeightPair& p : pairs) {
+    const double v = fit.a + fit.k * p.side.y();
+    r.side_m.height_residual_mm[p.name] = mm_f * (v - p.front_row) + p.bias_mm;
+  }
+  const auto chin_mark = marks.find("chin");
+  if (chin_mark != marks.end() && std::abs(chin_mark->second.y() - chin_side) > 0.08 * hh) {
+    r.warnings.push_back("side photo: the chin seen in the silhouette (row " +
+                         std::to_string(static_cast<int>(chin_mark->second.y())) +
+                         ") disagrees with the front photo's heights (row " +
+                         std::to_string(static_cast<int>(chin_side)) + ")");
+  }
+  int chin_row_side = std::clamp(static_cast<int>(chin_side), 0, side.height - 1);
+  while (chin_row_side > 0 && sil.left[chin_row_side] < 0) --chin_row_side;
+  r.side_m.nose_tip = marks.at("nose_tip");
+  r.side_m.chin = {sil.left[chin_row_side] + 0.5, chin_side};
+  ViewFrame& sf = r.side_frame;
+  sf.width = side.width;
+  sf.height = side.height;
+  sf.mirrored = r.side_m.was_facing_right;
+  sf.mm_per_pixel = mm_f * fit.k;  // heights agree between the views
+  sf.h_sign = -1;                  // the nose points to image left: image right is -z
+  sf.origin = {r.side_m.nose_tip.x(), chin_side};  // z = 0 at the nose tip
+  sf.y0 = ff.y0;
+}
+
+}  // namespace
+
+Status NormalizeSide(const NormalizeOptions& options, const NormalizeCalibration& calibration,
+                     Image side, const ProfileFace& as_is, const ProfileFace& mirrored,
+                     NormalizedPhotos* out) {
+  NormalizedPhotos& r = *out;
+  SideSilhouette sil;
+  if (!MeasureSideSilhouette(side, options.background_threshold, &sil))
+    return Status::InputError("side photo: no subject against the backdrop");
+  const int hh = sil.last - sil.top;
+  Status s = FaceDirection(sil, as_is, mirrored, options.profile_detector, &r.side_m, &r.warnings);
+  if (!s.ok()) return s;
+  if (r.side_m.was_facing_right) {  // mirror so that the nose points to image left
+    side = Mirrored(side);
+    MirrorSilhouette(side.width, &sil);
+    r.warnings.push_back("side photo faced right: mirrored");
+  }
+  // The marks' heights against the front landmarks: a scale, an offset and the head's pitch
+  // between the views (Ceres, Huber loss).
+  std::vector<HeightPair> pairs;
+  const double mm_f = r.front_frame.mm_per_pixel;
+  std::map<std::string, Eigen::Vector2d> marks;
+  auto collect = [&]() {
+    return CollectHeightPairs(sil, r.front_m, r.side_m.face_box, calibration, mm_f, &marks, &pairs);
+  };
+  if (!collect()) {
+    return Status::InputError(
+        "side photo: cannot find the nose, lips and chin on the profile silhouette");
+  }
+  // Until calibrated (the generic head's own photos, which are the reference) no pitch is fitted.
+  const bool calibrated = !calibration.side_height_bias_mm.empty();
+  HeightFit fit = FitSideHeights(pairs, marks.at("nose_tip"), calibrated);
+  r.side_m.pitch_degrees = fit.pitch_degrees;
+  if (std::abs(fit.pitch_degrees) > options.pitch_correction_degrees) {
+    // The fit on a pitched profile falls a little short (its marks move along the profile as
+    // it turns): turn the original photo by the total, refit, up to three times.
+    const Image original = side;
+    const Eigen::Vector2d c = marks.at("nose_tip");
+    for (int round = 0; round < 3; ++round) {
+      // p' = c + R(phi) (p - c): Rotate(image, c, -phi) samples the input at c + R(-phi)(p-c).
+      side = Rotate(original, c, -r.side_m.pitch_degrees);
+      if (!MeasureSideSilhouette(side, options.background_threshold, &sil) || !collect()) {
+        return Status::InputError("side photo: the profile is lost once the head pitch (" +
+                                  std::to_string(r.side_m.pitch_degrees) + " degrees) is undone");
+      }
+      const double more = FitSideHeights(pairs, marks.at("nose_tip"), true).pitch_degrees;
+      if (std::abs(more) < 0.3) break;
+      r.side_m.pitch_degrees += more;
+    }
+    r.side_m.pitch_corrected = true;
+    r.warnings.push_back("side photo: head pitched by " + std::to_string(r.side_m.pitch_degrees) +
+                         " degrees against the front photo; turned to agree");
+  }
+  // Scale and offset alone, on the photo as it now is.
+  fit = FitSideHeights(pairs, marks.at("nose_tip"), false);
+  FitSideFrame(fit, pairs, sil, marks, hh, side, &r);
+  r.side = std::move(side);
+  r.has_side = true;
+  return Status::Ok();
+}
+
+}  // namespace headclone::normalize

@@ -1,0 +1,101 @@
+// Filling what the photos do not show (backdrop, beyond the silhouette, surface seen at a
+// grazing angle) from the neighbouring head colours, before the pieces are merged.
+#include <algorithm>
+
+#include <tbb/parallel_for.h>
+
+#include "core/pyramid.h"
+#include "texture/mosaic.h"
+
+namespace headclone::mosaic {
+
+// Pull-push: pixels with weight 0 get the colour of their neighbourhood from a masked Gaussian
+// pyramid (normalized convolution), finer levels winning where they have data. The filled
+// colours are smooth, so the pyramid starts at a quarter of the resolution (4x4 box averages)
+// and only the unknown full-resolution pixels are written, bilinearly from it.
+void FillFromNeighbours(Image* image, const Image& weight) {
+  const int ch = image->channels, f = 4;
+  const int lw = (image->width + f - 1) / f, lh = (image->height + f - 1) / f;
+  Image P0(lw, lh, ch, 0.f), W0(lw, lh, 1, 0.f);
+  tbb::parallel_for(0, lh, [&](int by) {  // one row of blocks
+    for (int y = by * f; y < std::min(image->height, (by + 1) * f); ++y) {
+      for (int x = 0; x < image->width; ++x) {
+        const float w = weight.at(x, y, 0);
+        if (w <= 0) continue;
+        W0.at(x / f, by, 0) += w;
+        for (int c = 0; c < ch; ++c) P0.at(x / f, by, c) += w * image->at(x, y, c);
+      }
+    }
+  });
+  for (float& v : W0.pixels) v /= f * f;
+  for (float& v : P0.pixels) v /= f * f;
+  std::vector<Image> P, W;
+  P.push_back(std::move(P0));
+  W.push_back(std::move(W0));
+  while (W.back().width > 1 || W.back().height > 1) {
+    P.push_back(Reduce(P.back()));
+    W.push_back(Reduce(W.back()));
+  }
+  // Coarsest level: the mean colour where nothing is known.
+  double mean[4] = {0.5, 0.5, 0.5, 0.5};
+  {
+    double sw = 0, sc[4] = {0, 0, 0, 0};
+    for (size_t i = 0; i < W[0].pixels.size(); ++i) {
+      sw += W[0].pixels[i];
+      for (int c = 0; c < ch; ++c) sc[c] += P[0].pixels[i * ch + c];
+    }
+    if (sw > 0)
+      for (int c = 0; c < ch; ++c) mean[c] = sc[c] / sw;
+  }
+  Image C = P.back();
+  for (size_t i = 0; i < W.back().pixels.size(); ++i) {
+    const float w = W.back().pixels[i];
+    for (int c = 0; c < ch; ++c)
+      C.pixels[i * ch + c] =
+          w > 1e-6f ? P.back().pixels[i * ch + c] / w : static_cast<float>(mean[c]);
+  }
+  for (int l = static_cast<int>(P.size()) - 2; l >= 0; --l) {
+    Image up = Expand(C, P[l].width, P[l].height);
+    for (size_t i = 0; i < W[l].pixels.size(); ++i) {
+      const float w = W[l].pixels[i];
+      const float a = std::clamp(2.f * w, 0.f, 1.f);  // confident where half the footprint is known
+      if (a <= 0) continue;
+      for (int c = 0; c < ch; ++c) {
+        const float known = P[l].pixels[i * ch + c] / std::max(w, 1e-6f);
+        up.pixels[i * ch + c] = a * known + (1 - a) * up.pixels[i * ch + c];
+      }
+    }
+    C = std::move(up);
+  }
+  tbb::parallel_for(0, image->height, [&](int y) {
+    for (int x = 0; x < image->width; ++x) {
+      if (weight.at(x, y, 0) > 0.5f) continue;
+      for (int c = 0; c < ch; ++c) image->at(x, y, c) = C.Sample((x + 0.5) / f, (y + 0.5) / f, c);
+    }
+  });
+}
+
+void FillSources(bool has_side, const MosaicLayout& layout, MosaicSources* sources) {
+  const int N = layout.n;
+  std::array<Image, 3>& src = sources->colour;
+  const std::array<Image, 3>& valid = sources->valid;
+  if (!has_side) {
+    // Front photo only: the sides show what the front photo knows between the seams, carried
+    // outward by the fill (the front photo's own view of the sides would land on the wrong
+    // surface points there).
+    Image inside = src[kFrontPiece], inside_valid = valid[kFrontPiece];
+    for (int j = 0; j < N; ++j)
+      for (int i = 0; i < N; ++i) {
+        const double s = layout.TexelS(i);
+        if (s > layout.line_x[0][j] || s < -layout.line_x[1][j]) inside_valid.at(i, j, 0) = 0;
+      }
+    FillFromNeighbours(&inside, inside_valid);
+    src[kLeftPiece] = src[kRightPiece] = inside;
+  }
+  tbb::parallel_for(0, 3, [&](int k) {
+    if (k != kFrontPiece && !has_side) return;
+    FillFromNeighbours(&src[k], valid[k]);
+  });
+}
+
+}  // namespace headclone::mosaic
