@@ -37,7 +37,7 @@ target_link_libraries(deform_test PRIVATE headclone_deform)
 headclone_test(points_test points/feature_points_3d_test.cc synth/random_subject_test.cc)
 target_link_libraries(points_test PRIVATE headclone_points headclone_synth)
 
-headclone_test(features_test features/structured_snake_test.cc)
+headclone_test(features_test features/structured_snake_test.cc features/photo_features_test.cc)
 target_link_libraries(features_test PRIVATE headclone_features)
 
 headclone_test(pipeline_test pipeline/photo_pipeline_test.cc)

@@ -1,10 +1,9 @@
 #include "features/photo_features.h"
 
-#include "features/structured_snake.h"
-
-#include <fstream>
+#include <algorithm>
 #include <map>
-#include <nlohmann/json.hpp>
+
+#include "features/contour_snakes.h"
 
 namespace headclone {
 
@@ -70,115 +69,197 @@ const std::map<std::string, std::vector<int>>& LandmarkTable() {
   return t;
 }
 
-// Structured snakes on the contours the landmarks and silhouettes leave to the generic
-// wireframe (paper 2.2): each runs coarse to fine on a crop of its region's colour blend, its
-// landmark nodes anchored; a free node that ends on a clear edge, near where it started, becomes
-// a measurement ("snake"), the others stay wireframe predictions.
-struct SnakeRegion {
-  const char* contour;
-  bool side;
-  Eigen::Vector3f weights;  ///< colour blend I = w . RGB, then clamped to [lo, hi]
-  float lo, hi;
-};
-constexpr float kLuma[3] = {0.299f, 0.587f, 0.114f};
-const SnakeRegion kSnakeRegions[] = {
-    // Face regions: luminance, full range.
-    {"brow_l", false, {kLuma[0], kLuma[1], kLuma[2]}, 0.f, 1.f},
-    {"brow_r", false, {kLuma[0], kLuma[1], kLuma[2]}, 0.f, 1.f},
-    {"nose", false, {kLuma[0], kLuma[1], kLuma[2]}, 0.f, 1.f},
-    {"ear", true, {kLuma[0], kLuma[1], kLuma[2]}, 0.f, 1.f},
-    // Hair: the dark end stretched (hair is darker than skin; the excess of dark brown).
-    {"hairline", false, {0.5f, 0.4f, 0.1f}, 0.f, 0.6f},
-    {"side_hairline", true, {0.5f, 0.4f, 0.1f}, 0.f, 0.6f},
-};
-
-// A contour no region names (an operator's rerun of the jaw, say): luminance, full range.
-const SnakeRegion kDefaultRegion = {"", false, {kLuma[0], kLuma[1], kLuma[2]}, 0.f, 1.f};
-
-}  // namespace
-
-bool RefineContourWithSnake(const GenericHead& head, const NormalizedPhotos& photos, bool side,
-                            const std::string& contour_name, const FeatureDetectionOptions& fo,
-                            DetectedFeatures* r) {
-  const SnakeRegion* region = &kDefaultRegion;
-  for (const SnakeRegion& g : kSnakeRegions)
-    if (g.side == side && contour_name == g.contour) region = &g;
-  if (side && !photos.has_side) return false;
-  const Wireframe& wf = side ? head.side : head.front;
-  const Contour* contour = nullptr;
-  for (const Contour& c : wf.contours)
-    if (c.name == contour_name) contour = &c;
-  if (!contour || contour->nodes.size() < 2) return false;
-  const double max_offset_mm = fo.snake_max_offset_mm, min_edge = fo.snake_min_edge;
-  SnakeOptions options;
-  options.keep_shape = true;
-  options.edge_quantile = 0.98;
-  const Image& image = side ? photos.side : photos.front;
-  const ViewFrame& frame = side ? photos.side_frame : photos.front_frame;
-  options.max_offset = max_offset_mm / frame.mm_per_pixel;
-  const int n = static_cast<int>(contour->nodes.size());
-  Snake snake;
-  snake.closed = contour->closed;
-  snake.nodes.resize(n, 2);
-  snake.anchored.assign(n, false);
-  std::vector<int> ids(n);
-  for (int k = 0; k < n; ++k) {
-    ids[k] = head.FindPoint(contour->nodes[k]);
-    const DetectedPoint& d = r->points[ids[k]];
-    // No start for this contour (the side wireframe was not fitted).
-    if ((side ? d.side_source : d.front_source).empty()) return false;
-    snake.nodes.row(k) = (side ? d.side_px : d.front_px).transpose();
-    snake.anchored[k] = side ? d.side_anchored : d.front_anchored;
-  }
-  // The crop: the contour's box with room for the coarsest level and the allowed offset.
-  const double margin = max_offset_mm / frame.mm_per_pixel + 24;
-  const Eigen::Vector2d lo = snake.nodes.colwise().minCoeff().transpose().array() - margin;
-  const Eigen::Vector2d hi = snake.nodes.colwise().maxCoeff().transpose().array() + margin;
-  const int x0 = std::clamp(static_cast<int>(lo.x()), 0, image.width - 1),
-            y0 = std::clamp(static_cast<int>(lo.y()), 0, image.height - 1);
-  const int x1 = std::clamp(static_cast<int>(hi.x()) + 1, x0 + 1, image.width),
-            y1 = std::clamp(static_cast<int>(hi.y()) + 1, y0 + 1, image.height);
-  if (x1 - x0 < 16 || y1 - y0 < 16) return false;
-  Image crop(x1 - x0, y1 - y0, image.channels);
-  for (int y = y0; y < y1; ++y)
-    for (int x = x0; x < x1; ++x)
-      for (int c = 0; c < image.channels; ++c) crop.at(x - x0, y - y0, c) = image.at(x, y, c);
-  const Image scalar = BlendColours(crop, region->weights, region->lo, region->hi);
-  Snake local = snake;
-  local.nodes.col(0).array() -= x0;
-  local.nodes.col(1).array() -= y0;
-  if (!RunSnakeMultiresolution(scalar, 3, options, &local).ok()) return false;
-  const Image field = ComputeEdgeField(scalar, options.edge_quantile);
-  for (int k = 0; k < n; ++k) {
-    if (snake.anchored[k]) continue;
-    DetectedPoint& d = r->points[ids[k]];
-    const Eigen::Vector2d start = snake.nodes.row(k).transpose();
-    const Eigen::Vector2d end = local.nodes.row(k).transpose() + Eigen::Vector2d(x0, y0);
-    const double edge = field.Sample(local.nodes(k, 0), local.nodes(k, 1), 0);
-    if ((end - start).norm() * frame.mm_per_pixel > 0.95 * max_offset_mm || edge < min_edge)
-      continue;
-    const double confidence = 0.4 + 0.4 * edge;
-    if (side) {
-      d.in_side = true;
-      d.side_px = end;
-      d.side_confidence = confidence;
-      d.side_source = "snake";
-    } else {
-      d.front_px = end;
-      d.front_confidence = confidence;
-      d.front_source = "snake";
-    }
-  }
-  return true;
-}
-
-namespace {
-
 bool OnFrontSilhouette(const FeaturePoint& p) {
   return p.group == "hair_silhouette" || p.name == "head_top" ||
          (p.group == "neck" && p.view == FeatureView::kFront) ||
          p.name.rfind("ear_outermost", 0) == 0;
 }
+
+// 1. Landmarks, and 2. the generic front wireframe fitted to them (scale and translation in the
+// model frame): the fit is returned.
+Similarity PlaceLandmarks(const GenericHead& head, const NormalizedPhotos& photos,
+                          DetectedFeatures* r) {
+  const auto& L = photos.front_m.landmarks;
+  const ViewFrame& ff = photos.front_frame;
+  std::vector<Eigen::Vector2d> gen2, meas2;
+  for (const auto& [name, ids] : LandmarkTable()) {
+    const int i = head.FindPoint(name);
+    if (i < 0) continue;
+    Eigen::Vector2d px = Eigen::Vector2d::Zero();
+    for (int k : ids) px += L[k];
+    px /= ids.size();
+    DetectedPoint& d = r->points[i];
+    d.in_front = true;
+    d.front_px = px;
+    d.front_confidence = 0.9;
+    d.front_anchored = true;
+    d.front_source = "landmark";
+    const Eigen::Vector3d g = head.PointPosition(i);
+    gen2.emplace_back(g.x(), g.y());
+    meas2.push_back(ff.ToModel(px));
+  }
+  Eigen::MatrixXd G(gen2.size(), 3), M(gen2.size(), 3);
+  for (size_t k = 0; k < gen2.size(); ++k) {
+    G.row(k) << gen2[k].x(), gen2[k].y(), 0;
+    M.row(k) << meas2[k].x(), meas2[k].y(), 0;
+  }
+  return FitScaleTranslation(G, M);
+}
+
+// A point of the generic front wireframe as the fit places it (model frame, mm).
+Eigen::Vector2d PredictFront(const GenericHead& head, const Similarity& front_fit, int i) {
+  const Eigen::Vector3d g = head.PointPosition(i);
+  return Eigen::Vector2d(front_fit.scale * g.x() + front_fit.translation.x(),
+                         front_fit.scale * g.y() + front_fit.translation.y());
+}
+
+// 3a. The face outline below the ears: onto dlib's jaw contour (landmarks 0..16), nearest point,
+// since the contour's samples do not correspond to ours one by one.
+Eigen::Vector2d NearestOnJaw(const std::array<Eigen::Vector2d, 68>& L, const Eigen::Vector2d& px) {
+  double best = 1e300;
+  Eigen::Vector2d q = px;
+  for (int k = 0; k < 16; ++k) {
+    const Eigen::Vector2d a = L[k], b = L[k + 1];
+    const double t =
+        std::clamp((px - a).dot(b - a) / std::max((b - a).squaredNorm(), 1e-9), 0.0, 1.0);
+    const Eigen::Vector2d c = a + t * (b - a);
+    if ((c - px).squaredNorm() < best) best = (c - px).squaredNorm(), q = c;
+  }
+  return q;
+}
+
+// 3b. A point on the head's outline: onto the silhouette at the predicted height. False (the
+// prediction stays) when that side's silhouette has no row near it or lies far from it.
+bool OntoFrontSilhouette(const GenericHead& head, const NormalizedPhotos& photos, int i,
+                         DetectedPoint* d) {
+  const ViewFrame& ff = photos.front_frame;
+  if (head.points[i].name == "head_top") {
+    d->front_px.y() = photos.front_m.top_row + 0.5;
+    return true;
+  }
+  // The nearest point of that side's silhouette boundary (where the outline runs nearly
+  // horizontally, at the top of the head, a horizontal search would miss it).
+  const bool left_side = head.PointPosition(i).x() > 0;  // subject's left: image right
+  const auto& edge = left_side ? photos.front_m.right_edge : photos.front_m.left_edge;
+  const int r0 = static_cast<int>(d->front_px.y());
+  double best = 1e300;
+  Eigen::Vector2d q(-1, -1);
+  for (int row = std::max(0, r0 - 60); row <= std::min(ff.height - 1, r0 + 60); ++row) {
+    const int e = edge[row];
+    if (e < 0) continue;
+    const Eigen::Vector2d c(e + 0.5, row + 0.5);
+    if ((c - d->front_px).squaredNorm() < best) best = (c - d->front_px).squaredNorm(), q = c;
+  }
+  if (q.x() < 0) return false;
+  // A silhouette far from the prediction is something else (shoulders, a collar, hair
+  // standing out): keep the prediction then.
+  if ((q - d->front_px).norm() * ff.mm_per_pixel > 12.0) return false;
+  d->front_px = q;
+  return true;
+}
+
+// 3. The front points the landmarks do not give: the fitted wireframe's prediction, moved onto
+// the jaw contour or the silhouette where the point lies on them.
+void PlaceFrontOutline(const GenericHead& head, const NormalizedPhotos& photos,
+                       const Similarity& front_fit, DetectedFeatures* r) {
+  const ViewFrame& ff = photos.front_frame;
+  for (int i = 0; i < static_cast<int>(head.points.size()); ++i) {
+    const FeaturePoint& p = head.points[i];
+    DetectedPoint& d = r->points[i];
+    if (p.view == FeatureView::kSide || d.in_front) continue;
+    d.in_front = true;
+    d.front_px = ff.ToPixel(PredictFront(head, front_fit, i));
+    d.front_confidence = 0.3;
+    d.front_source = "wireframe";
+    if (p.group == "outline" && p.name != "head_top" && p.name.rfind("face_temple", 0) != 0 &&
+        p.name.rfind("face_cheekbone", 0) != 0) {
+      d.front_px = NearestOnJaw(photos.front_m.landmarks, d.front_px);
+      d.front_confidence = 0.7;
+      d.front_source = "landmark_contour";
+      continue;
+    }
+    if (OnFrontSilhouette(p) && OntoFrontSilhouette(head, photos, i, &d)) {
+      d.front_confidence = 0.7;
+      d.front_source = "silhouette";
+    }
+  }
+  // A closed mouth: the inner lip points lie on one line, and the upper one must not end up
+  // below the lower one (the lips would cross).
+  const int up = head.FindPoint("lip_inner_upper_mid"), lo = head.FindPoint("lip_inner_lower_mid");
+  if (r->points[lo].front_px.y() < r->points[up].front_px.y()) {
+    const double m = 0.5 * (r->points[lo].front_px.y() + r->points[up].front_px.y());
+    r->points[lo].front_px.y() = r->points[up].front_px.y() = m;
+  }
+}
+
+// 4. Side: profile and back of the head from the silhouette, at heights the front gives.
+void PlaceProfile(const GenericHead& head, const NormalizedPhotos& photos,
+                  const Similarity& front_fit, DetectedFeatures* r) {
+  const ViewFrame& ff = photos.front_frame;
+  const ViewFrame& sf = photos.side_frame;
+  const auto& se = photos.side_m.front_edge;
+  const auto& sb = photos.side_m.back_edge;
+  auto model_y = [&](int i) {
+    // The point's own front measurement when it has one, else the fitted generic height.
+    if (r->points[i].in_front && r->points[i].front_source != "wireframe")
+      return ff.ToModel(r->points[i].front_px).y();
+    return PredictFront(head, front_fit, i).y();
+  };
+  for (const Contour* c :
+       {&head.side.contours[0], &head.side.contours[1]}) {  // profile, back of head
+    const bool back = c->name == "back_of_head";
+    for (const auto& name : c->nodes) {
+      const int i = head.FindPoint(name);
+      DetectedPoint& d = r->points[i];
+      if (d.in_side) continue;
+      double y = model_y(i);
+      int row = static_cast<int>(sf.ToPixel({0, y}).y());
+      if (name == "head_top") row = photos.side_m.top_row;
+      row = std::clamp(row, 0, sf.height - 1);
+      const int e = back ? sb[row] : se[row];
+      if (e < 0) continue;
+      d.in_side = true;
+      d.side_px = {e + 0.5, row + 0.5};
+      d.side_confidence = 0.8;
+      d.side_source = "profile";
+      d.side_anchored = name == "nose_tip" || name == "chin_bottom" || name == "head_top";
+    }
+  }
+}
+
+// 5. Side points off the profile (ear, side hairline): the generic side wireframe mapped onto
+// the detected profile by scale and translation, as the snakes' start.
+void PlaceSideWireframe(const GenericHead& head, const NormalizedPhotos& photos,
+                        DetectedFeatures* r) {
+  const ViewFrame& sf = photos.side_frame;
+  const double nose_z = head.PointPosition(head.FindPoint("nose_tip")).z();
+  std::vector<Eigen::Vector3d> g, m;
+  for (int i = 0; i < static_cast<int>(head.points.size()); ++i) {
+    if (!r->points[i].in_side) continue;
+    const Eigen::Vector3d p = head.PointPosition(i);
+    const Eigen::Vector2d q = sf.ToModel(r->points[i].side_px);
+    g.emplace_back(p.z() - nose_z, p.y(), 0);
+    m.emplace_back(q.x(), q.y(), 0);
+  }
+  if (g.size() < 4) return;
+  Eigen::MatrixXd G(g.size(), 3), M(m.size(), 3);
+  for (size_t k = 0; k < g.size(); ++k) G.row(k) = g[k].transpose(), M.row(k) = m[k].transpose();
+  const Similarity side_fit = FitScaleTranslation(G, M);
+  for (const char* name : {"ear", "side_hairline"}) {
+    for (const Contour& c : head.side.contours) {
+      if (c.name != name) continue;
+      for (const auto& node : c.nodes) {
+        const int i = head.FindPoint(node);
+        const Eigen::Vector3d p = head.PointPosition(i);
+        r->points[i].side_px =
+            sf.ToPixel({side_fit.scale * (p.z() - nose_z) + side_fit.translation.x(),
+                        side_fit.scale * p.y() + side_fit.translation.y()});
+        r->points[i].side_source = "wireframe";
+      }
+    }
+  }
+}
+
 }  // namespace
 
 bool OperatorSource(const std::string& source) {
@@ -227,258 +308,38 @@ DetectionCalibration CalibrateDetection(const GenericHead& head, const Normalize
   return c;
 }
 
+SnakeOptions ContourSnakeOptions() {
+  SnakeOptions o;
+  o.keep_shape = true;
+  o.edge_quantile = 0.98;
+  return o;
+}
+
 Status FeatureDetectionOptions::Check() const {
   if (!(snake_max_offset_mm > 0 && snake_max_offset_mm <= 50))
     return Status::InvalidArgument("snake_max_offset_mm must be in (0, 50]");
   if (!(snake_min_edge >= 0 && snake_min_edge <= 1))
     return Status::InvalidArgument("snake_min_edge must be in [0, 1]");
-  return Status::Ok();
+  if (snake.max_offset != 0) {
+    return Status::InvalidArgument(
+        "snake.max_offset is set on each photo from snake_max_offset_mm; leave it 0");
+  }
+  return snake.Check();
 }
 
 Status DetectPhotoFeatures(const GenericHead& head, const NormalizedPhotos& photos,
                            DetectedFeatures* out, const FeatureDetectionOptions& options) {
   Status st = options.Check();
   if (!st.ok()) return st;
-  const int n = static_cast<int>(head.points.size());
-  DetectedFeatures r;
-  r.points.assign(n, {});
-  const auto& L = photos.front_m.landmarks;
-  const ViewFrame& ff = photos.front_frame;
-
-  // 1. Landmarks.
-  std::vector<Eigen::Vector2d> gen2, meas2;
-  for (const auto& [name, ids] : LandmarkTable()) {
-    const int i = head.FindPoint(name);
-    if (i < 0) continue;
-    Eigen::Vector2d px = Eigen::Vector2d::Zero();
-    for (int k : ids) px += L[k];
-    px /= ids.size();
-    DetectedPoint& d = r.points[i];
-    d.in_front = true;
-    d.front_px = px;
-    d.front_confidence = 0.9;
-    d.front_anchored = true;
-    d.front_source = "landmark";
-    const Eigen::Vector3d g = head.PointPosition(i);
-    gen2.emplace_back(g.x(), g.y());
-    meas2.push_back(ff.ToModel(px));
-  }
-  // 2. The generic front wireframe fitted to them (scale and translation in the model frame).
-  Eigen::MatrixXd G(gen2.size(), 3), M(gen2.size(), 3);
-  for (size_t k = 0; k < gen2.size(); ++k) {
-    G.row(k) << gen2[k].x(), gen2[k].y(), 0;
-    M.row(k) << meas2[k].x(), meas2[k].y(), 0;
-  }
-  const Similarity front_fit = FitScaleTranslation(G, M);
-  auto predict_front = [&](int i) {
-    const Eigen::Vector3d g = head.PointPosition(i);
-    return Eigen::Vector2d(front_fit.scale * g.x() + front_fit.translation.x(),
-                           front_fit.scale * g.y() + front_fit.translation.y());
-  };
-  const auto& fl = photos.front_m.left_edge;
-  const auto& fr = photos.front_m.right_edge;
-  for (int i = 0; i < n; ++i) {
-    const FeaturePoint& p = head.points[i];
-    DetectedPoint& d = r.points[i];
-    if (p.view == FeatureView::kSide || d.in_front) continue;
-    d.in_front = true;
-    d.front_px = ff.ToPixel(predict_front(i));
-    d.front_confidence = 0.3;
-    d.front_source = "wireframe";
-    // 3a. The face outline below the ears: onto dlib's jaw contour (landmarks 0..16), nearest
-    // point, since the contour's samples do not correspond to ours one by one.
-    if (p.group == "outline" && p.name != "head_top" && p.name.rfind("face_temple", 0) != 0 &&
-        p.name.rfind("face_cheekbone", 0) != 0) {
-      double best = 1e300;
-      Eigen::Vector2d q = d.front_px;
-      for (int k = 0; k < 16; ++k) {
-        const Eigen::Vector2d a = L[k], b = L[k + 1];
-        const double t = std::clamp(
-            (d.front_px - a).dot(b - a) / std::max((b - a).squaredNorm(), 1e-9), 0.0, 1.0);
-        const Eigen::Vector2d c = a + t * (b - a);
-        if ((c - d.front_px).squaredNorm() < best) best = (c - d.front_px).squaredNorm(), q = c;
-      }
-      d.front_px = q;
-      d.front_confidence = 0.7;
-      d.front_source = "landmark_contour";
-      continue;
-    }
-    // 3b. Points on the head's outline: onto the silhouette at the predicted height.
-    if (OnFrontSilhouette(p)) {
-      if (p.name == "head_top") {
-        d.front_px.y() = photos.front_m.top_row + 0.5;
-      } else {
-        // The nearest point of that side's silhouette boundary (where the outline runs nearly
-        // horizontally, at the top of the head, a horizontal search would miss it).
-        const bool left_side = head.PointPosition(i).x() > 0;  // subject's left: image right
-        const int r0 = static_cast<int>(d.front_px.y());
-        double best = 1e300;
-        Eigen::Vector2d q(-1, -1);
-        for (int row = std::max(0, r0 - 60); row <= std::min(ff.height - 1, r0 + 60); ++row) {
-          const int e = left_side ? fr[row] : fl[row];
-          if (e < 0) continue;
-          const Eigen::Vector2d c(e + 0.5, row + 0.5);
-          if ((c - d.front_px).squaredNorm() < best) best = (c - d.front_px).squaredNorm(), q = c;
-        }
-        if (q.x() < 0) continue;
-        // A silhouette far from the prediction is something else (shoulders, a collar, hair
-        // standing out): keep the prediction then.
-        if ((q - d.front_px).norm() * ff.mm_per_pixel > 12.0) continue;
-        d.front_px = q;
-      }
-      d.front_confidence = 0.7;
-      d.front_source = "silhouette";
-    }
-  }
-
-  // A closed mouth: the inner lip points lie on one line, and the upper one must not end up
-  // below the lower one (the lips would cross).
-  const int up = head.FindPoint("lip_inner_upper_mid"), lo = head.FindPoint("lip_inner_lower_mid");
-  if (r.points[lo].front_px.y() < r.points[up].front_px.y()) {
-    const double m = 0.5 * (r.points[lo].front_px.y() + r.points[up].front_px.y());
-    r.points[lo].front_px.y() = r.points[up].front_px.y() = m;
-  }
-
-  // 4. Side: profile and back of the head from the silhouette, at heights the front gives.
-  if (photos.has_side) {
-    const ViewFrame& sf = photos.side_frame;
-    const auto& se = photos.side_m.front_edge;
-    const auto& sb = photos.side_m.back_edge;
-    auto model_y = [&](int i) {
-      // The point's own front measurement when it has one, else the fitted generic height.
-      if (r.points[i].in_front && r.points[i].front_source != "wireframe")
-        return ff.ToModel(r.points[i].front_px).y();
-      return predict_front(i).y();
-    };
-    for (const Contour* c :
-         {&head.side.contours[0], &head.side.contours[1]}) {  // profile, back of head
-      const bool back = c->name == "back_of_head";
-      for (const auto& name : c->nodes) {
-        const int i = head.FindPoint(name);
-        DetectedPoint& d = r.points[i];
-        if (d.in_side) continue;
-        double y = model_y(i);
-        int row = static_cast<int>(sf.ToPixel({0, y}).y());
-        if (name == "head_top") row = photos.side_m.top_row;
-        row = std::clamp(row, 0, sf.height - 1);
-        const int e = back ? sb[row] : se[row];
-        if (e < 0) continue;
-        d.in_side = true;
-        d.side_px = {e + 0.5, row + 0.5};
-        d.side_confidence = 0.8;
-        d.side_source = "profile";
-        d.side_anchored = name == "nose_tip" || name == "chin_bottom" || name == "head_top";
-      }
-    }
-  }
-  // 5. Side points off the profile (ear, side hairline): the generic side wireframe mapped onto
-  // the detected profile by scale and translation, as the snakes' start.
-  if (photos.has_side) {
-    const ViewFrame& sf = photos.side_frame;
-    const double nose_z = head.PointPosition(head.FindPoint("nose_tip")).z();
-    std::vector<Eigen::Vector3d> g, m;
-    for (int i = 0; i < n; ++i) {
-      if (!r.points[i].in_side) continue;
-      const Eigen::Vector3d p = head.PointPosition(i);
-      const Eigen::Vector2d q = sf.ToModel(r.points[i].side_px);
-      g.emplace_back(p.z() - nose_z, p.y(), 0);
-      m.emplace_back(q.x(), q.y(), 0);
-    }
-    if (g.size() >= 4) {
-      Eigen::MatrixXd G(g.size(), 3), M(m.size(), 3);
-      for (size_t k = 0; k < g.size(); ++k)
-        G.row(k) = g[k].transpose(), M.row(k) = m[k].transpose();
-      const Similarity side_fit = FitScaleTranslation(G, M);
-      for (const char* name : {"ear", "side_hairline"}) {
-        for (const Contour& c : head.side.contours) {
-          if (c.name != name) continue;
-          for (const auto& node : c.nodes) {
-            const int i = head.FindPoint(node);
-            const Eigen::Vector3d p = head.PointPosition(i);
-            r.points[i].side_px =
-                sf.ToPixel({side_fit.scale * (p.z() - nose_z) + side_fit.translation.x(),
-                            side_fit.scale * p.y() + side_fit.translation.y()});
-            r.points[i].side_source = "wireframe";
-          }
-        }
-      }
-    }
-  }
-  if (options.snakes)
-    for (const SnakeRegion& region : kSnakeRegions)
-      RefineContourWithSnake(head, photos, region.side, region.contour, options, &r);
-  *out = std::move(r);
-  return Status::Ok();
-}
-
-Eigen::Vector2d RoundFeaturePixel(const Eigen::Vector2d& p) {
-  return {std::round(p.x() * 100) / 100, std::round(p.y() * 100) / 100};
-}
-
-void RoundFeaturePixels(DetectedFeatures* f) {
-  for (DetectedPoint& d : f->points) {
-    d.front_px = RoundFeaturePixel(d.front_px);
-    d.side_px = RoundFeaturePixel(d.side_px);
-  }
-}
-
-// No photo is a million pixels across (ImageReadOptions allows 100 megapixels).
-constexpr double kMaxFeaturePixel = 1e6;
-
-Status ReadFeaturesJson(const std::string& path, const GenericHead& head, DetectedFeatures* out) {
-  std::ifstream in(path);
-  if (!in) return Status::InputError(path + ": cannot open");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    return Status::InputError(path + ": malformed JSON: " + e.what());
-  }
   DetectedFeatures r;
   r.points.assign(head.points.size(), {});
-  std::vector<char> seen(head.points.size(), 0);
-  try {
-    for (const auto& p : j.at("points")) {
-      const std::string name = p.at("name");
-      const int i = head.FindPoint(name);
-      if (i < 0) return Status::InputError(path + ": unknown feature point '" + name + "'");
-      if (seen[i]) return Status::InputError(path + ": feature point '" + name + "' appears twice");
-      seen[i] = 1;
-      DetectedPoint& d = r.points[i];
-      auto view = [&](const char* key, bool* in_view, Eigen::Vector2d* px, double* conf,
-                      bool* anchored, std::string* source) -> Status {
-        if (!p.contains(key)) return Status::Ok();
-        const auto& v = p.at(key);
-        const double x = v.at("px").at(0), y = v.at("px").at(1);
-        if (!std::isfinite(x) || !std::isfinite(y)) {
-          return Status::InputError(path + ": point '" + name + "' has a non-finite " + key +
-                                    " position");
-        }
-        if (std::abs(x) > kMaxFeaturePixel || std::abs(y) > kMaxFeaturePixel) {
-          return Status::InputError(path + ": point '" + name + "' has a " + key +
-                                    " position beyond any photo (" + std::to_string(x) + ", " +
-                                    std::to_string(y) + ")");
-        }
-        *in_view = true;
-        *px = {x, y};
-        *conf = v.value("confidence", 1.0);
-        *anchored = v.value("anchored", false);
-        *source = v.value("source", std::string("operator"));
-        return Status::Ok();
-      };
-      Status s = view("front", &d.in_front, &d.front_px, &d.front_confidence, &d.front_anchored,
-                      &d.front_source);
-      if (s.ok())
-        s = view("side", &d.in_side, &d.side_px, &d.side_confidence, &d.side_anchored,
-                 &d.side_source);
-      if (!s.ok()) return s;
-    }
-  } catch (const nlohmann::json::exception& e) {
-    return Status::InputError(path + ": not a headclone features file: " + e.what());
+  const Similarity front_fit = PlaceLandmarks(head, photos, &r);
+  PlaceFrontOutline(head, photos, front_fit, &r);
+  if (photos.has_side) {
+    PlaceProfile(head, photos, front_fit, &r);
+    PlaceSideWireframe(head, photos, &r);
   }
-  for (size_t i = 0; i < seen.size(); ++i)
-    if (!seen[i])
-      return Status::InputError(path + ": feature point '" + head.points[i].name + "' is missing");
+  if (options.snakes && !(st = RefineContoursWithSnakes(head, photos, options, &r)).ok()) return st;
   *out = std::move(r);
   return Status::Ok();
 }

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "features/structured_snake.h"
 #include "normalize/photo_normalize.h"
 #include "points/feature_points_3d.h"
 
@@ -49,12 +50,20 @@ struct DetectedFeatures {
 DetectionCalibration CalibrateDetection(const GenericHead& head, const NormalizedPhotos& photos,
                                         const DetectedFeatures& detected);
 
+/// The contour snakes' settings: SnakeOptions' defaults, keeping the shape they start with (a
+/// wireframe's) and the edge potential normalised by its 98th percentile (so that a silhouette
+/// does not flatten a contour's weaker edges).
+SnakeOptions ContourSnakeOptions();
+
 struct FeatureDetectionOptions {
   /// Structured snakes on the contours the landmarks and silhouettes leave to the wireframe
   /// (hairlines, brows, nose, ear); false: those points stay wireframe predictions.
   bool snakes = true;
   double snake_max_offset_mm = 5.0;  ///< a node that would move further is not trusted
   double snake_min_edge = 0.3;  ///< edge potential (0..1) a node must end on to be a measurement
+  /// The snakes' own settings. Their max_offset (pixels) is set on each photo from
+  /// snake_max_offset_mm and must be left 0 here.
+  SnakeOptions snake = ContourSnakeOptions();
   Status Check() const;
 };
 
@@ -66,8 +75,8 @@ Status DetectPhotoFeatures(const GenericHead& head, const NormalizedPhotos& phot
 /// current positions in `features`, coarse to fine on the region's colour blend (the hair's for
 /// the hairlines, luminance otherwise): anchored nodes are kept; a free node that ends on a clear
 /// edge, within FeatureDetectionOptions::snake_max_offset_mm of its start, becomes a "snake"
-/// measurement, the others stay. The snake keeps the shape it starts with (SnakeOptions::
-/// keep_shape). False when the contour is unknown or has no start.
+/// measurement, the others stay. The snake runs with FeatureDetectionOptions::snake (by default
+/// it keeps the shape it starts with). False when the contour is unknown or has no start.
 bool RefineContourWithSnake(const GenericHead& head, const NormalizedPhotos& photos, bool side,
                             const std::string& contour, const FeatureDetectionOptions& options,
                             DetectedFeatures* features);

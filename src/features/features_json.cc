@@ -1,0 +1,83 @@
+// features.json: the detected points as `headclone photos` writes them, read back (possibly
+// edited by an operator).
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "features/photo_features.h"
+
+namespace headclone {
+
+Eigen::Vector2d RoundFeaturePixel(const Eigen::Vector2d& p) {
+  return {std::round(p.x() * 100) / 100, std::round(p.y() * 100) / 100};
+}
+
+void RoundFeaturePixels(DetectedFeatures* f) {
+  for (DetectedPoint& d : f->points) {
+    d.front_px = RoundFeaturePixel(d.front_px);
+    d.side_px = RoundFeaturePixel(d.side_px);
+  }
+}
+
+// No photo is a million pixels across (ImageReadOptions allows 100 megapixels).
+constexpr double kMaxFeaturePixel = 1e6;
+
+Status ReadFeaturesJson(const std::string& path, const GenericHead& head, DetectedFeatures* out) {
+  std::ifstream in(path);
+  if (!in) return Status::InputError(path + ": cannot open");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    return Status::InputError(path + ": malformed JSON: " + e.what());
+  }
+  DetectedFeatures r;
+  r.points.assign(head.points.size(), {});
+  std::vector<char> seen(head.points.size(), 0);
+  try {
+    for (const auto& p : j.at("points")) {
+      const std::string name = p.at("name");
+      const int i = head.FindPoint(name);
+      if (i < 0) return Status::InputError(path + ": unknown feature point '" + name + "'");
+      if (seen[i]) return Status::InputError(path + ": feature point '" + name + "' appears twice");
+      seen[i] = 1;
+      DetectedPoint& d = r.points[i];
+      auto view = [&](const char* key, bool* in_view, Eigen::Vector2d* px, double* conf,
+                      bool* anchored, std::string* source) -> Status {
+        if (!p.contains(key)) return Status::Ok();
+        const auto& v = p.at(key);
+        const double x = v.at("px").at(0), y = v.at("px").at(1);
+        if (!std::isfinite(x) || !std::isfinite(y)) {
+          return Status::InputError(path + ": point '" + name + "' has a non-finite " + key +
+                                    " position");
+        }
+        if (std::abs(x) > kMaxFeaturePixel || std::abs(y) > kMaxFeaturePixel) {
+          return Status::InputError(path + ": point '" + name + "' has a " + key +
+                                    " position beyond any photo (" + std::to_string(x) + ", " +
+                                    std::to_string(y) + ")");
+        }
+        *in_view = true;
+        *px = {x, y};
+        *conf = v.value("confidence", 1.0);
+        *anchored = v.value("anchored", false);
+        *source = v.value("source", std::string("operator"));
+        return Status::Ok();
+      };
+      Status s = view("front", &d.in_front, &d.front_px, &d.front_confidence, &d.front_anchored,
+                      &d.front_source);
+      if (s.ok())
+        s = view("side", &d.in_side, &d.side_px, &d.side_confidence, &d.side_anchored,
+                 &d.side_source);
+      if (!s.ok()) return s;
+    }
+  } catch (const nlohmann::json::exception& e) {
+    return Status::InputError(path + ": not a headclone features file: " + e.what());
+  }
+  for (size_t i = 0; i < seen.size(); ++i)
+    if (!seen[i])
+      return Status::InputError(path + ": feature point '" + head.points[i].name + "' is missing");
+  *out = std::move(r);
+  return Status::Ok();
+}
+
+}  // namespace headclone
