@@ -36,7 +36,8 @@ const SnakeRegion kDefaultRegion = {"", false, {kLuma[0], kLuma[1], kLuma[2]}, 0
 
 bool RefineContourWithSnake(const GenericHead& head, const NormalizedPhotos& photos, bool side,
                             const std::string& contour_name, const FeatureDetectionOptions& fo,
-                            DetectedFeatures* r) {
+                            DetectedFeatures* r, Status* failure) {
+  if (failure) *failure = Status::Ok();
   const SnakeRegion* region = &kDefaultRegion;
   for (const SnakeRegion& g : kSnakeRegions)
     if (g.side == side && contour_name == g.contour) region = &g;
@@ -82,7 +83,10 @@ bool RefineContourWithSnake(const GenericHead& head, const NormalizedPhotos& pho
   Snake local = snake;
   local.nodes.col(0).array() -= x0;
   local.nodes.col(1).array() -= y0;
-  if (!RunSnakeMultiresolution(scalar, 3, options, &local).ok()) return false;
+  if (Status s = RunSnakeMultiresolution(scalar, 3, options, &local); !s.ok()) {
+    if (failure) *failure = s;
+    return false;
+  }
   const Image field = ComputeEdgeField(scalar, options.edge_quantile);
   for (int k = 0; k < n; ++k) {
     if (snake.anchored[k]) continue;
@@ -109,8 +113,15 @@ bool RefineContourWithSnake(const GenericHead& head, const NormalizedPhotos& pho
 
 Status RefineContoursWithSnakes(const GenericHead& head, const NormalizedPhotos& photos,
                                 const FeatureDetectionOptions& options, DetectedFeatures* r) {
-  for (const SnakeRegion& region : kSnakeRegions)
-    RefineContourWithSnake(head, photos, region.side, region.contour, options, r);
+  for (const SnakeRegion& region : kSnakeRegions) {
+    Status failure;
+    RefineContourWithSnake(head, photos, region.side, region.contour, options, r, &failure);
+    if (!failure.ok()) {
+      return Status::ProcessingError(std::string("features: the snake on the ") +
+                                     (region.side ? "side" : "front") + " contour '" +
+                                     region.contour + "' failed: " + failure.message());
+    }
+  }
   return Status::Ok();
 }
 

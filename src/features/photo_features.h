@@ -67,6 +67,8 @@ struct FeatureDetectionOptions {
   Status Check() const;
 };
 
+/// Errors: invalid options; a contour snake that fails (a generic head whose contours the snake
+/// cannot run on), naming the contour.
 Status DetectPhotoFeatures(const GenericHead& head, const NormalizedPhotos& photos,
                            DetectedFeatures* out,
                            const FeatureDetectionOptions& options = FeatureDetectionOptions());
@@ -76,10 +78,12 @@ Status DetectPhotoFeatures(const GenericHead& head, const NormalizedPhotos& phot
 /// the hairlines, luminance otherwise): anchored nodes are kept; a free node that ends on a clear
 /// edge, within FeatureDetectionOptions::snake_max_offset_mm of its start, becomes a "snake"
 /// measurement, the others stay. The snake runs with FeatureDetectionOptions::snake (by default
-/// it keeps the shape it starts with). False when the contour is unknown or has no start.
+/// it keeps the shape it starts with). False when the contour is unknown, has no start or its
+/// crop is under 16 pixels, and when the snake fails: then `failure`, when given, holds the
+/// snake's error (it is Ok otherwise).
 bool RefineContourWithSnake(const GenericHead& head, const NormalizedPhotos& photos, bool side,
                             const std::string& contour, const FeatureDetectionOptions& options,
-                            DetectedFeatures* features);
+                            DetectedFeatures* features, Status* failure = nullptr);
 
 /// features.json keeps pixel positions to 1/100 pixel: `p` as written there.
 Eigen::Vector2d RoundFeaturePixel(const Eigen::Vector2d& p);

@@ -32,5 +32,51 @@ TEST(FeatureDetectionOptions, ChecksRefuseABadSnakeAndAFixedPixelOffset) {
   EXPECT_EQ(o.Check().code(), StatusCode::kInvalidArgument);
 }
 
+// A flat grey front photo, 1 mm a pixel, with every front point placed on a grid (as a wireframe
+// prediction): enough for a contour snake to run.
+struct SnakeScene {
+  GenericHead head;
+  NormalizedPhotos photos;
+  DetectedFeatures features;
+  SnakeScene() {
+    EXPECT_TRUE(LoadGenericHead(DefaultGenericModelsFolder(), &head).ok());
+    photos.front = Image(256, 256, 3, 0.5f);
+    photos.front_frame.width = photos.front_frame.height = 256;
+    features.points.assign(head.points.size(), {});
+    for (size_t i = 0; i < head.points.size(); ++i) {
+      DetectedPoint& d = features.points[i];
+      d.in_front = true;
+      d.front_px = {100.0 + 4 * (i % 16), 100.0 + 4 * ((i / 16) % 16)};
+      d.front_source = "wireframe";
+    }
+  }
+};
+
+TEST(ContourSnakes, ASnakeThatRunsReportsNoFailure) {
+  SnakeScene scene;
+  Status failure = Status::InvalidArgument("not set");
+  EXPECT_TRUE(RefineContourWithSnake(scene.head, scene.photos, false, "brow_l",
+                                     FeatureDetectionOptions(), &scene.features, &failure));
+  EXPECT_TRUE(failure.ok()) << failure.message();
+}
+
+TEST(ContourSnakes, ASnakeThatFailsSaysWhy) {
+  SnakeScene scene;
+  for (Contour& c : scene.head.front.contours) {
+    if (c.name != "brow_l") continue;
+    c.nodes.resize(2);  // a closed snake needs 3 nodes
+    c.closed = true;
+  }
+  Status failure;
+  EXPECT_FALSE(RefineContourWithSnake(scene.head, scene.photos, false, "brow_l",
+                                      FeatureDetectionOptions(), &scene.features, &failure));
+  EXPECT_EQ(failure.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(failure.message().find("nodes"), std::string::npos) << failure.message();
+  // A contour the snake does not apply to is no failure.
+  EXPECT_FALSE(RefineContourWithSnake(scene.head, scene.photos, false, "no_such_contour",
+                                      FeatureDetectionOptions(), &scene.features, &failure));
+  EXPECT_TRUE(failure.ok());
+}
+
 }  // namespace
 }  // namespace headclone
