@@ -46,8 +46,9 @@ if(NOT IMGUI_FOUND OR NOT EXISTS /usr/share/doc/libimgui-dev/examples/backends/i
                       "'libimgui-dev' (tools/setup.sh installs every package the project needs).")
 endif()
 # OpenCV: only the components used (video files for `headclone animate --video`, the profile
-# cascade of the side photo).
-headclone_require(OpenCV libopencv-dev COMPONENTS core imgproc videoio objdetect)
+# cascade of the side photo, SSIM in the evaluation; quality is in libopencv-contrib-dev).
+headclone_require(OpenCV "libopencv-dev and libopencv-contrib-dev" COMPONENTS core imgproc videoio
+                  objdetect quality)
 if(HEADCLONE_BUILD_TESTS)
   headclone_require(GTest libgtest-dev)
 endif()

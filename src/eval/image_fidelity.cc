@@ -1,13 +1,26 @@
 #include "eval/image_fidelity.h"
 
 #include <algorithm>
-#include <cmath>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/quality/qualityssim.hpp>
 
 namespace headclone {
 namespace {
 
-float Luma(const Image& im, int x, int y) {
-  return 0.299f * im.at(x, y, 0) + 0.587f * im.at(x, y, 1) + 0.114f * im.at(x, y, 2);
+// SSIM's window (cv::quality::QualitySSIM blurs with an 11x11 Gaussian).
+constexpr int kSsimWindow = 11;
+
+// The image as CV_32FC3 RGB (grey replicated, alpha dropped).
+cv::Mat RgbMat(const Image& im) {
+  cv::Mat m(im.height, im.width, CV_32FC3);
+  for (int y = 0; y < im.height; ++y) {
+    cv::Vec3f* row = m.ptr<cv::Vec3f>(y);
+    for (int x = 0; x < im.width; ++x)
+      for (int c = 0; c < 3; ++c) row[x][c] = im.at(x, y, std::min(c, im.channels - 1));
+  }
+  return m;
 }
 
 }  // namespace
@@ -15,51 +28,41 @@ float Luma(const Image& im, int x, int y) {
 ImageFidelity CompareImages(const Image& a, const Image& b, const Image& mask) {
   ImageFidelity out;
   if (a.width != b.width || a.height != b.height || mask.width != a.width ||
-      mask.height != a.height)
+      mask.height != a.height || a.empty())
     return out;
-  double se = 0;
-  long n = 0;
-  for (int y = 0; y < a.height; ++y) {
-    for (int x = 0; x < a.width; ++x) {
-      if (mask.at(x, y, 0) <= 0.5f) continue;
-      for (int c = 0; c < 3; ++c) {
-        const double d =
-            a.at(x, y, std::min(c, a.channels - 1)) - b.at(x, y, std::min(c, b.channels - 1));
-        se += d * d;
+  const cv::Mat ma = RgbMat(a), mb = RgbMat(b);
+  cv::Mat inside(a.height, a.width, CV_8U);
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) inside.at<uint8_t>(y, x) = mask.at(x, y, 0) > 0.5f ? 255 : 0;
+  out.pixels = cv::countNonZero(inside);
+  if (out.pixels == 0) return out;
+  // cv::PSNR takes whole arrays: the masked pixels, gathered into one row each.
+  cv::Mat pa(1, out.pixels, CV_32FC3), pb(1, out.pixels, CV_32FC3);
+  int n = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x)
+      if (inside.at<uint8_t>(y, x)) {
+        pa.at<cv::Vec3f>(0, n) = ma.at<cv::Vec3f>(y, x);
+        pb.at<cv::Vec3f>(0, n) = mb.at<cv::Vec3f>(y, x);
+        ++n;
       }
-      ++n;
-    }
-  }
-  out.pixels = static_cast<int>(n);
-  if (n == 0) return out;
-  const double mse = se / (3.0 * n);
-  out.psnr_db = mse > 0 ? 10 * std::log10(1.0 / mse) : 99.0;
-  // SSIM over 8x8 windows (stride 4) that lie inside the mask.
-  const double c1 = 0.01 * 0.01, c2 = 0.03 * 0.03;
-  double ssim = 0;
-  int windows = 0;
-  for (int y = 0; y + 8 <= a.height; y += 4) {
-    for (int x = 0; x + 8 <= a.width; x += 4) {
-      bool inside = true;
-      for (int yy = y; yy < y + 8 && inside; ++yy)
-        for (int xx = x; xx < x + 8 && inside; ++xx) inside = mask.at(xx, yy, 0) > 0.5f;
-      if (!inside) continue;
-      double ma = 0, mb = 0, va = 0, vb = 0, cov = 0;
-      for (int yy = y; yy < y + 8; ++yy)
-        for (int xx = x; xx < x + 8; ++xx) ma += Luma(a, xx, yy), mb += Luma(b, xx, yy);
-      ma /= 64, mb /= 64;
-      for (int yy = y; yy < y + 8; ++yy) {
-        for (int xx = x; xx < x + 8; ++xx) {
-          const double da = Luma(a, xx, yy) - ma, db = Luma(b, xx, yy) - mb;
-          va += da * da, vb += db * db, cov += da * db;
-        }
-      }
-      va /= 63, vb /= 63, cov /= 63;
-      ssim += ((2 * ma * mb + c1) * (2 * cov + c2)) / ((ma * ma + mb * mb + c1) * (va + vb + c2));
-      ++windows;
-    }
-  }
-  out.ssim = windows > 0 ? ssim / windows : 0;
+  out.psnr_db = cv::PSNR(pa, pb, 1.0);
+  // SSIM on luminance in 0..255 (QualitySSIM's constants C1 = (0.01 * 255)^2, C2 = (0.03 * 255)^2
+  // are for that range). Its quality map holds each pixel's windowed SSIM; the mean is taken over
+  // the pixels whose whole window lies inside the mask (the mask eroded by the window, the image
+  // border counting as outside), as a window reaching the backdrop would compare it too.
+  cv::Mat ya, yb;
+  cv::cvtColor(ma, ya, cv::COLOR_RGB2GRAY);
+  cv::cvtColor(mb, yb, cv::COLOR_RGB2GRAY);
+  ya *= 255.0;
+  yb *= 255.0;
+  cv::Mat quality_map;
+  cv::quality::QualitySSIM::compute(ya, yb, quality_map);
+  cv::Mat windows;
+  cv::erode(inside, windows,
+            cv::getStructuringElement(cv::MORPH_RECT, cv::Size(kSsimWindow, kSsimWindow)),
+            cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+  if (cv::countNonZero(windows) > 0) out.ssim = cv::mean(quality_map, windows)[0];
   return out;
 }
 

@@ -97,9 +97,11 @@ TEST_F(PhotoTextureTest, RerenderedWithThePhotoCamerasTheCloneShowsThePhotos) {
       ASSERT_TRUE(RerenderInPhotoView(pipeline_->renderer(), r, v, &render, &mask).ok());
       const ImageFidelity fid = CompareImages(render, front ? r.photos.front : r.photos.side, mask);
       ASSERT_GT(fid.pixels, 50000) << "seed " << seed;
-      // Measured: front 33.4 / 34.2 dB (SSIM 0.994), side 32.0 / 32.7 dB (SSIM 0.981) for
-      // seeds 0 / 4. What remains is resampling (photo -> mosaic -> render) and, in the side
-      // view, the face part that comes from the front photo at a slant. Thresholds keep ~3 dB.
+      // Measured: front 35.8 / 34.5 dB (SSIM 0.997 / 0.995), side 29.9 / 29.2 dB (SSIM 0.978 /
+      // 0.977) for seeds 0 / 4 (SSIM in 11x11 Gaussian windows, eval/image_fidelity.h; the 8x8
+      // box windows used before gave 0.995 / 0.991 and 0.969 / 0.969). What remains is
+      // resampling (photo -> mosaic -> render) and, in the side view, the face part that comes
+      // from the front photo at a slant. The side's PSNR is within 0.3 dB of its threshold.
       EXPECT_GT(fid.psnr_db, front ? 30.0 : 29.0) << "seed " << seed << " " << ViewName(v);
       EXPECT_GT(fid.ssim, front ? 0.97 : 0.95) << "seed " << seed << " " << ViewName(v);
     }
