@@ -37,14 +37,15 @@ target_link_libraries(deform_test PRIVATE headclone_deform)
 headclone_test(points_test points/feature_points_3d_test.cc synth/random_subject_test.cc)
 target_link_libraries(points_test PRIVATE headclone_points headclone_synth)
 
-headclone_test(features_test features/structured_snake_test.cc)
+headclone_test(features_test features/structured_snake_test.cc features/photo_features_test.cc)
 target_link_libraries(features_test PRIVATE headclone_features)
 
 headclone_test(pipeline_test pipeline/photo_pipeline_test.cc)
 target_link_libraries(pipeline_test PRIVATE headclone_pipeline headclone_synth headclone_eval)
 
 headclone_test(texture_test texture/photo_texture_test.cc)
-target_link_libraries(texture_test PRIVATE headclone_pipeline headclone_texture headclone_synth)
+target_link_libraries(texture_test PRIVATE headclone_pipeline headclone_texture headclone_synth
+                      headclone_eval)
 
 headclone_test(animation_test animation/animation_test.cc)
 target_link_libraries(animation_test PRIVATE headclone_animation headclone_viewer headclone_render

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "features/structured_snake.h"
 #include "normalize/photo_normalize.h"
 #include "points/feature_points_3d.h"
 
@@ -49,15 +50,25 @@ struct DetectedFeatures {
 DetectionCalibration CalibrateDetection(const GenericHead& head, const NormalizedPhotos& photos,
                                         const DetectedFeatures& detected);
 
+/// The contour snakes' settings: SnakeOptions' defaults, keeping the shape they start with (a
+/// wireframe's) and the edge potential normalised by its 98th percentile (so that a silhouette
+/// does not flatten a contour's weaker edges).
+SnakeOptions ContourSnakeOptions();
+
 struct FeatureDetectionOptions {
   /// Structured snakes on the contours the landmarks and silhouettes leave to the wireframe
   /// (hairlines, brows, nose, ear); false: those points stay wireframe predictions.
   bool snakes = true;
   double snake_max_offset_mm = 5.0;  ///< a node that would move further is not trusted
   double snake_min_edge = 0.3;  ///< edge potential (0..1) a node must end on to be a measurement
+  /// The snakes' own settings. Their max_offset (pixels) is set on each photo from
+  /// snake_max_offset_mm and must be left 0 here.
+  SnakeOptions snake = ContourSnakeOptions();
   Status Check() const;
 };
 
+/// Errors: invalid options; a contour snake that fails (a generic head whose contours the snake
+/// cannot run on), naming the contour.
 Status DetectPhotoFeatures(const GenericHead& head, const NormalizedPhotos& photos,
                            DetectedFeatures* out,
                            const FeatureDetectionOptions& options = FeatureDetectionOptions());
@@ -66,11 +77,13 @@ Status DetectPhotoFeatures(const GenericHead& head, const NormalizedPhotos& phot
 /// current positions in `features`, coarse to fine on the region's colour blend (the hair's for
 /// the hairlines, luminance otherwise): anchored nodes are kept; a free node that ends on a clear
 /// edge, within FeatureDetectionOptions::snake_max_offset_mm of its start, becomes a "snake"
-/// measurement, the others stay. The snake keeps the shape it starts with (SnakeOptions::
-/// keep_shape). False when the contour is unknown or has no start.
+/// measurement, the others stay. The snake runs with FeatureDetectionOptions::snake (by default
+/// it keeps the shape it starts with). False when the contour is unknown, has no start or its
+/// crop is under 16 pixels, and when the snake fails: then `failure`, when given, holds the
+/// snake's error (it is Ok otherwise).
 bool RefineContourWithSnake(const GenericHead& head, const NormalizedPhotos& photos, bool side,
                             const std::string& contour, const FeatureDetectionOptions& options,
-                            DetectedFeatures* features);
+                            DetectedFeatures* features, Status* failure = nullptr);
 
 /// features.json keeps pixel positions to 1/100 pixel: `p` as written there.
 Eigen::Vector2d RoundFeaturePixel(const Eigen::Vector2d& p);
