@@ -212,9 +212,9 @@ int main(int argc, char** argv) {
                       "Usage: scan_bench [--data DIR] [--repeat N] [--smoothness W] [--rounds N] "
                       "[--point-weight W]",
                       {TextOption("--data", &data), IntOption("--repeat", &repeat, 1),
-                       RealOption("--smoothness", &options.refine_smoothness),
-                       IntOption("--rounds", &options.refine_rounds, 0),
-                       RealOption("--point-weight", &options.refine_point_weight)},
+                       RealOption("--smoothness", &options.refine.smoothness),
+                       IntOption("--rounds", &options.refine.rounds, 0),
+                       RealOption("--point-weight", &options.refine.point_weight)},
                       &exit_code))
     return exit_code;
   return headclone::Run(data, repeat, options);

@@ -281,8 +281,8 @@ void RegisterBatch(CLI::App& app, Context& ctx) {
       Status s = LoadGenericHead(DefaultGenericModelsFolder(), &head);
       if (!s.ok()) return Fail(ctx, s);
       ScanFitOptions fit = args->fit;
-      fit.fine_fit = !args->no_fine;
-      fit.refine = !args->no_refine;
+      fit.fine.enabled = !args->no_fine;
+      fit.refine.enabled = !args->no_refine;
       std::unique_ptr<ScanFitter> first;
       if (!todo.empty() && !(s = ScanFitter::Create(head, fit, &first)).ok()) return Fail(ctx, s);
       const int skipped = static_cast<int>(std::count_if(

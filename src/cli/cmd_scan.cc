@@ -30,11 +30,11 @@ void AddScanFitOptions(CLI::App* cmd, ScanFitOptions* fit, PhotoOutputOptions* o
   cmd->add_option("--texture-quality", output->jpeg_quality, "JPEG quality of texture.jpg")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
-  cmd->add_option("--render-size", fit->render_size,
+  cmd->add_option("--render-size", fit->views.render_size,
                   "Pixels of the front and side views the features are found on")
       ->check(CLI::Range(256, 4096))
       ->capture_default_str();
-  cmd->add_option("--depth-neighbours", fit->depth_neighbours,
+  cmd->add_option("--depth-neighbours", fit->depths.neighbours,
                   "n of the inverse-squared-distance depth rule")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
@@ -67,8 +67,8 @@ void RegisterScan(CLI::App& app, Context& ctx) {
       GenericHead head;
       if (!(s = LoadGenericHead(DefaultGenericModelsFolder(), &head)).ok()) return Fail(ctx, s);
       ScanFitOptions fit = args->fit;
-      fit.fine_fit = !args->no_fine;
-      fit.refine = !args->no_refine;
+      fit.fine.enabled = !args->no_fine;
+      fit.refine.enabled = !args->no_refine;
       std::unique_ptr<ScanFitter> fitter;
       if (!(s = ScanFitter::Create(head, fit, &fitter)).ok()) return Fail(ctx, s);
       // One batch or scan at a time on a folder (a second one is refused at once); a folder this

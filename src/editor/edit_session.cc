@@ -123,7 +123,7 @@ Status EditSession::Create(const PhotoPipeline& pipeline, const Image& front, co
   if (!(s = PhotoTexturer::Create(pipeline.head(), texture, &e->preview_texturer_)).ok()) return s;
   PhotoHead r;
   if (given) {
-    s = pipeline.normalizer().Normalize(pipeline.head(), front, side, &r.photos);
+    s = pipeline.Normalize(front, side, &r.photos);
     r.features = *given;
   } else {
     s = pipeline.Detect(front, side, &r);
@@ -145,15 +145,9 @@ bool EditSession::Placed(PointRef p) const {
 }
 
 Eigen::Vector2d EditSession::Position(PointRef p) const {
-  const DetectedPoint& d = features_.points[p.point];
-  const bool side = IsSide(p.view);
-  const Eigen::Vector2d& px = side ? d.side_px : d.front_px;
-  const std::string& source = side ? d.side_source : d.front_source;
-  const DetectionCalibration& cal = pipeline_->calibration();
-  if (cal.empty() || OperatorSource(source) || source == "wireframe") return px;
-  // Where the 3D stage takes the detection to be (DetectedFeatures::Observations).
-  const ViewFrame& frame = side ? photos_.side_frame : photos_.front_frame;
-  return frame.ToPixel(frame.ToModel(px) - (side ? cal.side : cal.front)[p.point]);
+  // Where the 3D stage takes the detection to be (wireframe predictions where they are).
+  return pipeline_->CalibratedPixel(photos_, features_.points[p.point], p.point,
+                                    IsSide(p.view) ? View::kSide : View::kFront);
 }
 
 PointRef EditSession::Pick(View view, const Eigen::Vector2d& px) const {

@@ -146,14 +146,48 @@ Status PhotoPipeline::Clone(std::unique_ptr<PhotoPipeline>* out, int render_disp
 }
 
 Status PhotoPipeline::Detect(const Image& front, const Image& side, PhotoHead* r) const {
-  auto t = std::chrono::steady_clock::now();
-  Status s = normalizer_->Normalize(*head_, front, side, &r->photos);
+  const auto t = std::chrono::steady_clock::now();
+  Status s = Normalize(front, side, &r->photos);
   if (!s.ok()) return s;
   r->seconds["normalize"] = Since(t);
-  t = std::chrono::steady_clock::now();
-  if (!(s = DetectPhotoFeatures(*head_, r->photos, &r->features, options_.features)).ok()) return s;
+  return DetectFeatures(r);
+}
+
+Status PhotoPipeline::Normalize(const Image& front, const Image& side, NormalizedPhotos* photos,
+                                const Eigen::Vector4i* face_box) const {
+  return normalizer_->Normalize(*head_, front, side, photos, face_box);
+}
+
+std::vector<PhotoNormalizer::Face> PhotoPipeline::FindFaces(const Image& image) const {
+  return normalizer_->FindFaces(image);
+}
+
+Status PhotoPipeline::DetectFeatures(PhotoHead* r) const {
+  const auto t = std::chrono::steady_clock::now();
+  Status s = DetectPhotoFeatures(*head_, r->photos, &r->features, options_.features);
+  if (!s.ok()) return s;
   r->seconds["features"] = Since(t);
   return Status::Ok();
+}
+
+std::vector<FeatureObservation> PhotoPipeline::Observations(const PhotoHead& r) const {
+  return r.features.Observations(r.photos, &calibration_);
+}
+
+Eigen::Vector2d PhotoPipeline::CalibratedPixel(const NormalizedPhotos& photos,
+                                               const DetectedPoint& d, int index, View view) const {
+  const bool side = view == View::kSide;
+  const Eigen::Vector2d& px = side ? d.side_px : d.front_px;
+  const std::string& source = side ? d.side_source : d.front_source;
+  if (calibration_.empty() || OperatorSource(source) || source == "wireframe") return px;
+  const ViewFrame& frame = side ? photos.side_frame : photos.front_frame;
+  return frame.ToPixel(frame.ToModel(px) - (side ? calibration_.side : calibration_.front)[index]);
+}
+
+void PhotoPipeline::Deform(PhotoHead* r) const {
+  const auto t = std::chrono::steady_clock::now();
+  r->mesh = fitter_.Fit(r->fitted_points);
+  r->seconds["deform"] = Since(t);
 }
 
 Status PhotoPipeline::Run(const Image& front, const Image& side, PhotoHead* out) const {
@@ -169,7 +203,7 @@ Status PhotoPipeline::RunWithFeatures(const Image& front, const Image& side,
                                       const DetectedFeatures& features, PhotoHead* out) const {
   PhotoHead r;
   const auto t = std::chrono::steady_clock::now();
-  Status s = normalizer_->Normalize(*head_, front, side, &r.photos);
+  Status s = Normalize(front, side, &r.photos);
   if (!s.ok()) return s;
   r.seconds["normalize"] = Since(t);
   // Given points (an edited features.json) must lie on or near their photos: a point more than a
@@ -201,7 +235,7 @@ Status PhotoPipeline::Rebuild(PhotoHead* result, const PhotoTexturer* texturer) 
   // Head roll and the side photo's pitch were undone in the normalization (the photos turned);
   // the turn about the vertical axis is undone here, on the points.
   r.yaw_corrected = false;
-  std::vector<FeatureObservation> obs = r.features.Observations(r.photos, &calibration_);
+  std::vector<FeatureObservation> obs = Observations(r);
   Status s = Points(obs, &r);
   if (!s.ok()) return s;
   // A head turned about the vertical axis (paper 2.3: the views are never quite orthogonal):
@@ -223,9 +257,7 @@ Status PhotoPipeline::Rebuild(PhotoHead* result, const PhotoTexturer* texturer) 
                                   " degrees about the vertical axis; turned back");
   }
   r.seconds["points"] = Since(t);
-  t = std::chrono::steady_clock::now();
-  r.mesh = fitter_.Fit(r.fitted_points);
-  r.seconds["deform"] = Since(t);
+  Deform(&r);
   if (!(s = Texture(&r, texturer)).ok()) return s;
   r.warnings = r.photos.warnings;
   for (const auto& w : r.points3d.warnings) r.warnings.push_back(w);

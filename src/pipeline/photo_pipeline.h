@@ -67,6 +67,26 @@ class PhotoPipeline {
                          PhotoHead* result) const;
   /// The first stages of Run: normalization and feature detection (result.photos, .features).
   Status Detect(const Image& front, const Image& side, PhotoHead* result) const;
+  /// Normalization alone (PhotoNormalizer::Normalize with the pipeline's calibration).
+  /// `face_box`, when the caller knows where the one face is in `front` (a rendered scan),
+  /// replaces the face detector.
+  Status Normalize(const Image& front, const Image& side, NormalizedPhotos* photos,
+                   const Eigen::Vector4i* face_box = nullptr) const;
+  /// Frontal faces in `image`, best first (PhotoNormalizer::FindFaces).
+  std::vector<PhotoNormalizer::Face> FindFaces(const Image& image) const;
+  /// Feature detection alone, on result->photos as they are: result->features.
+  Status DetectFeatures(PhotoHead* result) const;
+  /// What the 3D stage takes from result->features in result->photos: the detections
+  /// corrected by the pipeline's calibration (DetectedFeatures::Observations).
+  std::vector<FeatureObservation> Observations(const PhotoHead& result) const;
+  /// Where the 3D stage takes `point` (the detection of head point `index`) to be in `view`
+  /// (kFront or kSide), in that photo's pixels: its pixel corrected by the calibration as
+  /// Observations does; an operator's point and a wireframe prediction stay where they are.
+  Eigen::Vector2d CalibratedPixel(const NormalizedPhotos& photos, const DetectedPoint& point,
+                                  int index, View view) const;
+  /// The DFFD stage of Run: result->mesh, the generic head deformed onto result->fitted_points
+  /// (eyes and teeth restored), untextured.
+  void Deform(PhotoHead* result) const;
   /// The 3D stage of Run: result->points3d from the observations, the similarity into the
   /// generic head's space (result->to_generic) and the points there (result->fitted_points).
   /// `options` replaces the pipeline's own 3D-point options when given.
@@ -82,9 +102,6 @@ class PhotoPipeline {
   Status Rebuild(PhotoHead* result, const PhotoTexturer* texturer = nullptr) const;
   const GenericHead& head() const { return *head_; }
   const PhotoPipelineOptions& options() const { return options_; }
-  const PhotoNormalizer& normalizer() const { return *normalizer_; }
-  const HeadFitter& fitter() const { return fitter_; }
-  const DetectionCalibration& calibration() const { return calibration_; }
   /// The offscreen renderer the pipeline made for its calibration; callers reuse it for previews
   /// instead of creating another EGL context.
   OffscreenRenderer* renderer() const { return renderer_.get(); }

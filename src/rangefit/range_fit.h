@@ -31,6 +31,11 @@
 //    pulled; eyes and teeth follow the lids and lips rigidly.
 // 7. Texture: the views' unlit colours (the scan's own texture or colours, read back from the
 //    same passes) go through the photo path's mosaic, whose fill covers what the scan lacks.
+//
+// One step a file: scan_orientation.cc (1), scan_views.cc (2), scan_depths.cc (3), fine_fit.cc
+// (5), surface_refinement.cc (6: its equations precomputed with the fitter, solved per scan),
+// scan_topology.cc (the generic head's parts as the fits use them); range_fit.cc has the options
+// and ScanFitter, which runs the steps in order. Their headers are the module's own.
 
 #include <memory>
 #include <string>
@@ -40,32 +45,104 @@
 
 namespace headclone {
 
-struct ScanFitOptions {
-  /// The texture defaults to 1024 x 1024: about the detail of a scan's own texture over the head
-  /// (the photo path's 2048 would resample it up at four times the cost).
-  ScanFitOptions() { pipeline.texture.size = 1024; }
-  PhotoPipelineOptions pipeline;  ///< normalization, detection, DFFD and texture
-  int render_size = 1024;         ///< pixels of the front and side views (256..4096)
-  /// n of the inverse-squared-distance rule (front depths and fine-fit projections).
-  int depth_neighbours = 6;
+/// Steps 1-2: the orientation and the rendered views (scan_orientation.cc, scan_views.cc).
+struct ScanViewOptions {
+  int render_size = 1024;  ///< pixels of the front and side views (256..4096)
   /// Search for orientations other than the scan's own axes when no face is found in them.
   bool find_orientation = true;
-  /// Fine fit (paper 2.3.2): on or off.
-  bool fine_fit = true;
-  /// Fine fit: a feature point is kept when its DFFD position lies within this distance (mm of
-  /// the generic head) of the scan.
-  double fine_tolerance_mm = 6.0;
-  /// Fine fit: vertices are moved onto the scan vertices within this radius (mm) of them.
-  double fine_radius_mm = 10.0;
-  /// Refinement. Closest points farther than `refine_max_distance_mm`, on the scan's
-  /// boundary or whose normals differ by more than 60 degrees do not pull.
-  bool refine = true;
-  int refine_rounds = 4;
-  double refine_max_distance_mm = 8.0;
-  double refine_smoothness = 0.25;   ///< weight of the Laplacian term (data weight is 1)
-  double refine_point_weight = 0.1;  ///< point-to-point share beside point-to-plane
+  /// A head roll (measured from the front view's landmarks) beyond this (degrees) is undone in
+  /// 3D and the views are rendered again; smaller ones are left (the face's own asymmetry).
+  double roll_threshold_degrees = 1.5;
+  Status Check() const;
+};
+
+/// Step 3: the front points' depths from the scan (scan_depths.cc).
+struct ScanDepthOptions {
+  /// n of the inverse-squared-distance rule (front depths and the fine fit's projections).
+  int neighbours = 6;
+  /// A front point takes no depth from the scan where the scan's normal there (the neighbours'
+  /// inverse-squared-distance mean) has a z below this: the scan turns away from the front view
+  /// (the silhouette). 0.5: 60 degrees from the view axis.
+  double min_facing_cosine = 0.5;
+  Status Check() const;
+};
+
+/// Step 5: the paper's fine fit (2.3.2, fine_fit.cc).
+struct FineFitOptions {
+  bool enabled = true;
+  /// A feature point is kept when its DFFD position lies within this distance (mm of the generic
+  /// head) of the scan.
+  double tolerance_mm = 6.0;
+  /// Vertices are moved onto the scan vertices within this radius (mm) of them.
+  double radius_mm = 10.0;
+  Status Check() const;
+};
+
+/// Step 6: the surface refinement (surface_refinement.cc).
+struct SurfaceRefinementOptions {
+  bool enabled = true;
+  int rounds = 4;  ///< rounds of closest points (1..20)
+  /// Closest points farther than this (mm) do not pull (nor those on the scan's boundary).
+  double max_distance_mm = 8.0;
+  /// Closest points pull only where the two surfaces' normals agree: their cosine (its absolute
+  /// value when the scan's winding is unknown) above this. 0.5: within 60 degrees.
+  double normal_agreement_cosine = 0.5;
+  double smoothness = 0.25;   ///< weight of the Laplacian term (the data weight is 1)
+  double point_weight = 0.1;  ///< point-to-point share beside point-to-plane
   /// Weight of the soft hold of hair, ears and the back of the head to their DFFD places.
-  double refine_hold_weight = 0.1;
+  double hold_weight = 0.1;
+  /// Scan vertices pulling toward the head (evenly strided, at most this many).
+  int max_samples = 20000;
+  /// Relative residual each round's conjugate gradient stops at. The fits it gives have the
+  /// accuracy figures of an exact solve (a sparse Cholesky factorization: 0.3-0.5 s a round,
+  /// against about 15 ms).
+  double solver_tolerance = 1e-6;
+  /// Iterations a round's solve may take before it stops short of its tolerance (counted in
+  /// ScanFitSummary::refine_capped_rounds; the result is still used).
+  int solver_max_iterations = 2000;
+  Status Check() const;
+};
+
+/// How the generic head's parts take part in the fine fit and the refinement (held, not pulled,
+/// following), prepared with the fitter (scan_topology.cc).
+struct ScanPartOptions {
+  /// Skin within this distance (mm) of an ear point is held to its DFFD place (with the back of
+  /// the head, behind the ears): scans are unreliable there.
+  double ear_radius_mm = 12.0;
+  /// Skin within this distance (mm) of an eye or tooth vertex (lid margins, inner lips) takes
+  /// no pull from the scan and follows its neighbours (closed eyes would otherwise pull the
+  /// lids through the eyeballs).
+  double rigid_contact_mm = 4.0;
+  /// Each eye moves rigidly by the mean displacement of the skin within this distance (mm) of
+  /// its centre.
+  double eye_follow_radius_mm = 20.0;
+  /// The teeth move rigidly by the mean displacement of the skin within this distance (mm) of
+  /// their centre.
+  double teeth_follow_radius_mm = 30.0;
+  Status Check() const;
+};
+
+struct ScanFitOptions {
+  /// The scan-specific defaults of the photo path's options, which a caller may change:
+  /// - the texture is 1024 x 1024: about the detail of a scan's own texture over the head (the
+  ///   photo path's 2048 would resample it up at four times the cost);
+  /// - roll and pitch corrections of the views are off in effect (45 degrees): a rolled scan is
+  ///   turned upright in 3D (views.roll_threshold_degrees), not its rendered view in 2D, and its
+  ///   side view is rendered by the same camera as the front one, so it is never pitched
+  ///   against it;
+  /// - no profile detector: the side view is rendered facing left.
+  ScanFitOptions() {
+    pipeline.texture.size = 1024;
+    pipeline.normalize.roll_correction_degrees = 45;
+    pipeline.normalize.pitch_correction_degrees = 45;
+    pipeline.normalize.profile_detector = false;
+  }
+  PhotoPipelineOptions pipeline;  ///< normalization, detection, DFFD and texture
+  ScanViewOptions views;
+  ScanDepthOptions depths;
+  FineFitOptions fine;
+  SurfaceRefinementOptions refine;
+  ScanPartOptions parts;
   Status Check() const;
 };
 
@@ -82,8 +159,8 @@ struct ScanFitSummary {
   int fine_triangles = 0, fine_big_triangles = 0, fine_vertices = 0;
   int refined_vertices = 0;   ///< vertices with a data term in the last round
   int refine_iterations = 0;  ///< conjugate-gradient iterations over all rounds
-  /// Rounds whose conjugate gradient stopped at kRefineMaxIterations before its tolerance (the
-  /// result is still used; report.json says so).
+  /// Rounds whose conjugate gradient stopped at refine.solver_max_iterations before its
+  /// tolerance (the result is still used; report.json says so).
   int refine_capped_rounds = 0;
   double refine_rms_mm = 0;  ///< their RMS distance to the scan after the last round
   bool open_scan = false;    ///< the scan has an open boundary (a partial scan)
@@ -118,18 +195,9 @@ class ScanFitter {
   const ScanFitOptions& options() const { return options_; }
 
  private:
-  struct Topology;
-  struct Views;
-  Status Orient(const Mesh& scan, Eigen::Matrix3d* R, Views* views, ScanFitSummary* s) const;
-  Status Frame(const Mesh& scan, const Eigen::Vector4i& face_box, const Camera& probe,
-               Views* views) const;
-  void FineFit(const SurfaceIndex& scan, const Eigen::MatrixXd& coarse, Eigen::MatrixXd* V,
-               ScanFitSummary* s) const;
-  void PrecomputeRefinement(Topology* topology) const;
-  void Refine(const SurfaceIndex& scan, bool oriented, const Eigen::MatrixXd& coarse,
-              Eigen::MatrixXd* V, ScanFitSummary* s) const;
+  struct Prepared;  // the generic head's parts and the refinement's equations
   const GenericHead* head_ = nullptr;
-  std::shared_ptr<const Topology> topology_;
+  std::shared_ptr<const Prepared> prepared_;
   ScanFitOptions options_;
   std::unique_ptr<PhotoPipeline> pipeline_;
 };

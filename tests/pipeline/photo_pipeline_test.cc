@@ -6,10 +6,10 @@
 
 #include <Eigen/Geometry>
 
-#include "support/fixtures.h"
-#include "synth/random_subject.h"
 #include "eval/shape_error.h"
 #include "render/studio_photos.h"
+#include "support/fixtures.h"
+#include "synth/random_subject.h"
 
 namespace headclone {
 namespace {
@@ -183,8 +183,7 @@ TEST_F(PhotoPath, SnakesMovePointsTowardTheSubjectsOwn) {
     ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(), subject.mesh, 1024, &photos).ok());
     PhotoHead r;
     ASSERT_TRUE(pipeline_->Detect(photos.front, photos.side, &r).ok());
-    const std::vector<FeatureObservation> obs =
-        r.features.Observations(r.photos, &pipeline_->calibration());
+    const std::vector<FeatureObservation> obs = pipeline_->Observations(r);
     DetectedFeatures start;
     FeatureDetectionOptions no_snakes;
     no_snakes.snakes = false;

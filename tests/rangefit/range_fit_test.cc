@@ -9,55 +9,14 @@
 #include <Eigen/Geometry>
 
 #include "core/mesh_io.h"
+#include "eval/shape_error.h"
 #include "rangefit/scan_index.h"
 #include "support/fixtures.h"
 #include "synth/random_subject.h"
-#include "eval/shape_error.h"
+#include "synth/synthetic_scan.h"
 
 namespace headclone {
 namespace {
-
-// The surface a scanner sees of a head: skin, hair and eyes (no teeth), one part, in scan units
-// (`scale` per mm), moved by `R` and `t`. `front_only` keeps the faces turned toward +z (before
-// the move): a frontal range camera's view, with an open boundary and no back of the head.
-Mesh ScanOf(const Mesh& head, double scale, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
-            bool front_only) {
-  const Eigen::MatrixXd N = ComputeVertexNormals(head.V, head.F);
-  std::vector<int> faces;
-  for (int f = 0; f < head.num_faces(); ++f) {
-    const std::string& part = head.parts[head.face_part[f]].name;
-    if (part.rfind("teeth", 0) == 0) continue;
-    if (front_only) {
-      const Eigen::Vector3d a = head.V.row(head.F(f, 0)), b = head.V.row(head.F(f, 1)),
-                            c = head.V.row(head.F(f, 2));
-      if ((b - a).cross(c - a).normalized().z() <= 0) continue;
-    }
-    faces.push_back(f);
-  }
-  std::vector<int> remap(head.num_vertices(), -1);
-  Mesh scan;
-  std::vector<int> keep;
-  for (int f : faces)
-    for (int k = 0; k < 3; ++k)
-      if (remap[head.F(f, k)] < 0)
-        remap[head.F(f, k)] = static_cast<int>(keep.size()), keep.push_back(head.F(f, k));
-  scan.V.resize(keep.size(), 3);
-  for (size_t i = 0; i < keep.size(); ++i)
-    scan.V.row(i) = (R * (scale * head.V.row(keep[i]).transpose()) + t).transpose();
-  scan.F.resize(faces.size(), 3);
-  for (size_t i = 0; i < faces.size(); ++i)
-    for (int k = 0; k < 3; ++k) scan.F(i, k) = remap[head.F(faces[i], k)];
-  // Colours from the head's materials (a scan with vertex colours, no texture).
-  scan.C = Eigen::MatrixXf::Constant(keep.size(), 3, 0.8f);
-  for (int f : faces) {
-    const Material& m = head.materials[head.parts[head.face_part[f]].material];
-    for (int k = 0; k < 3; ++k) scan.C.row(remap[head.F(f, k)]) = m.base_color.transpose();
-  }
-  scan.materials.assign(1, Material());
-  scan.parts.assign(1, Part{"scan", 0});
-  scan.face_part = Eigen::VectorXi::Zero(faces.size());
-  return scan;
-}
 
 class RangeFit : public ::testing::Test {
  protected:
@@ -115,10 +74,10 @@ double ScanToHead(const ScanHead& r, const Eigen::MatrixXd& V, const Eigen::Matr
 TEST_F(RangeFit, OptionDefaultsPassTheirCheckAndBadOnesFail) {
   EXPECT_TRUE(ScanFitOptions().Check().ok());
   ScanFitOptions o;
-  o.depth_neighbours = 0;
+  o.depths.neighbours = 0;
   EXPECT_FALSE(o.Check().ok());
   o = ScanFitOptions();
-  o.refine_smoothness = -1;
+  o.refine.smoothness = -1;
   EXPECT_FALSE(o.Check().ok());
 }
 
@@ -126,7 +85,8 @@ TEST_F(RangeFit, FullScanOfAKnownSubjectComesBack) {
   RandomSubject subject;
   ASSERT_TRUE(generator_.Make(3, {}, &subject).ok());
   // Scan units: 50 mm each, somewhere else.
-  const Mesh scan = ScanOf(subject.mesh, 0.02, Eigen::Matrix3d::Identity(), {1, -2, 0.5}, false);
+  const Mesh scan =
+      SyntheticScan(subject.mesh, 0.02, Eigen::Matrix3d::Identity(), {1, -2, 0.5}, false);
   ScanHead r;
   Status s = fitter_->Run(scan, &r);
   ASSERT_TRUE(s.ok()) << s.message();
@@ -162,7 +122,7 @@ TEST_F(RangeFit, FullScanOfAKnownSubjectComesBack) {
 TEST_F(RangeFit, FrontOnlyScanKeepsTheFaceAndTakesTheBackFromTheRelation) {
   RandomSubject subject;
   ASSERT_TRUE(generator_.Make(5, {}, &subject).ok());
-  const Mesh scan = ScanOf(subject.mesh, 0.02, Eigen::Matrix3d::Identity(), {0, 0, 0}, true);
+  const Mesh scan = SyntheticScan(subject.mesh, 0.02, Eigen::Matrix3d::Identity(), {0, 0, 0}, true);
   ScanHead r;
   Status s = fitter_->Run(scan, &r);
   ASSERT_TRUE(s.ok()) << s.message();
@@ -184,7 +144,7 @@ TEST_F(RangeFit, ScanInOtherAxesIsTurnedBack) {
   // z up, face toward -y (a common scanner convention): rotate +90 degrees about x.
   const Eigen::Matrix3d R =
       Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  const Mesh scan = ScanOf(subject.mesh, 0.02, R, {0, 0, 0}, false);
+  const Mesh scan = SyntheticScan(subject.mesh, 0.02, R, {0, 0, 0}, false);
   ScanHead r;
   Status s = fitter_->Run(scan, &r);
   ASSERT_TRUE(s.ok()) << s.message();
@@ -201,7 +161,7 @@ TEST_F(RangeFit, RolledHeadIsTurnedUpright) {
   const double degrees = 8;
   const Eigen::Matrix3d R =
       Eigen::AngleAxisd(degrees * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Mesh scan = ScanOf(subject.mesh, 0.02, R, {0, 0, 0}, false);
+  const Mesh scan = SyntheticScan(subject.mesh, 0.02, R, {0, 0, 0}, false);
   ScanHead r;
   Status s = fitter_->Run(scan, &r);
   ASSERT_TRUE(s.ok()) << s.message();
@@ -218,10 +178,10 @@ TEST_F(RangeFit, MalformedScansAreRefused) {
   EXPECT_EQ(fitter_->Run(Mesh(), &r).code(), StatusCode::kInputError);
   RandomSubject subject;
   ASSERT_TRUE(generator_.Make(1, {}, &subject).ok());
-  Mesh scan = ScanOf(subject.mesh, 1, Eigen::Matrix3d::Identity(), {0, 0, 0}, false);
+  Mesh scan = SyntheticScan(subject.mesh, 1, Eigen::Matrix3d::Identity(), {0, 0, 0}, false);
   scan.V(3, 1) = std::nan("");
   EXPECT_EQ(fitter_->Run(scan, &r).code(), StatusCode::kInputError);
-  scan = ScanOf(subject.mesh, 1, Eigen::Matrix3d::Identity(), {0, 0, 0}, false);
+  scan = SyntheticScan(subject.mesh, 1, Eigen::Matrix3d::Identity(), {0, 0, 0}, false);
   scan.F(0, 0) = static_cast<int>(scan.V.rows());
   EXPECT_EQ(fitter_->Run(scan, &r).code(), StatusCode::kInputError);
 }
