@@ -131,9 +131,7 @@ int Run(const std::string& data, int repeat, const ScanFitOptions& options) {
       return 4;
     }
     // head -> scan, exactly the inverse of the fit's scan -> head similarity.
-    const Eigen::Matrix4d to_head =
-        Eigen::umeyama(scan.V.transpose(), r.scan_in_head.transpose(), true);
-    const Eigen::Matrix4d to_scan = to_head.inverse();
+    const Eigen::Matrix4d to_scan = r.scan_to_head.inverse();
     std::vector<Eigen::Vector3d> scan_marks;
     std::vector<int> head_marks;
     for (const auto& m : marks) {

@@ -53,8 +53,8 @@ Status ConvertScan(const ScanFitter& fitter, const GenericHead& head, const std:
                           " round(s) before reaching its tolerance");
   }
   // The similarity from the scan's own coordinates to the head's (a rotation, a uniform scale
-  // and a translation), fitted exactly on the scan's vertices.
-  const Eigen::Matrix4d T = Eigen::umeyama(scan.V.transpose(), r.scan_in_head.transpose(), true);
+  // and a translation), as the fit composed it.
+  const Eigen::Matrix4d& T = r.scan_to_head;
   nlohmann::json to_head = nlohmann::json::array();
   for (int i = 0; i < 4; ++i) to_head.push_back({T(i, 0), T(i, 1), T(i, 2), T(i, 3)});
   const ScanFitSummary& sm = r.summary;

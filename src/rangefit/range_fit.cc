@@ -109,11 +109,27 @@ Status ScanFitter::Clone(std::unique_ptr<ScanFitter>* out, int render_display) c
 
 namespace {
 
+// p -> R (p - about) + about.
+Eigen::Matrix4d RotationAbout(const Eigen::Matrix3d& R, const Eigen::Vector3d& about) {
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  T.topLeftCorner<3, 3>() = R;
+  T.topRightCorner<3, 1>() = about - R * about;
+  return T;
+}
+
+Eigen::Matrix4d AsMatrix(const Similarity& s) {
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  T.topLeftCorner<3, 3>() *= s.scale;
+  T.topRightCorner<3, 1>() = s.translation;
+  return T;
+}
+
 // Steps 1-2: the scan oriented (its axes, its winding, the head's roll) with its normals set,
 // its views rendered and normalized (into h->photos; the side frame not yet matched).
 struct ViewedScan {
   Mesh scan;
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // the input's axes -> the oriented scan's
+  Eigen::Matrix4d to_oriented = Eigen::Matrix4d::Identity();  // the input -> the oriented scan
   ScanViews views;
 };
 
@@ -127,6 +143,7 @@ Status ViewScan(const PhotoPipeline& pipeline, const ScanViewOptions& options, c
   const Eigen::Vector3d about = ComputeBoundingBox(scan_in.V).center();
   Mesh& scan = out->scan;
   scan = R.isIdentity() ? scan_in : RotatedAbout(scan_in, R, about);
+  if (!R.isIdentity()) out->to_oriented = RotationAbout(R, about);
   if (views.winding < 0) {  // faces wound inside out: turned so that culling works
     scan.F.col(1).swap(scan.F.col(2));
     if (scan.FUV.rows()) scan.FUV.col(1).swap(scan.FUV.col(2));
@@ -152,6 +169,7 @@ Status ViewScan(const PhotoPipeline& pipeline, const ScanViewOptions& options, c
     const Eigen::Matrix3d Rz =
         Eigen::AngleAxisd(roll * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     scan = RotatedAbout(scan, Rz, views.face_center);
+    out->to_oriented = RotationAbout(Rz, views.face_center) * out->to_oriented;
     scan.N = ComputeVertexNormals(scan.V, scan.F);
     R = Rz * R;
     sum->roll_degrees = roll;
@@ -216,6 +234,7 @@ Status ScanFitter::Run(const Mesh& scan_in, ScanHead* out) const {
 
   // 5-6. Fine fit and refinement against the scan in the head's space.
   r.scan_in_head = h.to_generic.Apply(Sf);
+  r.scan_to_head = AsMatrix(h.to_generic) * AsMatrix(r.scan_to_frame) * viewed.to_oriented;
   surface.ApplySimilarity(r.scan_to_frame.scale, r.scan_to_frame.translation);
   surface.ApplySimilarity(h.to_generic.scale, h.to_generic.translation);
   Eigen::MatrixXd V = r.coarse;

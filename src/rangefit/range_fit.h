@@ -176,6 +176,11 @@ struct ScanHead {
   Eigen::MatrixXd fine;    ///< #V by 3 vertices after the fine fit (before refinement)
   /// The oriented scan's vertices in the head's space (what the fit was measured against).
   Eigen::MatrixXd scan_in_head;
+  /// The similarity from the scan's own coordinates to the head's space, as the fit composed it
+  /// (a 4 x 4 of a rotation, `summary.orientation`, a uniform scale and a translation): the axis
+  /// turn and the roll undone, scan_to_frame, then head.to_generic. It takes the scan's
+  /// vertices to scan_in_head (to rounding).
+  Eigen::Matrix4d scan_to_head = Eigen::Matrix4d::Identity();
 };
 
 /// Models (landmarks, DFFD weights, calibration) are prepared once; Run for many scans, from the

@@ -71,6 +71,14 @@ double ScanToHead(const ScanHead& r, const Eigen::MatrixXd& V, const Eigen::Matr
   return d[d.size() / 2];
 }
 
+// How far the fit's own scan -> head similarity puts the scan's vertices from scan_in_head (mm).
+double ScanToHeadMismatch(const Mesh& scan, const ScanHead& r) {
+  const Eigen::MatrixXd mapped =
+      (scan.V * r.scan_to_head.topLeftCorner<3, 3>().transpose()).rowwise() +
+      r.scan_to_head.topRightCorner<3, 1>().transpose();
+  return (mapped - r.scan_in_head).cwiseAbs().maxCoeff();
+}
+
 TEST_F(RangeFit, OptionDefaultsPassTheirCheckAndBadOnesFail) {
   EXPECT_TRUE(ScanFitOptions().Check().ok());
   ScanFitOptions o;
@@ -98,6 +106,7 @@ TEST_F(RangeFit, FullScanOfAKnownSubjectComesBack) {
   // The scale the fit found: about 50 mm per scan unit (the generic head's size sets the mm).
   const double mm_per_unit = r.head.to_generic.scale * r.scan_to_frame.scale;
   EXPECT_NEAR(mm_per_unit, 50.0, 5.0);
+  EXPECT_LT(ScanToHeadMismatch(scan, r), 1e-9);
   // The surface comes onto the scan, stage by stage.
   const Eigen::MatrixXi& F = head_->mesh.F;
   const double coarse = ScanToHead(r, r.coarse, F), fitted = ScanToHead(r, r.head.mesh.V, F);
@@ -151,6 +160,7 @@ TEST_F(RangeFit, ScanInOtherAxesIsTurnedBack) {
   EXPECT_TRUE(r.summary.orientation_searched);
   EXPECT_TRUE((r.summary.orientation * R).isApprox(Eigen::Matrix3d::Identity(), 1e-6))
       << r.summary.orientation;
+  EXPECT_LT(ScanToHeadMismatch(scan, r), 1e-9);
   EXPECT_LT(ScanToHead(r, r.head.mesh.V, head_->mesh.F), 0.4);
   EXPECT_LT(Median(r.head.mesh.V, subject.mesh.V), 0.85 * Median(head_->mesh.V, subject.mesh.V));
 }
@@ -168,6 +178,7 @@ TEST_F(RangeFit, RolledHeadIsTurnedUpright) {
   // The found orientation undoes the roll.
   const Eigen::AngleAxisd left(r.summary.orientation * R);
   EXPECT_LT(std::abs(left.angle()) * 180 / M_PI, 2.0) << r.summary.roll_degrees;
+  EXPECT_LT(ScanToHeadMismatch(scan, r), 1e-9);
   // Measured: 2.30 mm against the generic head's 2.70 (2.27 before the feature stage's snakes and
   // the profile marks).
   EXPECT_LT(Median(r.head.mesh.V, subject.mesh.V), 0.86 * Median(head_->mesh.V, subject.mesh.V));
