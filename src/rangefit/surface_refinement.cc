@@ -2,6 +2,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include <Eigen/IterativeLinearSolvers>
+
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
@@ -18,58 +20,61 @@ int ValueIndex(const Eigen::SparseMatrix<double>& M, int row, int col) {
   return it != end && *it == row ? static_cast<int>(it - M.innerIndexPtr()) : -1;
 }
 
-// Conjugate gradients on a symmetric positive definite matrix stored as its lower triangle (3 x 3
-// blocks, `diag_at` as in the system), preconditioned by the inverses of its diagonal blocks,
-// from the guess in *x until |b - A x| <= tolerance |b|. Returns the iterations used.
-int BlockJacobiCg(const Eigen::SparseMatrix<double>& A, const std::vector<int>& diag_at,
-                  const Eigen::VectorXd& b, double tolerance, int max_iterations,
-                  Eigen::VectorXd* x_inout) {
-  const int n = static_cast<int>(A.rows()), blocks = n / 3;
-  const double* val = A.valuePtr();
-  const int* row = A.innerIndexPtr();
-  const int* outer = A.outerIndexPtr();
-  auto multiply = [&](const Eigen::VectorXd& in, Eigen::VectorXd* out) {
-    out->setZero();
-    for (int c = 0; c < n; ++c) {
-      double acc = 0;
-      for (int k = outer[c]; k < outer[c + 1]; ++k) {
-        const int r = row[k];
-        (*out)[r] += val[k] * in[c];
-        if (r != c) acc += val[k] * in[r];
-      }
-      (*out)[c] += acc;
-    }
-  };
-  std::vector<Eigen::Matrix3d> inverse(blocks);
-  for (int i = 0; i < blocks; ++i) {
-    Eigen::Matrix3d B;
-    for (int a = 0; a < 3; ++a)
-      for (int c = 0; c <= a; ++c) B(a, c) = B(c, a) = val[diag_at[9 * i + 3 * a + c]];
-    inverse[i] = B.inverse();
+// The refinement's preconditioner for Eigen's conjugate gradient (its Preconditioner interface:
+// compute, solve, info): the inverses of the matrix's 3 x 3 diagonal blocks (one vertex's
+// coordinates), read from its lower triangle.
+class BlockJacobiPreconditioner {
+ public:
+  BlockJacobiPreconditioner() = default;
+  template <typename MatrixType>
+  explicit BlockJacobiPreconditioner(const MatrixType& A) {
+    compute(A);
   }
-  auto precondition = [&](const Eigen::VectorXd& r, Eigen::VectorXd* z) {
-    for (int i = 0; i < blocks; ++i) z->segment<3>(3 * i) = inverse[i] * r.segment<3>(3 * i);
-  };
-  Eigen::VectorXd& x = *x_inout;
-  Eigen::VectorXd r(n), z(n), p(n), q(n);
-  multiply(x, &q);
-  r = b - q;
-  const double stop = tolerance * tolerance * b.squaredNorm();
-  precondition(r, &z);
-  p = z;
-  double rz = r.dot(z);
-  int it = 0;
-  for (; it < max_iterations && r.squaredNorm() > stop; ++it) {
-    multiply(p, &q);
-    const double alpha = rz / p.dot(q);
-    x += alpha * p;
-    r -= alpha * q;
-    precondition(r, &z);
-    const double rz_next = r.dot(z);
-    p = z + (rz_next / rz) * p;
-    rz = rz_next;
+  template <typename MatrixType>
+  BlockJacobiPreconditioner& analyzePattern(const MatrixType&) {
+    return *this;
   }
-  return it;
+  template <typename MatrixType>
+  BlockJacobiPreconditioner& factorize(const MatrixType& A) {
+    const Eigen::Index blocks = A.cols() / 3;
+    std::vector<Eigen::Matrix3d> B(blocks, Eigen::Matrix3d::Zero());
+    for (Eigen::Index c = 0; c < A.outerSize(); ++c)
+      for (typename MatrixType::InnerIterator it(A, c); it; ++it)
+        if (it.row() / 3 == c / 3 && it.row() >= c)
+          B[c / 3](it.row() % 3, c % 3) = B[c / 3](c % 3, it.row() % 3) = it.value();
+    inverse_.resize(blocks);
+    for (Eigen::Index i = 0; i < blocks; ++i) inverse_[i] = B[i].inverse();
+    return *this;
+  }
+  template <typename MatrixType>
+  BlockJacobiPreconditioner& compute(const MatrixType& A) {
+    return factorize(A);
+  }
+  template <typename Rhs>
+  Eigen::VectorXd solve(const Rhs& r) const {
+    Eigen::VectorXd z(r.size());
+    for (size_t i = 0; i < inverse_.size(); ++i)
+      z.segment<3>(3 * i) = inverse_[i] * r.template segment<3>(3 * i);
+    return z;
+  }
+  Eigen::ComputationInfo info() const { return Eigen::Success; }
+
+ private:
+  std::vector<Eigen::Matrix3d> inverse_;
+};
+
+// Conjugate gradients on the lower triangle `A` (symmetric positive definite), from the guess in
+// *x until |b - A x| <= tolerance |b| or `max_iterations`. Returns the iterations Eigen counts
+// (the last, converging one not included) and whether the tolerance was reached.
+int SolveCg(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& b, double tolerance,
+            int max_iterations, Eigen::VectorXd* x, bool* converged) {
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower, BlockJacobiPreconditioner> cg;
+  cg.setTolerance(tolerance);
+  cg.setMaxIterations(max_iterations);
+  cg.compute(A);
+  *x = cg.solveWithGuess(b, *x);
+  *converged = cg.info() == Eigen::Success;
+  return static_cast<int>(cg.iterations());
 }
 
 // Which vertices move, which the scan pulls, which are held; the unknowns' numbering and the fit
@@ -215,10 +220,10 @@ class Rounds {
     Eigen::VectorXd x(3 * n_);
     for (int v = 0; v < nv_; ++v)
       if (sys_.unknown[v] >= 0) x.segment<3>(3 * sys_.unknown[v]) = cur->row(v).transpose();
-    const int iterations =
-        BlockJacobiCg(H_, sys_.diag_at, rhs_, o_.solver_tolerance, o_.solver_max_iterations, &x);
-    sum->refine_iterations += iterations;
-    sum->refine_capped_rounds += iterations >= o_.solver_max_iterations;
+    bool converged = false;
+    sum->refine_iterations +=
+        SolveCg(H_, rhs_, o_.solver_tolerance, o_.solver_max_iterations, &x, &converged);
+    sum->refine_capped_rounds += !converged;
     for (int v = 0; v < nv_; ++v)
       if (sys_.unknown[v] >= 0) cur->row(v) = x.segment<3>(3 * sys_.unknown[v]).transpose();
   }
