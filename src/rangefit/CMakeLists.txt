@@ -4,8 +4,9 @@
 # (surface_refinement.cc: precomputed with the fitter, solved per scan) and the generic head's
 # parts as they use them (scan_topology.cc); range_fit.cc runs them (ScanFitter), the coarse
 # DFFD fit and the texture through the photo pipeline. nanoflann kd-trees stay inside
-# scan_index.cc, CGAL's Delaunay triangulation inside fine_fit.cc.
+# scan_index.cc, OpenCV's Delaunay inside fine_fit.cc.
 add_library(headclone_rangefit scan_index.cc scan_topology.cc scan_orientation.cc scan_views.cc
             scan_depths.cc fine_fit.cc surface_refinement.cc range_fit.cc)
 target_include_directories(headclone_rangefit PRIVATE ${NANOFLANN_INCLUDE_DIR})
-target_link_libraries(headclone_rangefit PUBLIC headclone_pipeline PRIVATE CGAL::CGAL TBB::tbb)
+target_link_libraries(headclone_rangefit PUBLIC headclone_pipeline PRIVATE opencv_core opencv_imgproc
+                      TBB::tbb)

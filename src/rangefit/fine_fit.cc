@@ -3,10 +3,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-
-#include <CGAL/Delaunay_triangulation_2.h>
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <map>
+#include <opencv2/imgproc.hpp>
 
 namespace headclone {
 
@@ -17,25 +15,37 @@ struct Tri {
   double area;
 };
 
-using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Delaunay = CGAL::Delaunay_triangulation_2<
-    Kernel,
-    CGAL::Triangulation_data_structure_2<CGAL::Triangulation_vertex_base_with_info_2<int, Kernel>>>;
-
 // The kept points' Delaunay triangles in the front (x, y) projection of `coarse`, with their
-// areas in 3D. `keep`: the kept points' vertices; of points at one place the first is kept.
+// areas in 3D. `keep`: the kept points' vertices.
 std::vector<Tri> FrontDelaunay(const Eigen::MatrixXd& coarse, const std::vector<int>& keep) {
-  Delaunay dt;
-  for (size_t k = 0; k < keep.size(); ++k) {
-    const auto before = dt.number_of_vertices();
-    const Delaunay::Vertex_handle vh =
-        dt.insert(Kernel::Point_2(coarse(keep[k], 0), coarse(keep[k], 1)));
-    if (dt.number_of_vertices() > before) vh->info() = static_cast<int>(k);
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (int v : keep) {
+    x0 = std::min(x0, coarse(v, 0)), x1 = std::max(x1, coarse(v, 0));
+    y0 = std::min(y0, coarse(v, 1)), y1 = std::max(y1, coarse(v, 1));
   }
+  cv::Subdiv2D subdiv(cv::Rect2f(static_cast<float>(x0 - 10), static_cast<float>(y0 - 10),
+                                 static_cast<float>(x1 - x0 + 20),
+                                 static_cast<float>(y1 - y0 + 20)));
+  std::map<std::pair<float, float>, int> index_of;
+  for (size_t k = 0; k < keep.size(); ++k) {
+    const cv::Point2f p(static_cast<float>(coarse(keep[k], 0)),
+                        static_cast<float>(coarse(keep[k], 1)));
+    if (index_of.count({p.x, p.y})) continue;
+    index_of[{p.x, p.y}] = static_cast<int>(k);
+    subdiv.insert(p);
+  }
+  std::vector<cv::Vec6f> list;
+  subdiv.getTriangleList(list);
   std::vector<Tri> tris;
-  for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
+  for (const auto& t : list) {
     Tri tri{};
-    for (int c = 0; c < 3; ++c) tri.k[c] = f->vertex(c)->info();
+    bool ok = true;
+    for (int c = 0; c < 3 && ok; ++c) {
+      const auto it = index_of.find({t[2 * c], t[2 * c + 1]});
+      ok = it != index_of.end();
+      if (ok) tri.k[c] = it->second;
+    }
+    if (!ok) continue;  // a corner of Subdiv2D's enclosing triangle
     const Eigen::Vector3d a = coarse.row(keep[tri.k[0]]), b = coarse.row(keep[tri.k[1]]),
                           c = coarse.row(keep[tri.k[2]]);
     tri.area = 0.5 * (b - a).cross(c - a).norm();

@@ -3,8 +3,7 @@
 // triangulated (Delaunay in the front projection), and the skin vertices inside the
 // larger-than-average triangles are moved onto the scan along the axis the triangle's normal
 // picks, by the inverse-squared-distance rule over the scan vertices near them. The kept feature
-// vertices take their scan positions. CGAL (the Delaunay triangulation) stays inside
-// fine_fit.cc.
+// vertices take their scan positions.
 
 #include "core/generic_head.h"
 #include "rangefit/range_fit.h"
