@@ -133,9 +133,7 @@ int Run(const std::string& data, int repeat, const ScanFitOptions& options) {
       return 4;
     }
     // head -> scan, exactly the inverse of the fit's scan -> head similarity.
-    const Eigen::Matrix4d to_head =
-        Eigen::umeyama(scan.V.transpose(), r.scan_in_head.transpose(), true);
-    const Eigen::Matrix4d to_scan = to_head.inverse();
+    const Eigen::Matrix4d to_scan = r.scan_to_head.inverse();
     std::vector<Eigen::Vector3d> scan_marks;
     std::vector<int> head_marks;
     for (const auto& m : marks) {
@@ -214,9 +212,9 @@ int main(int argc, char** argv) {
                       "Usage: scan_bench [--data DIR] [--repeat N] [--smoothness W] [--rounds N] "
                       "[--point-weight W]",
                       {TextOption("--data", &data), IntOption("--repeat", &repeat, 1),
-                       RealOption("--smoothness", &options.refine_smoothness),
-                       IntOption("--rounds", &options.refine_rounds, 0),
-                       RealOption("--point-weight", &options.refine_point_weight)},
+                       RealOption("--smoothness", &options.refine.smoothness),
+                       IntOption("--rounds", &options.refine.rounds, 0),
+                       RealOption("--point-weight", &options.refine.point_weight)},
                       &exit_code))
     return exit_code;
   return headclone::Run(data, repeat, options);

@@ -127,8 +127,8 @@ void RegisterBatch(CLI::App& app, Context& ctx) {
       if (!args->shard.empty() && !ParseShard(args->shard, &o.shard, &o.shards))
         return Fail(ctx, Status::InvalidArgument("--shard must be I/N with 0 <= I < N, got '" +
                                                  args->shard + "'"));
-      o.job.fit.fine_fit = !args->no_fine;
-      o.job.fit.refine = !args->no_refine;
+      o.job.fit.fine.enabled = !args->no_fine;
+      o.job.fit.refine.enabled = !args->no_refine;
       std::unique_ptr<Progress> progress;
       ScanBatchCallbacks callbacks;
       callbacks.started = [&](const std::vector<BatchItem>& items) {

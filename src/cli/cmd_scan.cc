@@ -27,11 +27,11 @@ void AddScanFitOptions(CLI::App* cmd, ScanFitOptions* fit, HeadOutputOptions* ou
   cmd->add_option("--texture-quality", output->jpeg_quality, "JPEG quality of texture.jpg")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
-  cmd->add_option("--render-size", fit->render_size,
+  cmd->add_option("--render-size", fit->views.render_size,
                   "Pixels of the front and side views the features are found on")
       ->check(CLI::Range(256, 4096))
       ->capture_default_str();
-  cmd->add_option("--depth-neighbours", fit->depth_neighbours,
+  cmd->add_option("--depth-neighbours", fit->depths.neighbours,
                   "n of the inverse-squared-distance depth rule")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
@@ -61,8 +61,8 @@ void RegisterScan(CLI::App& app, Context& ctx) {
       ScanJobOptions o;
       o.fit = args->fit;
       o.output = args->output;
-      o.fit.fine_fit = !args->no_fine;
-      o.fit.refine = !args->no_refine;
+      o.fit.fine.enabled = !args->no_fine;
+      o.fit.refine.enabled = !args->no_refine;
       ScanJobSummary jr;
       if (Status s = RunScanJob(args->input, args->out, o, &jr); !s.ok()) return Fail(ctx, s);
       for (const auto& w : jr.warnings) spdlog::warn("{}", w);

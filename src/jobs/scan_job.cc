@@ -55,8 +55,8 @@ Status ConvertScan(const ScanFitter& fitter, const GenericHead& head, const std:
                           " round(s) before reaching its tolerance");
   }
   // The similarity from the scan's own coordinates to the head's (a rotation, a uniform scale
-  // and a translation), fitted exactly on the scan's vertices.
-  const Eigen::Matrix4d T = Eigen::umeyama(scan.V.transpose(), r.scan_in_head.transpose(), true);
+  // and a translation), as the fit composed it.
+  const Eigen::Matrix4d& T = r.scan_to_head;
   nlohmann::json to_head = nlohmann::json::array();
   for (int i = 0; i < 4; ++i) to_head.push_back({T(i, 0), T(i, 1), T(i, 2), T(i, 3)});
   const ScanFitSummary& sm = r.summary;
@@ -79,7 +79,7 @@ Status ConvertScan(const ScanFitter& fitter, const GenericHead& head, const std:
         {"scale_mm_per_scan_unit", std::cbrt(T.topLeftCorner<3, 3>().determinant())}}},
       {"range_features",
        {{"front_depths_from_scan", sm.front_depths},
-        {"depth_neighbours", fitter.options().depth_neighbours},
+        {"depth_neighbours", fitter.options().depths.neighbours},
         {"side_points_dropped", sm.side_points_dropped}}},
       {"fine_fit",
        {{"reliable_points", sm.reliable_points},
@@ -87,7 +87,7 @@ Status ConvertScan(const ScanFitter& fitter, const GenericHead& head, const std:
         {"big_triangles", sm.fine_big_triangles},
         {"vertices_projected", sm.fine_vertices}}},
       {"refine",
-       {{"enabled", fitter.options().refine},
+       {{"enabled", fitter.options().refine.enabled},
         {"vertices_pulled", sm.refined_vertices},
         {"solver_iterations", sm.refine_iterations},
         {"solver_capped_rounds", sm.refine_capped_rounds},

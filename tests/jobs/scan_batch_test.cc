@@ -48,7 +48,7 @@ class ScanBatchTest : public testing::GenericHeadSuite {
     o.out = (dir_ / "out").string();
     o.jobs = 1;
     o.job.fit.pipeline.texture.size = 256;  // small and quick: the texture is not under test
-    o.job.fit.render_size = 512;
+    o.job.fit.views.render_size = 512;
     return o;
   }
 

@@ -9,55 +9,14 @@
 #include <Eigen/Geometry>
 
 #include "core/mesh_io.h"
+#include "eval/shape_error.h"
 #include "rangefit/scan_index.h"
 #include "support/fixtures.h"
 #include "synth/random_subject.h"
-#include "eval/shape_error.h"
+#include "synth/synthetic_scan.h"
 
 namespace headclone {
 namespace {
-
-// The surface a scanner sees of a head: skin, hair and eyes (no teeth), one part, in scan units
-// (`scale` per mm), moved by `R` and `t`. `front_only` keeps the faces turned toward +z (before
-// the move): a frontal range camera's view, with an open boundary and no back of the head.
-Mesh ScanOf(const Mesh& head, double scale, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
-            bool front_only) {
-  const Eigen::MatrixXd N = ComputeVertexNormals(head.V, head.F);
-  std::vector<int> faces;
-  for (int f = 0; f < head.num_faces(); ++f) {
-    const std::string& part = head.parts[head.face_part[f]].name;
-    if (part.rfind("teeth", 0) == 0) continue;
-    if (front_only) {
-      const Eigen::Vector3d a = head.V.row(head.F(f, 0)), b = head.V.row(head.F(f, 1)),
-                            c = head.V.row(head.F(f, 2));
-      if ((b - a).cross(c - a).normalized().z() <= 0) continue;
-    }
-    faces.push_back(f);
-  }
-  std::vector<int> remap(head.num_vertices(), -1);
-  Mesh scan;
-  std::vector<int> keep;
-  for (int f : faces)
-    for (int k = 0; k < 3; ++k)
-      if (remap[head.F(f, k)] < 0)
-        remap[head.F(f, k)] = static_cast<int>(keep.size()), keep.push_back(head.F(f, k));
-  scan.V.resize(keep.size(), 3);
-  for (size_t i = 0; i < keep.size(); ++i)
-    scan.V.row(i) = (R * (scale * head.V.row(keep[i]).transpose()) + t).transpose();
-  scan.F.resize(faces.size(), 3);
-  for (size_t i = 0; i < faces.size(); ++i)
-    for (int k = 0; k < 3; ++k) scan.F(i, k) = remap[head.F(faces[i], k)];
-  // Colours from the head's materials (a scan with vertex colours, no texture).
-  scan.C = Eigen::MatrixXf::Constant(keep.size(), 3, 0.8f);
-  for (int f : faces) {
-    const Material& m = head.materials[head.parts[head.face_part[f]].material];
-    for (int k = 0; k < 3; ++k) scan.C.row(remap[head.F(f, k)]) = m.base_color.transpose();
-  }
-  scan.materials.assign(1, Material());
-  scan.parts.assign(1, Part{"scan", 0});
-  scan.face_part = Eigen::VectorXi::Zero(faces.size());
-  return scan;
-}
 
 class RangeFit : public ::testing::Test {
  protected:
@@ -112,13 +71,21 @@ double ScanToHead(const ScanHead& r, const Eigen::MatrixXd& V, const Eigen::Matr
   return d[d.size() / 2];
 }
 
+// How far the fit's own scan -> head similarity puts the scan's vertices from scan_in_head (mm).
+double ScanToHeadMismatch(const Mesh& scan, const ScanHead& r) {
+  const Eigen::MatrixXd mapped =
+      (scan.V * r.scan_to_head.topLeftCorner<3, 3>().transpose()).rowwise() +
+      r.scan_to_head.topRightCorner<3, 1>().transpose();
+  return (mapped - r.scan_in_head).cwiseAbs().maxCoeff();
+}
+
 TEST_F(RangeFit, OptionDefaultsPassTheirCheckAndBadOnesFail) {
   EXPECT_TRUE(ScanFitOptions().Check().ok());
   ScanFitOptions o;
-  o.depth_neighbours = 0;
+  o.depths.neighbours = 0;
   EXPECT_FALSE(o.Check().ok());
   o = ScanFitOptions();
-  o.refine_smoothness = -1;
+  o.refine.smoothness = -1;
   EXPECT_FALSE(o.Check().ok());
 }
 
@@ -126,7 +93,8 @@ TEST_F(RangeFit, FullScanOfAKnownSubjectComesBack) {
   RandomSubject subject;
   ASSERT_TRUE(generator_.Make(3, {}, &subject).ok());
   // Scan units: 50 mm each, somewhere else.
-  const Mesh scan = ScanOf(subject.mesh, 0.02, Eigen::Matrix3d::Identity(), {1, -2, 0.5}, false);
+  const Mesh scan =
+      SyntheticScan(subject.mesh, 0.02, Eigen::Matrix3d::Identity(), {1, -2, 0.5}, false);
   ScanHead r;
   Status s = fitter_->Run(scan, &r);
   ASSERT_TRUE(s.ok()) << s.message();
@@ -138,6 +106,7 @@ TEST_F(RangeFit, FullScanOfAKnownSubjectComesBack) {
   // The scale the fit found: about 50 mm per scan unit (the generic head's size sets the mm).
   const double mm_per_unit = r.head.to_generic.scale * r.scan_to_frame.scale;
   EXPECT_NEAR(mm_per_unit, 50.0, 5.0);
+  EXPECT_LT(ScanToHeadMismatch(scan, r), 1e-9);
   // The surface comes onto the scan, stage by stage.
   const Eigen::MatrixXi& F = head_->mesh.F;
   const double coarse = ScanToHead(r, r.coarse, F), fitted = ScanToHead(r, r.head.mesh.V, F);
@@ -162,7 +131,7 @@ TEST_F(RangeFit, FullScanOfAKnownSubjectComesBack) {
 TEST_F(RangeFit, FrontOnlyScanKeepsTheFaceAndTakesTheBackFromTheRelation) {
   RandomSubject subject;
   ASSERT_TRUE(generator_.Make(5, {}, &subject).ok());
-  const Mesh scan = ScanOf(subject.mesh, 0.02, Eigen::Matrix3d::Identity(), {0, 0, 0}, true);
+  const Mesh scan = SyntheticScan(subject.mesh, 0.02, Eigen::Matrix3d::Identity(), {0, 0, 0}, true);
   ScanHead r;
   Status s = fitter_->Run(scan, &r);
   ASSERT_TRUE(s.ok()) << s.message();
@@ -184,13 +153,14 @@ TEST_F(RangeFit, ScanInOtherAxesIsTurnedBack) {
   // z up, face toward -y (a common scanner convention): rotate +90 degrees about x.
   const Eigen::Matrix3d R =
       Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  const Mesh scan = ScanOf(subject.mesh, 0.02, R, {0, 0, 0}, false);
+  const Mesh scan = SyntheticScan(subject.mesh, 0.02, R, {0, 0, 0}, false);
   ScanHead r;
   Status s = fitter_->Run(scan, &r);
   ASSERT_TRUE(s.ok()) << s.message();
   EXPECT_TRUE(r.summary.orientation_searched);
   EXPECT_TRUE((r.summary.orientation * R).isApprox(Eigen::Matrix3d::Identity(), 1e-6))
       << r.summary.orientation;
+  EXPECT_LT(ScanToHeadMismatch(scan, r), 1e-9);
   EXPECT_LT(ScanToHead(r, r.head.mesh.V, head_->mesh.F), 0.4);
   EXPECT_LT(Median(r.head.mesh.V, subject.mesh.V), 0.85 * Median(head_->mesh.V, subject.mesh.V));
 }
@@ -201,13 +171,14 @@ TEST_F(RangeFit, RolledHeadIsTurnedUpright) {
   const double degrees = 8;
   const Eigen::Matrix3d R =
       Eigen::AngleAxisd(degrees * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Mesh scan = ScanOf(subject.mesh, 0.02, R, {0, 0, 0}, false);
+  const Mesh scan = SyntheticScan(subject.mesh, 0.02, R, {0, 0, 0}, false);
   ScanHead r;
   Status s = fitter_->Run(scan, &r);
   ASSERT_TRUE(s.ok()) << s.message();
   // The found orientation undoes the roll.
   const Eigen::AngleAxisd left(r.summary.orientation * R);
   EXPECT_LT(std::abs(left.angle()) * 180 / M_PI, 2.0) << r.summary.roll_degrees;
+  EXPECT_LT(ScanToHeadMismatch(scan, r), 1e-9);
   // Measured: 2.30 mm against the generic head's 2.70 (2.27 before the feature stage's snakes and
   // the profile marks).
   EXPECT_LT(Median(r.head.mesh.V, subject.mesh.V), 0.86 * Median(head_->mesh.V, subject.mesh.V));
@@ -218,10 +189,10 @@ TEST_F(RangeFit, MalformedScansAreRefused) {
   EXPECT_EQ(fitter_->Run(Mesh(), &r).code(), StatusCode::kInputError);
   RandomSubject subject;
   ASSERT_TRUE(generator_.Make(1, {}, &subject).ok());
-  Mesh scan = ScanOf(subject.mesh, 1, Eigen::Matrix3d::Identity(), {0, 0, 0}, false);
+  Mesh scan = SyntheticScan(subject.mesh, 1, Eigen::Matrix3d::Identity(), {0, 0, 0}, false);
   scan.V(3, 1) = std::nan("");
   EXPECT_EQ(fitter_->Run(scan, &r).code(), StatusCode::kInputError);
-  scan = ScanOf(subject.mesh, 1, Eigen::Matrix3d::Identity(), {0, 0, 0}, false);
+  scan = SyntheticScan(subject.mesh, 1, Eigen::Matrix3d::Identity(), {0, 0, 0}, false);
   scan.F(0, 0) = static_cast<int>(scan.V.rows());
   EXPECT_EQ(fitter_->Run(scan, &r).code(), StatusCode::kInputError);
 }
