@@ -6,7 +6,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -31,6 +33,23 @@ struct BatchArgs {
     batch.jobs = std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, 64);
   }
 };
+
+// SIGINT or SIGTERM (Ctrl-C, a scheduler's time limit or scancel) stops the batch between
+// scans: the scans being converted finish, the rest stay pending in batch.json, and the exit
+// code is 128 + the signal. The handler is reset by its first signal: a second one ends the
+// process at once.
+std::atomic<int> g_stop_signal{0};
+
+void OnStopSignal(int signal) { g_stop_signal = signal; }
+
+void CatchStopSignals() {
+  struct sigaction action = {};
+  action.sa_handler = OnStopSignal;
+  action.sa_flags = SA_RESETHAND;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
 
 bool ParseShard(const std::string& s, int* index, int* count) {
   const auto slash = s.find('/');
@@ -143,11 +162,18 @@ void RegisterBatch(CLI::App& app, Context& ctx) {
         progress = std::make_unique<Progress>(todo, ctx.flags.quiet);
       };
       callbacks.progress = [&](const BatchItem& it, int, int) { progress->Done(it); };
+      callbacks.cancelled = []() { return g_stop_signal.load() != 0; };
+      CatchStopSignals();
       ScanBatchSummary summary;
       if (Status s = RunScanBatch(o, callbacks, &summary); !s.ok()) return Fail(ctx, s);
       for (const auto& w : summary.warnings) spdlog::warn("{}", w);
+      if (summary.cancelled)
+        spdlog::warn(
+            "stopped by signal {}: {} input(s) not started are pending in {} (--resume "
+            "converts them)",
+            g_stop_signal.load(), summary.pending, summary.report_path);
       if (ctx.flags.json) {
-        PrintJson(ctx, summary.ToJson(o));
+        std::cout << summary.ToJson(o).dump(2) << "\n";  // "ok": no input failed or stayed pending
       } else if (!ctx.flags.quiet) {
         size_t w = 5;
         for (const auto& it : summary.items) w = std::max(w, it.name.size());
@@ -156,10 +182,13 @@ void RegisterBatch(CLI::App& app, Context& ctx) {
         for (const auto& it : summary.items)
           std::cout << fmt::format("{:<{}}  {:<8}  {:>8.2f}  {}\n", it.name, w,
                                    BatchItemStatusName(it.status), it.seconds, it.error);
-        std::cout << fmt::format("{} converted, {} failed, {} skipped in {:.1f} s; {}\n",
-                                 summary.converted, summary.failed, summary.skipped,
-                                 summary.seconds, summary.report_path);
+        std::cout << fmt::format(
+            "{} converted, {} failed, {} skipped{} in {:.1f} s; {}\n", summary.converted,
+            summary.failed, summary.skipped,
+            summary.pending ? fmt::format(", {} pending", summary.pending) : std::string(),
+            summary.seconds, summary.report_path);
       }
+      if (summary.cancelled) return 128 + g_stop_signal.load();
       return summary.WorstExitCode();
     };
   });

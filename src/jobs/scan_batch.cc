@@ -199,6 +199,14 @@ void ConvertAll(const ScanBatchOptions& o, const GenericHead& head, const ScanFi
 
 }  // namespace
 
+nlohmann::json OptionsJson(const ScanBatchOptions& o) {
+  return {{"jobs", o.jobs},
+          {"resume", o.resume},
+          {"shard", o.shard},
+          {"shards", o.shards},
+          {"job", OptionsJson(o.job)}};
+}
+
 Status ScanBatchOptions::Check() const {
   if (inputs.empty()) return Status::InvalidArgument("batch: no inputs given");
   if (out.empty()) return Status::InvalidArgument("batch: no output folder given");
@@ -239,13 +247,16 @@ nlohmann::json ScanBatchSummary::ToJson(const ScanBatchOptions& options) const {
                     {"seconds", it.seconds},
                     {"stage_seconds", it.stages}});
   }
-  return {{"ok", failed == 0},
+  return {{"ok", failed == 0 && !cancelled},
           {"inputs", items.size()},
           {"converted", converted},
           {"failed", failed},
           {"skipped", skipped},
+          {"pending", pending},
+          {"cancelled", cancelled},
           {"jobs", options.jobs},
           {"shard", fmt::format("{}/{}", options.shard, options.shards)},
+          {"options", OptionsJson(options)},
           {"seconds", seconds},
           {"items", list}};
 }

@@ -33,6 +33,9 @@ struct ScanBatchOptions {
   Status Check() const;
 };
 
+/// The options as batch.json records them (the effective ones: defaults filled in).
+nlohmann::json OptionsJson(const ScanBatchOptions& options);
+
 enum class BatchItemStatus {
   kPending,  ///< not started (the batch was cancelled first)
   kOk,       ///< converted
@@ -61,7 +64,7 @@ struct ScanBatchSummary {
   std::vector<std::string> warnings;  ///< a worker that could not start (the others went on)
   /// The highest exit code among the failures (0 when none failed).
   int WorstExitCode() const;
-  /// What batch.json holds (without the effective options, which RunScanBatch adds).
+  /// What batch.json holds: the counts, the effective options and every item.
   nlohmann::json ToJson(const ScanBatchOptions& options) const;
 };
 

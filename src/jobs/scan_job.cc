@@ -14,6 +14,26 @@
 
 namespace headclone {
 
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ScanViewOptions, render_size, find_orientation,
+                                   roll_threshold_degrees)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ScanDepthOptions, neighbours, min_facing_cosine)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FineFitOptions, enabled, tolerance_mm, radius_mm)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SurfaceRefinementOptions, enabled, rounds, max_distance_mm,
+                                   normal_agreement_cosine, smoothness, point_weight, hold_weight,
+                                   max_samples, solver_tolerance, solver_max_iterations)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ScanPartOptions, ear_radius_mm, rigid_contact_mm,
+                                   eye_follow_radius_mm, teeth_follow_radius_mm)
+
+nlohmann::json OptionsJson(const ScanJobOptions& o) {
+  return {{"views", o.fit.views},
+          {"depths", o.fit.depths},
+          {"fine", o.fit.fine},
+          {"refine", o.fit.refine},
+          {"parts", o.fit.parts},
+          {"texture_size", o.fit.pipeline.texture.size},
+          {"texture_quality", o.output.jpeg_quality}};
+}
+
 Status ScanJobOptions::Check() const {
   Status s = fit.Check();
   return s.ok() ? output.Check() : s;
@@ -65,6 +85,7 @@ Status ConvertScan(const ScanFitter& fitter, const GenericHead& head, const std:
     orientation.push_back({sm.orientation(i, 0), sm.orientation(i, 1), sm.orientation(i, 2)});
   const nlohmann::json extra{
       {"input", input},
+      {"options", OptionsJson(ScanJobOptions{fitter.options(), output})},
       {"scan",
        {{"vertices", scan.num_vertices()},
         {"triangles", scan.num_faces()},

@@ -18,6 +18,11 @@ struct ScanJobOptions {
   Status Check() const;
 };
 
+/// The effective options as report.json and batch.json record them: every option of the scan fit's
+/// own steps (views, depths, fine fit, refinement, parts), the texture's size and the output's
+/// JPEG quality; the photo path's other options are that release's defaults.
+nlohmann::json OptionsJson(const ScanJobOptions& options);
+
 struct ScanJobSummary {
   nlohmann::json report;                  ///< what report.json holds
   std::map<std::string, double> seconds;  ///< read, per fitting stage, write

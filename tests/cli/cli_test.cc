@@ -404,6 +404,39 @@ TEST(Cli, BatchKilledAtAnyMomentResumesToTheSameOutputs) {
   }
 }
 
+TEST(Cli, BatchStoppedBySigtermFinishesItsScanLeavesTheRestPendingAndResumes) {
+  testing::TempDir dir;
+  for (const char* n : {"in/a.obj", "in/b.obj", "in/c.obj", "in/d.obj"}) WriteGenericScan(dir, n);
+  const std::string batch = std::string(HEADCLONE_BINARY) + " --quiet batch " + dir.path("in") +
+                            " -j 1 --texture-size 256 --out " + dir.path("out");
+  // SIGTERM (what scancel and a time limit send) as soon as the first output is complete.
+  const RunResult r = testing::RunCommand(
+      "(" + batch + " > /dev/null 2>&1 & pid=$!; n=0; until ls " + dir.path("out") +
+      "/*/report.json > /dev/null 2>&1 || [ $n -gt 3000 ]; do sleep 0.02; n=$((n+1)); done; "
+      "kill -TERM $pid; wait $pid; echo $?)");
+  EXPECT_EQ(r.out.substr(0, 3), "143") << r.out;  // 128 + SIGTERM
+  const nlohmann::json j = nlohmann::json::parse(testing::ReadText(dir.path("out/batch.json")));
+  EXPECT_TRUE(j["cancelled"].get<bool>());
+  EXPECT_FALSE(j["ok"].get<bool>());
+  EXPECT_EQ(j["failed"], 0);
+  EXPECT_GE(j["converted"].get<int>(), 1);
+  EXPECT_GE(j["pending"].get<int>(), 1);
+  EXPECT_EQ(j["converted"].get<int>() + j["pending"].get<int>(), 4);
+  for (const auto& it : j["items"]) {
+    const bool done = it["status"] == "ok";
+    EXPECT_TRUE(done || it["status"] == "pending") << it;
+    EXPECT_EQ(fs::exists(it["output"].get<std::string>()), done) << it;
+  }
+  for (const auto& e : fs::directory_iterator(dir.path("out")))
+    EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos) << e.path();
+  ASSERT_EQ(testing::RunCommand(batch + " --resume > /dev/null 2>&1").code, 0);
+  const nlohmann::json resumed =
+      nlohmann::json::parse(testing::ReadText(dir.path("out/batch.json")));
+  EXPECT_EQ(resumed["converted"].get<int>() + resumed["skipped"].get<int>(), 4);
+  EXPECT_EQ(resumed["skipped"], j["converted"]);
+  EXPECT_EQ(resumed["pending"], 0);
+}
+
 TEST(Cli, BatchSurvivesTheInputsThatOnceCrashedIt) {
   testing::TempDir dir;
   WriteGenericScan(dir, "in/good.obj");
