@@ -1,4 +1,4 @@
-// Feeds glTF 2.0 binary bytes to headclone::ReadMesh (tinygltf, gltf_io.cc) as in.glb.
+// Feeds glTF 2.0 binary bytes to headclone::ReadMesh (tinygltf, gltf_read.cc) as in.glb.
 
 #include "core/mesh_io.h"
 #include "fuzz_common.h"

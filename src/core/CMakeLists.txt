@@ -1,5 +1,5 @@
 # core: mesh, image and feature-point data plus all file I/O. Third-party readers stay private:
-# OpenImageIO only in image_io.cc, Coin3D only in vrml_io.cc, tinygltf only in gltf_io.cc.
+# OpenImageIO only in image_io.cc, Coin3D only in vrml_io.cc, tinygltf only in gltf_read.cc and gltf_write.cc.
 add_library(headclone_core
   atomic_file.cc
   image_io.cc
@@ -8,7 +8,9 @@ add_library(headclone_core
   mesh_io.cc
   obj_io.cc
   ply_io.cc
-  gltf_io.cc
+  gltf_read.cc
+  gltf_read_checks.cc
+  gltf_write.cc
   vrml_io.cc
   generic_head.cc
   mesh_checks.cc

@@ -1,0 +1,309 @@
+// glTF 2.0 binary (.glb) writing through tinygltf (private to gltf_write.cc and gltf_read.cc):
+// one mesh with a primitive per part, embedded textures, named morph targets
+// (mesh.extras.targetNames) and animation clips of their weights.
+#include <tiny_gltf.h>
+
+#include <map>
+#include <sstream>
+
+#include "core/atomic_file.h"
+#include "core/mesh_io.h"
+#include "core/texture_files.h"
+
+namespace headclone {
+
+namespace {
+
+class BinBuilder {
+ public:
+  explicit BinBuilder(tinygltf::Model* model) : model_(model) {}
+
+  int AddView(const void* data, size_t bytes, int target) {
+    while (bin_.size() % 4) bin_.push_back(0);
+    tinygltf::BufferView view;
+    view.buffer = 0;
+    view.byteOffset = bin_.size();
+    view.byteLength = bytes;
+    if (target) view.target = target;
+    const auto* p = static_cast<const unsigned char*>(data);
+    bin_.insert(bin_.end(), p, p + bytes);
+    model_->bufferViews.push_back(view);
+    return static_cast<int>(model_->bufferViews.size()) - 1;
+  }
+
+  // Adds a float accessor of `type` (VEC3, VEC2, SCALAR) with min/max filled in.
+  int AddFloats(const std::vector<float>& values, int type, int comps, int target, bool minmax) {
+    tinygltf::Accessor acc;
+    acc.bufferView = AddView(values.data(), values.size() * sizeof(float), target);
+    acc.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+    acc.type = type;
+    acc.count = values.size() / comps;
+    if (minmax && acc.count > 0) {
+      acc.minValues.assign(comps, 1e300);
+      acc.maxValues.assign(comps, -1e300);
+      for (size_t i = 0; i < acc.count; ++i) {
+        for (int c = 0; c < comps; ++c) {
+          acc.minValues[c] = std::min<double>(acc.minValues[c], values[i * comps + c]);
+          acc.maxValues[c] = std::max<double>(acc.maxValues[c], values[i * comps + c]);
+        }
+      }
+    }
+    model_->accessors.push_back(acc);
+    return static_cast<int>(model_->accessors.size()) - 1;
+  }
+
+  int AddIndices(const std::vector<uint32_t>& idx) {
+    tinygltf::Accessor acc;
+    acc.bufferView = AddView(idx.data(), idx.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+    acc.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+    acc.type = TINYGLTF_TYPE_SCALAR;
+    acc.count = idx.size();
+    model_->accessors.push_back(acc);
+    return static_cast<int>(model_->accessors.size()) - 1;
+  }
+
+  void Finish() {
+    while (bin_.size() % 4) bin_.push_back(0);
+    tinygltf::Buffer buffer;
+    buffer.data = std::move(bin_);
+    model_->buffers.push_back(std::move(buffer));
+  }
+
+ private:
+  tinygltf::Model* model_;
+  std::vector<unsigned char> bin_;
+};
+
+// glTF has one index per corner: the glTF vertices (a mesh vertex and its texture coordinate)
+// and the faces over them.
+struct GlbVertices {
+  std::vector<int> gv_vertex, gv_uv;
+  Eigen::MatrixXi GF;
+};
+
+GlbVertices SplitUvCorners(const Mesh& mesh, bool uv) {
+  GlbVertices g;
+  std::vector<int>& gv_vertex = g.gv_vertex;
+  std::vector<int>& gv_uv = g.gv_uv;
+  Eigen::MatrixXi& GF = g.GF;
+  GF.resize(mesh.F.rows(), 3);
+  if (uv) {
+    std::vector<std::map<int, int>> seen(mesh.V.rows());
+    for (int f = 0; f < mesh.F.rows(); ++f) {
+      for (int k = 0; k < 3; ++k) {
+        const int v = mesh.F(f, k), t = mesh.FUV(f, k);
+        auto [it, inserted] = seen[v].emplace(t, static_cast<int>(gv_vertex.size()));
+        if (inserted) {
+          gv_vertex.push_back(v);
+          gv_uv.push_back(t);
+        }
+        GF(f, k) = it->second;
+      }
+    }
+    // Vertices no face uses are kept too (the reader then returns the same vertex count).
+    for (int v = 0; v < mesh.V.rows(); ++v) {
+      if (seen[v].empty()) {
+        gv_vertex.push_back(v);
+        gv_uv.push_back(-1);
+      }
+    }
+  } else {
+    gv_vertex.resize(mesh.V.rows());
+    for (int v = 0; v < mesh.V.rows(); ++v) gv_vertex[v] = v;
+    GF = mesh.F;
+  }
+  return g;
+}
+
+// The vertex attributes' accessors (-1: none) and one POSITION accessor per morph target.
+struct GlbAttributes {
+  int pos_acc = -1, nrm_acc = -1, tex_acc = -1, col_acc = -1;
+  std::vector<int> target_acc;
+};
+
+GlbAttributes AddAttributes(const Mesh& mesh, const GlbVertices& g, bool uv, BinBuilder& bin) {
+  const std::vector<int>& gv_vertex = g.gv_vertex;
+  const std::vector<int>& gv_uv = g.gv_uv;
+  const size_t ng = gv_vertex.size();
+  const Eigen::MatrixXd N =
+      mesh.N.rows() == mesh.V.rows() ? mesh.N : ComputeVertexNormals(mesh.V, mesh.F);
+
+  std::vector<float> pos(ng * 3), nrm(ng * 3), tex, col;
+  for (size_t i = 0; i < ng; ++i) {
+    for (int c = 0; c < 3; ++c) {
+      pos[i * 3 + c] = static_cast<float>(mesh.V(gv_vertex[i], c));
+      nrm[i * 3 + c] = static_cast<float>(N(gv_vertex[i], c));
+    }
+  }
+  GlbAttributes a;
+  a.pos_acc = bin.AddFloats(pos, TINYGLTF_TYPE_VEC3, 3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+  a.nrm_acc = bin.AddFloats(nrm, TINYGLTF_TYPE_VEC3, 3, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+  if (uv) {
+    tex.resize(ng * 2);
+    for (size_t i = 0; i < ng; ++i) {
+      const int t = gv_uv[i];
+      tex[i * 2] = t < 0 ? 0.f : static_cast<float>(mesh.UV(t, 0));
+      tex[i * 2 + 1] = t < 0 ? 0.f : static_cast<float>(1.0 - mesh.UV(t, 1));  // glTF: v down
+    }
+    a.tex_acc = bin.AddFloats(tex, TINYGLTF_TYPE_VEC2, 2, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+  }
+  if (mesh.C.rows() == mesh.V.rows() && mesh.C.rows() > 0) {
+    col.resize(ng * 3);
+    for (size_t i = 0; i < ng; ++i)
+      for (int c = 0; c < 3; ++c) col[i * 3 + c] = mesh.C(gv_vertex[i], c);
+    a.col_acc = bin.AddFloats(col, TINYGLTF_TYPE_VEC3, 3, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+  }
+  for (const auto& t : mesh.morph_targets) {
+    std::vector<float> d(ng * 3);
+    for (size_t i = 0; i < ng; ++i)
+      for (int c = 0; c < 3; ++c) d[i * 3 + c] = static_cast<float>(t.dV(gv_vertex[i], c));
+    a.target_acc.push_back(
+        bin.AddFloats(d, TINYGLTF_TYPE_VEC3, 3, TINYGLTF_TARGET_ARRAY_BUFFER, true));
+  }
+  return a;
+}
+
+// Materials and embedded textures: the glTF material of each mesh material.
+Status AddMaterials(const std::string& path, const Mesh& mesh, const MeshWriteOptions& options,
+                    tinygltf::Model& model, BinBuilder& bin, std::vector<int>* out) {
+  Status s = Status::Ok();
+  std::vector<int>& gltf_material = *out;
+  gltf_material.assign(mesh.materials.size(), -1);
+  for (size_t i = 0; i < mesh.materials.size(); ++i) {
+    const Material& m = mesh.materials[i];
+    tinygltf::Material gm;
+    gm.name = m.name;
+    gm.doubleSided = true;
+    gm.pbrMetallicRoughness.baseColorFactor = {m.base_color.x(), m.base_color.y(), m.base_color.z(),
+                                               1.0};
+    gm.pbrMetallicRoughness.metallicFactor = 0.0;
+    gm.pbrMetallicRoughness.roughnessFactor = 0.8;
+    if (!m.texture.empty()) {
+      std::vector<uint8_t> storage;
+      const std::vector<uint8_t>* bytes = nullptr;
+      const std::string format = TextureFormatOf(m, options);
+      s = EncodeTexture(m, format, options, &storage, &bytes);
+      if (!s.ok()) return Status::OutputError(path + ": " + s.message());
+      tinygltf::Image image;
+      image.name = m.name;
+      image.mimeType = format == "jpeg" ? "image/jpeg" : "image/png";
+      image.bufferView = bin.AddView(bytes->data(), bytes->size(), 0);
+      model.images.push_back(image);
+      if (model.samplers.empty()) {
+        tinygltf::Sampler sampler;
+        sampler.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
+        sampler.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR;
+        sampler.wrapS = sampler.wrapT = TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
+        model.samplers.push_back(sampler);
+      }
+      tinygltf::Texture texture;
+      texture.source = static_cast<int>(model.images.size()) - 1;
+      texture.sampler = 0;
+      model.textures.push_back(texture);
+      gm.pbrMetallicRoughness.baseColorTexture.index = static_cast<int>(model.textures.size()) - 1;
+    }
+    model.materials.push_back(gm);
+    gltf_material[i] = static_cast<int>(model.materials.size()) - 1;
+  }
+  return Status::Ok();
+}
+
+// The one mesh (a primitive per part), its node and the scene.
+void AddHeadMesh(const Mesh& mesh, const GlbVertices& g, const GlbAttributes& a,
+                 const std::vector<int>& gltf_material, tinygltf::Model& model, BinBuilder& bin) {
+  const Eigen::MatrixXi& GF = g.GF;
+  tinygltf::Mesh gmesh;
+  gmesh.name = "head";
+  for (size_t p = 0; p < mesh.parts.size(); ++p) {
+    std::vector<uint32_t> idx;
+    for (int f = 0; f < mesh.F.rows(); ++f) {
+      if (mesh.face_part[f] != static_cast<int>(p)) continue;
+      for (int k = 0; k < 3; ++k) idx.push_back(static_cast<uint32_t>(GF(f, k)));
+    }
+    if (idx.empty()) continue;
+    tinygltf::Primitive prim;
+    prim.mode = TINYGLTF_MODE_TRIANGLES;
+    prim.indices = bin.AddIndices(idx);
+    prim.attributes["POSITION"] = a.pos_acc;
+    prim.attributes["NORMAL"] = a.nrm_acc;
+    if (a.tex_acc >= 0) prim.attributes["TEXCOORD_0"] = a.tex_acc;
+    if (a.col_acc >= 0) prim.attributes["COLOR_0"] = a.col_acc;
+    if (mesh.parts[p].material >= 0) prim.material = gltf_material[mesh.parts[p].material];
+    for (int t : a.target_acc) prim.targets.push_back({{"POSITION", t}});
+    prim.extras =
+        tinygltf::Value(tinygltf::Value::Object{{"part", tinygltf::Value(mesh.parts[p].name)}});
+    gmesh.primitives.push_back(prim);
+  }
+  if (!mesh.morph_targets.empty()) {
+    tinygltf::Value::Array names;
+    for (const auto& t : mesh.morph_targets) names.emplace_back(t.name);
+    gmesh.extras =
+        tinygltf::Value(tinygltf::Value::Object{{"targetNames", tinygltf::Value(names)}});
+    gmesh.weights.assign(mesh.morph_targets.size(), 0.0);
+  }
+  model.meshes.push_back(gmesh);
+  tinygltf::Node node;
+  node.mesh = 0;
+  node.name = "head";
+  model.nodes.push_back(node);
+  tinygltf::Scene scene;
+  scene.nodes = {0};
+  model.scenes.push_back(scene);
+  model.defaultScene = 0;
+}
+
+// One animation clip per morph animation: its times and every target's weights.
+void AddAnimations(const Mesh& mesh, tinygltf::Model& model, BinBuilder& bin) {
+  for (const auto& a : mesh.animations) {
+    std::vector<float> times(a.times.size()), weights(a.weights.size());
+    for (int k = 0; k < a.times.size(); ++k) times[k] = static_cast<float>(a.times[k]);
+    for (int k = 0; k < a.weights.rows(); ++k)
+      for (int t = 0; t < a.weights.cols(); ++t)
+        weights[k * a.weights.cols() + t] = static_cast<float>(a.weights(k, t));
+    tinygltf::Animation ga;
+    ga.name = a.name;
+    tinygltf::AnimationSampler sampler;
+    sampler.input = bin.AddFloats(times, TINYGLTF_TYPE_SCALAR, 1, 0, true);
+    sampler.output = bin.AddFloats(weights, TINYGLTF_TYPE_SCALAR, 1, 0, false);
+    sampler.interpolation = "LINEAR";
+    ga.samplers.push_back(sampler);
+    tinygltf::AnimationChannel channel;
+    channel.sampler = 0;
+    channel.target_node = 0;
+    channel.target_path = "weights";
+    ga.channels.push_back(channel);
+    model.animations.push_back(ga);
+  }
+}
+
+}  // namespace
+
+Status WriteGlb(const std::string& path, const Mesh& mesh, const MeshWriteOptions& options) {
+  Status s = ValidateMesh(mesh, path);
+  if (!s.ok()) return Status::InvalidArgument(s.message());
+  if (mesh.F.rows() == 0) return Status::InvalidArgument(path + ": a .glb needs triangles");
+
+  const bool uv = mesh.has_uvs();
+  const GlbVertices g = SplitUvCorners(mesh, uv);
+
+  tinygltf::Model model;
+  model.asset.version = "2.0";
+  model.asset.generator = options.generator;
+  BinBuilder bin(&model);
+  const GlbAttributes a = AddAttributes(mesh, g, uv, bin);
+  std::vector<int> gltf_material;
+  s = AddMaterials(path, mesh, options, model, bin, &gltf_material);
+  if (!s.ok()) return s;
+  AddHeadMesh(mesh, g, a, gltf_material, model, bin);
+  AddAnimations(mesh, model, bin);
+  bin.Finish();
+
+  std::ostringstream stream;
+  tinygltf::TinyGLTF writer;
+  if (!writer.WriteGltfSceneToStream(&model, stream, false, true)) {
+    return Status::OutputError(path + ": glTF serialization failed");
+  }
+  return WriteTextFileAtomically(path, stream.str());
+}
+
+}  // namespace headclone
