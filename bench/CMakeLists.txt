@@ -19,19 +19,16 @@ target_link_libraries(dffd_bench PRIVATE headclone_deform headclone_bench_common
 
 #   build/bench/photo_bench [--data ../shared/data]     (accuracy and speed on the LPS renders)
 add_executable(photo_bench photo_bench.cc)
-target_compile_definitions(photo_bench PRIVATE HEADCLONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(photo_bench PRIVATE headclone_pipeline headclone_eval)
+target_link_libraries(photo_bench PRIVATE headclone_pipeline headclone_eval headclone_bench_common)
 
 #   build/bench/scan_bench [--data ../shared/data] [--repeat 5]   (range scans: accuracy, speed)
 add_executable(scan_bench scan_bench.cc)
-target_compile_definitions(scan_bench PRIVATE HEADCLONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(scan_bench PRIVATE headclone_rangefit headclone_eval)
+target_link_libraries(scan_bench PRIVATE headclone_rangefit headclone_eval headclone_bench_common)
 
 #   build/bench/animation_bench [--data ../shared/data] [--repeat 20]   (per-frame playback cost)
 add_executable(animation_bench animation_bench.cc)
-target_compile_definitions(animation_bench PRIVATE HEADCLONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(animation_bench PRIVATE headclone_animation headclone_render
-                      nlohmann_json::nlohmann_json)
+                      headclone_bench_common)
 
 #   build/bench/editor_bench [--data ../shared/data] [--repeat 5]   (the editor's update latency)
 add_executable(editor_bench editor_bench.cc)
@@ -40,5 +37,4 @@ target_link_libraries(editor_bench PRIVATE headclone_editor headclone_bench_comm
 #   build/bench/batch_bench [--data ../shared/data] [--copies 8] [--jobs 1,2] [--repeat 1]
 #   (the scan batch's throughput on copies of the LPS scans; --binary PATH runs another build)
 add_executable(batch_bench batch_bench.cc)
-target_compile_definitions(batch_bench PRIVATE HEADCLONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(batch_bench PRIVATE headclone_jobs nlohmann_json::nlohmann_json)
+target_link_libraries(batch_bench PRIVATE headclone_jobs headclone_bench_common)

@@ -7,7 +7,6 @@
 // Usage: animation_bench [--data DIR] [--repeat N]
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -15,35 +14,25 @@
 
 #include "animation/fap_mapper.h"
 #include "animation/mpa_rig.h"
-#include "bench_args.h"
+#include "bench_common.h"
 #include "render/offscreen_renderer.h"
 
 namespace headclone {
 namespace {
 
-double Percentile(std::vector<double> v, double p) {
-  std::sort(v.begin(), v.end());
-  return v[static_cast<size_t>(p * (v.size() - 1))];
-}
+using bench::Percentile;
 
 int Run(const std::string& data, int repeat) {
   GenericHead head;
   Status s = LoadGenericHead(DefaultGenericModelsFolder(), &head);
-  if (!s.ok()) {
-    std::fprintf(stderr, "%s\n", s.message().c_str());
-    return 3;
-  }
-  const auto t0 = std::chrono::steady_clock::now();
+  if (!s.ok()) return bench::Fail(s, 3);
+  const Stopwatch setup_watch;
   MpaRig rig;
   FapMapper mapper;
   s = MpaRig::Create(head, head.mesh, &rig);
   if (s.ok()) s = FapMapper::Create(head, &mapper);
-  const double setup_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  if (!s.ok()) {
-    std::fprintf(stderr, "%s\n", s.message().c_str());
-    return 4;
-  }
+  const double setup_ms = 1e3 * setup_watch.Seconds();
+  if (!s.ok()) return bench::Fail(s, 4);
   nlohmann::json out;
   out["head_vertices"] = head.mesh.num_vertices();
   out["mpas"] = rig.num_mpas();
@@ -58,18 +47,14 @@ int Run(const std::string& data, int repeat) {
   std::sort(files.begin(), files.end());
   for (const std::string& f : files) {
     FapStream stream;
-    if (!(s = ReadFapStream(f, &stream)).ok()) {
-      std::fprintf(stderr, "%s\n", s.message().c_str());
-      return 3;
-    }
+    if (!(s = ReadFapStream(f, &stream)).ok()) return bench::Fail(s, 3);
     std::vector<double> us;
     for (int r = 0; r < repeat; ++r) {
       for (int i = 0; i < stream.num_frames(); ++i) {
-        const auto a = std::chrono::steady_clock::now();
-        mapper.Intensities(stream, i, &w);
-        rig.Evaluate(w, &V);
-        us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - a)
-                         .count());
+        us.push_back(1e6 * bench::TimeRun([&] {
+                       mapper.Intensities(stream, i, &w);
+                       rig.Evaluate(w, &V);
+                     }));
       }
     }
     all.insert(all.end(), us.begin(), us.end());
@@ -93,29 +78,25 @@ int Run(const std::string& data, int repeat) {
     std::vector<double> ms;
     RenderResult rr;
     for (int i = 0; i < 10; ++i) {
-      const auto a = std::chrono::steady_clock::now();
-      rig.Evaluate(Eigen::VectorXd::Constant(rig.num_mpas(), 0.1 * i), &m.V);
-      m.N.resize(0, 3);
-      renderer->Render(m, cam, RenderOptions(), &rr);
-      ms.push_back(
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count());
+      ms.push_back(1e3 * bench::TimeRun([&] {
+                     rig.Evaluate(Eigen::VectorXd::Constant(rig.num_mpas(), 0.1 * i), &m.V);
+                     m.N.resize(0, 3);
+                     renderer->Render(m, cam, RenderOptions(), &rr);
+                   }));
     }
     out["render_512_ms_median"] = Percentile(ms, 0.5);
   }
-  std::printf("%s\n", out.dump(2).c_str());
-  return 0;
+  return bench::PrintJson(out);
 }
 
 }  // namespace
 }  // namespace headclone
 
 int main(int argc, char** argv) {
-  std::string data = std::string(HEADCLONE_SOURCE_DIR) + "/../shared/data";
-  int repeat = 20;
   using namespace headclone::bench;
-  int exit_code = 0;
-  if (!ParseBenchArgs(argc, argv, "Usage: animation_bench [--data DIR] [--repeat N]",
-                      {TextOption("--data", &data), IntOption("--repeat", &repeat, 1)}, &exit_code))
-    return exit_code;
-  return headclone::Run(data, repeat);
+  std::string data = DefaultDataFolder();
+  int repeat = 20;
+  return RunBench(argc, argv, "Usage: animation_bench [--data DIR] [--repeat N]",
+                  {TextOption("--data", &data), IntOption("--repeat", &repeat, 1)},
+                  [&] { return headclone::Run(data, repeat); });
 }

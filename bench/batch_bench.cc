@@ -19,7 +19,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -30,13 +29,14 @@
 #include <string>
 #include <vector>
 
-#include "bench_args.h"
+#include "bench_common.h"
 #include "jobs/scan_batch.h"
 
 extern char** environ;
 
 namespace {
 namespace fs = std::filesystem;
+using headclone::bench::Median;
 
 // One batch over `in` into `dir` at -j `jobs`, in a child process: `binary`'s `batch` when
 // given, else a fork calling RunScanBatch. Returns the child's exit status.
@@ -69,11 +69,6 @@ int RunBatch(const std::string& binary, const fs::path& in, const fs::path& dir,
   int status = 0;
   ::waitpid(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
 }
 
 int Run(const std::string& binary, const std::string& data, int copies,
@@ -109,10 +104,9 @@ int Run(const std::string& binary, const std::string& data, int copies,
     for (const int j : jobs) {
       const fs::path dir = tmp / ("out_j" + std::to_string(j));
       fs::remove_all(dir, ec);
-      const auto a = std::chrono::steady_clock::now();
+      const headclone::Stopwatch watch;
       const int rc = RunBatch(binary, in, dir, j);
-      wall[j].push_back(
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+      wall[j].push_back(watch.Seconds());
       if (rc != 0) {
         std::fprintf(stderr, "batch -j %d into %s: exit status %d\n", j, dir.c_str(), rc);
         fs::remove_all(tmp, ec);
@@ -155,18 +149,17 @@ int Run(const std::string& binary, const std::string& data, int copies,
     out["jobs"][std::to_string(j)] = o;
   }
   fs::remove_all(tmp, ec);
-  std::printf("%s\n", out.dump(2).c_str());
-  return 0;
+  return headclone::bench::PrintJson(out);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string data = std::string(HEADCLONE_SOURCE_DIR) + "/../shared/data";
+  using namespace headclone::bench;
+  std::string data = DefaultDataFolder();
   std::string binary;  // empty: the batch of this build, in-process
   int copies = 8, repeat = 1;
   std::vector<int> jobs = {1, 2};
-  using namespace headclone::bench;
   const BenchOption job_list{"--jobs",
                              [&jobs](const std::string& v) {
                                jobs.clear();
@@ -179,14 +172,10 @@ int main(int argc, char** argv) {
                                return !jobs.empty();
                              },
                              "job counts >= 1 separated by commas"};
-  int exit_code = 0;
-  if (!ParseBenchArgs(
-          argc, argv,
-          "Usage: batch_bench [--data DIR] [--copies N] [--jobs 1,2] [--repeat R] "
-          "[--binary PATH]",
-          {TextOption("--data", &data), TextOption("--binary", &binary),
-           IntOption("--copies", &copies, 1), IntOption("--repeat", &repeat, 1), job_list},
-          &exit_code))
-    return exit_code;
-  return Run(binary, data, copies, jobs, repeat);
+  return RunBench(argc, argv,
+                  "Usage: batch_bench [--data DIR] [--copies N] [--jobs 1,2] [--repeat R] "
+                  "[--binary PATH]",
+                  {TextOption("--data", &data), TextOption("--binary", &binary),
+                   IntOption("--copies", &copies, 1), IntOption("--repeat", &repeat, 1), job_list},
+                  [&] { return Run(binary, data, copies, jobs, repeat); });
 }

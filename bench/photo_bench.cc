@@ -17,7 +17,6 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <limits>
@@ -25,7 +24,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "bench_args.h"
+#include "bench_common.h"
 #include "core/memory.h"
 #include "core/mesh_io.h"
 #include "eval/head_accuracy.h"
@@ -82,13 +81,9 @@ nlohmann::json FeatureErrors(const GenericHead& head, const PhotoHead& r, const 
     depth[group].push_back(e);
     depth["all"].push_back(std::abs(e));
   }
-  auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.empty() ? 0.0 : v[v.size() / 2];
-  };
   nlohmann::json j;
-  for (const auto& [g, v] : dist) j["surface_distance_median_mm"][g] = median(v);
-  for (const auto& [g, v] : depth) j["front_point_depth_error_median_mm"][g] = median(v);
+  for (const auto& [g, v] : dist) j["surface_distance_median_mm"][g] = bench::Median(v);
+  for (const auto& [g, v] : depth) j["front_point_depth_error_median_mm"][g] = bench::Median(v);
   j["note"] = "depth error signed per group (+: in front of the scan), absolute for 'all'";
   return j;
 }
@@ -111,31 +106,17 @@ int Run(const std::string& data) {
   if (st.ok()) st = ReadImage(lps + "/front.png", &front);
   if (st.ok()) st = ReadImage(lps + "/side.png", &side);
   if (st.ok()) st = ReadMesh(scan_path, &scan);
-  if (!st.ok()) {
-    std::fprintf(stderr, "%s\n", st.message().c_str());
-    return 3;
-  }
-  const auto t0 = std::chrono::steady_clock::now();
+  if (!st.ok()) return bench::Fail(st, 3);
+  const Stopwatch cold_watch;  // creation, then creation plus the first run
   std::unique_ptr<PhotoPipeline> pipeline;
   st = PhotoPipeline::Create(head, PhotoPipelineOptions(), &pipeline);
-  const double create_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double create_s = cold_watch.Seconds();
   PhotoHead cold;
   if (st.ok()) st = pipeline->Run(front, side, &cold);
-  const double cold_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!st.ok()) {
-    std::fprintf(stderr, "%s\n", st.message().c_str());
-    return 4;
-  }
-  std::vector<double> warm;
+  const double cold_s = cold_watch.Seconds();
+  if (!st.ok()) return bench::Fail(st, 4);
   PhotoHead r;
-  for (int i = 0; i < 5; ++i) {
-    const auto a = std::chrono::steady_clock::now();
-    pipeline->Run(front, side, &r);
-    warm.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
-  }
-  std::sort(warm.begin(), warm.end());
+  const std::vector<double> warm = bench::TimeRuns(5, [&] { pipeline->Run(front, side, &r); });
 
   // Scan coordinates of detected front points: (x, y) from camera.json, z the scan's front-most
   // surface there.
@@ -172,7 +153,7 @@ int Run(const std::string& data) {
   out["speed"] = {{"cold_seconds", cold_s},
                   {"create_seconds", create_s},
                   {"cold_shape_seconds", cold_shape_s},
-                  {"warm_seconds_median", warm[warm.size() / 2]},
+                  {"warm_seconds_median", bench::Median(warm)},
                   {"peak_memory_mb", PeakMemoryMb()},
                   {"photo_size", {front.width, front.height}}};
   for (const auto& [k, v] : r.seconds) out["speed"]["warm_stage_seconds"][k] = v;
@@ -181,10 +162,8 @@ int Run(const std::string& data) {
 
   // Texture fidelity (issue #5): the textured head re-rendered unlit against the photos.
   nlohmann::json fidelity;
-  if (!(st = TextureFidelity(pipeline->renderer(), head, r, &fidelity)).ok()) {
-    std::fprintf(stderr, "%s\n", st.message().c_str());
-    return 4;
-  }
+  if (!(st = TextureFidelity(pipeline->renderer(), head, r, &fidelity)).ok())
+    return bench::Fail(st, 4);
   out["texture"]["front"] = fidelity["front"];
   out["texture"]["side"] = fidelity["side"];
   out["texture"]["seam_gradient_ratio"] = r.texture.seam_gradient_ratio;
@@ -193,20 +172,16 @@ int Run(const std::string& data) {
   out["texture"]["photo_coverage"] = r.texture.photo_coverage;
   out["texture"]["size"] = r.texture.image.width;
   out["texture"]["seconds"] = r.seconds["texture"];
-  std::printf("%s\n", out.dump(2).c_str());
-  return 0;
+  return bench::PrintJson(out);
 }
 
 }  // namespace
 }  // namespace headclone
 
 int main(int argc, char** argv) {
-  headclone::UseOneRetainingHeap();  // as the CLI does
-  std::string data = std::string(HEADCLONE_SOURCE_DIR) + "/../shared/data";
-  int exit_code = 0;
-  if (!headclone::bench::ParseBenchArgs(argc, argv, "Usage: photo_bench [--data DIR]",
-                                        {headclone::bench::TextOption("--data", &data)},
-                                        &exit_code))
-    return exit_code;
-  return headclone::Run(data);
+  using namespace headclone;
+  UseOneRetainingHeap();  // as the CLI does
+  std::string data = bench::DefaultDataFolder();
+  return bench::RunBench(argc, argv, "Usage: photo_bench [--data DIR]",
+                         {bench::TextOption("--data", &data)}, [&] { return Run(data); });
 }

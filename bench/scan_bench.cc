@@ -13,13 +13,12 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "bench_args.h"
+#include "bench_common.h"
 #include "core/memory.h"
 #include "core/mesh_io.h"
 #include "eval/head_accuracy.h"
@@ -29,10 +28,6 @@
 
 namespace headclone {
 namespace {
-
-double Since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
 
 // Midpoint subdivision (each triangle into four; positions and texture coordinates), for a dense
 // scan of the same shape.
@@ -88,50 +83,35 @@ int Run(const std::string& data, int repeat, const ScanFitOptions& options) {
   const std::string dir = data + "/scans/lee-perry-smith/";
   GenericHead head;
   Status st = LoadGenericHead(DefaultGenericModelsFolder(), &head);
-  if (!st.ok()) {
-    std::fprintf(stderr, "%s\n", st.message().c_str());
-    return 3;
-  }
-  auto t0 = std::chrono::steady_clock::now();
+  if (!st.ok()) return bench::Fail(st, 3);
+  const Stopwatch setup_watch;
   std::unique_ptr<ScanFitter> fitter;
   st = ScanFitter::Create(head, options, &fitter);
-  if (!st.ok()) {
-    std::fprintf(stderr, "%s\n", st.message().c_str());
-    return 4;
-  }
+  if (!st.ok()) return bench::Fail(st, 4);
   nlohmann::json out;
-  out["setup_seconds"] = Since(t0);
+  out["setup_seconds"] = setup_watch.Seconds();
   for (const auto& [k, v] : fitter->pipeline().create_seconds()) out["setup_part_seconds"][k] = v;
   const std::vector<std::string> marks = {"eye_outer_corner_l", "eye_outer_corner_r",
                                           "nose_tip",           "chin_bottom",
                                           "lip_corner_l",       "lip_corner_r"};
   auto run = [&](const Mesh& scan, int n, ScanHead* r, Timed* timed) -> Status {
     std::vector<double> secs;
-    for (int i = 0; i < n; ++i) {
-      const auto a = std::chrono::steady_clock::now();
-      Status s = fitter->Run(scan, r);
-      if (!s.ok()) return s;
-      secs.push_back(Since(a));
-    }
-    std::sort(secs.begin(), secs.end());
-    timed->median_seconds = secs[secs.size() / 2];
+    const auto fit = [&] { return fitter->Run(scan, r); };
+    const Status s = bench::TimeRuns(n, fit, &secs);
+    if (!s.ok()) return s;
+    timed->median_seconds = bench::Median(secs);
     timed->stages = r->head.seconds;
     return Status::Ok();
   };
   for (const std::string name : {"lps_front_scan", "lps_full_scan"}) {
     Mesh scan;
-    const auto a = std::chrono::steady_clock::now();
-    if (!(st = ReadMesh(dir + name + ".wrl", &scan)).ok()) {
-      std::fprintf(stderr, "%s (pass --data)\n", st.message().c_str());
-      return 3;
-    }
+    const Stopwatch read_watch;
+    if (!(st = ReadMesh(dir + name + ".wrl", &scan)).ok())
+      return bench::Fail(Status::InputError(st.message() + " (pass --data)"), 3);
     Timed timed;
-    timed.read_seconds = Since(a);
+    timed.read_seconds = read_watch.Seconds();
     ScanHead r;
-    if (!(st = run(scan, repeat, &r, &timed)).ok()) {
-      std::fprintf(stderr, "%s: %s\n", name.c_str(), st.message().c_str());
-      return 4;
-    }
+    if (!(st = run(scan, repeat, &r, &timed)).ok()) return bench::Fail(st, 4, name);
     // head -> scan, exactly the inverse of the fit's scan -> head similarity.
     const Eigen::Matrix4d to_scan = r.scan_to_head.inverse();
     std::vector<Eigen::Vector3d> scan_marks;
@@ -163,10 +143,8 @@ int Run(const std::string& data, int repeat, const ScanFitOptions& options) {
         HeadAccuracy(head, head.mesh.V, scan, scan_marks, head_marks, nose, mm_per_unit);
     // The texture against the scan's own colours: the head re-rendered unlit with the views'
     // cameras, against the views (photo_bench's protocol).
-    if (!(st = TextureFidelity(fitter->renderer(), head, r.head, &o["texture"])).ok()) {
-      std::fprintf(stderr, "%s: %s\n", name.c_str(), st.message().c_str());
-      return 4;
-    }
+    if (!(st = TextureFidelity(fitter->renderer(), head, r.head, &o["texture"])).ok())
+      return bench::Fail(st, 4, name);
     o["speed"] = {{"read_seconds", timed.read_seconds},
                   {"fit_seconds_median", timed.median_seconds},
                   {"stage_seconds", timed.stages}};
@@ -183,10 +161,8 @@ int Run(const std::string& data, int repeat, const ScanFitOptions& options) {
       const Mesh dense = Subdivide(Subdivide(scan));
       Timed td;
       ScanHead rd;
-      if (!(st = run(dense, std::max(1, repeat / 2), &rd, &td)).ok()) {
-        std::fprintf(stderr, "dense: %s\n", st.message().c_str());
-        return 4;
-      }
+      if (!(st = run(dense, std::max(1, repeat / 2), &rd, &td)).ok())
+        return bench::Fail(st, 4, "dense");
       out["scans"]["lps_full_scan_subdivided"] = {
           {"vertices", dense.num_vertices()},
           {"triangles", dense.num_faces()},
@@ -194,28 +170,25 @@ int Run(const std::string& data, int repeat, const ScanFitOptions& options) {
     }
   }
   out["peak_memory_mb"] = PeakMemoryMb();
-  std::printf("%s\n", out.dump(2).c_str());
-  return 0;
+  return bench::PrintJson(out);
 }
 
 }  // namespace
 }  // namespace headclone
 
 int main(int argc, char** argv) {
-  headclone::UseOneRetainingHeap();  // as the CLI does
-  std::string data = std::string(HEADCLONE_SOURCE_DIR) + "/../shared/data";
+  using namespace headclone;
+  UseOneRetainingHeap();  // as the CLI does
+  std::string data = bench::DefaultDataFolder();
   int repeat = 5;
-  headclone::ScanFitOptions options;
-  using namespace headclone::bench;
-  int exit_code = 0;
-  if (!ParseBenchArgs(argc, argv,
-                      "Usage: scan_bench [--data DIR] [--repeat N] [--smoothness W] [--rounds N] "
-                      "[--point-weight W]",
-                      {TextOption("--data", &data), IntOption("--repeat", &repeat, 1),
-                       RealOption("--smoothness", &options.refine.smoothness),
-                       IntOption("--rounds", &options.refine.rounds, 0),
-                       RealOption("--point-weight", &options.refine.point_weight)},
-                      &exit_code))
-    return exit_code;
-  return headclone::Run(data, repeat, options);
+  ScanFitOptions options;
+  return bench::RunBench(
+      argc, argv,
+      "Usage: scan_bench [--data DIR] [--repeat N] [--smoothness W] [--rounds N] "
+      "[--point-weight W]",
+      {bench::TextOption("--data", &data), bench::IntOption("--repeat", &repeat, 1),
+       bench::RealOption("--smoothness", &options.refine.smoothness),
+       bench::IntOption("--rounds", &options.refine.rounds, 0),
+       bench::RealOption("--point-weight", &options.refine.point_weight)},
+      [&] { return Run(data, repeat, options); });
 }

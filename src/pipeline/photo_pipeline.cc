@@ -3,15 +3,10 @@
 #include <chrono>
 #include <future>
 
+#include "core/stopwatch.h"
 #include "render/studio_photos.h"
 
 namespace headclone {
-
-namespace {
-double Since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-}  // namespace
 
 double MeasureYawDegrees(const NormalizedPhotos& photos, double depth_scale,
                          const std::vector<std::pair<double, double>>& lever) {
