@@ -42,8 +42,10 @@ int Run(const std::string& data, int repeat) {
   Eigen::VectorXd w;
   const std::string dir = data + "/animation/xface";
   std::vector<std::string> files;
-  for (const auto& e : std::filesystem::directory_iterator(dir))
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
     if (e.path().extension() == ".fap") files.push_back(e.path().string());
+  if (ec) return bench::Fail(Status::InputError(dir + ": " + ec.message() + " (pass --data)"), 3);
   std::sort(files.begin(), files.end());
   for (const std::string& f : files) {
     FapStream stream;

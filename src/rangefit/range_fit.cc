@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "core/stopwatch.h"
 #include "rangefit/fine_fit.h"
 #include "rangefit/scan_depths.h"
 #include "rangefit/scan_orientation.h"
@@ -12,12 +13,6 @@
 #include "rangefit/surface_refinement.h"
 
 namespace headclone {
-
-namespace {
-double Since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-}  // namespace
 
 Status ScanViewOptions::Check() const {
   if (render_size < 256 || render_size > 4096)
