@@ -1,6 +1,6 @@
 # cli: the one headclone binary; each subcommand in its own file, which parses its flags, calls
 # the stages or a job (src/jobs) and prints.
-add_executable(headclone main.cc cmd_info.cc cmd_convert.cc cmd_render.cc cmd_photos.cc cmd_demo.cc
+add_executable(headclone main.cc command.cc cmd_info.cc cmd_convert.cc cmd_render.cc cmd_photos.cc cmd_demo.cc
                          cmd_animate.cc cmd_view.cc cmd_edit.cc animation_input.cc cmd_scan.cc
                          cmd_batch.cc)
 target_compile_definitions(headclone PRIVATE HEADCLONE_VERSION="${PROJECT_VERSION}")

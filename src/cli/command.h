@@ -1,6 +1,7 @@
 #pragma once
 // Shared plumbing of the headclone subcommands: global flags, failures and JSON summaries (the
-// exit codes are core/status.h's ExitCode).
+// exit codes are core/status.h's ExitCode). Defined in command.cc; main.cc only parses and
+// dispatches.
 
 #include <CLI/CLI.hpp>
 #include <functional>
