@@ -148,13 +148,12 @@ void ConvertItem(const ScanBatchOptions& o, const ScanFitter& fitter, const Gene
   }
 }
 
-// The workers: min(jobs, inputs) threads, this one among them, taking the next input in turn.
-void ConvertAll(const ScanBatchOptions& o, const GenericHead& head, const ScanFitter& first,
-                const std::vector<size_t>& todo, const ScanBatchCallbacks& callbacks,
-                std::vector<BatchItem>* items, bool* cancelled,
+// The workers: `workers` threads, this one among them, taking the next input in turn; worker w
+// renders on EGL display w % `displays`.
+void ConvertAll(const ScanBatchOptions& o, int workers, int displays, const GenericHead& head,
+                const ScanFitter& first, const std::vector<size_t>& todo,
+                const ScanBatchCallbacks& callbacks, std::vector<BatchItem>* items, bool* cancelled,
                 std::vector<std::string>* warnings) {
-  const int workers = std::max(1, std::min<int>(o.jobs, static_cast<int>(todo.size())));
-  const int displays = std::min(OffscreenRenderer::Displays(), workers);
   std::atomic<size_t> next{0};
   std::atomic<bool> stop{false};
   std::mutex mu;  // the clones' creation, the progress callback
@@ -321,8 +320,8 @@ Status RunScanBatch(const ScanBatchOptions& o, const ScanBatchCallbacks& callbac
   if (!todo.empty() && !(s = ScanFitter::Create(head, o.job.fit, &first)).ok()) return s;
   if (callbacks.started) callbacks.started(summary.items);
   if (!todo.empty())
-    ConvertAll(o, head, *first, todo, callbacks, &summary.items, &summary.cancelled,
-               &summary.warnings);
+    ConvertAll(o, workers, displays, head, *first, todo, callbacks, &summary.items,
+               &summary.cancelled, &summary.warnings);
   for (const auto& it : summary.items) {
     summary.converted += it.status == BatchItemStatus::kOk;
     summary.failed += it.status == BatchItemStatus::kFailed;

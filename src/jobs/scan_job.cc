@@ -4,7 +4,6 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <chrono>
 #include <filesystem>
 
 #include "core/atomic_file.h"
@@ -66,7 +65,6 @@ Status ConvertScan(const ScanFitter& fitter, const GenericHead& head, const std:
   ScanHead r;
   Status s = fitter.Run(scan, &r);
   if (!s.ok()) return Status(s.code(), input + ": " + s.message());
-  auto t = std::chrono::steady_clock::now();
   for (const auto& [k, v] : r.head.seconds) jr.seconds[k] = v;
   jr.warnings = r.head.warnings;
   if (r.summary.refine_capped_rounds > 0) {
@@ -113,11 +111,11 @@ Status ConvertScan(const ScanFitter& fitter, const GenericHead& head, const std:
         {"solver_iterations", sm.refine_iterations},
         {"solver_capped_rounds", sm.refine_capped_rounds},
         {"rms_distance_mm", sm.refine_rms_mm}}}};
-  t = std::chrono::steady_clock::now();
+  const Stopwatch write_watch;
   if (!(s = WriteHeadOutputs(folder, head, r.head, fitter.renderer(), output, extra, &jr.report))
            .ok())
     return s;
-  jr.seconds["write"] = Since(t);
+  jr.seconds["write"] = write_watch.Seconds();
   *result = std::move(jr);
   return Status::Ok();
 }
