@@ -13,7 +13,11 @@
 // Texture (issue #5): PSNR/SSIM of the unlit re-render with the recovered cameras against the
 // photos over the face, the seam gradient ratio and the photo coverage of the mosaic.
 //
-// Usage: photo_bench [--data DIR]
+// Usage: photo_bench [--data DIR] [--pair DIR]
+// --pair DIR: a photo pair of the same scan instead of the studio renders (DIR/front.jpg,
+// DIR/side.jpg and DIR/camera.json with pinhole cameras, e.g. ../shared/data/bench/lps-photo): the
+// detected marks are put on the scan by casting their front pixels' rays through the true front
+// camera; the face and head accuracy as above (no landmark or texture-fidelity figures).
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -88,23 +92,52 @@ nlohmann::json FeatureErrors(const GenericHead& head, const PhotoHead& r, const 
   return j;
 }
 
-int Run(const std::string& data) {
-  const std::string lps = data + "/bench/lps",
+// The nearest hit of the ray from `origin` along `dir` on the scan (Moller-Trumbore), or NaN.
+Eigen::Vector3d CastRay(const Mesh& scan, const Eigen::Vector3d& origin,
+                        const Eigen::Vector3d& dir) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int f = 0; f < scan.num_faces(); ++f) {
+    const Eigen::Vector3d a = scan.V.row(scan.F(f, 0)), b = scan.V.row(scan.F(f, 1)),
+                          c = scan.V.row(scan.F(f, 2));
+    const Eigen::Vector3d e1 = b - a, e2 = c - a, p = dir.cross(e2);
+    const double det = e1.dot(p);
+    if (std::abs(det) < 1e-15) continue;
+    const Eigen::Vector3d q = origin - a;
+    const double u = q.dot(p) / det;
+    if (u < 0 || u > 1) continue;
+    const Eigen::Vector3d qq = q.cross(e1);
+    const double v = dir.dot(qq) / det;
+    if (v < 0 || u + v > 1) continue;
+    const double t = e2.dot(qq) / det;
+    if (t > 0 && t < best) best = t;
+  }
+  if (!std::isfinite(best))
+    return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  return origin + best * dir;
+}
+
+int Run(const std::string& data, const std::string& pair) {
+  const bool photo_pair = !pair.empty();
+  const std::string lps = photo_pair ? pair : data + "/bench/lps",
                     scan_path = data + "/scans/lee-perry-smith/lps_full_scan.wrl";
   std::ifstream cam_in(lps + "/camera.json");
   if (!cam_in) {
-    std::fprintf(stderr, "%s/camera.json not found (pass --data)\n", lps.c_str());
+    std::fprintf(stderr, "%s/camera.json not found (pass --data or --pair)\n", lps.c_str());
     return 3;
   }
   const nlohmann::json cam = nlohmann::json::parse(cam_in);
-  const double s = cam["pixels_per_unit"], cy = cam["center_y"],
-               half = cam["size"].get<double>() / 2;
+  // The studio pair's orthographic cameras; a photo pair's pinhole cameras (camera.json's
+  // `photos`), used to measure only.
+  const double s = photo_pair ? 0 : cam["pixels_per_unit"].get<double>(),
+               cy = photo_pair ? 0 : cam["center_y"].get<double>(),
+               half = photo_pair ? 0 : cam["size"].get<double>() / 2;
   GenericHead head;
   Image front, side;
   Mesh scan;
   Status st = LoadGenericHead(DefaultGenericModelsFolder(), &head);
-  if (st.ok()) st = ReadImage(lps + "/front.png", &front);
-  if (st.ok()) st = ReadImage(lps + "/side.png", &side);
+  const std::string ext = photo_pair ? ".jpg" : ".png";
+  if (st.ok()) st = ReadImage(lps + "/front" + ext, &front);
+  if (st.ok()) st = ReadImage(lps + "/side" + ext, &side);
   if (st.ok()) st = ReadMesh(scan_path, &scan);
   if (!st.ok()) return bench::Fail(st, 3);
   const Stopwatch cold_watch;  // creation, then creation plus the first run
@@ -116,12 +149,26 @@ int Run(const std::string& data) {
   const double cold_s = cold_watch.Seconds();
   if (!st.ok()) return bench::Fail(st, 4);
   PhotoHead r;
-  const std::vector<double> warm = bench::TimeRuns(5, [&] { pipeline->Run(front, side, &r); });
+  const std::vector<double> warm =
+      bench::TimeRuns(photo_pair ? 1 : 5, [&] { pipeline->Run(front, side, &r); });
 
   // Scan coordinates of detected front points: (x, y) from camera.json, z the scan's front-most
   // surface there.
   auto scan_point = [&](const std::string& name) {
     const Eigen::Vector2d px = r.features.points[head.FindPoint(name)].front_px;
+    if (photo_pair) {  // the pixel's ray through the front camera onto the scan
+      const nlohmann::json& c = cam["photos"]["front"];
+      Eigen::Matrix3d K, R;
+      Eigen::Vector3d t;
+      for (int i = 0; i < 3; ++i) {
+        t[i] = c["t"][i];
+        for (int j = 0; j < 3; ++j) K(i, j) = c["K"][i][j], R(i, j) = c["R"][i][j];
+      }
+      // camera.json's pixel centres are at integer coordinates; headclone's at + 0.5.
+      const Eigen::Vector3d ray =
+          R.transpose() * (K.inverse() * Eigen::Vector3d(px.x() - 0.5, px.y() - 0.5, 1));
+      return CastRay(scan, -R.transpose() * t, ray.normalized());
+    }
     const double x = (px.x() - half) / s, y = cy - (px.y() - half) / s;
     double z = -1e300;
     for (int v = 0; v < scan.V.rows(); ++v)
@@ -145,7 +192,12 @@ int Run(const std::string& data) {
   out["accuracy"]["generic_head"] =
       HeadAccuracy(head, head.mesh.V, scan, scan_marks, head_marks, scan_marks[2], mm_per_unit);
   out["accuracy"]["mm_per_scan_unit"] = mm_per_unit;
-  out["features"] = FeatureErrors(head, r, scan, s, cy, half, mm_per_unit);
+  if (photo_pair) {
+    out["pair"] = pair;
+    out["warnings"] = r.photos.warnings;
+  } else {
+    out["features"] = FeatureErrors(head, r, scan, s, cy, half, mm_per_unit);
+  }
   // Cold for the shape alone (issue #4): creation plus the first run's stages before texture.
   double cold_shape_s = create_s;
   for (const auto& [k, v] : cold.seconds)
@@ -160,7 +212,9 @@ int Run(const std::string& data) {
   for (const auto& [k, v] : pipeline->create_seconds()) out["speed"]["create_part_seconds"][k] = v;
   for (const auto& [k, v] : cold.seconds) out["speed"]["cold_stage_seconds"][k] = v;
 
-  // Texture fidelity (issue #5): the textured head re-rendered unlit against the photos.
+  // Texture fidelity (issue #5): the textured head re-rendered unlit against the photos (the
+  // studio pair's orthographic renders only).
+  if (photo_pair) return bench::PrintJson(out);
   nlohmann::json fidelity;
   if (!(st = TextureFidelity(pipeline->renderer(), head, r, &fidelity)).ok())
     return bench::Fail(st, 4);
@@ -182,6 +236,8 @@ int main(int argc, char** argv) {
   using namespace headclone;
   UseOneRetainingHeap();  // as the CLI does
   std::string data = bench::DefaultDataFolder();
-  return bench::RunBench(argc, argv, "Usage: photo_bench [--data DIR]",
-                         {bench::TextOption("--data", &data)}, [&] { return Run(data); });
+  std::string pair;
+  return bench::RunBench(argc, argv, "Usage: photo_bench [--data DIR] [--pair DIR]",
+                         {bench::TextOption("--data", &data), bench::TextOption("--pair", &pair)},
+                         [&] { return Run(data, pair); });
 }

@@ -6,6 +6,8 @@
 //   photo_normalize.cc   the normalizer: dlib's face detector and landmark model, OpenCV's profile
 //                        cascade, and Normalize's sequence
 //   silhouette.cc        the subject against the backdrop: per-row extents of the silhouettes
+//   person_mask.cc       the person against any background (GrabCut seeded from the face), the
+//                        garment cut off below the chin
 //   photo_rotation.cc    a photo turned about a point (roll and pitch corrections)
 //   pose_fits.cc         the head's roll (front landmarks) and the side frame's heights and pitch
 //                        (profile marks against front landmarks), both with Ceres
@@ -43,9 +45,40 @@ struct SideSilhouette {
 
 /// False when the side photo shows no subject at least 20 rows high.
 bool MeasureSideSilhouette(const Image& side, double threshold, SideSilhouette* s);
+/// The same from a mask (row-major, width * height, non-zero: the subject).
+bool SideSilhouetteFromMask(const std::vector<char>& mask, int w, int h, SideSilhouette* s);
 
 /// The silhouette of the photo mirrored left to right (rows keep; first and last swap).
 void MirrorSilhouette(int width, SideSilhouette* s);
+
+// ---- person_mask.cc
+
+/// True when the photo's border is a plain backdrop: at least 90 % of its pixels lie within
+/// `threshold` (RGB distance) of their median colour. ForegroundMask serves such photos.
+bool PlainBackdrop(const Image& img, double threshold);
+
+/// Where the person's face is, for seeding the segmentation (pixels of the photo).
+struct PersonSeed {
+  enum class Kind { kFront, kProfileNoseLeft, kProfileNoseRight };
+  Kind kind = Kind::kFront;
+  /// Front: a box about the whole head's width around the face (FrontSeed); profile: the
+  /// profile cascade's box (the face from the nose tip back toward the ear, brow to chin).
+  Eigen::Vector4d box = Eigen::Vector4d::Zero();  ///< left, top, width, height
+  double chin_row = 0;                            ///< where the chin is expected
+};
+
+/// The front seed from the 68 landmarks.
+PersonSeed FrontSeed(const std::array<Eigen::Vector2d, 68>& landmarks);
+
+/// The person (head, hair, neck; the garment and anything more than a neck's length below the
+/// chin left out) against any background: OpenCV's GrabCut at a working size of at most 640
+/// pixels, seeded from the face, then only the part connected to the face, brought back to the
+/// photo's size. One channel, 1 on the person. Empty when GrabCut cannot run (no background
+/// left around the face).
+Image PersonMask(const Image& img, const PersonSeed& seed);
+
+/// A one-channel mask image as ForegroundMask's row-major flags.
+std::vector<char> MaskPixels(const Image& mask);
 
 // ---- photo_rotation.cc
 

@@ -68,6 +68,9 @@ struct FrontMeasurements {
   int top_row = 0;                         ///< top of the head (first silhouette row)
   double roll_degrees = 0;      ///< head tilt measured from the level landmark pairs (Ceres)
   bool roll_corrected = false;  ///< the photo was turned upright (front is the turned photo)
+  /// No plain backdrop: the person was separated from the background (GrabCut, seeded from the
+  /// face); NormalizedPhotos::front_coverage holds the mask.
+  bool person_segmented = false;
 };
 
 struct SideMeasurements {
@@ -89,6 +92,9 @@ struct SideMeasurements {
   /// showed the head tipped forward, chin down), fitted with Ceres from the marks' heights.
   double pitch_degrees = 0;
   bool pitch_corrected = false;  ///< the side photo was turned by pitch_degrees (side is turned)
+  /// No plain backdrop: the person was separated from the background (GrabCut, seeded from the
+  /// profile cascade's face); NormalizedPhotos::side_coverage holds the mask.
+  bool person_segmented = false;
 };
 
 /// Systematic height differences (mm) between front landmarks and the profile marks paired with

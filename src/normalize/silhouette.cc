@@ -62,10 +62,13 @@ void RowExtents(const std::vector<char>& mask, int w, int h, std::vector<int>* l
 }
 
 bool MeasureSideSilhouette(const Image& side, double threshold, SideSilhouette* s) {
-  const auto mask = ForegroundMask(side, threshold);
-  RowExtents(mask, side.width, side.height, &s->left, &s->right, &s->top);
+  return SideSilhouetteFromMask(ForegroundMask(side, threshold), side.width, side.height, s);
+}
+
+bool SideSilhouetteFromMask(const std::vector<char>& mask, int w, int h, SideSilhouette* s) {
+  RowExtents(mask, w, h, &s->left, &s->right, &s->top);
   if (s->top < 0) return false;
-  s->last = side.height - 1;
+  s->last = h - 1;
   while (s->last > s->top && s->left[s->last] < 0) --s->last;
   return s->last - s->top >= 20;
 }

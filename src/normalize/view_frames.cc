@@ -11,7 +11,21 @@ namespace headclone::normalize {
 Status MeasureFrontFrame(const GenericHead& head, double background_threshold,
                          NormalizedPhotos* out) {
   NormalizedPhotos& r = *out;
-  const auto fmask = ForegroundMask(r.front, background_threshold);
+  std::vector<char> fmask;
+  if (PlainBackdrop(r.front, background_threshold)) {
+    fmask = ForegroundMask(r.front, background_threshold);
+  } else {
+    // A room, a wall with things on it: the person separated by GrabCut, seeded from the face.
+    Image person = PersonMask(r.front, FrontSeed(r.front_m.landmarks));
+    if (person.empty()) {
+      return Status::InputError(
+          "front photo: cannot tell the person from the background (the face fills the "
+          "photo?); use a photo that shows the whole head with some background around it");
+    }
+    fmask = MaskPixels(person);
+    r.front_coverage = std::move(person);
+    r.front_m.person_segmented = true;
+  }
   RowExtents(fmask, r.front.width, r.front.height, &r.front_m.left_edge, &r.front_m.right_edge,
              &r.front_m.top_row);
   const auto& L = r.front_m.landmarks;
@@ -81,10 +95,10 @@ Status FaceDirection(const SideSilhouette& sil, const ProfileFace& as_is,
 
 // The photo mirrored left to right.
 Image Mirrored(const Image& side) {
-  Image m(side.width, side.height, 3);
+  Image m(side.width, side.height, side.channels);
   for (int y = 0; y < side.height; ++y)
     for (int x = 0; x < side.width; ++x)
-      for (int c = 0; c < 3; ++c) m.at(x, y, c) = side.at(side.width - 1 - x, y, c);
+      for (int c = 0; c < side.channels; ++c) m.at(x, y, c) = side.at(side.width - 1 - x, y, c);
   return m;
 }
 
@@ -155,14 +169,46 @@ Status NormalizeSide(const NormalizeOptions& options, const NormalizeCalibration
                      Image side, const ProfileFace& as_is, const ProfileFace& mirrored,
                      NormalizedPhotos* out) {
   NormalizedPhotos& r = *out;
+  // Against a plain backdrop its colour decides; otherwise the person is separated by GrabCut,
+  // seeded from the profile cascade's face, and the mask turns and mirrors with the photo.
+  Image person;
+  if (!PlainBackdrop(side, options.background_threshold)) {
+    PersonSeed seed;
+    if (as_is.weight > 0 && as_is.weight >= mirrored.weight) {
+      seed.kind = PersonSeed::Kind::kProfileNoseLeft;
+      seed.box = as_is.box.cast<double>();
+    } else if (mirrored.weight > 0) {
+      seed.kind = PersonSeed::Kind::kProfileNoseRight;
+      seed.box = mirrored.box.cast<double>();
+      seed.box[0] = side.width - mirrored.box[0] - mirrored.box[2];  // into the photo as given
+    } else {
+      return Status::InputError(
+          "side photo: the background is not a plain backdrop and no profile face is found in "
+          "it; use a side photo against a plain wall, crop it to the head and shoulders, or "
+          "place the points in `headclone edit`");
+    }
+    seed.chin_row = seed.box[1] + seed.box[3];
+    person = PersonMask(side, seed);
+    if (person.empty()) {
+      return Status::InputError(
+          "side photo: cannot tell the person from the background (the head fills the "
+          "photo?); use a photo that shows the whole head with some background around it");
+    }
+    r.side_m.person_segmented = true;
+  }
+  auto measure = [&](const Image& photo, const Image& mask, SideSilhouette* sil) {
+    return mask.empty() ? MeasureSideSilhouette(photo, options.background_threshold, sil)
+                        : SideSilhouetteFromMask(MaskPixels(mask), mask.width, mask.height, sil);
+  };
   SideSilhouette sil;
-  if (!MeasureSideSilhouette(side, options.background_threshold, &sil))
+  if (!measure(side, person, &sil))
     return Status::InputError("side photo: no subject against the backdrop");
   const int hh = sil.last - sil.top;
   Status s = FaceDirection(sil, as_is, mirrored, options.profile_detector, &r.side_m, &r.warnings);
   if (!s.ok()) return s;
   if (r.side_m.was_facing_right) {  // mirror so that the nose points to image left
     side = Mirrored(side);
+    if (!person.empty()) person = Mirrored(person);
     MirrorSilhouette(side.width, &sil);
     r.warnings.push_back("side photo faced right: mirrored");
   }
@@ -185,12 +231,13 @@ Status NormalizeSide(const NormalizeOptions& options, const NormalizeCalibration
   if (std::abs(fit.pitch_degrees) > options.pitch_correction_degrees) {
     // The fit on a pitched profile falls a little short (its marks move along the profile as
     // it turns): turn the original photo by the total, refit, up to three times.
-    const Image original = side;
+    const Image original = side, original_person = person;
     const Eigen::Vector2d c = marks.at("nose_tip");
     for (int round = 0; round < 3; ++round) {
       // p' = c + R(phi) (p - c): Rotate(image, c, -phi) samples the input at c + R(-phi)(p-c).
       side = Rotate(original, c, -r.side_m.pitch_degrees);
-      if (!MeasureSideSilhouette(side, options.background_threshold, &sil) || !collect()) {
+      if (!person.empty()) person = Rotate(original_person, c, -r.side_m.pitch_degrees);
+      if (!measure(side, person, &sil) || !collect()) {
         return Status::InputError("side photo: the profile is lost once the head pitch (" +
                                   std::to_string(r.side_m.pitch_degrees) + " degrees) is undone");
       }
@@ -206,6 +253,7 @@ Status NormalizeSide(const NormalizeOptions& options, const NormalizeCalibration
   fit = FitSideHeights(pairs, marks.at("nose_tip"), false);
   FitSideFrame(fit, pairs, sil, marks, hh, side, &r);
   r.side = std::move(side);
+  r.side_coverage = std::move(person);  // empty against a plain backdrop
   r.has_side = true;
   return Status::Ok();
 }
