@@ -33,6 +33,8 @@ Status NormalizeOptions::Check() const {
     return Status::InvalidArgument("roll_correction_degrees must be in 0..45");
   if (!(pitch_correction_degrees >= 0 && pitch_correction_degrees <= 45))
     return Status::InvalidArgument("pitch_correction_degrees must be in 0..45");
+  if (!(max_photo_side >= 256 && max_photo_side <= 16384))
+    return Status::InvalidArgument("max_photo_side must be in 256..16384");
   return Status::Ok();
 }
 
@@ -153,6 +155,22 @@ dlib::array2d<dlib::rgb_pixel> ToDlib(const Image& img) {
   return d;
 }
 
+// The photo scaled down (area average) so that its longer side is at most `max_side`; `scale`
+// receives the factor (1: unchanged, the photo itself returned).
+Image FitToSide(Image img, int max_side, double* scale) {
+  const int longer = std::max(img.width, img.height);
+  *scale = 1;
+  if (longer <= max_side) return img;
+  *scale = static_cast<double>(max_side) / longer;
+  const cv::Mat full(img.height, img.width, CV_32FC(img.channels), img.pixels.data());
+  const int w = std::max(1, static_cast<int>(std::lround(img.width * *scale))),
+            h = std::max(1, static_cast<int>(std::lround(img.height * *scale)));
+  Image out(w, h, img.channels);
+  cv::Mat small(h, w, CV_32FC(img.channels), out.pixels.data());
+  cv::resize(full, small, small.size(), 0, 0, cv::INTER_AREA);
+  return out;
+}
+
 // The profile cascade on the side photo (as given, or mirrored): the best detection's box in the
 // pixels of the photo as searched (the mirrored photo's when mirrored) and its weight (0: none).
 // The photo is searched at 384 pixels wide.
@@ -242,13 +260,13 @@ Status PhotoNormalizer::Normalize(const GenericHead& head, const Image& front_in
                                   const Image& side_in, NormalizedPhotos* out,
                                   const Eigen::Vector4i* face_box) const {
   NormalizedPhotos r;
-  r.front = ToRgb(front_in);
+  r.front = FitToSide(ToRgb(front_in), options_.max_photo_side, &r.front_m.photo_scale);
   Status s = FindFrontLandmarks(impl_->detector, *impl_->predictor,
                                 options_.roll_correction_degrees, face_box, &r);
   if (s.ok()) s = MeasureFrontFrame(head, options_.background_threshold, &r);
   if (!s.ok()) return s;
   if (!side_in.empty()) {
-    Image side = ToRgb(side_in);
+    Image side = FitToSide(ToRgb(side_in), options_.max_photo_side, &r.side_m.photo_scale);
     // The profile cascade, both ways round (NormalizeSide weighs it against the silhouette).
     ProfileFace as_is, mirrored;
     if (options_.profile_detector) {

@@ -44,6 +44,11 @@ struct NormalizeOptions {
   /// frame is measured again. The estimate scatters by about 1.5 degrees on upright subjects
   /// (face shapes differ between the front landmarks and the profile's extrema).
   double pitch_correction_degrees = 3.0;
+  /// Photos whose longer side exceeds this many pixels (a 12-24 megapixel phone photo) are
+  /// scaled down to it (area average) before anything else: detection, the frames and the
+  /// texture all work on the smaller copy, and features.json's pixels refer to it. A head in a
+  /// 2048-pixel photo framed to the shoulders is still about 600 pixels tall.
+  int max_photo_side = 2048;
   Status Check() const;
 };
 
@@ -71,6 +76,8 @@ struct FrontMeasurements {
   /// No plain backdrop: the person was separated from the background (GrabCut, seeded from the
   /// face); NormalizedPhotos::front_coverage holds the mask.
   bool person_segmented = false;
+  /// The photo as given was scaled by this to fit NormalizeOptions::max_photo_side (1: not).
+  double photo_scale = 1;
 };
 
 struct SideMeasurements {
@@ -95,6 +102,7 @@ struct SideMeasurements {
   /// No plain backdrop: the person was separated from the background (GrabCut, seeded from the
   /// profile cascade's face); NormalizedPhotos::side_coverage holds the mask.
   bool person_segmented = false;
+  double photo_scale = 1;  ///< as FrontMeasurements::photo_scale
 };
 
 /// Systematic height differences (mm) between front landmarks and the profile marks paired with
