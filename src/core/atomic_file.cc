@@ -96,13 +96,18 @@ FolderLock& FolderLock::operator=(FolderLock&& other) noexcept {
 }
 
 Status FolderLock::Acquire(const std::string& folder, const std::string& what, FolderLock* lock) {
-  const std::string file = (fs::path(folder) / kLockFileName).string();
+  return Acquire(folder, kLockFileName, what, Mode::kExclusive, lock);
+}
+
+Status FolderLock::Acquire(const std::string& folder, const std::string& file_name,
+                           const std::string& what, Mode mode, FolderLock* lock) {
+  const std::string file = (fs::path(folder) / file_name).string();
   const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
   if (fd < 0) {
-    return Status::OutputError(folder + ": cannot open the lock file " + kLockFileName + ": " +
+    return Status::OutputError(folder + ": cannot open the lock file " + file_name + ": " +
                                std::strerror(errno));
   }
-  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+  if (::flock(fd, (mode == Mode::kShared ? LOCK_SH : LOCK_EX) | LOCK_NB) != 0) {
     const int err = errno;
     std::string holder;
     char buf[64] = {};
@@ -115,8 +120,7 @@ Status FolderLock::Acquire(const std::string& folder, const std::string& what, F
           (holder.empty() ? std::string("process") : "process (" + holder + ")") +
           "; wait for it to finish or choose another --out");
     }
-    return Status::OutputError(folder + ": cannot lock " + kLockFileName + ": " +
-                               std::strerror(err));
+    return Status::OutputError(folder + ": cannot lock " + file_name + ": " + std::strerror(err));
   }
   const std::string mine = "pid " + std::to_string(::getpid()) + ", " + what + "\n";
   if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, mine.data(), mine.size(), 0) < 0) {

@@ -13,6 +13,8 @@
 
 #include "core/atomic_file.h"
 #include "core/stopwatch.h"
+#include "jobs/batch_merge.h"
+#include "jobs/batch_shard.h"
 #include "render/offscreen_renderer.h"
 
 namespace headclone {
@@ -26,8 +28,9 @@ const std::vector<std::string> kScanExtensions = {".wrl", ".iv", ".obj", ".glb",
 // The batch's own names in the output folder, which no scan's folder may take.
 bool IsReservedName(const std::string& name) {
   const std::string shard_prefix = "batch-shard-";
-  return name == "batch.json" || (name.rfind(shard_prefix, 0) == 0 && name.size() > 5 &&
-                                  name.compare(name.size() - 5, 5, ".json") == 0);
+  return name == "batch.json" || name == kBatchRerunFileName ||
+         (name.rfind(shard_prefix, 0) == 0 && name.size() > 5 &&
+          name.compare(name.size() - 5, 5, ".json") == 0);
 }
 
 // A folder name for a file's stem that can only name a new folder directly inside the output
@@ -303,9 +306,10 @@ Status RunScanBatch(const ScanBatchOptions& o, const ScanBatchCallbacks& callbac
   const std::vector<std::string> all = ExpandScanInputs(o.inputs);
   if (all.empty()) return Status::InputError("no scans found in the inputs");
   if (!(s = MakeOutputFolder(o.out)).ok()) return s;
-  // One batch (or scan) at a time on a folder: a second one is refused at once.
-  FolderLock lock;
-  if (!(s = FolderLock::Acquire(o.out, "batch", &lock)).ok()) return s;
+  // One batch (or scan) at a time on a folder, or the shards of one split side by side: anything
+  // else is refused at once.
+  BatchLocks locks;
+  if (!(s = BatchLocks::Acquire(o.out, o.shard, o.shards, &locks)).ok()) return s;
   ScanBatchSummary summary;
   const std::vector<size_t> todo = PlanItems(o, all, &summary.items);
   // Each display's rasterizer gets N / displays threads unless LP_NUM_THREADS says otherwise

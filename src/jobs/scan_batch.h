@@ -7,7 +7,9 @@
 // renamed into place when complete, so a folder appears only whole. Nothing is ever deleted that
 // is not the batch's own .NAME.partial folder or an earlier output it replaces (a folder with
 // report.json, or an empty one). OUT/batch.json (batch-shard-I-of-N.json for a shard) lists
-// every input's status, error, exit code and timings, and the options the batch ran with.
+// every input's status, error, exit code and timings, and the options the batch ran with. The
+// shards' reports are combined by jobs/batch_merge.h; a scheduler's array task finds its shard
+// with jobs/batch_shard.h.
 //
 // -j N keeps to N cores: min(N, inputs) workers, each converting one scan at a time on its own
 // thread with its parallel loops in a TBB arena of its own (N / workers threads), its renderer on
@@ -86,11 +88,12 @@ std::vector<std::string> ExpandScanInputs(const std::vector<std::string>& inputs
 /// Output folder names for the inputs, each a new name directly inside the output folder: the
 /// file's stem with leading dots, control characters and separators made '_' ("." and ".." would
 /// name the output folder and its parent), "-2", "-3" ... for repeats in input order, never one
-/// of the batch's own names (batch.json, batch-shard-*.json).
+/// of the batch's own names (batch.json, batch-shard-*.json, batch-rerun.txt).
 std::vector<std::string> BatchFolderNames(const std::vector<std::string>& inputs);
 
 /// Runs the batch; returns a failure only when the batch as a whole cannot run (bad options, no
-/// inputs, the output folder cannot be made or is locked by another run, the models do not load,
+/// inputs, the output folder cannot be made or is locked by another run (BatchLocks: the shards
+/// of one split may share it), the models do not load,
 /// batch.json cannot be written). A failed input is an item of the summary, not a failure.
 Status RunScanBatch(const ScanBatchOptions& options, const ScanBatchCallbacks& callbacks,
                     ScanBatchSummary* summary);

@@ -437,6 +437,78 @@ TEST(Cli, BatchStoppedBySigtermFinishesItsScanLeavesTheRestPendingAndResumes) {
   EXPECT_EQ(resumed["pending"], 0);
 }
 
+// What a Slurm array does, without Slurm (tools/slurm_check.sh runs a real one): two tasks with
+// the scheduler's variables, side by side on one folder, then the merge.
+TEST(Cli, BatchShardsFromTheSchedulerRunSideBySideAndMerge) {
+  testing::TempDir dir;
+  WriteGenericScan(dir, "in/a.obj");
+  WriteGenericScan(dir, "in/b.obj");
+  testing::WriteText(dir.path("in/c.wrl"), "#VRML V2.0 utf8\nShape { geometry IndexedFace");
+  auto task = [&](int id, const std::string& extra) {
+    return "env -u JOB_COMPLETION_INDEX -u SLURM_ARRAY_TASK_MIN -u SLURM_ARRAY_TASK_MAX "
+           "SLURM_ARRAY_TASK_ID=" +
+           std::to_string(id) + " SLURM_ARRAY_TASK_COUNT=2 " + HEADCLONE_BINARY +
+           " --quiet batch " + dir.path("in") + " --out " + dir.path("out") +
+           " -j 1 --texture-size 256 --shard auto" + extra;
+  };
+  // Shard 0 has a and c (which fails: exit 3), shard 1 has b.
+  RunResult r = testing::RunCommand("(" + task(0, "") + " & p=$!; " + task(1, "") +
+                                    "; one=$?; wait $p; echo $? $one)");
+  EXPECT_EQ(r.out.substr(0, 3), "3 0") << r.out;
+  r = Headclone("--json batch --merge " + dir.path("out"));
+  EXPECT_EQ(r.code, 3) << r.out;
+  nlohmann::json j = nlohmann::json::parse(r.out, nullptr, false);
+  ASSERT_TRUE(j.is_object()) << r.out;
+  EXPECT_EQ(j["converted"], 2);
+  EXPECT_EQ(j["failed"], 1);
+  EXPECT_EQ(j["rerun"], (nlohmann::json{dir.path("in/c.wrl")}));
+  EXPECT_EQ(j["rerun_shards"], (nlohmann::json{0}));
+  std::vector<std::string> order;
+  for (const auto& it : j["items"]) order.push_back(it["input"].get<std::string>());
+  EXPECT_EQ(order, (std::vector<std::string>{dir.path("in/a.obj"), dir.path("in/b.obj"),
+                                             dir.path("in/c.wrl")}));
+  EXPECT_EQ(nlohmann::json::parse(testing::ReadText(dir.path("out/batch.json"))), j);
+  EXPECT_EQ(testing::ReadText(dir.path("out/batch-rerun.txt")), dir.path("in/c.wrl") + "\n");
+  EXPECT_TRUE(fs::is_regular_file(dir.path("out/a/report.json")));
+  EXPECT_TRUE(fs::is_regular_file(dir.path("out/b/report.json")));
+
+  // Shard 0 resubmitted alone (an array of one task, id 0) with the count; c fails again.
+  r = testing::RunCommand(
+      "env -u JOB_COMPLETION_INDEX SLURM_ARRAY_TASK_ID=0 SLURM_ARRAY_TASK_COUNT=1 "
+      "SLURM_ARRAY_TASK_MIN=0 SLURM_ARRAY_TASK_MAX=0 " +
+      std::string(HEADCLONE_BINARY) + " --json batch " + dir.path("in") + " --out " +
+      dir.path("out") + " --resume --shard auto --shard-count 2 2>/dev/null");
+  EXPECT_EQ(r.code, 3) << r.out;
+  j = nlohmann::json::parse(r.out, nullptr, false);
+  ASSERT_TRUE(j.is_object()) << r.out;
+  EXPECT_EQ(j["shard"], "0/2");
+  EXPECT_EQ(j["skipped"], 1);
+
+  // Refused with exit 2: no scheduler, a count without auto, --merge with a batch's arguments,
+  // a batch without inputs or --out.
+  r = testing::RunCommand("env -u SLURM_ARRAY_TASK_ID -u JOB_COMPLETION_INDEX -u SLURM_JOB_ID " +
+                          std::string(HEADCLONE_BINARY) + " --json batch " + dir.path("in") +
+                          " --out " + dir.path("x") + " --shard auto 2>/dev/null");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("neither SLURM_ARRAY_TASK_ID"), std::string::npos) << r.out;
+  EXPECT_EQ(Headclone("batch " + dir.path("in") + " --out " + dir.path("x") +
+                      " --shard 0/2 "
+                      "--shard-count 2")
+                .code,
+            2);
+  EXPECT_EQ(Headclone("batch " + dir.path("in") + " --merge " + dir.path("out")).code, 2);
+  EXPECT_EQ(Headclone("batch --merge " + dir.path("out") + " --resume").code, 2);
+  r = Headclone("--json batch --out " + dir.path("x"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("INPUTS is required"), std::string::npos) << r.out;
+  EXPECT_EQ(Headclone("batch " + dir.path("in")).code, 2);
+  EXPECT_FALSE(fs::exists(dir.path("x")));
+  // A merge of a folder without shard reports: exit 3, naming the folder.
+  r = Headclone("--json batch --merge " + dir.path("in"));
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("no shard reports"), std::string::npos) << r.out;
+}
+
 TEST(Cli, BatchSurvivesTheInputsThatOnceCrashedIt) {
   testing::TempDir dir;
   WriteGenericScan(dir, "in/good.obj");
