@@ -174,9 +174,11 @@ TEST(ScanBatchOptionsTest, CheckRefusesWhatCannotRun) {
 }
 
 TEST(BatchFolderNamesTest, NamesStayInsideTheOutputFolderAndNeverRepeat) {
-  const std::vector<std::string> names = BatchFolderNames(
-      {"a/...wrl", "b/..wrl", "c/.x.wrl", "d/batch.json.obj", "e/s.wrl", "f/s.obj"});
-  EXPECT_EQ(names, (std::vector<std::string>{"__", "_", "_x", "batch.json-2", "s", "s-2"}));
+  const std::vector<std::string> names =
+      BatchFolderNames({"a/...wrl", "b/..wrl", "c/.x.wrl", "d/batch.json.obj", "e/s.wrl", "f/s.obj",
+                        "g/batch-rerun.txt.ply"});
+  EXPECT_EQ(names, (std::vector<std::string>{"__", "_", "_x", "batch.json-2", "s", "s-2",
+                                             "batch-rerun.txt-2"}));
 }
 
 }  // namespace
