@@ -50,7 +50,13 @@ chmod 755 "$work"
 export SLURM_CONF="$work/slurm.conf"
 teardown() {
   set +e
-  if [ -f "$work/slurmctld.pid" ]; then scancel --quiet --full --user=root > /dev/null 2>&1; fi
+  if [ -f "$work/slurmctld.pid" ]; then  # the jobs first: their slurmstepd outlive slurmd
+    scancel --quiet --full --user=root > /dev/null 2>&1
+    for _ in $(seq 50); do
+      [ -z "$(squeue -h -o %i 2> /dev/null)" ] && break
+      sleep 0.2
+    done
+  fi
   for p in slurmd slurmctld; do
     [ -f "$work/$p.pid" ] && kill "$(cat "$work/$p.pid")" 2> /dev/null
   done
