@@ -1,8 +1,10 @@
 // features.json: the detected points as `headclone photos` writes them, read back (possibly
 // edited by an operator).
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <string_view>
 
 #include "features/photo_features.h"
 
@@ -21,6 +23,10 @@ void RoundFeaturePixels(DetectedFeatures* f) {
 
 // No photo is a million pixels across (ImageReadOptions allows 100 megapixels).
 constexpr double kMaxFeaturePixel = 1e6;
+// The sources DetectedPoint names.
+constexpr std::string_view kPointSources[] = {
+    "landmark", "landmark_contour", "silhouette", "profile",
+    "snake",    "wireframe",        "operator",   "sketch"};
 
 Status ReadFeaturesJson(const std::string& path, const GenericHead& head, DetectedFeatures* out) {
   std::ifstream in(path);
@@ -61,6 +67,11 @@ Status ReadFeaturesJson(const std::string& path, const GenericHead& head, Detect
         *conf = v.value("confidence", 1.0);
         *anchored = v.value("anchored", false);
         *source = v.value("source", std::string("operator"));
+        if (std::find(std::begin(kPointSources), std::end(kPointSources), *source) ==
+            std::end(kPointSources)) {
+          return Status::InputError(path + ": point '" + name + "' has an unknown " + key +
+                                    " source '" + *source + "'");
+        }
         return Status::Ok();
       };
       Status s = view("front", &d.in_front, &d.front_px, &d.front_confidence, &d.front_anchored,

@@ -111,15 +111,17 @@ std::string FapFrames(int n) {
   }
   return out;
 }
-// A features.json with every point of the generic head at (100, 100) except one.
-std::function<void(const testing::TempDir&)> Features(const std::string& odd_px) {
-  return [odd_px](const testing::TempDir& d) {
+// A features.json with every point of the generic head at (100, 100) except one, at `odd_px`
+// and with `odd_fields` added to its front view.
+std::function<void(const testing::TempDir&)> Features(const std::string& odd_px,
+                                                      const std::string& odd_fields = "") {
+  return [odd_px, odd_fields](const testing::TempDir& d) {
     GenericHead head;
     ASSERT_TRUE(LoadGenericHead(DefaultGenericModelsFolder(), &head).ok());
     std::string text = "{\"points\": [";
     for (size_t i = 0; i < head.points.size(); ++i) {
       text += (i ? "," : "") + std::string("{\"name\": \"") + head.points[i].name +
-              "\", \"front\": {\"px\": " + (i == 0 ? odd_px : "[100, 100]") + "}}";
+              "\", \"front\": {\"px\": " + (i == 0 ? odd_px + odd_fields : "[100, 100]") + "}}";
     }
     testing::WriteText(d.path("features.json"), text + "]}");
   };
@@ -352,6 +354,11 @@ std::vector<Case> Catalogue() {
        "photos --front {}/front.png --side {}/side.png --features {}/features.json --out {}/o",
        3,
        {"features.json", "beyond any photo"}},
+      {"features unknown source",
+       Both(Photos(), Features("[100, 100]", ", \"source\": \"guess\"")),
+       "photos --front {}/front.png --side {}/side.png --features {}/features.json --out {}/o",
+       3,
+       {"features.json", "unknown front source 'guess'"}},
       {"features not json",
        Both(Photos(), Text("features.json", "{\"points\": [")),
        "photos --front {}/front.png --side {}/side.png --features {}/features.json --out {}/o",
