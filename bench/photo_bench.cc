@@ -73,8 +73,8 @@ nlohmann::json FeatureErrors(const GenericHead& head, const PhotoHead& r, const 
     const double d = (surface.Closest(p).point - p).norm() * mm_per_unit;
     dist[group].push_back(d);
     dist["all"].push_back(d);
-    if (!r.features.points[i].in_front || r.features.points[i].front_source == "wireframe")
-      continue;
+    const ViewPoint& f = r.features.points[i].front;
+    if (!f.seen || f.source == PointSource::kWireframe) continue;
     const double z = ScanDepthAt(scan, p.x(), p.y());
     if (std::isnan(z)) continue;
     const double e = (p.z() - z) * mm_per_unit;
@@ -121,7 +121,7 @@ int Run(const std::string& data) {
   // Scan coordinates of detected front points: (x, y) from camera.json, z the scan's front-most
   // surface there.
   auto scan_point = [&](const std::string& name) {
-    const Eigen::Vector2d px = r.features.points[head.FindPoint(name)].front_px;
+    const Eigen::Vector2d px = r.features.points[head.FindPoint(name)].front.px;
     const double x = (px.x() - half) / s, y = cy - (px.y() - half) / s;
     double z = -1e300;
     for (int v = 0; v < scan.V.rows(); ++v)

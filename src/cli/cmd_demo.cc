@@ -72,14 +72,14 @@ void RegisterDemo(CLI::App& app, Context& ctx) {
       nlohmann::json detection = nlohmann::json::object();
       std::vector<double> errs;
       for (size_t i = 0; i < head.points.size(); ++i) {
-        const DetectedPoint& d = result.features.points[i];
-        if (!d.in_front || d.front_source == "wireframe") continue;
+        const ViewPoint& d = result.features.points[i].front;
+        if (!d.seen || d.source == PointSource::kWireframe) continue;
         const Eigen::Vector2d truth =
             photos.front_camera.Project(subject.feature_points.row(i).transpose());
-        const double e = (d.front_px - truth).norm();
+        const double e = (d.px - truth).norm();
         errs.push_back(e);
         detection[head.points[i].name] = {{"error_px", std::round(e * 100) / 100},
-                                          {"source", d.front_source}};
+                                          {"source", PointSourceName(d.source)}};
       }
       std::sort(errs.begin(), errs.end());
       const nlohmann::json fitted = ShapeErrorJson(head, result.mesh.V, subject.mesh.V);

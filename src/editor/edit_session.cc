@@ -22,28 +22,12 @@ bool IsSide(View v) { return v == View::kSide; }
 /// Puts a point of one view where the operator says: placed by hand ("operator", pinned) or
 /// drawn by a stroke ("sketch", its anchor flag as it was).
 void Place(DetectedPoint* d, View view, const Eigen::Vector2d& px, bool by_hand) {
-  const char* source = by_hand ? "operator" : "sketch";
-  if (IsSide(view)) {
-    d->in_side = true;
-    d->side_px = px;
-    d->side_source = source;
-    d->side_confidence = 1;
-    if (by_hand) d->side_anchored = true;
-  } else {
-    d->in_front = true;
-    d->front_px = px;
-    d->front_source = source;
-    d->front_confidence = 1;
-    if (by_hand) d->front_anchored = true;
-  }
-}
-
-bool SamePoint(const DetectedPoint& a, const DetectedPoint& b) {
-  return a.in_front == b.in_front && a.in_side == b.in_side && a.front_px == b.front_px &&
-         a.side_px == b.side_px && a.front_confidence == b.front_confidence &&
-         a.side_confidence == b.side_confidence && a.front_anchored == b.front_anchored &&
-         a.side_anchored == b.side_anchored && a.front_source == b.front_source &&
-         a.side_source == b.side_source;
+  ViewPoint& v = d->view(view);
+  v.seen = true;
+  v.px = px;
+  v.source = by_hand ? PointSource::kOperator : PointSource::kSketch;
+  v.confidence = 1;
+  if (by_hand) v.anchored = true;
 }
 
 /// A polyline by arc length.
@@ -139,15 +123,14 @@ Status EditSession::Create(const PhotoPipeline& pipeline, const Image& front, co
 
 bool EditSession::Placed(PointRef p) const {
   if (p.point < 0 || p.point >= static_cast<int>(features_.points.size())) return false;
-  const DetectedPoint& d = features_.points[p.point];
+  if (IsSide(p.view) && !photos_.has_side) return false;
   // Wireframe predictions are shown too (the 3D stage does not use them until moved).
-  return IsSide(p.view) ? photos_.has_side && !d.side_source.empty() : !d.front_source.empty();
+  return features_.points[p.point].view(p.view).source != PointSource::kNone;
 }
 
 Eigen::Vector2d EditSession::Position(PointRef p) const {
   // Where the 3D stage takes the detection to be (wireframe predictions where they are).
-  return pipeline_->CalibratedPixel(photos_, features_.points[p.point], p.point,
-                                    IsSide(p.view) ? View::kSide : View::kFront);
+  return pipeline_->CalibratedPixel(photos_, features_.points[p.point], p.point, p.view);
 }
 
 PointRef EditSession::Pick(View view, const Eigen::Vector2d& px) const {
@@ -220,7 +203,7 @@ Status EditSession::PointerUp(const Eigen::Vector2d& px) {
   pressed_ = false;
   if (dragging_) {
     dragging_ = false;
-    if (!SamePoint(features_.points[selected_.point], drag_before_.points[selected_.point])) {
+    if (features_.points[selected_.point] != drag_before_.points[selected_.point]) {
       undo_.push_back(std::move(drag_before_));
       redo_.clear();
     }
@@ -248,20 +231,18 @@ Status EditSession::MovePoint(PointRef p, const Eigen::Vector2d& px) {
 
 bool EditSession::Pinned(PointRef p) const {
   if (!Placed(p)) return false;
-  const DetectedPoint& d = features_.points[p.point];
-  return IsSide(p.view) ? d.side_anchored && d.side_source == "operator"
-                        : d.front_anchored && d.front_source == "operator";
+  const ViewPoint& v = features_.points[p.point].view(p.view);
+  return v.anchored && v.source == PointSource::kOperator;
 }
 
 Status EditSession::SetAnchored(PointRef p, bool anchored) {
   if (!Placed(p)) return Status::InvalidArgument("that point is not shown in this view");
-  DetectedPoint& d = features_.points[p.point];
-  bool& flag = IsSide(p.view) ? d.side_anchored : d.front_anchored;
-  std::string& source = IsSide(p.view) ? d.side_source : d.front_source;
-  if (anchored ? flag && source == "operator" : !flag) return Status::Ok();
+  ViewPoint& v = features_.points[p.point].view(p.view);
+  if (anchored ? v.anchored && v.source == PointSource::kOperator : !v.anchored)
+    return Status::Ok();
   const DetectedFeatures before = features_;
-  flag = anchored;
-  if (anchored) source = "operator";  // the operator vouches for it: a pin
+  v.anchored = anchored;
+  if (anchored) v.source = PointSource::kOperator;  // the operator vouches for it: a pin
   Changed(before);
   return Status::Ok();
 }
@@ -365,14 +346,13 @@ Status EditSession::Oversketch(View view, const std::vector<Eigen::Vector2d>& st
 
 Status EditSession::RerunSnakes(View view, const std::string& contour, int* moved) {
   DetectedFeatures f = features_;
-  if (!RefineContourWithSnake(generic(), photos_, IsSide(view), contour,
-                              pipeline_->options().features, &f)) {
+  if (!RefineContourWithSnake(generic(), photos_, view, contour, pipeline_->options().features,
+                              &f)) {
     return Status::InvalidArgument("the snakes cannot run on contour " + contour +
                                    " (unknown, not placed, or too small)");
   }
   int changed = 0;
-  for (size_t i = 0; i < f.points.size(); ++i)
-    changed += !SamePoint(f.points[i], features_.points[i]);
+  for (size_t i = 0; i < f.points.size(); ++i) changed += f.points[i] != features_.points[i];
   if (moved) *moved = changed;
   if (changed == 0) return Status::Ok();
   const DetectedFeatures before = std::move(features_);

@@ -4,5 +4,6 @@
 # (contour_snakes.cc), and features.json read back (features_json.cc).
 add_library(headclone_features structured_snake.cc photo_features.cc contour_snakes.cc
             features_json.cc)
-target_link_libraries(headclone_features PUBLIC headclone_core headclone_normalize headclone_points
-                      Eigen3::Eigen)
+# render: for its View (a point's view of the two photos).
+target_link_libraries(headclone_features PUBLIC headclone_core headclone_render headclone_normalize
+                      headclone_points Eigen3::Eigen)

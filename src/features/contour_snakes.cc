@@ -13,34 +13,35 @@ namespace {
 
 struct SnakeRegion {
   const char* contour;
-  bool side;
+  View view;
   Eigen::Vector3f weights;  ///< colour blend I = w . RGB, then clamped to [lo, hi]
   float lo, hi;
 };
 constexpr float kLuma[3] = {0.299f, 0.587f, 0.114f};
 const SnakeRegion kSnakeRegions[] = {
     // Face regions: luminance, full range.
-    {"brow_l", false, {kLuma[0], kLuma[1], kLuma[2]}, 0.f, 1.f},
-    {"brow_r", false, {kLuma[0], kLuma[1], kLuma[2]}, 0.f, 1.f},
-    {"nose", false, {kLuma[0], kLuma[1], kLuma[2]}, 0.f, 1.f},
-    {"ear", true, {kLuma[0], kLuma[1], kLuma[2]}, 0.f, 1.f},
+    {"brow_l", View::kFront, {kLuma[0], kLuma[1], kLuma[2]}, 0.f, 1.f},
+    {"brow_r", View::kFront, {kLuma[0], kLuma[1], kLuma[2]}, 0.f, 1.f},
+    {"nose", View::kFront, {kLuma[0], kLuma[1], kLuma[2]}, 0.f, 1.f},
+    {"ear", View::kSide, {kLuma[0], kLuma[1], kLuma[2]}, 0.f, 1.f},
     // Hair: the dark end stretched (hair is darker than skin; the excess of dark brown).
-    {"hairline", false, {0.5f, 0.4f, 0.1f}, 0.f, 0.6f},
-    {"side_hairline", true, {0.5f, 0.4f, 0.1f}, 0.f, 0.6f},
+    {"hairline", View::kFront, {0.5f, 0.4f, 0.1f}, 0.f, 0.6f},
+    {"side_hairline", View::kSide, {0.5f, 0.4f, 0.1f}, 0.f, 0.6f},
 };
 
 // A contour no region names (an operator's rerun of the jaw, say): luminance, full range.
-const SnakeRegion kDefaultRegion = {"", false, {kLuma[0], kLuma[1], kLuma[2]}, 0.f, 1.f};
+const SnakeRegion kDefaultRegion = {"", View::kFront, {kLuma[0], kLuma[1], kLuma[2]}, 0.f, 1.f};
 
 }  // namespace
 
-bool RefineContourWithSnake(const GenericHead& head, const NormalizedPhotos& photos, bool side,
+bool RefineContourWithSnake(const GenericHead& head, const NormalizedPhotos& photos, View view,
                             const std::string& contour_name, const FeatureDetectionOptions& fo,
                             DetectedFeatures* r, Status* failure) {
   if (failure) *failure = Status::Ok();
   const SnakeRegion* region = &kDefaultRegion;
   for (const SnakeRegion& g : kSnakeRegions)
-    if (g.side == side && contour_name == g.contour) region = &g;
+    if (g.view == view && contour_name == g.contour) region = &g;
+  const bool side = view == View::kSide;
   if (side && !photos.has_side) return false;
   const Wireframe& wf = side ? head.side : head.front;
   const Contour* contour = nullptr;
@@ -60,11 +61,11 @@ bool RefineContourWithSnake(const GenericHead& head, const NormalizedPhotos& pho
   std::vector<int> ids(n);
   for (int k = 0; k < n; ++k) {
     ids[k] = head.FindPoint(contour->nodes[k]);
-    const DetectedPoint& d = r->points[ids[k]];
+    const ViewPoint& d = r->points[ids[k]].view(view);
     // No start for this contour (the side wireframe was not fitted).
-    if ((side ? d.side_source : d.front_source).empty()) return false;
-    snake.nodes.row(k) = (side ? d.side_px : d.front_px).transpose();
-    snake.anchored[k] = side ? d.side_anchored : d.front_anchored;
+    if (d.source == PointSource::kNone) return false;
+    snake.nodes.row(k) = d.px.transpose();
+    snake.anchored[k] = d.anchored;
   }
   // The crop: the contour's box with room for the coarsest level and the allowed offset.
   const double margin = max_offset_mm / frame.mm_per_pixel + 24;
@@ -90,23 +91,17 @@ bool RefineContourWithSnake(const GenericHead& head, const NormalizedPhotos& pho
   const Image field = ComputeEdgeField(scalar, options.edge_quantile);
   for (int k = 0; k < n; ++k) {
     if (snake.anchored[k]) continue;
-    DetectedPoint& d = r->points[ids[k]];
+    ViewPoint& d = r->points[ids[k]].view(view);
     const Eigen::Vector2d start = snake.nodes.row(k).transpose();
     const Eigen::Vector2d end = local.nodes.row(k).transpose() + Eigen::Vector2d(x0, y0);
     const double edge = field.Sample(local.nodes(k, 0), local.nodes(k, 1), 0);
     if ((end - start).norm() * frame.mm_per_pixel > 0.95 * max_offset_mm || edge < min_edge)
       continue;
-    const double confidence = 0.4 + 0.4 * edge;
-    if (side) {
-      d.in_side = true;
-      d.side_px = end;
-      d.side_confidence = confidence;
-      d.side_source = "snake";
-    } else {
-      d.front_px = end;
-      d.front_confidence = confidence;
-      d.front_source = "snake";
-    }
+    // Seen in the view now (a side start from the wireframe was not; a front one was).
+    d.seen = true;
+    d.px = end;
+    d.confidence = 0.4 + 0.4 * edge;
+    d.source = PointSource::kSnake;
   }
   return true;
 }
@@ -115,11 +110,11 @@ Status RefineContoursWithSnakes(const GenericHead& head, const NormalizedPhotos&
                                 const FeatureDetectionOptions& options, DetectedFeatures* r) {
   for (const SnakeRegion& region : kSnakeRegions) {
     Status failure;
-    RefineContourWithSnake(head, photos, region.side, region.contour, options, r, &failure);
+    RefineContourWithSnake(head, photos, region.view, region.contour, options, r, &failure);
     if (!failure.ok()) {
       return Status::ProcessingError(std::string("features: the snake on the ") +
-                                     (region.side ? "side" : "front") + " contour '" +
-                                     region.contour + "' failed: " + failure.message());
+                                     ViewName(region.view) + " contour '" + region.contour +
+                                     "' failed: " + failure.message());
     }
   }
   return Status::Ok();

@@ -1,10 +1,8 @@
 // features.json: the detected points as `headclone photos` writes them, read back (possibly
 // edited by an operator).
-#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <string_view>
 
 #include "features/photo_features.h"
 
@@ -16,17 +14,13 @@ Eigen::Vector2d RoundFeaturePixel(const Eigen::Vector2d& p) {
 
 void RoundFeaturePixels(DetectedFeatures* f) {
   for (DetectedPoint& d : f->points) {
-    d.front_px = RoundFeaturePixel(d.front_px);
-    d.side_px = RoundFeaturePixel(d.side_px);
+    d.front.px = RoundFeaturePixel(d.front.px);
+    d.side.px = RoundFeaturePixel(d.side.px);
   }
 }
 
 // No photo is a million pixels across (ImageReadOptions allows 100 megapixels).
 constexpr double kMaxFeaturePixel = 1e6;
-// The sources DetectedPoint names.
-constexpr std::string_view kPointSources[] = {
-    "landmark", "landmark_contour", "silhouette", "profile",
-    "snake",    "wireframe",        "operator",   "sketch"};
 
 Status ReadFeaturesJson(const std::string& path, const GenericHead& head, DetectedFeatures* out) {
   std::ifstream in(path);
@@ -48,8 +42,7 @@ Status ReadFeaturesJson(const std::string& path, const GenericHead& head, Detect
       if (seen[i]) return Status::InputError(path + ": feature point '" + name + "' appears twice");
       seen[i] = 1;
       DetectedPoint& d = r.points[i];
-      auto view = [&](const char* key, bool* in_view, Eigen::Vector2d* px, double* conf,
-                      bool* anchored, std::string* source) -> Status {
+      auto view = [&](const char* key, ViewPoint* out) -> Status {
         if (!p.contains(key)) return Status::Ok();
         const auto& v = p.at(key);
         const double x = v.at("px").at(0), y = v.at("px").at(1);
@@ -62,23 +55,19 @@ Status ReadFeaturesJson(const std::string& path, const GenericHead& head, Detect
                                     " position beyond any photo (" + std::to_string(x) + ", " +
                                     std::to_string(y) + ")");
         }
-        *in_view = true;
-        *px = {x, y};
-        *conf = v.value("confidence", 1.0);
-        *anchored = v.value("anchored", false);
-        *source = v.value("source", std::string("operator"));
-        if (std::find(std::begin(kPointSources), std::end(kPointSources), *source) ==
-            std::end(kPointSources)) {
+        out->seen = true;
+        out->px = {x, y};
+        out->confidence = v.value("confidence", 1.0);
+        out->anchored = v.value("anchored", false);
+        const std::string source = v.value("source", std::string("operator"));
+        if (!ParsePointSource(source, &out->source)) {
           return Status::InputError(path + ": point '" + name + "' has an unknown " + key +
-                                    " source '" + *source + "'");
+                                    " source '" + source + "'");
         }
         return Status::Ok();
       };
-      Status s = view("front", &d.in_front, &d.front_px, &d.front_confidence, &d.front_anchored,
-                      &d.front_source);
-      if (s.ok())
-        s = view("side", &d.in_side, &d.side_px, &d.side_confidence, &d.side_anchored,
-                 &d.side_source);
+      Status s = view("front", &d.front);
+      if (s.ok()) s = view("side", &d.side);
       if (!s.ok()) return s;
     }
   } catch (const nlohmann::json::exception& e) {

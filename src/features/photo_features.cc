@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <utility>
 
 #include "features/contour_snakes.h"
 
@@ -88,12 +89,7 @@ Similarity PlaceLandmarks(const GenericHead& head, const NormalizedPhotos& photo
     Eigen::Vector2d px = Eigen::Vector2d::Zero();
     for (int k : ids) px += L[k];
     px /= ids.size();
-    DetectedPoint& d = r->points[i];
-    d.in_front = true;
-    d.front_px = px;
-    d.front_confidence = 0.9;
-    d.front_anchored = true;
-    d.front_source = "landmark";
+    r->points[i].front = {true, px, 0.9, true, PointSource::kLandmark};
     const Eigen::Vector3d g = head.PointPosition(i);
     gen2.emplace_back(g.x(), g.y());
     meas2.push_back(ff.ToModel(px));
@@ -131,30 +127,30 @@ Eigen::Vector2d NearestOnJaw(const std::array<Eigen::Vector2d, 68>& L, const Eig
 // 3b. A point on the head's outline: onto the silhouette at the predicted height. False (the
 // prediction stays) when that side's silhouette has no row near it or lies far from it.
 bool OntoFrontSilhouette(const GenericHead& head, const NormalizedPhotos& photos, int i,
-                         DetectedPoint* d) {
+                         ViewPoint* d) {
   const ViewFrame& ff = photos.front_frame;
   if (head.points[i].name == "head_top") {
-    d->front_px.y() = photos.front_m.top_row + 0.5;
+    d->px.y() = photos.front_m.top_row + 0.5;
     return true;
   }
   // The nearest point of that side's silhouette boundary (where the outline runs nearly
   // horizontally, at the top of the head, a horizontal search would miss it).
   const bool left_side = head.PointPosition(i).x() > 0;  // subject's left: image right
   const auto& edge = left_side ? photos.front_m.right_edge : photos.front_m.left_edge;
-  const int r0 = static_cast<int>(d->front_px.y());
+  const int r0 = static_cast<int>(d->px.y());
   double best = 1e300;
   Eigen::Vector2d q(-1, -1);
   for (int row = std::max(0, r0 - 60); row <= std::min(ff.height - 1, r0 + 60); ++row) {
     const int e = edge[row];
     if (e < 0) continue;
     const Eigen::Vector2d c(e + 0.5, row + 0.5);
-    if ((c - d->front_px).squaredNorm() < best) best = (c - d->front_px).squaredNorm(), q = c;
+    if ((c - d->px).squaredNorm() < best) best = (c - d->px).squaredNorm(), q = c;
   }
   if (q.x() < 0) return false;
   // A silhouette far from the prediction is something else (shoulders, a collar, hair
   // standing out): keep the prediction then.
-  if ((q - d->front_px).norm() * ff.mm_per_pixel > 12.0) return false;
-  d->front_px = q;
+  if ((q - d->px).norm() * ff.mm_per_pixel > 12.0) return false;
+  d->px = q;
   return true;
 }
 
@@ -165,31 +161,29 @@ void PlaceFrontOutline(const GenericHead& head, const NormalizedPhotos& photos,
   const ViewFrame& ff = photos.front_frame;
   for (int i = 0; i < static_cast<int>(head.points.size()); ++i) {
     const FeaturePoint& p = head.points[i];
-    DetectedPoint& d = r->points[i];
-    if (p.view == FeatureView::kSide || d.in_front) continue;
-    d.in_front = true;
-    d.front_px = ff.ToPixel(PredictFront(head, front_fit, i));
-    d.front_confidence = 0.3;
-    d.front_source = "wireframe";
+    ViewPoint& d = r->points[i].front;
+    if (p.view == FeatureView::kSide || d.seen) continue;
+    d.seen = true;
+    d.px = ff.ToPixel(PredictFront(head, front_fit, i));
+    d.confidence = 0.3;
+    d.source = PointSource::kWireframe;
     if (p.group == "outline" && p.name != "head_top" && p.name.rfind("face_temple", 0) != 0 &&
         p.name.rfind("face_cheekbone", 0) != 0) {
-      d.front_px = NearestOnJaw(photos.front_m.landmarks, d.front_px);
-      d.front_confidence = 0.7;
-      d.front_source = "landmark_contour";
+      d.px = NearestOnJaw(photos.front_m.landmarks, d.px);
+      d.confidence = 0.7;
+      d.source = PointSource::kLandmarkContour;
       continue;
     }
     if (OnFrontSilhouette(p) && OntoFrontSilhouette(head, photos, i, &d)) {
-      d.front_confidence = 0.7;
-      d.front_source = "silhouette";
+      d.confidence = 0.7;
+      d.source = PointSource::kSilhouette;
     }
   }
   // A closed mouth: the inner lip points lie on one line, and the upper one must not end up
   // below the lower one (the lips would cross).
   const int up = head.FindPoint("lip_inner_upper_mid"), lo = head.FindPoint("lip_inner_lower_mid");
-  if (r->points[lo].front_px.y() < r->points[up].front_px.y()) {
-    const double m = 0.5 * (r->points[lo].front_px.y() + r->points[up].front_px.y());
-    r->points[lo].front_px.y() = r->points[up].front_px.y() = m;
-  }
+  Eigen::Vector2d &lower = r->points[lo].front.px, &upper = r->points[up].front.px;
+  if (lower.y() < upper.y()) lower.y() = upper.y() = 0.5 * (lower.y() + upper.y());
 }
 
 // 4. Side: profile and back of the head from the silhouette, at heights the front gives.
@@ -201,8 +195,8 @@ void PlaceProfile(const GenericHead& head, const NormalizedPhotos& photos,
   const auto& sb = photos.side_m.back_edge;
   auto model_y = [&](int i) {
     // The point's own front measurement when it has one, else the fitted generic height.
-    if (r->points[i].in_front && r->points[i].front_source != "wireframe")
-      return ff.ToModel(r->points[i].front_px).y();
+    const ViewPoint& f = r->points[i].front;
+    if (f.seen && f.source != PointSource::kWireframe) return ff.ToModel(f.px).y();
     return PredictFront(head, front_fit, i).y();
   };
   for (const Contour* c :
@@ -210,19 +204,16 @@ void PlaceProfile(const GenericHead& head, const NormalizedPhotos& photos,
     const bool back = c->name == "back_of_head";
     for (const auto& name : c->nodes) {
       const int i = head.FindPoint(name);
-      DetectedPoint& d = r->points[i];
-      if (d.in_side) continue;
+      ViewPoint& d = r->points[i].side;
+      if (d.seen) continue;
       double y = model_y(i);
       int row = static_cast<int>(sf.ToPixel({0, y}).y());
       if (name == "head_top") row = photos.side_m.top_row;
       row = std::clamp(row, 0, sf.height - 1);
       const int e = back ? sb[row] : se[row];
       if (e < 0) continue;
-      d.in_side = true;
-      d.side_px = {e + 0.5, row + 0.5};
-      d.side_confidence = 0.8;
-      d.side_source = "profile";
-      d.side_anchored = name == "nose_tip" || name == "chin_bottom" || name == "head_top";
+      const bool anchored = name == "nose_tip" || name == "chin_bottom" || name == "head_top";
+      d = {true, {e + 0.5, row + 0.5}, 0.8, anchored, PointSource::kProfile};
     }
   }
 }
@@ -235,9 +226,9 @@ void PlaceSideWireframe(const GenericHead& head, const NormalizedPhotos& photos,
   const double nose_z = head.PointPosition(head.FindPoint("nose_tip")).z();
   std::vector<Eigen::Vector3d> g, m;
   for (int i = 0; i < static_cast<int>(head.points.size()); ++i) {
-    if (!r->points[i].in_side) continue;
+    if (!r->points[i].side.seen) continue;
     const Eigen::Vector3d p = head.PointPosition(i);
-    const Eigen::Vector2d q = sf.ToModel(r->points[i].side_px);
+    const Eigen::Vector2d q = sf.ToModel(r->points[i].side.px);
     g.emplace_back(p.z() - nose_z, p.y(), 0);
     m.emplace_back(q.x(), q.y(), 0);
   }
@@ -251,10 +242,11 @@ void PlaceSideWireframe(const GenericHead& head, const NormalizedPhotos& photos,
       for (const auto& node : c.nodes) {
         const int i = head.FindPoint(node);
         const Eigen::Vector3d p = head.PointPosition(i);
-        r->points[i].side_px =
-            sf.ToPixel({side_fit.scale * (p.z() - nose_z) + side_fit.translation.x(),
-                        side_fit.scale * p.y() + side_fit.translation.y()});
-        r->points[i].side_source = "wireframe";
+        // Not seen: a start for the snakes, not written to features.json.
+        ViewPoint& d = r->points[i].side;
+        d.px = sf.ToPixel({side_fit.scale * (p.z() - nose_z) + side_fit.translation.x(),
+                           side_fit.scale * p.y() + side_fit.translation.y()});
+        d.source = PointSource::kWireframe;
       }
     }
   }
@@ -262,8 +254,38 @@ void PlaceSideWireframe(const GenericHead& head, const NormalizedPhotos& photos,
 
 }  // namespace
 
-bool OperatorSource(const std::string& source) {
-  return source == "operator" || source == "sketch";
+namespace {
+constexpr std::pair<PointSource, const char*> kPointSourceNames[] = {
+    {PointSource::kNone, ""},
+    {PointSource::kLandmark, "landmark"},
+    {PointSource::kLandmarkContour, "landmark_contour"},
+    {PointSource::kSilhouette, "silhouette"},
+    {PointSource::kProfile, "profile"},
+    {PointSource::kSnake, "snake"},
+    {PointSource::kWireframe, "wireframe"},
+    {PointSource::kOperator, "operator"},
+    {PointSource::kSketch, "sketch"},
+};
+}  // namespace
+
+const char* PointSourceName(PointSource source) {
+  for (const auto& [s, name] : kPointSourceNames)
+    if (s == source) return name;
+  return "";
+}
+
+bool ParsePointSource(std::string_view name, PointSource* source) {
+  for (const auto& [s, n] : kPointSourceNames) {
+    if (s != PointSource::kNone && name == n) {
+      *source = s;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool OperatorSource(PointSource source) {
+  return source == PointSource::kOperator || source == PointSource::kSketch;
 }
 
 std::vector<FeatureObservation> DetectedFeatures::Observations(
@@ -274,18 +296,16 @@ std::vector<FeatureObservation> DetectedFeatures::Observations(
     const DetectedPoint& d = points[i];
     // An operator's point (placed, or drawn with a stroke) is placed by the generic head's own
     // definition: no calibration.
-    if (d.in_front && d.front_source != "wireframe") {
-      obs[i].in_front = true;
-      const bool correct = use && !OperatorSource(d.front_source);
-      obs[i].front = photos.front_frame.ToModel(d.front_px) -
-                     (correct ? cal->front[i] : Eigen::Vector2d::Zero());
-    }
-    if (d.in_side && d.side_source != "wireframe") {
-      obs[i].in_side = true;
-      const bool correct = use && !OperatorSource(d.side_source);
-      obs[i].side =
-          photos.side_frame.ToModel(d.side_px) - (correct ? cal->side[i] : Eigen::Vector2d::Zero());
-    }
+    auto measured = [&](const ViewPoint& v, const ViewFrame& frame,
+                        const std::vector<Eigen::Vector2d>* offsets, Eigen::Vector2d* out) {
+      if (!v.seen || v.source == PointSource::kWireframe) return false;
+      const bool correct = use && !OperatorSource(v.source);
+      *out = frame.ToModel(v.px) - (correct ? (*offsets)[i] : Eigen::Vector2d::Zero());
+      return true;
+    };
+    obs[i].in_front =
+        measured(d.front, photos.front_frame, use ? &cal->front : nullptr, &obs[i].front);
+    obs[i].in_side = measured(d.side, photos.side_frame, use ? &cal->side : nullptr, &obs[i].side);
   }
   return obs;
 }

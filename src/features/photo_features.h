@@ -7,28 +7,57 @@
 // where it came from, its confidence and whether it is anchored (a sure point the snakes keep).
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "features/structured_snake.h"
 #include "normalize/photo_normalize.h"
 #include "points/feature_points_3d.h"
+#include "render/camera.h"
 
 namespace headclone {
 
-struct DetectedPoint {
-  bool in_front = false, in_side = false;
-  Eigen::Vector2d front_px = Eigen::Vector2d::Zero(),
-                  side_px = Eigen::Vector2d::Zero();  ///< pixels
-  double front_confidence = 0, side_confidence = 0;
-  bool front_anchored = false, side_anchored = false;
-  std::string front_source,
-      side_source;  ///< "landmark", "landmark_contour", "silhouette", "profile", "snake",
-                    ///< "wireframe"; from an operator (the editor, an edited features.json):
-                    ///< "operator" (placed or vouched for) or "sketch" (drawn by a stroke)
+/// Where a detected point's position in one view came from.
+enum class PointSource {
+  kNone,             ///< nothing yet (a view the point has no position in)
+  kLandmark,         ///< dlib's landmarks
+  kLandmarkContour,  ///< the fitted front wireframe's prediction moved onto dlib's jaw contour
+  kSilhouette,       ///< the front silhouette
+  kProfile,          ///< the side silhouette (profile and back of the head)
+  kSnake,            ///< a structured snake that ended on a clear edge
+  kWireframe,        ///< a fitted wireframe's prediction (not a measurement)
+  kOperator,         ///< placed or vouched for by an operator (the editor, an edited features.json)
+  kSketch,           ///< drawn by an operator's stroke
 };
 
-/// "operator" or "sketch": a point an operator placed, used as given (no calibration).
-bool OperatorSource(const std::string& source);
+/// The name features.json gives a source: "landmark", "landmark_contour", "silhouette",
+/// "profile", "snake", "wireframe", "operator", "sketch"; "" for kNone.
+const char* PointSourceName(PointSource source);
+/// The source PointSourceName names; false for any other string ("" among them).
+bool ParsePointSource(std::string_view name, PointSource* source);
+/// kOperator or kSketch: a point an operator placed, used as given (no calibration).
+bool OperatorSource(PointSource source);
+
+/// A point in one photo.
+struct ViewPoint {
+  /// Detected or placed in this view (features.json has the view). The side wireframe's
+  /// predictions for the snakes' start (ear, side hairline) have a position and the source
+  /// kWireframe without being seen.
+  bool seen = false;
+  Eigen::Vector2d px = Eigen::Vector2d::Zero();  ///< pixels of the normalized photo
+  double confidence = 0;
+  bool anchored = false;  ///< a sure point the snakes keep
+  PointSource source = PointSource::kNone;
+  bool operator==(const ViewPoint&) const = default;
+};
+
+struct DetectedPoint {
+  ViewPoint front, side;
+  /// `v`: View::kFront or View::kSide.
+  ViewPoint& view(View v) { return v == View::kSide ? side : front; }
+  const ViewPoint& view(View v) const { return v == View::kSide ? side : front; }
+  bool operator==(const DetectedPoint&) const = default;
+};
 
 /// Systematic offsets between what the detectors find and the generic head's own definitions of
 /// the points (dlib's brow points sit on the brow hair, the silhouette rows shift ...), measured
@@ -73,15 +102,15 @@ Status DetectPhotoFeatures(const GenericHead& head, const NormalizedPhotos& phot
                            DetectedFeatures* out,
                            const FeatureDetectionOptions& options = FeatureDetectionOptions());
 
-/// The structured snake of one wireframe contour (`side`: of the side wireframe) from the points'
-/// current positions in `features`, coarse to fine on the region's colour blend (the hair's for
-/// the hairlines, luminance otherwise): anchored nodes are kept; a free node that ends on a clear
-/// edge, within FeatureDetectionOptions::snake_max_offset_mm of its start, becomes a "snake"
+/// The structured snake of one wireframe contour of `view` (View::kFront or View::kSide) from the
+/// points' current positions in `features`, coarse to fine on the region's colour blend (the hair's
+/// for the hairlines, luminance otherwise): anchored nodes are kept; a free node that ends on a
+/// clear edge, within FeatureDetectionOptions::snake_max_offset_mm of its start, becomes a kSnake
 /// measurement, the others stay. The snake runs with FeatureDetectionOptions::snake (by default
 /// it keeps the shape it starts with). False when the contour is unknown, has no start or its
 /// crop is under 16 pixels, and when the snake fails: then `failure`, when given, holds the
 /// snake's error (it is Ok otherwise).
-bool RefineContourWithSnake(const GenericHead& head, const NormalizedPhotos& photos, bool side,
+bool RefineContourWithSnake(const GenericHead& head, const NormalizedPhotos& photos, View view,
                             const std::string& contour, const FeatureDetectionOptions& options,
                             DetectedFeatures* features, Status* failure = nullptr);
 
@@ -91,8 +120,9 @@ Eigen::Vector2d RoundFeaturePixel(const Eigen::Vector2d& p);
 void RoundFeaturePixels(DetectedFeatures* features);
 
 /// Reads the "points" of a features.json written by `headclone photos` (possibly edited: a point
-/// an operator placed carries "source": "operator" and is used as given, without calibration).
-/// Every generic feature point must appear once; errors name the file and the point.
+/// an operator placed carries "source": "operator" and is used as given, without calibration; a
+/// view without "source" is taken as the operator's). Every generic feature point must appear
+/// once, every source must be one PointSourceName gives; errors name the file and the point.
 Status ReadFeaturesJson(const std::string& path, const GenericHead& head, DetectedFeatures* out);
 
 }  // namespace headclone

@@ -66,17 +66,13 @@ Status WriteAllInto(const std::string& folder, const GenericHead& head, const Ph
   for (size_t i = 0; i < head.points.size(); ++i) {
     const DetectedPoint& d = r.features.points[i];
     nlohmann::json j{{"name", head.points[i].name}, {"fdp", head.points[i].fdp}};
-    if (d.in_front) {
-      j["front"] = {{"px", Px(d.front_px)},
-                    {"confidence", d.front_confidence},
-                    {"anchored", d.front_anchored},
-                    {"source", d.front_source}};
-    }
-    if (d.in_side) {
-      j["side"] = {{"px", Px(d.side_px)},
-                   {"confidence", d.side_confidence},
-                   {"anchored", d.side_anchored},
-                   {"source", d.side_source}};
+    for (View v : {View::kFront, View::kSide}) {
+      const ViewPoint& vp = d.view(v);
+      if (!vp.seen) continue;
+      j[ViewName(v)] = {{"px", Px(vp.px)},
+                        {"confidence", vp.confidence},
+                        {"anchored", vp.anchored},
+                        {"source", PointSourceName(vp.source)}};
     }
     const Eigen::Vector3d p = r.fitted_points.row(i).transpose();
     j["point3d"] = {std::round(p.x() * 1000) / 1000, std::round(p.y() * 1000) / 1000,
@@ -95,20 +91,20 @@ Status WriteAllInto(const std::string& folder, const GenericHead& head, const Ph
 
   // preview.png: both photos with the points, and renders of the result.
   std::vector<Image> tiles;
-  auto draw = [&](Image img, bool side) {
+  auto draw = [&](Image img, View v) {
     for (size_t i = 0; i < head.points.size(); ++i) {
-      const DetectedPoint& d = r.features.points[i];
-      if (side ? !d.in_side : !d.in_front) continue;
-      const double conf = side ? d.side_confidence : d.front_confidence;
+      const ViewPoint& vp = r.features.points[i].view(v);
+      if (!vp.seen) continue;
+      const double conf = vp.confidence;
       const Eigen::Vector3f c = conf > 0.8   ? Eigen::Vector3f(0.1f, 0.8f, 0.2f)
                                 : conf > 0.5 ? Eigen::Vector3f(0.95f, 0.75f, 0.1f)
                                              : Eigen::Vector3f(0.9f, 0.2f, 0.2f);
-      DrawDisc(&img, side ? d.side_px : d.front_px, 3.5, c);
+      DrawDisc(&img, vp.px, 3.5, c);
     }
     return Fit512(img);
   };
-  tiles.push_back(draw(r.photos.front, false));
-  if (r.photos.has_side) tiles.push_back(draw(r.photos.side, true));
+  tiles.push_back(draw(r.photos.front, View::kFront));
+  if (r.photos.has_side) tiles.push_back(draw(r.photos.side, View::kSide));
   // Second row: the textured head from four sides (lit as the photos are: texture only), and the
   // mosaic with its feature lines.
   const int th = tiles[0].height;
@@ -176,12 +172,12 @@ Status WriteAllInto(const std::string& folder, const GenericHead& head, const Ph
   }
   int landmarks = 0, silhouette = 0, profile = 0, wireframe = 0, front_snake = 0, side_snake = 0;
   for (const auto& d : r.features.points) {
-    front_snake += d.in_front && d.front_source == "snake";
-    side_snake += d.in_side && d.side_source == "snake";
-    landmarks += d.front_source == "landmark";
-    silhouette += d.front_source == "silhouette";
-    wireframe += d.front_source == "wireframe";
-    profile += d.side_source == "profile";
+    front_snake += d.front.seen && d.front.source == PointSource::kSnake;
+    side_snake += d.side.seen && d.side.source == PointSource::kSnake;
+    landmarks += d.front.source == PointSource::kLandmark;
+    silhouette += d.front.source == PointSource::kSilhouette;
+    wireframe += d.front.source == PointSource::kWireframe;
+    profile += d.side.source == PointSource::kProfile;
   }
   report["feature_points"] = {{"total", head.points.size()},    {"front_landmark", landmarks},
                               {"front_silhouette", silhouette}, {"front_wireframe", wireframe},

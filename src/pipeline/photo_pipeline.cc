@@ -171,12 +171,13 @@ std::vector<FeatureObservation> PhotoPipeline::Observations(const PhotoHead& r) 
 
 Eigen::Vector2d PhotoPipeline::CalibratedPixel(const NormalizedPhotos& photos,
                                                const DetectedPoint& d, int index, View view) const {
+  const ViewPoint& v = d.view(view);
+  if (calibration_.empty() || OperatorSource(v.source) || v.source == PointSource::kWireframe)
+    return v.px;
   const bool side = view == View::kSide;
-  const Eigen::Vector2d& px = side ? d.side_px : d.front_px;
-  const std::string& source = side ? d.side_source : d.front_source;
-  if (calibration_.empty() || OperatorSource(source) || source == "wireframe") return px;
   const ViewFrame& frame = side ? photos.side_frame : photos.front_frame;
-  return frame.ToPixel(frame.ToModel(px) - (side ? calibration_.side : calibration_.front)[index]);
+  return frame.ToPixel(frame.ToModel(v.px) -
+                       (side ? calibration_.side : calibration_.front)[index]);
 }
 
 void PhotoPipeline::Deform(PhotoHead* r) const {
@@ -209,8 +210,8 @@ Status PhotoPipeline::RunWithFeatures(const Image& front, const Image& side,
       return px.x() < -im.width || px.x() > 2.0 * im.width || px.y() < -im.height ||
              px.y() > 2.0 * im.height;
     };
-    const char* view = d.in_front && outside(d.front_px, r.photos.front) ? "front"
-                       : d.in_side && r.photos.has_side && outside(d.side_px, r.photos.side)
+    const char* view = d.front.seen && outside(d.front.px, r.photos.front) ? "front"
+                       : d.side.seen && r.photos.has_side && outside(d.side.px, r.photos.side)
                            ? "side"
                            : nullptr;
     if (view) {

@@ -21,9 +21,9 @@ ImVec2 Im(const Eigen::Vector2d& p) {
 
 /// Point colours: the operator's blue; detections from red (unsure) to green (sure); the
 /// wireframe's predictions grey.
-ImU32 PointColour(const std::string& source, double confidence) {
+ImU32 PointColour(PointSource source, double confidence) {
   if (OperatorSource(source)) return IM_COL32(40, 120, 255, 255);
-  if (source == "wireframe") return IM_COL32(150, 150, 150, 255);
+  if (source == PointSource::kWireframe) return IM_COL32(150, 150, 150, 255);
   const double c = std::clamp(confidence, 0.0, 1.0);
   return IM_COL32(static_cast<int>(255 * std::min(1.0, 2 * (1 - c))),
                   static_cast<int>(255 * std::min(1.0, 2 * c)), 40, 255);
@@ -46,10 +46,9 @@ void DrawPhotoPanel(ImDrawList* dl, const EditorLayout& layout, const EditSessio
   for (int i = 0; i < static_cast<int>(session.features().points.size()); ++i) {
     const PointRef r{i, v};
     if (!session.Placed(r)) continue;
-    const DetectedPoint& d = session.features().points[i];
+    const ViewPoint& d = session.features().points[i].view(v);
     const Eigen::Vector2d q = layout.ToScreen(v, session.Position(r));
-    const ImU32 col = PointColour(v == View::kSide ? d.side_source : d.front_source,
-                                  v == View::kSide ? d.side_confidence : d.front_confidence);
+    const ImU32 col = PointColour(d.source, d.confidence);
     if (session.Pinned(r))
       dl->AddRectFilled(Im(q - Eigen::Vector2d(4, 4)), Im(q + Eigen::Vector2d(4, 4)), col);
     else
@@ -454,17 +453,16 @@ void EditorWindow::DrawSelection(const EditorLayout& layout) {
     ImGui::TextUnformatted("no point selected");
     return;
   }
-  const DetectedPoint& d = session_->features().points[sel.point];
-  const bool sv = sel.view == View::kSide;
+  const ViewPoint& d = session_->features().points[sel.point].view(sel.view);
   const Contour* c = session_->ContourOf(sel);
   ImGui::PushTextWrapPos(static_cast<float>(layout.head.w) - 40);
-  ImGui::TextWrapped(
-      "%s (%s view%s%s): %s, confidence %.2f%s", session_->generic().points[sel.point].name.c_str(),
-      sv ? "side" : "front", c ? ", " : "", c ? c->name.c_str() : "",
-      (sv ? d.side_source : d.front_source).c_str(), sv ? d.side_confidence : d.front_confidence,
-      session_->Pinned(sel)                       ? ", pinned"
-      : (sv ? d.side_anchored : d.front_anchored) ? ", anchored"
-                                                  : "");
+  ImGui::TextWrapped("%s (%s view%s%s): %s, confidence %.2f%s",
+                     session_->generic().points[sel.point].name.c_str(),
+                     sel.view == View::kSide ? "side" : "front", c ? ", " : "",
+                     c ? c->name.c_str() : "", PointSourceName(d.source), d.confidence,
+                     session_->Pinned(sel) ? ", pinned"
+                     : d.anchored          ? ", anchored"
+                                           : "");
   ImGui::PopTextWrapPos();
 }
 

@@ -10,9 +10,9 @@
 
 #include "editor/editor_window.h"
 #include "features/structured_snake.h"
+#include "render/studio_photos.h"
 #include "support/fixtures.h"
 #include "synth/random_subject.h"
-#include "render/studio_photos.h"
 
 namespace headclone {
 namespace {
@@ -77,13 +77,7 @@ class Editor : public ::testing::Test {
   static void ExpectSame(const DetectedFeatures& a, const DetectedFeatures& b) {
     ASSERT_EQ(a.points.size(), b.points.size());
     for (size_t i = 0; i < a.points.size(); ++i) {
-      const DetectedPoint &p = a.points[i], &q = b.points[i];
-      EXPECT_TRUE(p.in_front == q.in_front && p.in_side == q.in_side && p.front_px == q.front_px &&
-                  p.side_px == q.side_px && p.front_confidence == q.front_confidence &&
-                  p.side_confidence == q.side_confidence && p.front_anchored == q.front_anchored &&
-                  p.side_anchored == q.side_anchored && p.front_source == q.front_source &&
-                  p.side_source == q.side_source)
-          << head_->points[i].name;
+      EXPECT_TRUE(a.points[i] == b.points[i]) << head_->points[i].name;
     }
   }
   static GenericHead* head_;
@@ -139,7 +133,7 @@ TEST_F(Editor, AnOversketchMovesExactlyTheStretchBetweenItsEnds) {
   for (int k = 9; k <= 14; ++k) {
     const Eigen::Vector2d p = Front(outline.nodes[k]);
     EXPECT_LT(DistanceToPolyline(p, stroke), 1.5) << outline.nodes[k];
-    EXPECT_EQ(after.points[Id(outline.nodes[k])].front_source, "sketch");
+    EXPECT_EQ(after.points[Id(outline.nodes[k])].front.source, PointSource::kSketch);
     double along = 0, best = 1e300;
     for (size_t i = 0; i < stroke.size(); ++i)
       if ((stroke[i] - p).norm() < best) best = (stroke[i] - p).norm(), along = i;
@@ -147,15 +141,15 @@ TEST_F(Editor, AnOversketchMovesExactlyTheStretchBetweenItsEnds) {
     last_along = along;
   }
   for (size_t i = 0; i < after.points.size(); ++i) {
-    EXPECT_EQ(after.points[i].front_anchored, before.points[i].front_anchored);
-    EXPECT_EQ(after.points[i].side_anchored, before.points[i].side_anchored);
-    EXPECT_EQ(after.points[i].side_px, before.points[i].side_px);
+    EXPECT_EQ(after.points[i].front.anchored, before.points[i].front.anchored);
+    EXPECT_EQ(after.points[i].side.anchored, before.points[i].side.anchored);
+    EXPECT_EQ(after.points[i].side.px, before.points[i].side.px);
     const int k = static_cast<int>(
         std::find(outline.nodes.begin(), outline.nodes.end(), head_->points[i].name) -
         outline.nodes.begin());
     if (k >= 9 && k <= 14) continue;
-    EXPECT_EQ(after.points[i].front_px, before.points[i].front_px) << head_->points[i].name;
-    EXPECT_EQ(after.points[i].front_source, before.points[i].front_source);
+    EXPECT_EQ(after.points[i].front.px, before.points[i].front.px) << head_->points[i].name;
+    EXPECT_EQ(after.points[i].front.source, before.points[i].front.source);
   }
   // The stroke drawn the other way round replaces the same stretch, listed from its start.
   std::vector<Eigen::Vector2d> reversed(stroke.rbegin(), stroke.rend());
@@ -176,7 +170,7 @@ TEST_F(Editor, AnOversketchKeepsPinnedNodesWhereTheyAre) {
   EXPECT_EQ(sum.anchored, 1);
   EXPECT_EQ(sum.moved, 5);
   EXPECT_EQ(session_->Position(middle), kept);
-  EXPECT_TRUE(session_->features().points[middle.point].front_anchored);
+  EXPECT_TRUE(session_->features().points[middle.point].front.anchored);
   // Its neighbours sit on the stroke, one on each side of the anchor's place along it.
   const Eigen::Vector2d a = Front(outline.nodes[10]), b = Front(outline.nodes[12]);
   EXPECT_LT(DistanceToPolyline(a, stroke), 1.5);
@@ -214,14 +208,14 @@ TEST_F(Editor, ADragMovesOnePointAnchorsItAndIsOneUndoStep) {
   for (int i = 1; i <= 10; ++i) session_->PointerMove(start + grab + (target - start) * i / 10.0);
   ASSERT_TRUE(session_->PointerUp(target + grab).ok());
   const DetectedPoint& d = session_->features().points[jaw.point];
-  EXPECT_LT((d.front_px - target).norm(), 1e-9);
+  EXPECT_LT((d.front.px - target).norm(), 1e-9);
   EXPECT_LT((session_->Position(jaw) - target).norm(), 1e-9);
-  EXPECT_EQ(d.front_source, "operator");
-  EXPECT_TRUE(d.front_anchored);
-  EXPECT_EQ(d.front_confidence, 1.0);
+  EXPECT_EQ(d.front.source, PointSource::kOperator);
+  EXPECT_TRUE(d.front.anchored);
+  EXPECT_EQ(d.front.confidence, 1.0);
   for (size_t i = 0; i < before.points.size(); ++i) {
     if (static_cast<int>(i) == jaw.point) continue;
-    EXPECT_EQ(session_->features().points[i].front_px, before.points[i].front_px);
+    EXPECT_EQ(session_->features().points[i].front.px, before.points[i].front.px);
   }
   ASSERT_TRUE(session_->Undo());
   EXPECT_FALSE(session_->can_undo());
@@ -295,9 +289,9 @@ TEST_F(Editor, ASketchNearAnEdgeSnapsOntoItWhenItsContoursSnakesRerun) {
   double edge_sketched = 0, edge_after = 0, off_sketched = 0, off_after = 0;
   for (size_t k = 0; k < hairline->nodes.size(); ++k) {
     const PointRef p{Id(hairline->nodes[k]), View::kSide};
-    if (session_->features().points[p.point].side_source != "snake") continue;
+    if (session_->features().points[p.point].side.source != PointSource::kSnake) continue;
     ++snapped;
-    const Eigen::Vector2d a = before.points[p.point].side_px, b = session_->Position(p);
+    const Eigen::Vector2d a = before.points[p.point].side.px, b = session_->Position(p);
     edge_sketched += edges.Sample(a.x(), a.y(), 0);
     edge_after += edges.Sample(b.x(), b.y(), 0);
     off_sketched += DistanceToPolyline(a, detected);
@@ -312,8 +306,8 @@ TEST_F(Editor, ASketchNearAnEdgeSnapsOntoItWhenItsContoursSnakesRerun) {
     if (std::find(hairline->nodes.begin(), hairline->nodes.end(), head_->points[i].name) !=
         hairline->nodes.end())
       continue;
-    EXPECT_EQ(session_->features().points[i].front_px, before.points[i].front_px);
-    EXPECT_EQ(session_->features().points[i].side_px, before.points[i].side_px);
+    EXPECT_EQ(session_->features().points[i].front.px, before.points[i].front.px);
+    EXPECT_EQ(session_->features().points[i].side.px, before.points[i].side.px);
   }
   EXPECT_EQ(session_->RerunSnakes(View::kFront, "no_such_contour").code(),
             StatusCode::kInvalidArgument);
@@ -422,10 +416,10 @@ void EditInTheWindowAndSave(const GenericHead& head, const PhotoPipeline& pipeli
     return layout.ToPhoto(View::kFront, {std::floor(q.x()), std::floor(q.y())});
   };
   const Eigen::Vector2d dropped = floored(jaw_to) + jaw_from - floored(jaw_from);
-  EXPECT_LT((saved.points[jaw].front_px - dropped).norm(), 0.01);
-  EXPECT_EQ(saved.points[jaw].front_source, "operator");
-  EXPECT_TRUE(saved.points[jaw].front_anchored);
-  EXPECT_EQ(saved.points[head.FindPoint(outline->nodes[9])].front_source, "sketch");
+  EXPECT_LT((saved.points[jaw].front.px - dropped).norm(), 0.01);
+  EXPECT_EQ(saved.points[jaw].front.source, PointSource::kOperator);
+  EXPECT_TRUE(saved.points[jaw].front.anchored);
+  EXPECT_EQ(saved.points[head.FindPoint(outline->nodes[9])].front.source, PointSource::kSketch);
   // The same outputs as the photo path on those features.
   const WindowRun again = RunJson("--json photos" + common + " --features " +
                                   dir.path("edited/features.json") + " --out " + dir.path("again"));
@@ -447,7 +441,7 @@ void EditInTheWindowAndSave(const GenericHead& head, const PhotoPipeline& pipeli
   EXPECT_TRUE(blue(screen(jaw_to)));
   EXPECT_FALSE(blue(screen(jaw_from)));
   // The sketched chin nodes are drawn in blue too, on the stroke.
-  EXPECT_TRUE(blue(screen(saved.points[head.FindPoint(outline->nodes[9])].front_px)));
+  EXPECT_TRUE(blue(screen(saved.points[head.FindPoint(outline->nodes[9])].front.px)));
   if (!shot_copy.empty())
     std::filesystem::copy_file(dir.path("shot.png"), shot_copy,
                                std::filesystem::copy_options::overwrite_existing);

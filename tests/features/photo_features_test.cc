@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <utility>
+
 namespace headclone {
 namespace {
 
@@ -32,6 +34,27 @@ TEST(FeatureDetectionOptions, ChecksRefuseABadSnakeAndAFixedPixelOffset) {
   EXPECT_EQ(o.Check().code(), StatusCode::kInvalidArgument);
 }
 
+TEST(PointSources, TheirNamesAreFeaturesJsonsAndReadBack) {
+  const std::pair<PointSource, const char*> names[] = {
+      {PointSource::kLandmark, "landmark"},     {PointSource::kLandmarkContour, "landmark_contour"},
+      {PointSource::kSilhouette, "silhouette"}, {PointSource::kProfile, "profile"},
+      {PointSource::kSnake, "snake"},           {PointSource::kWireframe, "wireframe"},
+      {PointSource::kOperator, "operator"},     {PointSource::kSketch, "sketch"}};
+  for (const auto& [source, name] : names) {
+    EXPECT_STREQ(PointSourceName(source), name);
+    PointSource read = PointSource::kNone;
+    EXPECT_TRUE(ParsePointSource(name, &read)) << name;
+    EXPECT_EQ(read, source) << name;
+    EXPECT_EQ(OperatorSource(source),
+              source == PointSource::kOperator || source == PointSource::kSketch);
+  }
+  EXPECT_STREQ(PointSourceName(PointSource::kNone), "");
+  PointSource read = PointSource::kSnake;
+  EXPECT_FALSE(ParsePointSource("", &read));
+  EXPECT_FALSE(ParsePointSource("Snake", &read));
+  EXPECT_EQ(read, PointSource::kSnake);  // left as it was
+}
+
 // A flat grey front photo, 1 mm a pixel, with every front point placed on a grid (as a wireframe
 // prediction): enough for a contour snake to run.
 struct SnakeScene {
@@ -44,10 +67,10 @@ struct SnakeScene {
     photos.front_frame.width = photos.front_frame.height = 256;
     features.points.assign(head.points.size(), {});
     for (size_t i = 0; i < head.points.size(); ++i) {
-      DetectedPoint& d = features.points[i];
-      d.in_front = true;
-      d.front_px = {100.0 + 4 * (i % 16), 100.0 + 4 * ((i / 16) % 16)};
-      d.front_source = "wireframe";
+      ViewPoint& d = features.points[i].front;
+      d.seen = true;
+      d.px = {100.0 + 4 * (i % 16), 100.0 + 4 * ((i / 16) % 16)};
+      d.source = PointSource::kWireframe;
     }
   }
 };
@@ -55,7 +78,7 @@ struct SnakeScene {
 TEST(ContourSnakes, ASnakeThatRunsReportsNoFailure) {
   SnakeScene scene;
   Status failure = Status::InvalidArgument("not set");
-  EXPECT_TRUE(RefineContourWithSnake(scene.head, scene.photos, false, "brow_l",
+  EXPECT_TRUE(RefineContourWithSnake(scene.head, scene.photos, View::kFront, "brow_l",
                                      FeatureDetectionOptions(), &scene.features, &failure));
   EXPECT_TRUE(failure.ok()) << failure.message();
 }
@@ -68,12 +91,12 @@ TEST(ContourSnakes, ASnakeThatFailsSaysWhy) {
     c.closed = true;
   }
   Status failure;
-  EXPECT_FALSE(RefineContourWithSnake(scene.head, scene.photos, false, "brow_l",
+  EXPECT_FALSE(RefineContourWithSnake(scene.head, scene.photos, View::kFront, "brow_l",
                                       FeatureDetectionOptions(), &scene.features, &failure));
   EXPECT_EQ(failure.code(), StatusCode::kInvalidArgument);
   EXPECT_NE(failure.message().find("nodes"), std::string::npos) << failure.message();
   // A contour the snake does not apply to is no failure.
-  EXPECT_FALSE(RefineContourWithSnake(scene.head, scene.photos, false, "no_such_contour",
+  EXPECT_FALSE(RefineContourWithSnake(scene.head, scene.photos, View::kFront, "no_such_contour",
                                       FeatureDetectionOptions(), &scene.features, &failure));
   EXPECT_TRUE(failure.ok());
 }

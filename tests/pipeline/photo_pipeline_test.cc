@@ -194,18 +194,18 @@ TEST_F(PhotoPath, SnakesMovePointsTowardTheSubjectsOwn) {
     for (size_t i = 0; i < head_->points.size(); ++i) {
       const DetectedPoint& d = r.features.points[i];
       const Eigen::Vector3d v = subject.mesh.V.row(head_->points[i].vertex).transpose();
-      if (d.front_source == "snake") {
+      if (d.front.source == PointSource::kSnake) {
         const Eigen::Vector2d t = r.photos.front_frame.ToModel(photos.front_camera.Project(v));
         after += (obs[i].front - t).norm();
-        before += (r.photos.front_frame.ToModel(start.points[i].front_px) - t).norm();
+        before += (r.photos.front_frame.ToModel(start.points[i].front.px) - t).norm();
         ++moved;
       }
-      if (d.side_source == "snake") {
+      if (d.side.source == PointSource::kSnake) {
         // The side frame's depth is relative to the nose tip.
         Eigen::Vector2d t = r.photos.side_frame.ToModel(photos.side_camera.Project(v));
         t.x() -= side_nose.x();
         after += (obs[i].side - t).norm();
-        before += (r.photos.side_frame.ToModel(start.points[i].side_px) - t).norm();
+        before += (r.photos.side_frame.ToModel(start.points[i].side.px) - t).norm();
         ++moved;
       }
     }
