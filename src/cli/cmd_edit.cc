@@ -5,8 +5,8 @@
 #include <algorithm>
 
 #include "cli/command.h"
-#include "jobs/head_outputs.h"
 #include "editor/editor_window.h"
+#include "jobs/head_outputs.h"
 #include "viewer/editor_gui.h"
 
 namespace headclone::cli {
@@ -78,11 +78,11 @@ void RegisterEdit(CLI::App& app, Context& ctx) {
       std::unique_ptr<PhotoPipeline> pipeline;
       if (!(s = PhotoPipeline::Create(head, args->pipeline, &pipeline)).ok()) return Fail(ctx, s);
       std::unique_ptr<EditSession> session;
+      PhotoInput failed = PhotoInput::kFront;
       s = EditSession::Create(*pipeline, front, side, args->features.empty() ? nullptr : &given,
-                              EditorOptions(), &session);
+                              EditorOptions(), &session, &failed);
       if (!s.ok()) {
-        const std::string which =
-            s.message().find("side photo") != std::string::npos ? args->side : args->front;
+        const std::string& which = failed == PhotoInput::kSide ? args->side : args->front;
         return Fail(ctx, Status(s.code(), which + ": " + s.message()));
       }
       o.width = args->width, o.height = args->height;
@@ -96,8 +96,8 @@ void RegisterEdit(CLI::App& app, Context& ctx) {
         if (!st.ok()) return st;
         nlohmann::json report;
         st = WriteHeadOutputs(args->out, head, result, renderer.get(), args->output,
-                               {{"front", args->front}, {"side", args->side}, {"edited", true}},
-                               &report);
+                              {{"front", args->front}, {"side", args->side}, {"edited", true}},
+                              &report);
         if (st.ok())
           *message = "saved " + args->out + " (" +
                      fmt::format("{}", fmt::join(kHeadOutputFiles, ", ")) + ")";

@@ -51,24 +51,24 @@ void RegisterPhotos(CLI::App& app, Context& ctx) {
       std::unique_ptr<PhotoPipeline> pipeline;
       if (!(s = PhotoPipeline::Create(head, args->pipeline, &pipeline)).ok()) return Fail(ctx, s);
       PhotoHead result;
+      PhotoInput failed = PhotoInput::kFront;
       if (!args->features.empty()) {
         DetectedFeatures given;
         if (!(s = ReadFeaturesJson(args->features, head, &given)).ok()) return Fail(ctx, s);
-        s = pipeline->RunWithFeatures(front, side, given, &result);
+        s = pipeline->RunWithFeatures(front, side, given, &result, &failed);
       } else {
-        s = pipeline->Run(front, side, &result);
+        s = pipeline->Run(front, side, &result, &failed);
       }
       if (!s.ok()) {
-        const std::string which = s.message().rfind("features:", 0) == 0 ? args->features
-                                  : s.message().find("side photo") != std::string::npos
-                                      ? args->side
-                                      : args->front;
+        const std::string& which = failed == PhotoInput::kSide       ? args->side
+                                   : failed == PhotoInput::kFeatures ? args->features
+                                                                     : args->front;
         return Fail(ctx, Status(s.code(), which + ": " + s.message()));
       }
       for (const auto& w : result.warnings) spdlog::warn("{}", w);
       nlohmann::json report;
       s = WriteHeadOutputs(args->out, head, result, pipeline->renderer(), args->output,
-                            {{"front", args->front}, {"side", args->side}}, &report);
+                           {{"front", args->front}, {"side", args->side}}, &report);
       if (!s.ok()) return Fail(ctx, s);
       spdlog::info("wrote {} ({})", args->out, fmt::join(kHeadOutputFiles, ", "));
       PrintJson(ctx, report);

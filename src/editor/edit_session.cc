@@ -94,7 +94,8 @@ std::vector<Eigen::Vector2d> SmoothStroke(const std::vector<Eigen::Vector2d>& st
 
 Status EditSession::Create(const PhotoPipeline& pipeline, const Image& front, const Image& side,
                            const DetectedFeatures* given, const EditorOptions& options,
-                           std::unique_ptr<EditSession>* out) {
+                           std::unique_ptr<EditSession>* out, PhotoInput* failed) {
+  if (failed) *failed = PhotoInput::kFront;
   Status s = options.Check();
   if (!s.ok()) return s;
   std::unique_ptr<EditSession> e(new EditSession);
@@ -107,10 +108,10 @@ Status EditSession::Create(const PhotoPipeline& pipeline, const Image& front, co
   if (!(s = PhotoTexturer::Create(pipeline.head(), texture, &e->preview_texturer_)).ok()) return s;
   PhotoHead r;
   if (given) {
-    s = pipeline.Normalize(front, side, &r.photos);
+    s = pipeline.Normalize(front, side, &r.photos, nullptr, failed);
     r.features = *given;
   } else {
-    s = pipeline.Detect(front, side, &r);
+    s = pipeline.Detect(front, side, &r, failed);
   }
   if (!s.ok()) return s;
   e->photos_ = r.photos;

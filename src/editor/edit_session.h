@@ -46,10 +46,11 @@ struct OversketchSummary {
 class EditSession {
  public:
   /// Detects the features on the photos (or takes `given`, an edited features.json) and builds
-  /// the first head. `pipeline` must outlive the session.
+  /// the first head. `pipeline` must outlive the session. On an error, `failed` (when given) is
+  /// set to the photo it is about as PhotoPipeline::Run does.
   static Status Create(const PhotoPipeline& pipeline, const Image& front, const Image& side,
                        const DetectedFeatures* given, const EditorOptions& options,
-                       std::unique_ptr<EditSession>* session);
+                       std::unique_ptr<EditSession>* session, PhotoInput* failed = nullptr);
 
   const GenericHead& generic() const { return pipeline_->head(); }
   const EditorOptions& options() const { return options_; }

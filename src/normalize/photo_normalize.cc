@@ -240,7 +240,8 @@ Status FindFrontLandmarks(dlib::frontal_face_detector& detector,
 
 Status PhotoNormalizer::Normalize(const GenericHead& head, const Image& front_in,
                                   const Image& side_in, NormalizedPhotos* out,
-                                  const Eigen::Vector4i* face_box) const {
+                                  const Eigen::Vector4i* face_box, PhotoInput* failed) const {
+  if (failed) *failed = PhotoInput::kFront;
   NormalizedPhotos r;
   r.front = ToRgb(front_in);
   Status s = FindFrontLandmarks(impl_->detector, *impl_->predictor,
@@ -256,7 +257,10 @@ Status PhotoNormalizer::Normalize(const GenericHead& head, const Image& front_in
       mirrored = DetectProfile(impl_->profile, side, true);
     }
     s = NormalizeSide(options_, calibration_, std::move(side), as_is, mirrored, &r);
-    if (!s.ok()) return s;
+    if (!s.ok()) {
+      if (failed) *failed = PhotoInput::kSide;
+      return s;
+    }
   } else {
     r.warnings.push_back("no side photo: depth comes from the typical-face relation");
   }

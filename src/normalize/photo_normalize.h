@@ -111,6 +111,10 @@ struct NormalizedPhotos {
   std::vector<std::string> warnings;
 };
 
+/// The inputs of the photo path, for naming the file an error is about: the two photos and the
+/// feature points given instead of detected (PhotoPipeline::RunWithFeatures).
+enum class PhotoInput { kFront, kSide, kFeatures };
+
 /// Loads the landmark model once; reuse for many photo pairs.
 class PhotoNormalizer {
  public:
@@ -121,11 +125,13 @@ class PhotoNormalizer {
   /// not to be shared between threads), the landmark model shared (it is only read).
   Status Clone(std::unique_ptr<PhotoNormalizer>* normalizer) const;
   /// `side` may be empty (front only). Errors: no face, several faces, a side photo without a
-  /// profile silhouette.
+  /// profile silhouette; `failed`, when given, is then set to the photo the error is about
+  /// (kFront or kSide).
   /// `face_box` (left, top, width, height), when the caller knows where the one face is (a
   /// rendered scan), replaces the face detector.
   Status Normalize(const GenericHead& head, const Image& front, const Image& side,
-                   NormalizedPhotos* out, const Eigen::Vector4i* face_box = nullptr) const;
+                   NormalizedPhotos* out, const Eigen::Vector4i* face_box = nullptr,
+                   PhotoInput* failed = nullptr) const;
   /// Frontal faces in `image` (dlib HOG, no upsampling): boxes (left, top, width, height) with
   /// the detector's confidence, best first. For choosing among candidate views of a scan.
   struct Face {

@@ -140,17 +140,18 @@ Status PhotoPipeline::Clone(std::unique_ptr<PhotoPipeline>* out, int render_disp
   return Status::Ok();
 }
 
-Status PhotoPipeline::Detect(const Image& front, const Image& side, PhotoHead* r) const {
+Status PhotoPipeline::Detect(const Image& front, const Image& side, PhotoHead* r,
+                             PhotoInput* failed) const {
   const auto t = std::chrono::steady_clock::now();
-  Status s = Normalize(front, side, &r->photos);
+  Status s = Normalize(front, side, &r->photos, nullptr, failed);
   if (!s.ok()) return s;
   r->seconds["normalize"] = Since(t);
-  return DetectFeatures(r);
+  return DetectFeatures(r);  // `failed` stays kFront
 }
 
 Status PhotoPipeline::Normalize(const Image& front, const Image& side, NormalizedPhotos* photos,
-                                const Eigen::Vector4i* face_box) const {
-  return normalizer_->Normalize(*head_, front, side, photos, face_box);
+                                const Eigen::Vector4i* face_box, PhotoInput* failed) const {
+  return normalizer_->Normalize(*head_, front, side, photos, face_box, failed);
 }
 
 std::vector<PhotoNormalizer::Face> PhotoPipeline::FindFaces(const Image& image) const {
@@ -186,20 +187,22 @@ void PhotoPipeline::Deform(PhotoHead* r) const {
   r->seconds["deform"] = Since(t);
 }
 
-Status PhotoPipeline::Run(const Image& front, const Image& side, PhotoHead* out) const {
+Status PhotoPipeline::Run(const Image& front, const Image& side, PhotoHead* out,
+                          PhotoInput* failed) const {
   PhotoHead r;
-  Status s = Detect(front, side, &r);
-  if (s.ok()) s = Rebuild(&r);
+  Status s = Detect(front, side, &r, failed);
+  if (s.ok()) s = Rebuild(&r);  // `failed` stays kFront
   if (!s.ok()) return s;
   *out = std::move(r);
   return Status::Ok();
 }
 
 Status PhotoPipeline::RunWithFeatures(const Image& front, const Image& side,
-                                      const DetectedFeatures& features, PhotoHead* out) const {
+                                      const DetectedFeatures& features, PhotoHead* out,
+                                      PhotoInput* failed) const {
   PhotoHead r;
   const auto t = std::chrono::steady_clock::now();
-  Status s = Normalize(front, side, &r.photos);
+  Status s = Normalize(front, side, &r.photos, nullptr, failed);
   if (!s.ok()) return s;
   r.seconds["normalize"] = Since(t);
   // Given points (an edited features.json) must lie on or near their photos: a point more than a
@@ -215,12 +218,13 @@ Status PhotoPipeline::RunWithFeatures(const Image& front, const Image& side,
                            ? "side"
                            : nullptr;
     if (view) {
+      if (failed) *failed = PhotoInput::kFeatures;
       return Status::InputError("features: point '" + head_->points[i].name +
                                 "' lies far outside the " + view + " photo");
     }
   }
   r.features = features;
-  if (!(s = Rebuild(&r)).ok()) return s;
+  if (!(s = Rebuild(&r)).ok()) return s;  // `failed` stays kFront
   *out = std::move(r);
   return Status::Ok();
 }

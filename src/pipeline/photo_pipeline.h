@@ -60,18 +60,24 @@ class PhotoPipeline {
   /// copies; the DFFD weights and the calibration are copied, not redone.
   Status Clone(std::unique_ptr<PhotoPipeline>* pipeline, int render_display = 0) const;
   /// `side` may be empty (front only: depth from the typical-face relation, with a warning).
-  Status Run(const Image& front, const Image& side, PhotoHead* result) const;
+  /// On an error, `failed` (when given) is set to the input it is about: the side photo when its
+  /// normalization failed, the front photo otherwise (every later stage builds on it).
+  Status Run(const Image& front, const Image& side, PhotoHead* result,
+             PhotoInput* failed = nullptr) const;
   /// As Run, with the feature points given (an edited features.json) instead of detected: only
-  /// normalization (for the frames) and the later stages run.
+  /// normalization (for the frames) and the later stages run. `failed` as for Run, or kFeatures
+  /// when a given point lies far outside its photo.
   Status RunWithFeatures(const Image& front, const Image& side, const DetectedFeatures& features,
-                         PhotoHead* result) const;
-  /// The first stages of Run: normalization and feature detection (result.photos, .features).
-  Status Detect(const Image& front, const Image& side, PhotoHead* result) const;
-  /// Normalization alone (PhotoNormalizer::Normalize with the pipeline's calibration).
-  /// `face_box`, when the caller knows where the one face is in `front` (a rendered scan),
-  /// replaces the face detector.
+                         PhotoHead* result, PhotoInput* failed = nullptr) const;
+  /// The first stages of Run: normalization and feature detection (result.photos, .features);
+  /// `failed` as for Run.
+  Status Detect(const Image& front, const Image& side, PhotoHead* result,
+                PhotoInput* failed = nullptr) const;
+  /// Normalization alone (PhotoNormalizer::Normalize with the pipeline's calibration, `failed`
+  /// as there). `face_box`, when the caller knows where the one face is in `front` (a rendered
+  /// scan), replaces the face detector.
   Status Normalize(const Image& front, const Image& side, NormalizedPhotos* photos,
-                   const Eigen::Vector4i* face_box = nullptr) const;
+                   const Eigen::Vector4i* face_box = nullptr, PhotoInput* failed = nullptr) const;
   /// Frontal faces in `image`, best first (PhotoNormalizer::FindFaces).
   std::vector<PhotoNormalizer::Face> FindFaces(const Image& image) const;
   /// Feature detection alone, on result->photos as they are: result->features.
