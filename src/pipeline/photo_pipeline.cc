@@ -140,17 +140,18 @@ Status PhotoPipeline::Clone(std::unique_ptr<PhotoPipeline>* out, int render_disp
   return Status::Ok();
 }
 
-Status PhotoPipeline::Detect(const Image& front, const Image& side, PhotoHead* r) const {
+Status PhotoPipeline::Detect(const Image& front, const Image& side, PhotoHead* r,
+                             PhotoInput* failed) const {
   const auto t = std::chrono::steady_clock::now();
-  Status s = Normalize(front, side, &r->photos);
+  Status s = Normalize(front, side, &r->photos, nullptr, failed);
   if (!s.ok()) return s;
   r->seconds["normalize"] = Since(t);
-  return DetectFeatures(r);
+  return DetectFeatures(r);  // `failed` stays kFront
 }
 
 Status PhotoPipeline::Normalize(const Image& front, const Image& side, NormalizedPhotos* photos,
-                                const Eigen::Vector4i* face_box) const {
-  return normalizer_->Normalize(*head_, front, side, photos, face_box);
+                                const Eigen::Vector4i* face_box, PhotoInput* failed) const {
+  return normalizer_->Normalize(*head_, front, side, photos, face_box, failed);
 }
 
 std::vector<PhotoNormalizer::Face> PhotoPipeline::FindFaces(const Image& image) const {
@@ -171,12 +172,13 @@ std::vector<FeatureObservation> PhotoPipeline::Observations(const PhotoHead& r) 
 
 Eigen::Vector2d PhotoPipeline::CalibratedPixel(const NormalizedPhotos& photos,
                                                const DetectedPoint& d, int index, View view) const {
+  const ViewPoint& v = d.view(view);
+  if (calibration_.empty() || OperatorSource(v.source) || v.source == PointSource::kWireframe)
+    return v.px;
   const bool side = view == View::kSide;
-  const Eigen::Vector2d& px = side ? d.side_px : d.front_px;
-  const std::string& source = side ? d.side_source : d.front_source;
-  if (calibration_.empty() || OperatorSource(source) || source == "wireframe") return px;
   const ViewFrame& frame = side ? photos.side_frame : photos.front_frame;
-  return frame.ToPixel(frame.ToModel(px) - (side ? calibration_.side : calibration_.front)[index]);
+  return frame.ToPixel(frame.ToModel(v.px) -
+                       (side ? calibration_.side : calibration_.front)[index]);
 }
 
 void PhotoPipeline::Deform(PhotoHead* r) const {
@@ -185,20 +187,22 @@ void PhotoPipeline::Deform(PhotoHead* r) const {
   r->seconds["deform"] = Since(t);
 }
 
-Status PhotoPipeline::Run(const Image& front, const Image& side, PhotoHead* out) const {
+Status PhotoPipeline::Run(const Image& front, const Image& side, PhotoHead* out,
+                          PhotoInput* failed) const {
   PhotoHead r;
-  Status s = Detect(front, side, &r);
-  if (s.ok()) s = Rebuild(&r);
+  Status s = Detect(front, side, &r, failed);
+  if (s.ok()) s = Rebuild(&r);  // `failed` stays kFront
   if (!s.ok()) return s;
   *out = std::move(r);
   return Status::Ok();
 }
 
 Status PhotoPipeline::RunWithFeatures(const Image& front, const Image& side,
-                                      const DetectedFeatures& features, PhotoHead* out) const {
+                                      const DetectedFeatures& features, PhotoHead* out,
+                                      PhotoInput* failed) const {
   PhotoHead r;
   const auto t = std::chrono::steady_clock::now();
-  Status s = Normalize(front, side, &r.photos);
+  Status s = Normalize(front, side, &r.photos, nullptr, failed);
   if (!s.ok()) return s;
   r.seconds["normalize"] = Since(t);
   // Given points (an edited features.json) must lie on or near their photos: a point more than a
@@ -209,17 +213,18 @@ Status PhotoPipeline::RunWithFeatures(const Image& front, const Image& side,
       return px.x() < -im.width || px.x() > 2.0 * im.width || px.y() < -im.height ||
              px.y() > 2.0 * im.height;
     };
-    const char* view = d.in_front && outside(d.front_px, r.photos.front) ? "front"
-                       : d.in_side && r.photos.has_side && outside(d.side_px, r.photos.side)
+    const char* view = d.front.seen && outside(d.front.px, r.photos.front) ? "front"
+                       : d.side.seen && r.photos.has_side && outside(d.side.px, r.photos.side)
                            ? "side"
                            : nullptr;
     if (view) {
+      if (failed) *failed = PhotoInput::kFeatures;
       return Status::InputError("features: point '" + head_->points[i].name +
                                 "' lies far outside the " + view + " photo");
     }
   }
   r.features = features;
-  if (!(s = Rebuild(&r)).ok()) return s;
+  if (!(s = Rebuild(&r)).ok()) return s;  // `failed` stays kFront
   *out = std::move(r);
   return Status::Ok();
 }
