@@ -17,9 +17,9 @@ target_link_libraries(io_render_bench PRIVATE headclone_core headclone_render
 add_executable(dffd_bench dffd_bench.cc)
 target_link_libraries(dffd_bench PRIVATE headclone_deform headclone_bench_common)
 
-#   build/bench/photo_bench [--data ../shared/data]     (accuracy and speed on the LPS renders)
+#   build/bench/photo_bench [--data ../shared/data] [--pair DIR]  (accuracy and speed on the LPS renders, or on a photo pair of the scan)
 add_executable(photo_bench photo_bench.cc)
-target_link_libraries(photo_bench PRIVATE headclone_pipeline headclone_eval headclone_bench_common)
+target_link_libraries(photo_bench PRIVATE headclone_pipeline headclone_jobs headclone_eval headclone_bench_common)
 
 #   build/bench/scan_bench [--data ../shared/data] [--repeat 5]   (range scans: accuracy, speed)
 add_executable(scan_bench scan_bench.cc)

@@ -18,6 +18,8 @@
 // DIR/side.jpg and DIR/camera.json with pinhole cameras, e.g. ../shared/data/bench/lps-photo): the
 // detected marks are put on the scan by casting their front pixels' rays through the true front
 // camera; the face and head accuracy as above (no landmark or texture-fidelity figures).
+// --focal-mm F: the cameras' 35 mm-equivalent focal length as `headclone photos --focal-mm`
+// takes it (0: orthographic); default: as `headclone photos` chooses from the EXIF.
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -33,6 +35,7 @@
 #include "core/mesh_io.h"
 #include "eval/head_accuracy.h"
 #include "eval/texture_fidelity.h"
+#include "jobs/photo_cameras.h"
 #include "peak_memory.h"
 #include "pipeline/photo_pipeline.h"
 #include "rangefit/scan_index.h"
@@ -116,7 +119,7 @@ Eigen::Vector3d CastRay(const Mesh& scan, const Eigen::Vector3d& origin,
   return origin + best * dir;
 }
 
-int Run(const std::string& data, const std::string& pair) {
+int Run(const std::string& data, const std::string& pair, const std::string& focal_mm) {
   const bool photo_pair = !pair.empty();
   const std::string lps = photo_pair ? pair : data + "/bench/lps",
                     scan_path = data + "/scans/lee-perry-smith/lps_full_scan.wrl";
@@ -141,8 +144,18 @@ int Run(const std::string& data, const std::string& pair) {
   if (st.ok()) st = ReadMesh(scan_path, &scan);
   if (!st.ok()) return bench::Fail(st, 3);
   const Stopwatch cold_watch;  // creation, then creation plus the first run
+  // A photo pair's cameras as `headclone photos` chooses them (its EXIF or the default).
+  PhotoPipelineOptions options;
+  PhotoCameraChoice cameras;
+  if (photo_pair) {
+    std::optional<double> focal;
+    if (!focal_mm.empty()) focal = std::stod(focal_mm);
+    st = ChoosePhotoCameras(lps + "/front" + ext, lps + "/side" + ext, focal, &cameras);
+    if (!st.ok()) return bench::Fail(st, 3);
+    options.cameras = cameras.cameras;
+  }
   std::unique_ptr<PhotoPipeline> pipeline;
-  st = PhotoPipeline::Create(head, PhotoPipelineOptions(), &pipeline);
+  st = PhotoPipeline::Create(head, options, &pipeline);
   const double create_s = cold_watch.Seconds();
   PhotoHead cold;
   if (st.ok()) st = pipeline->Run(front, side, &cold);
@@ -164,9 +177,11 @@ int Run(const std::string& data, const std::string& pair) {
         t[i] = c["t"][i];
         for (int j = 0; j < 3; ++j) K(i, j) = c["K"][i][j], R(i, j) = c["R"][i][j];
       }
-      // camera.json's pixel centres are at integer coordinates; headclone's at + 0.5.
+      // The photo as normalized was scaled down; camera.json's pixel centres are at integer
+      // coordinates, headclone's at + 0.5.
+      const Eigen::Vector2d full = px / r.photos.front_m.photo_scale;
       const Eigen::Vector3d ray =
-          R.transpose() * (K.inverse() * Eigen::Vector3d(px.x() - 0.5, px.y() - 0.5, 1));
+          R.transpose() * (K.inverse() * Eigen::Vector3d(full.x() - 0.5, full.y() - 0.5, 1));
       return CastRay(scan, -R.transpose() * t, ray.normalized());
     }
     const double x = (px.x() - half) / s, y = cy - (px.y() - half) / s;
@@ -194,6 +209,7 @@ int Run(const std::string& data, const std::string& pair) {
   out["accuracy"]["mm_per_scan_unit"] = mm_per_unit;
   if (photo_pair) {
     out["pair"] = pair;
+    out["cameras"] = cameras.report;
     out["warnings"] = r.photos.warnings;
   } else {
     out["features"] = FeatureErrors(head, r, scan, s, cy, half, mm_per_unit);
@@ -236,8 +252,9 @@ int main(int argc, char** argv) {
   using namespace headclone;
   UseOneRetainingHeap();  // as the CLI does
   std::string data = bench::DefaultDataFolder();
-  std::string pair;
-  return bench::RunBench(argc, argv, "Usage: photo_bench [--data DIR] [--pair DIR]",
-                         {bench::TextOption("--data", &data), bench::TextOption("--pair", &pair)},
-                         [&] { return Run(data, pair); });
+  std::string pair, focal_mm;
+  return bench::RunBench(argc, argv, "Usage: photo_bench [--data DIR] [--pair DIR [--focal-mm F]]",
+                         {bench::TextOption("--data", &data), bench::TextOption("--pair", &pair),
+                          bench::TextOption("--focal-mm", &focal_mm)},
+                         [&] { return Run(data, pair, focal_mm); });
 }

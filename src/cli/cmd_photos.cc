@@ -4,12 +4,14 @@
 
 #include "cli/command.h"
 #include "jobs/head_outputs.h"
+#include "jobs/photo_cameras.h"
 
 namespace headclone::cli {
 
 namespace {
 struct PhotosArgs {
   std::string front, side, out, features;
+  std::optional<double> focal_mm;
   PhotoPipelineOptions pipeline;
   HeadOutputOptions output;
 };
@@ -33,6 +35,11 @@ void RegisterPhotos(CLI::App& app, Context& ctx) {
   cmd->add_option("--features", args->features,
                   "Reuse a features.json (edited: set a moved point's \"source\" to \"operator\"); "
                   "detection is skipped");
+  cmd->add_option("--focal-mm", args->focal_mm,
+                  "Undo a pinhole camera's perspective (first order): its 35 mm-equivalent "
+                  "focal length for both photos, in mm. Default: orthographic (report.json "
+                  "gives the photos' EXIF focal length)")
+      ->check(CLI::Range(0.0, 2000.0));
   cmd->add_option("--texture-size", args->pipeline.texture.size,
                   "Width and height of texture.jpg in pixels")
       ->check(CLI::Range(256, 8192))
@@ -48,6 +55,10 @@ void RegisterPhotos(CLI::App& app, Context& ctx) {
       Image front, side;
       if (!(s = ReadImage(args->front, &front)).ok()) return Fail(ctx, s);
       if (!args->side.empty() && !(s = ReadImage(args->side, &side)).ok()) return Fail(ctx, s);
+      PhotoCameraChoice cameras;
+      s = ChoosePhotoCameras(args->front, args->side, args->focal_mm, &cameras);
+      if (!s.ok()) return Fail(ctx, s);
+      args->pipeline.cameras = cameras.cameras;
       std::unique_ptr<PhotoPipeline> pipeline;
       if (!(s = PhotoPipeline::Create(head, args->pipeline, &pipeline)).ok()) return Fail(ctx, s);
       PhotoHead result;
@@ -67,8 +78,10 @@ void RegisterPhotos(CLI::App& app, Context& ctx) {
       }
       for (const auto& w : result.warnings) spdlog::warn("{}", w);
       nlohmann::json report;
-      s = WriteHeadOutputs(args->out, head, result, pipeline->renderer(), args->output,
-                           {{"front", args->front}, {"side", args->side}}, &report);
+      nlohmann::json extra{{"front", args->front}, {"side", args->side}};
+      extra["cameras"] = cameras.report;
+      s = WriteHeadOutputs(args->out, head, result, pipeline->renderer(), args->output, extra,
+                           &report);
       if (!s.ok()) return Fail(ctx, s);
       spdlog::info("wrote {} ({})", args->out, fmt::join(kHeadOutputFiles, ", "));
       PrintJson(ctx, report);

@@ -57,6 +57,19 @@ struct ImageReadOptions {
 /// float image. Errors name the file.
 Status ReadImage(const std::string& path, Image* image, const ImageReadOptions& options = {});
 
+/// What a photo's EXIF says about its camera.
+struct PhotoCameraInfo {
+  bool exif = false;      ///< the file carries EXIF (a camera or a phone wrote it)
+  double focal_35mm = 0;  ///< 35 mm-equivalent focal length (mm); 0: the file does not say
+  /// Where focal_35mm came from: "FocalLengthIn35mmFilm", "FocalLength and FocalPlaneResolution"
+  /// (the sensor's size from its pixel pitch), or empty.
+  std::string focal_source;
+};
+
+/// Reads the camera information of an image file's header (no pixels are decoded). Errors name
+/// the file.
+Status ReadPhotoCameraInfo(const std::string& path, PhotoCameraInfo* info);
+
 struct ImageWriteOptions {
   int jpeg_quality = 95;  ///< 1..100, for .jpg/.jpeg
   int bits = 8;           ///< 8 or 16 (16 only for PNG and TIFF)

@@ -197,6 +197,46 @@ Status ReadImage(const std::string& path, Image* image, const ImageReadOptions& 
   return ReadFromInput(in.get(), path, options, image);
 }
 
+Status ReadPhotoCameraInfo(const std::string& path, PhotoCameraInfo* info) {
+  *info = PhotoCameraInfo();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    return Status::InputError(path + ": no such file");
+  auto in = oiio::ImageInput::open(path);
+  if (!in) return Status::InputError(path + ": not a readable image (" + oiio::geterror() + ")");
+  const oiio::ImageSpec& spec = in->spec();
+  for (const auto& a : spec.extra_attribs) {
+    const std::string name = a.name().string();
+    if (name.rfind("Exif:", 0) == 0 || name == "Orientation" || name == "Make" || name == "Model")
+      info->exif = true;
+  }
+  auto number = [&](const char* name) {
+    const oiio::ParamValue* p = spec.find_attribute(name);
+    if (!p) return 0.0;
+    const double v = p->get_float();
+    return std::isfinite(v) && v > 0 ? v : 0.0;
+  };
+  if (const double f35 = number("Exif:FocalLengthIn35mmFilm"); f35 >= 5 && f35 <= 2000) {
+    info->focal_35mm = f35;
+    info->focal_source = "FocalLengthIn35mmFilm";
+    return Status::Ok();
+  }
+  // The sensor's size from the focal plane's resolution (pixels per unit: 2 inch, 3 cm, 4 mm).
+  const double f = number("Exif:FocalLength"), xres = number("Exif:FocalPlaneXResolution"),
+               yres = number("Exif:FocalPlaneYResolution");
+  const int unit = static_cast<int>(number("Exif:FocalPlaneResolutionUnit"));
+  const double unit_mm = unit == 3 ? 10.0 : unit == 4 ? 1.0 : 25.4;
+  if (f > 0 && xres > 0 && yres > 0) {
+    const double w_mm = spec.width / xres * unit_mm, h_mm = spec.height / yres * unit_mm;
+    const double f35 = f * 43.2666 / std::hypot(w_mm, h_mm);
+    if (f35 >= 5 && f35 <= 2000) {
+      info->focal_35mm = f35;
+      info->focal_source = "FocalLength and FocalPlaneResolution";
+    }
+  }
+  return Status::Ok();
+}
+
 Status WriteImage(const std::string& path, const Image& image, const ImageWriteOptions& options) {
   Status s = CheckWritable(image, path, options);
   if (!s.ok()) return s;

@@ -194,10 +194,14 @@ void PlaceProfile(const GenericHead& head, const NormalizedPhotos& photos,
   const auto& se = photos.side_m.front_edge;
   const auto& sb = photos.side_m.back_edge;
   auto model_y = [&](int i) {
-    // The point's own front measurement when it has one, else the fitted generic height.
+    // The point's own front measurement when it has one, else the fitted generic height; the
+    // side frame's heights are those of an orthographic front camera (ViewFrame::Orthographic).
     const ViewPoint& f = r->points[i].front;
-    if (f.seen && f.source != PointSource::kWireframe) return ff.ToModel(f.px).y();
-    return PredictFront(head, front_fit, i).y();
+    const bool measured = f.seen && f.source != PointSource::kWireframe;
+    if (ff.focal_px <= 0)
+      return measured ? ff.ToModel(f.px).y() : PredictFront(head, front_fit, i).y();
+    const Eigen::Vector2d px = measured ? f.px : ff.ToPixel(PredictFront(head, front_fit, i));
+    return ff.ToModel(ff.Orthographic(px, head.PointPosition(i).z())).y();
   };
   for (const Contour* c :
        {&head.side.contours[0], &head.side.contours[1]}) {  // profile, back of head
@@ -308,6 +312,20 @@ std::vector<FeatureObservation> DetectedFeatures::Observations(
     obs[i].in_side = measured(d.side, photos.side_frame, use ? &cal->side : nullptr, &obs[i].side);
   }
   return obs;
+}
+
+void UndoPerspective(const GenericHead& head, const NormalizedPhotos& photos,
+                     std::vector<FeatureObservation>* observations) {
+  const ViewFrame& ff = photos.front_frame;
+  const ViewFrame& sf = photos.side_frame;
+  for (size_t i = 0; i < observations->size(); ++i) {
+    FeatureObservation& o = (*observations)[i];
+    const Eigen::Vector3d g = head.PointPosition(static_cast<int>(i));
+    if (o.in_front && ff.focal_px > 0)
+      o.front = ff.ToModel(ff.Orthographic(ff.ToPixel(o.front), g.z()));
+    if (o.in_side && sf.focal_px > 0)
+      o.side = sf.ToModel(sf.Orthographic(sf.ToPixel(o.side), sf.mirrored ? -g.x() : g.x()));
+  }
 }
 
 DetectionCalibration CalibrateDetection(const GenericHead& head, const NormalizedPhotos& photos,

@@ -75,6 +75,13 @@ struct DetectedFeatures {
       const NormalizedPhotos& photos, const DetectionCalibration* calibration = nullptr) const;
 };
 
+/// The observations as orthographic cameras with the view frames' scales would have made them,
+/// for photos taken with a pinhole camera (ViewFrame::focal_px > 0; unchanged otherwise): to
+/// first order, each point at the generic head's depth toward that camera (front: z; side: x on
+/// the side the photo shows, -x when it was mirrored).
+void UndoPerspective(const GenericHead& head, const NormalizedPhotos& photos,
+                     std::vector<FeatureObservation>* observations);
+
 /// Runs on the detections of the generic head's own photos: residual = measured - generic.
 DetectionCalibration CalibrateDetection(const GenericHead& head, const NormalizedPhotos& photos,
                                         const DetectedFeatures& detected);

@@ -154,6 +154,29 @@ Status WriteAllInto(const std::string& folder, const GenericHead& head, const Ph
   report["side_mirrored"] = r.photos.side_frame.mirrored;
   report["front_roll_degrees"] = r.photos.front_m.roll_degrees;
   report["front_roll_corrected"] = r.photos.front_m.roll_corrected;
+  report["head_proportions"] = {{"width_mm", r.proportions.width_mm},
+                                {"depth_mm", r.proportions.depth_mm},
+                                {"height_mm", r.proportions.height_mm},
+                                {"predicted", r.proportions.predicted}};
+  // Per group of feature points: how many the photos measured in all three coordinates, how
+  // many in part (the others from the typical-face relation), how many were predicted whole
+  // (no photo measured them: the relation, the generic head).
+  nlohmann::json parts = nlohmann::json::object();
+  for (size_t i = 0; i < head.points.size(); ++i) {
+    const std::string& src = r.points3d.source[i];
+    const char* kind = src.find("relation") == std::string::npos ? "measured"
+                       : src.rfind("relation x,y", 0) == 0 && src.find("side") == std::string::npos
+                           ? "predicted"
+                           : "partly_measured";
+    auto& g = parts[head.points[i].group];
+    if (g.is_null()) g = {{"measured", 0}, {"partly_measured", 0}, {"predicted", 0}};
+    g[kind] = g[kind].get<int>() + 1;
+  }
+  report["parts"] = parts;
+  report["photos"] = {{"front_scale", r.photos.front_m.photo_scale},
+                      {"side_scale", r.photos.side_m.photo_scale},
+                      {"front_person_segmented", r.photos.front_m.person_segmented},
+                      {"side_person_segmented", r.photos.side_m.person_segmented}};
   report["yaw_degrees"] = r.yaw_degrees;
   report["yaw_corrected"] = r.yaw_corrected;
   report["frames"] = {

@@ -86,6 +86,13 @@ std::vector<char> MaskPixels(const Image& mask);
 /// is backdrop in a head photo).
 Image Rotate(const Image& img, const Eigen::Vector2d& center, double degrees);
 
+/// Where the point `q` of the input lands in Rotate(img, center, degrees).
+Eigen::Vector2d Turned(const Eigen::Vector2d& q, const Eigen::Vector2d& center, double degrees);
+
+/// The focal length in pixels of a photo `width` x `height` taken with a lens of `focal_35mm`
+/// (35 mm equivalent: the full frame's diagonal, 43.27 mm, is the photo's); 0 stays 0.
+double FocalPixels(double focal_35mm, int width, int height);
+
 // ---- pose_fits.cc
 
 /// Head roll in the front photo (degrees), from the landmark pairs that are level on an upright
@@ -141,8 +148,9 @@ struct ProfileFace {
 
 /// The side photo (RGB) made to face left, its pitch against the front photo undone, and its
 /// frame fitted to the front frame's heights: r->side, r->side_m, r->side_frame, r->has_side.
+/// `focal_35mm`: the side camera's (PhotoCameras; 0: orthographic).
 Status NormalizeSide(const NormalizeOptions& options, const NormalizeCalibration& calibration,
-                     Image side, const ProfileFace& as_is, const ProfileFace& mirrored,
-                     NormalizedPhotos* r);
+                     double focal_35mm, Image side, const ProfileFace& as_is,
+                     const ProfileFace& mirrored, NormalizedPhotos* r);
 
 }  // namespace headclone::normalize

@@ -18,10 +18,12 @@
 namespace headclone {
 
 using normalize::EstimateRollDegrees;
+using normalize::FocalPixels;
 using normalize::MeasureFrontFrame;
 using normalize::NormalizeSide;
 using normalize::ProfileFace;
 using normalize::Rotate;
+using normalize::Turned;
 
 std::string DefaultFaceDetectorFile() { return HEADCLONE_FACE_DETECTOR_FILE; }
 
@@ -38,12 +40,33 @@ Status NormalizeOptions::Check() const {
   return Status::Ok();
 }
 
+Status PhotoCameras::Check() const {
+  for (const double f : {front_focal_35mm, side_focal_35mm})
+    if (!(f == 0 || (f >= 5 && f <= 2000)))
+      return Status::InvalidArgument("focal lengths must be 0 (orthographic) or 5..2000 mm");
+  return Status::Ok();
+}
+
 Eigen::Vector2d ViewFrame::ToModel(const Eigen::Vector2d& px) const {
   return {h_sign * mm_per_pixel * (px.x() - origin.x()), y0 - mm_per_pixel * (px.y() - origin.y())};
 }
 
 Eigen::Vector2d ViewFrame::ToPixel(const Eigen::Vector2d& m) const {
   return {origin.x() + h_sign * m.x() / mm_per_pixel, origin.y() + (y0 - m.y()) / mm_per_pixel};
+}
+
+// A point at depth d in front of the reference plane, seen from D = f * mm away, is magnified by
+// D / (D - d) about the principal point.
+Eigen::Vector2d ViewFrame::Orthographic(const Eigen::Vector2d& px, double depth_mm) const {
+  if (focal_px <= 0) return px;
+  const double D = focal_px * mm_per_pixel;
+  return principal + (px - principal) * ((D - depth_mm) / D);
+}
+
+Eigen::Vector2d ViewFrame::Perspective(const Eigen::Vector2d& px, double depth_mm) const {
+  if (focal_px <= 0) return px;
+  const double D = focal_px * mm_per_pixel;
+  return principal + (px - principal) * (D / (D - depth_mm));
 }
 
 struct PhotoNormalizer::Impl {
@@ -64,6 +87,7 @@ Status PhotoNormalizer::Clone(std::unique_ptr<PhotoNormalizer>* out) const {
     return Status::InputError(options_.profile_cascade + ": cannot load the profile cascade");
   n->options_ = options_;
   n->calibration_ = calibration_;
+  n->cameras_ = cameras_;
   *out = std::move(n);
   return Status::Ok();
 }
@@ -243,6 +267,7 @@ Status FindFrontLandmarks(dlib::frontal_face_detector& detector,
     Eigen::Vector2d center = Eigen::Vector2d::Zero();
     for (const auto& p : r.front_m.landmarks) center += p / 68.0;
     r.front = Rotate(r.front, center, r.front_m.roll_degrees);
+    r.front_frame.principal = Turned(r.front_frame.principal, center, r.front_m.roll_degrees);
     r.front_m.roll_corrected = true;
     const auto upright = ToDlib(r.front);
     std::vector<dlib::rectangle> again = detector(upright, 0);
@@ -262,6 +287,8 @@ Status PhotoNormalizer::Normalize(const GenericHead& head, const Image& front_in
   if (failed) *failed = PhotoInput::kFront;
   NormalizedPhotos r;
   r.front = FitToSide(ToRgb(front_in), options_.max_photo_side, &r.front_m.photo_scale);
+  r.front_frame.principal = {0.5 * r.front.width, 0.5 * r.front.height};
+  r.front_frame.focal_px = FocalPixels(cameras_.front_focal_35mm, r.front.width, r.front.height);
   Status s = FindFrontLandmarks(impl_->detector, *impl_->predictor,
                                 options_.roll_correction_degrees, face_box, &r);
   if (s.ok()) s = MeasureFrontFrame(head, options_.background_threshold, &r);
@@ -274,7 +301,8 @@ Status PhotoNormalizer::Normalize(const GenericHead& head, const Image& front_in
       as_is = DetectProfile(impl_->profile, side, false);
       mirrored = DetectProfile(impl_->profile, side, true);
     }
-    s = NormalizeSide(options_, calibration_, std::move(side), as_is, mirrored, &r);
+    s = NormalizeSide(options_, calibration_, cameras_.side_focal_35mm, std::move(side), as_is,
+                      mirrored, &r);
     if (!s.ok()) {
       if (failed) *failed = PhotoInput::kSide;
       return s;

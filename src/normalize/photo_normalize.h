@@ -52,6 +52,16 @@ struct NormalizeOptions {
   Status Check() const;
 };
 
+/// The cameras of the photos: each one's 35 mm-equivalent focal length (mm; the full frame's
+/// 43.27 mm diagonal is the photo's diagonal), from the photo's EXIF or the user. 0: an
+/// orthographic camera (renders; a photo from far away). A pinhole camera near the head sees
+/// the nose larger than the ears and the top of the head lower than it is: the frames undo that
+/// to first order (each point at the generic head's depth; ViewFrame::Orthographic).
+struct PhotoCameras {
+  double front_focal_35mm = 0, side_focal_35mm = 0;
+  Status Check() const;
+};
+
 /// One view (its normalized image: the side one mirrored when needed) mapped into its wireframe
 /// frame: h = h_sign * mm * (u - origin.u), y = y0 - mm * (v - origin.v).
 struct ViewFrame {
@@ -61,9 +71,20 @@ struct ViewFrame {
   double y0 = 0;
   bool mirrored = false;  ///< the side photo was flipped so that the nose points left
   int width = 0, height = 0;
+  /// The pinhole camera's focal length in pixels of the normalized photo (0: orthographic) and
+  /// its principal point there (the photo's centre, moved with the photo's turns and mirroring).
+  double focal_px = 0;
+  Eigen::Vector2d principal = Eigen::Vector2d::Zero();
   /// Front: (x, y); side: (z, y).
   Eigen::Vector2d ToModel(const Eigen::Vector2d& px) const;
   Eigen::Vector2d ToPixel(const Eigen::Vector2d& model) const;
+  /// Where an orthographic camera with the frame's scale would see the point seen at `px` whose
+  /// depth toward the camera is `depth_mm` (front: the generic head's z; side: its x on the side
+  /// the photo shows), to first order: mm_per_pixel holds at depth 0, which the camera sees from
+  /// focal_px * mm_per_pixel. `px` itself when the camera is orthographic.
+  Eigen::Vector2d Orthographic(const Eigen::Vector2d& px, double depth_mm) const;
+  /// The inverse: where the pinhole camera sees a point that the orthographic one sees at `px`.
+  Eigen::Vector2d Perspective(const Eigen::Vector2d& px, double depth_mm) const;
 };
 
 struct FrontMeasurements {
@@ -78,6 +99,10 @@ struct FrontMeasurements {
   bool person_segmented = false;
   /// The photo as given was scaled by this to fit NormalizeOptions::max_photo_side (1: not).
   double photo_scale = 1;
+  /// The rows of the landmarks that pair with the profile marks ("top", "nasion", "nose_tip",
+  /// "subnasale", "upper_lip", "stomion", "lower_lip", "chin"), with the camera's perspective
+  /// undone (ViewFrame::Orthographic at each mark's generic depth).
+  std::vector<std::pair<std::string, double>> mark_rows;
 };
 
 struct SideMeasurements {
@@ -155,12 +180,15 @@ class PhotoNormalizer {
   std::vector<Face> FindFaces(const Image& image) const;
   /// Bias of the front/side height pairs, subtracted before the side frame is fitted.
   void SetCalibration(const NormalizeCalibration& calibration) { calibration_ = calibration; }
+  /// The cameras of the photos Normalize is given from now on (orthographic until set).
+  void SetCameras(const PhotoCameras& cameras) { cameras_ = cameras; }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   NormalizeOptions options_;
   NormalizeCalibration calibration_;
+  PhotoCameras cameras_;
   PhotoNormalizer() = default;
 };
 

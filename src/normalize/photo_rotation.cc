@@ -1,4 +1,5 @@
-// A photo turned about a point: the front photo's roll and the side photo's pitch corrections.
+// A photo's geometry: turned about a point (roll and pitch corrections), and its camera's focal
+// length in pixels.
 #include <cmath>
 
 #include "normalize/normalize_steps.h"
@@ -19,6 +20,18 @@ Image Rotate(const Image& img, const Eigen::Vector2d& center, double degrees) {
     }
   }
   return out;
+}
+
+// Where the input's point q lands in Rotate(img, center, degrees): Rotate samples the input at
+// center + M (p - center), so p = center + M^T (q - center).
+Eigen::Vector2d Turned(const Eigen::Vector2d& q, const Eigen::Vector2d& center, double degrees) {
+  const double a = degrees * M_PI / 180, c = std::cos(a), s = std::sin(a);
+  const Eigen::Vector2d d = q - center;
+  return center + Eigen::Vector2d(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+}
+
+double FocalPixels(double focal_35mm, int width, int height) {
+  return focal_35mm * std::hypot(width, height) / 43.2666;
 }
 
 }  // namespace headclone::normalize

@@ -128,7 +128,7 @@ bool FindProfileMarks(const SideSilhouette& s, const FrontMeasurements& front,
   (*marks)["top"] = {0.5 * (s.left[top] + s.right[top]) + 0.5, top + 0.5};
   put("nose_tip", nose + 0.5);
   // Rough heights: front rows from the top of the head and the nose tip.
-  const auto rows = FrontRowsOfMarks(front);
+  const auto& rows = front.mark_rows;
   const double ft = rows[0].second, fn = rows[2].second;
   if (fn - ft < 10) return false;
   const double k0 = (fn - ft) / (nose - top);

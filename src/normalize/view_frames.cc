@@ -48,6 +48,36 @@ Status MeasureFrontFrame(const GenericHead& head, double background_threshold,
   const double mid_x = 0.25 * (L[27].x() + L[30].x() + L[33].x() + L[8].x());
   ff.origin = {mid_x, chin_row};
   ff.y0 = g_chin.y();
+  r.front_m.mark_rows = FrontRowsOfMarks(r.front_m);
+  if (ff.focal_px > 0) {
+    // A pinhole camera: the top of the head, far behind the chin, is seen lower than an
+    // orthographic camera would see it. The frame's rows are those of the orthographic camera
+    // with the scale at the generic head's z = 0 (each mark at its generic depth); the scale and
+    // the rows depend on each other through the camera's distance: a few rounds.
+    for (int round = 0; round < 4; ++round) {
+      const double top = ff.Orthographic({mid_x, r.front_m.top_row}, g_top.z()).y(),
+                   chin = ff.Orthographic({mid_x, chin_row}, g_chin.z()).y();
+      if (!(chin - top >= 20))
+        return Status::InputError("front photo: cannot find the top of the head");
+      const double mm = (g_top.y() - g_chin.y()) / (chin - top);
+      ff.origin = {mid_x, chin};
+      if (std::abs(mm - ff.mm_per_pixel) < 1e-9 * mm) break;
+      ff.mm_per_pixel = mm;
+    }
+    static const std::map<std::string, std::string> kMarkPoint = {
+        {"top", "head_top"},
+        {"nasion", "nasion"},
+        {"nose_tip", "nose_tip"},
+        {"subnasale", "subnasale"},
+        {"upper_lip", "lip_upper_mid"},
+        {"stomion", "lip_inner_upper_mid"},
+        {"lower_lip", "lip_lower_mid"},
+        {"chin", "chin_bottom"}};
+    for (auto& [name, row] : r.front_m.mark_rows) {
+      const double z = head.PointPosition(head.FindPoint(kMarkPoint.at(name))).z();
+      row = ff.Orthographic({mid_x, row}, z).y();
+    }
+  }
   return Status::Ok();
 }
 
@@ -113,7 +143,7 @@ bool CollectHeightPairs(const SideSilhouette& sil, const FrontMeasurements& fron
                         std::vector<HeightPair>* pairs) {
   pairs->clear();
   if (!FindProfileMarks(sil, front_m, face_box, marks)) return false;
-  for (const auto& [name, front_row] : FrontRowsOfMarks(front_m)) {
+  for (const auto& [name, front_row] : front_m.mark_rows) {
     const auto it = marks->find(name);
     if (it == marks->end()) continue;
     const auto bias = calibration.side_height_bias_mm.find(name);
@@ -166,8 +196,8 @@ void FitSideFrame(const HeightFit& fit, const std::vector<HeightPair>& pairs,
 }  // namespace
 
 Status NormalizeSide(const NormalizeOptions& options, const NormalizeCalibration& calibration,
-                     Image side, const ProfileFace& as_is, const ProfileFace& mirrored,
-                     NormalizedPhotos* out) {
+                     double focal_35mm, Image side, const ProfileFace& as_is,
+                     const ProfileFace& mirrored, NormalizedPhotos* out) {
   NormalizedPhotos& r = *out;
   // Against a plain backdrop its colour decides; otherwise the person is separated by GrabCut,
   // seeded from the profile cascade's face, and the mask turns and mirrors with the photo.
@@ -228,6 +258,8 @@ Status NormalizeSide(const NormalizeOptions& options, const NormalizeCalibration
   const bool calibrated = !calibration.side_height_bias_mm.empty();
   HeightFit fit = FitSideHeights(pairs, marks.at("nose_tip"), calibrated);
   r.side_m.pitch_degrees = fit.pitch_degrees;
+  // The camera's principal point follows the photo: its centre, mirrored, turned.
+  Eigen::Vector2d principal(0.5 * side.width, 0.5 * side.height);
   if (std::abs(fit.pitch_degrees) > options.pitch_correction_degrees) {
     // The fit on a pitched profile falls a little short (its marks move along the profile as
     // it turns): turn the original photo by the total, refit, up to three times.
@@ -237,6 +269,7 @@ Status NormalizeSide(const NormalizeOptions& options, const NormalizeCalibration
       // p' = c + R(phi) (p - c): Rotate(image, c, -phi) samples the input at c + R(-phi)(p-c).
       side = Rotate(original, c, -r.side_m.pitch_degrees);
       if (!person.empty()) person = Rotate(original_person, c, -r.side_m.pitch_degrees);
+      principal = Turned({0.5 * side.width, 0.5 * side.height}, c, -r.side_m.pitch_degrees);
       if (!measure(side, person, &sil) || !collect()) {
         return Status::InputError("side photo: the profile is lost once the head pitch (" +
                                   std::to_string(r.side_m.pitch_degrees) + " degrees) is undone");
@@ -252,6 +285,8 @@ Status NormalizeSide(const NormalizeOptions& options, const NormalizeCalibration
   // Scale and offset alone, on the photo as it now is.
   fit = FitSideHeights(pairs, marks.at("nose_tip"), false);
   FitSideFrame(fit, pairs, sil, marks, hh, side, &r);
+  r.side_frame.focal_px = FocalPixels(focal_35mm, side.width, side.height);
+  r.side_frame.principal = principal;
   r.side = std::move(side);
   r.side_coverage = std::move(person);  // empty against a plain backdrop
   r.has_side = true;

@@ -39,10 +39,12 @@ Status PhotoPipelineOptions::Check() const {
   if (!(yaw_correction_degrees >= 0 && yaw_correction_degrees <= 45))
     return Status::InvalidArgument("yaw_correction_degrees must be in 0..45");
   Status s = normalize.Check();
+  if (s.ok()) s = cameras.Check();
   if (s.ok()) s = features.Check();
   if (s.ok()) s = points.Check();
   if (s.ok()) s = dffd.Check();
   if (s.ok()) s = texture.Check();
+  if (s.ok()) s = proportions.Check();
   return s;
 }
 
@@ -119,6 +121,7 @@ Status PhotoPipeline::Create(const GenericHead& head, const PhotoPipelineOptions
   p->calibration_ = CalibrateDetection(head, normalized, detected);
   // The generic head photographed square on: what the yaw measure reads there is its bias.
   p->yaw_bias_degrees_ = MeasureYawDegrees(normalized, 1.0, p->silhouette_lever_);
+  p->normalizer_->SetCameras(options.cameras);  // from now on: the user's photos
   lap("calibration");
   *out = std::move(p);
   return Status::Ok();
@@ -167,7 +170,9 @@ Status PhotoPipeline::DetectFeatures(PhotoHead* r) const {
 }
 
 std::vector<FeatureObservation> PhotoPipeline::Observations(const PhotoHead& r) const {
-  return r.features.Observations(r.photos, &calibration_);
+  std::vector<FeatureObservation> obs = r.features.Observations(r.photos, &calibration_);
+  UndoPerspective(*head_, r.photos, &obs);
+  return obs;
 }
 
 Eigen::Vector2d PhotoPipeline::CalibratedPixel(const NormalizedPhotos& photos,
@@ -255,6 +260,13 @@ Status PhotoPipeline::Rebuild(PhotoHead* result, const PhotoTexturer* texturer) 
     r.yaw_corrected = true;
     r.points3d.warnings.push_back("head turned by " + std::to_string(r.yaw_degrees) +
                                   " degrees about the vertical axis; turned back");
+  }
+  // Parts a photo could not show, or showed outside the range of real heads: predicted.
+  r.proportions =
+      CheckHeadProportions(*head_, r.photos, r.points3d.points, options_.proportions, &obs);
+  if (!r.proportions.predicted.empty()) {
+    if (!(s = Points(obs, &r)).ok()) return s;
+    for (const auto& w : r.proportions.warnings) r.points3d.warnings.push_back(w);
   }
   r.seconds["points"] = Since(t);
   Deform(&r);

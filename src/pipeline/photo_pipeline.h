@@ -15,6 +15,7 @@
 #include "deform/head_fitter.h"
 #include "features/photo_features.h"
 #include "normalize/photo_normalize.h"
+#include "pipeline/head_proportions.h"
 #include "points/feature_points_3d.h"
 #include "render/offscreen_renderer.h"
 #include "texture/photo_texture.h"
@@ -26,10 +27,14 @@ struct PhotoPipelineOptions {
   /// turned back before the 3D points are built again (MeasureYawDegrees).
   double yaw_correction_degrees = 3.0;
   NormalizeOptions normalize;
+  /// The cameras of the photos the pipeline runs on (the calibration's own renders are
+  /// orthographic whatever this says).
+  PhotoCameras cameras;
   FeatureDetectionOptions features;
   FeaturePoints3dOptions points;
   DirichletFfdOptions dffd;
   PhotoTextureOptions texture;
+  HeadProportionOptions proportions;
   Status Check() const;
 };
 
@@ -47,6 +52,8 @@ struct PhotoHead {
   /// right in the front photo) and whether the front points were turned back.
   double yaw_degrees = 0;
   bool yaw_corrected = false;
+  /// The head's measured proportions, and the parts predicted instead of measured.
+  HeadProportions proportions;
 };
 
 /// Creation also photographs the generic head (offscreen) and runs the detection on it, to
