@@ -1,5 +1,5 @@
-// Feeds VRML97 / Open Inventor text to headclone::ReadMesh (Coin3D, vrml_io.cc): written as in.iv
-// when it starts with "#Inventor", else as in.wrl.
+// Feeds VRML97 / Open Inventor text to headclone::ReadMesh (vrml_prescan.cc, then Coin3D in
+// vrml_read.cc): written as in.iv when it starts with "#Inventor", else as in.wrl.
 
 #include <spdlog/spdlog.h>
 

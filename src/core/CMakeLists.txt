@@ -1,5 +1,7 @@
 # core: mesh, image and feature-point data plus all file I/O. Third-party readers stay private:
-# OpenImageIO only in image_io.cc, Coin3D only in vrml_io.cc, tinygltf only in gltf_read.cc and gltf_write.cc.
+# OpenImageIO only in image_io.cc, Coin3D only in vrml_read.cc, tinygltf only in gltf_read.cc and
+# gltf_write.cc. VRML/Inventor text is checked before Coin parses it (vrml_prescan.cc, behind the
+# internal vrml_prescan.h) and written by hand (vrml_write.cc).
 add_library(headclone_core
   atomic_file.cc
   image_io.cc
@@ -11,7 +13,9 @@ add_library(headclone_core
   gltf_read.cc
   gltf_read_checks.cc
   gltf_write.cc
-  vrml_io.cc
+  vrml_prescan.cc
+  vrml_read.cc
+  vrml_write.cc
   generic_head.cc
   mesh_checks.cc
   pyramid.cc

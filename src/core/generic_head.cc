@@ -76,6 +76,220 @@ FeatureView ParseView(const std::string& s) {
   return FeatureView::kFront;
 }
 
+// ------------------------------------------------------------------ the tables as JSON
+
+json FeaturePointsTable(const GenericHead& head) {
+  json points = json::array();
+  for (const auto& p : head.points) {
+    points.push_back({{"name", p.name},
+                      {"group", p.group},
+                      {"view", FeatureViewName(p.view)},
+                      {"front", p.front_coords},
+                      {"side", p.side_coords},
+                      {"fdp", p.fdp},
+                      {"mirror", p.mirror},
+                      {"vertex", p.vertex},
+                      {"part", p.part}});
+  }
+  return json{{"description",
+               "Feature points of the generic head: name, group, view that sees it, "
+               "coordinates each view gives, MPEG-4 FDP, mirror partner, bound vertex."},
+              {"points", points}};
+}
+
+json WireframeJson(const Wireframe& w) {
+  json contours = json::array();
+  for (const auto& c : w.contours)
+    contours.push_back({{"name", c.name}, {"closed", c.closed}, {"nodes", c.nodes}});
+  return json{{"view", w.view}, {"contours", contours}};
+}
+
+json WireframesTable(const GenericHead& head) {
+  return json{{"description",
+               "Front wireframe in (x, y); side wireframe in (z, y) seen from the subject's "
+               "left. Each node is a feature point; node order is fixed."},
+              {"front", WireframeJson(head.front)},
+              {"side", WireframeJson(head.side)}};
+}
+
+// One MPA: a 'displace' one's region as [vertex, dx, dy, dz] rows, a 'rotate' one's rotations.
+json MpaJson(const Mpa& m) {
+  json j{{"name", m.name},
+         {"description", m.description},
+         {"range", {m.min, m.max}},
+         {"kind", m.kind},
+         {"driver", m.driver}};
+  if (m.kind == "displace") {
+    json region = json::array();
+    for (size_t i = 0; i < m.vertices.size(); ++i) {
+      region.push_back({m.vertices[i], Round3(m.displacements[i].x()),
+                        Round3(m.displacements[i].y()), Round3(m.displacements[i].z())});
+    }
+    j["region"] = region;
+  } else {
+    json rotations = json::array();
+    for (const auto& r : m.rotations) {
+      json region = json::array();
+      for (size_t i = 0; i < r.vertices.size(); ++i)
+        region.push_back({r.vertices[i], Round3(r.weights[i])});
+      rotations.push_back({{"pivot", Vec(r.pivot)},
+                           {"axis", Vec(r.axis)},
+                           {"angle_degrees", Round3(r.angle_degrees)},
+                           {"region", region}});
+    }
+    j["rotations"] = rotations;
+  }
+  return j;
+}
+
+json AnimationTable(const GenericHead& head) {
+  json mpas = json::array();
+  for (const auto& m : head.mpas) mpas.push_back(MpaJson(m));
+  json faps = json::array();
+  for (const auto& f : head.fap_mappings) {
+    faps.push_back({{"fap", f.fap},
+                    {"name", f.fap_name},
+                    {"mpa", f.mpa},
+                    {"point", f.point},
+                    {"axis", f.axis},
+                    {"fapu", f.fapu},
+                    {"weight", Round3(f.weight)}});
+  }
+  json fapu = json::object();
+  for (const auto& [k, v] : head.fapu0) fapu[k] = Round3(v);
+  return json{
+      {"description",
+       "Pseudo-muscle structure: Minimum Perceptible Actions (region = [vertex, dx, dy, dz] "
+       "in mm at "
+       "intensity 1 for 'displace'; rotations of [vertex, weight] about pivot/axis by "
+       "weight * intensity * angle for 'rotate'), the MPEG-4 FAP -> MPA mapping "
+       "(intensity = weight * FAP * FAPU / g, g the point's motion at intensity 1) and the "
+       "neutral FAPU distances in mm."},
+      {"fapu0", fapu},
+      {"mpas", mpas},
+      {"fap_mappings", faps}};
+}
+
+// ------------------------------------------------------------------ the tables read back
+// Each reader throws json::exception on a missing or mistyped member (LoadGenericHead names the
+// folder) and returns an input error naming the file on a reference that does not resolve.
+
+// feature_points.json: every point bound to a vertex of `mesh`, names unique, mirrors named points.
+Status ReadFeaturePoints(const json& fp, const std::string& fp_path, const Mesh& mesh,
+                         std::vector<FeaturePoint>* points, std::set<std::string>* names) {
+  for (const auto& p : fp.at("points")) {
+    FeaturePoint q;
+    q.name = p.at("name");
+    q.group = p.at("group");
+    q.view = ParseView(p.at("view"));
+    q.front_coords = p.at("front");
+    q.side_coords = p.at("side");
+    q.fdp = p.at("fdp");
+    q.mirror = p.at("mirror");
+    q.vertex = p.at("vertex");
+    q.part = p.at("part");
+    if (q.vertex < 0 || q.vertex >= mesh.num_vertices()) {
+      return Status::InputError(fp_path + ": point '" + q.name + "' is bound to a missing vertex");
+    }
+    if (!names->insert(q.name).second)
+      return Status::InputError(fp_path + ": duplicate point '" + q.name + "'");
+    points->push_back(q);
+  }
+  for (const auto& p : *points) {
+    if (!p.mirror.empty() && !names->count(p.mirror)) {
+      return Status::InputError(fp_path + ": mirror '" + p.mirror + "' of '" + p.name +
+                                "' is not a point");
+    }
+  }
+  return Status::Ok();
+}
+
+// One wireframe of wireframes.json: every contour node a feature point.
+Status ReadWireframe(const json& j, const std::string& wf_path, const std::set<std::string>& names,
+                     Wireframe* w) {
+  w->view = j.at("view");
+  for (const auto& c : j.at("contours")) {
+    Contour k;
+    k.name = c.at("name");
+    k.closed = c.at("closed");
+    k.nodes = c.at("nodes").get<std::vector<std::string>>();
+    for (const auto& n : k.nodes)
+      if (!names.count(n))
+        return Status::InputError(wf_path + ": contour '" + k.name + "' names unknown point '" + n +
+                                  "'");
+    w->contours.push_back(k);
+  }
+  return Status::Ok();
+}
+
+// One MPA of animation.json: a known kind, every vertex of the mesh (a StatusError otherwise), its
+// driver a feature point.
+Status ReadMpa(const json& j, const std::string& an_path, const Mesh& mesh,
+               const std::set<std::string>& names, Mpa* mpa) {
+  Mpa& m = *mpa;
+  m.name = j.at("name");
+  m.description = j.at("description");
+  m.min = j.at("range").at(0);
+  m.max = j.at("range").at(1);
+  m.kind = j.at("kind");
+  m.driver = j.at("driver");
+  auto check_vertex = [&](int v) {
+    if (v < 0 || v >= mesh.num_vertices()) {
+      throw StatusError{
+          Status::InputError(an_path + ": MPA '" + m.name + "' moves a missing vertex")};
+    }
+  };
+  if (m.kind == "displace") {
+    for (const auto& r : j.at("region")) {
+      check_vertex(r.at(0));
+      m.vertices.push_back(r.at(0));
+      m.displacements.emplace_back(r.at(1), r.at(2), r.at(3));
+    }
+  } else if (m.kind == "rotate") {
+    for (const auto& g : j.at("rotations")) {
+      MpaRotation rot;
+      rot.pivot = ToVec(g.at("pivot"));
+      rot.axis = ToVec(g.at("axis")).normalized();
+      rot.angle_degrees = g.at("angle_degrees");
+      for (const auto& r : g.at("region")) {
+        check_vertex(r.at(0));
+        rot.vertices.push_back(r.at(0));
+        rot.weights.push_back(r.at(1));
+      }
+      m.rotations.push_back(std::move(rot));
+    }
+  } else {
+    return Status::InputError(an_path + ": MPA '" + m.name + "' has unknown kind '" + m.kind + "'");
+  }
+  if (!m.driver.empty() && !names.count(m.driver))
+    return Status::InputError(an_path + ": MPA '" + m.name + "' driver is not a point");
+  return Status::Ok();
+}
+
+// The FAP -> MPA mappings of animation.json: each names a feature point and a read MPA.
+Status ReadFapMappings(const json& an, const std::string& an_path,
+                       const std::set<std::string>& names, const std::set<std::string>& mpa_names,
+                       std::vector<FapMapping>* mappings) {
+  for (const auto& j : an.at("fap_mappings")) {
+    FapMapping f;
+    f.fap = j.at("fap");
+    f.fap_name = j.at("name");
+    f.mpa = j.at("mpa");
+    f.point = j.at("point");
+    f.axis = j.at("axis");
+    f.fapu = j.at("fapu");
+    f.weight = j.at("weight");
+    if (!names.count(f.point))
+      return Status::InputError(an_path + ": FAP " + std::to_string(f.fap) +
+                                " names unknown point '" + f.point + "'");
+    if (!mpa_names.count(f.mpa))
+      return Status::InputError(an_path + ": FAP " + std::to_string(f.fap) +
+                                " maps to unknown MPA '" + f.mpa + "'");
+    mappings->push_back(f);
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 std::string FeatureViewName(FeatureView v) {
@@ -106,92 +320,14 @@ std::string DefaultGenericModelsFolder() {
 }
 
 Status WriteGenericHeadTables(const std::string& folder, const GenericHead& head) {
-  json points = json::array();
-  for (const auto& p : head.points) {
-    points.push_back({{"name", p.name},
-                      {"group", p.group},
-                      {"view", FeatureViewName(p.view)},
-                      {"front", p.front_coords},
-                      {"side", p.side_coords},
-                      {"fdp", p.fdp},
-                      {"mirror", p.mirror},
-                      {"vertex", p.vertex},
-                      {"part", p.part}});
-  }
-  json fp{{"description",
-           "Feature points of the generic head: name, group, view that sees it, "
-           "coordinates each view gives, MPEG-4 FDP, mirror partner, bound vertex."},
-          {"points", points}};
-  Status s =
-      WriteTextFileAtomically((fs::path(folder) / kFeaturePointsFile).string(), DumpTable(fp));
+  Status s = WriteTextFileAtomically((fs::path(folder) / kFeaturePointsFile).string(),
+                                     DumpTable(FeaturePointsTable(head)));
   if (!s.ok()) return s;
-
-  auto wire = [](const Wireframe& w) {
-    json contours = json::array();
-    for (const auto& c : w.contours)
-      contours.push_back({{"name", c.name}, {"closed", c.closed}, {"nodes", c.nodes}});
-    return json{{"view", w.view}, {"contours", contours}};
-  };
-  json wf{{"description",
-           "Front wireframe in (x, y); side wireframe in (z, y) seen from the subject's "
-           "left. Each node is a feature point; node order is fixed."},
-          {"front", wire(head.front)},
-          {"side", wire(head.side)}};
-  s = WriteTextFileAtomically((fs::path(folder) / kWireframesFile).string(), DumpTable(wf));
+  s = WriteTextFileAtomically((fs::path(folder) / kWireframesFile).string(),
+                              DumpTable(WireframesTable(head)));
   if (!s.ok()) return s;
-
-  json mpas = json::array();
-  for (const auto& m : head.mpas) {
-    json j{{"name", m.name},
-           {"description", m.description},
-           {"range", {m.min, m.max}},
-           {"kind", m.kind},
-           {"driver", m.driver}};
-    if (m.kind == "displace") {
-      json region = json::array();
-      for (size_t i = 0; i < m.vertices.size(); ++i) {
-        region.push_back({m.vertices[i], Round3(m.displacements[i].x()),
-                          Round3(m.displacements[i].y()), Round3(m.displacements[i].z())});
-      }
-      j["region"] = region;
-    } else {
-      json rotations = json::array();
-      for (const auto& r : m.rotations) {
-        json region = json::array();
-        for (size_t i = 0; i < r.vertices.size(); ++i)
-          region.push_back({r.vertices[i], Round3(r.weights[i])});
-        rotations.push_back({{"pivot", Vec(r.pivot)},
-                             {"axis", Vec(r.axis)},
-                             {"angle_degrees", Round3(r.angle_degrees)},
-                             {"region", region}});
-      }
-      j["rotations"] = rotations;
-    }
-    mpas.push_back(j);
-  }
-  json faps = json::array();
-  for (const auto& f : head.fap_mappings) {
-    faps.push_back({{"fap", f.fap},
-                    {"name", f.fap_name},
-                    {"mpa", f.mpa},
-                    {"point", f.point},
-                    {"axis", f.axis},
-                    {"fapu", f.fapu},
-                    {"weight", Round3(f.weight)}});
-  }
-  json fapu = json::object();
-  for (const auto& [k, v] : head.fapu0) fapu[k] = Round3(v);
-  json anim{{"description",
-             "Pseudo-muscle structure: Minimum Perceptible Actions (region = [vertex, dx, dy, dz] "
-             "in mm at "
-             "intensity 1 for 'displace'; rotations of [vertex, weight] about pivot/axis by "
-             "weight * intensity * angle for 'rotate'), the MPEG-4 FAP -> MPA mapping "
-             "(intensity = weight * FAP * FAPU / g, g the point's motion at intensity 1) and the "
-             "neutral FAPU distances in mm."},
-            {"fapu0", fapu},
-            {"mpas", mpas},
-            {"fap_mappings", faps}};
-  return WriteTextFileAtomically((fs::path(folder) / kAnimationFile).string(), DumpTable(anim));
+  return WriteTextFileAtomically((fs::path(folder) / kAnimationFile).string(),
+                                 DumpTable(AnimationTable(head)));
 }
 
 Status LoadGenericHead(const std::string& folder, GenericHead* head) {
@@ -209,110 +345,19 @@ Status LoadGenericHead(const std::string& folder, GenericHead* head) {
   }
   try {
     std::set<std::string> names;
-    for (const auto& p : fp.at("points")) {
-      FeaturePoint q;
-      q.name = p.at("name");
-      q.group = p.at("group");
-      q.view = ParseView(p.at("view"));
-      q.front_coords = p.at("front");
-      q.side_coords = p.at("side");
-      q.fdp = p.at("fdp");
-      q.mirror = p.at("mirror");
-      q.vertex = p.at("vertex");
-      q.part = p.at("part");
-      if (q.vertex < 0 || q.vertex >= h.mesh.num_vertices()) {
-        return Status::InputError(fp_path + ": point '" + q.name +
-                                  "' is bound to a missing vertex");
-      }
-      if (!names.insert(q.name).second)
-        return Status::InputError(fp_path + ": duplicate point '" + q.name + "'");
-      h.points.push_back(q);
-    }
-    for (const auto& p : h.points) {
-      if (!p.mirror.empty() && !names.count(p.mirror)) {
-        return Status::InputError(fp_path + ": mirror '" + p.mirror + "' of '" + p.name +
-                                  "' is not a point");
-      }
-    }
-    auto read_wire = [&](const json& j, Wireframe* w) -> Status {
-      w->view = j.at("view");
-      for (const auto& c : j.at("contours")) {
-        Contour k;
-        k.name = c.at("name");
-        k.closed = c.at("closed");
-        k.nodes = c.at("nodes").get<std::vector<std::string>>();
-        for (const auto& n : k.nodes)
-          if (!names.count(n))
-            return Status::InputError(wf_path + ": contour '" + k.name + "' names unknown point '" +
-                                      n + "'");
-        w->contours.push_back(k);
-      }
-      return Status::Ok();
-    };
-    if (!(s = read_wire(wf.at("front"), &h.front)).ok() ||
-        !(s = read_wire(wf.at("side"), &h.side)).ok())
+    if (!(s = ReadFeaturePoints(fp, fp_path, h.mesh, &h.points, &names)).ok()) return s;
+    if (!(s = ReadWireframe(wf.at("front"), wf_path, names, &h.front)).ok() ||
+        !(s = ReadWireframe(wf.at("side"), wf_path, names, &h.side)).ok())
       return s;
     for (const auto& [k, v] : an.at("fapu0").items()) h.fapu0[k] = v.get<double>();
     std::set<std::string> mpa_names;
     for (const auto& j : an.at("mpas")) {
       Mpa m;
-      m.name = j.at("name");
-      m.description = j.at("description");
-      m.min = j.at("range").at(0);
-      m.max = j.at("range").at(1);
-      m.kind = j.at("kind");
-      m.driver = j.at("driver");
-      auto check_vertex = [&](int v) {
-        if (v < 0 || v >= h.mesh.num_vertices()) {
-          throw StatusError{
-              Status::InputError(an_path + ": MPA '" + m.name + "' moves a missing vertex")};
-        }
-      };
-      if (m.kind == "displace") {
-        for (const auto& r : j.at("region")) {
-          check_vertex(r.at(0));
-          m.vertices.push_back(r.at(0));
-          m.displacements.emplace_back(r.at(1), r.at(2), r.at(3));
-        }
-      } else if (m.kind == "rotate") {
-        for (const auto& g : j.at("rotations")) {
-          MpaRotation rot;
-          rot.pivot = ToVec(g.at("pivot"));
-          rot.axis = ToVec(g.at("axis")).normalized();
-          rot.angle_degrees = g.at("angle_degrees");
-          for (const auto& r : g.at("region")) {
-            check_vertex(r.at(0));
-            rot.vertices.push_back(r.at(0));
-            rot.weights.push_back(r.at(1));
-          }
-          m.rotations.push_back(std::move(rot));
-        }
-      } else {
-        return Status::InputError(an_path + ": MPA '" + m.name + "' has unknown kind '" + m.kind +
-                                  "'");
-      }
-      if (!m.driver.empty() && !names.count(m.driver))
-        return Status::InputError(an_path + ": MPA '" + m.name + "' driver is not a point");
+      if (!(s = ReadMpa(j, an_path, h.mesh, names, &m)).ok()) return s;
       mpa_names.insert(m.name);
       h.mpas.push_back(std::move(m));
     }
-    for (const auto& j : an.at("fap_mappings")) {
-      FapMapping f;
-      f.fap = j.at("fap");
-      f.fap_name = j.at("name");
-      f.mpa = j.at("mpa");
-      f.point = j.at("point");
-      f.axis = j.at("axis");
-      f.fapu = j.at("fapu");
-      f.weight = j.at("weight");
-      if (!names.count(f.point))
-        return Status::InputError(an_path + ": FAP " + std::to_string(f.fap) +
-                                  " names unknown point '" + f.point + "'");
-      if (!mpa_names.count(f.mpa))
-        return Status::InputError(an_path + ": FAP " + std::to_string(f.fap) +
-                                  " maps to unknown MPA '" + f.mpa + "'");
-      h.fap_mappings.push_back(f);
-    }
+    if (!(s = ReadFapMappings(an, an_path, names, mpa_names, &h.fap_mappings)).ok()) return s;
   } catch (const json::exception& e) {
     return Status::InputError(folder + ": malformed generic-head table: " + e.what());
   } catch (const StatusError& e) {

@@ -100,158 +100,176 @@ Status ReadMtl(const std::string& obj_path, const std::string& ref,
   return Status::Ok();
 }
 
-}  // namespace
+// One OBJ read: the lines go through ReadLines, then Finish builds the mesh. Faces go to the
+// part of the current group and material (g/o and usemtl start a new one), made on first use.
+class ObjReader {
+ public:
+  ObjReader(const std::string& path, const MeshReadOptions& options)
+      : path_(path), options_(options) {}
 
-Status ReadObj(const std::string& path, Mesh* mesh, const MeshReadOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::InputError(path + ": no such file");
-  std::vector<Eigen::RowVector3d> V;
-  std::vector<Eigen::RowVector3f> C;
-  std::vector<Eigen::RowVector2d> UV;
-  std::vector<Eigen::RowVector3i> F, FUV;
-  std::vector<int> face_part;
-  std::map<std::string, MtlMaterial> mtl;
-  Mesh m;
-  std::map<std::string, int> material_index;
-  std::map<std::pair<std::string, std::string>, int> part_index;
-  std::set<std::string> part_names;
-  std::string group = "default", usemtl;
-  int current_part = -1;
-  bool faces_without_uv = false;
-  TextureCache texture_cache;
+  // Every line of `in`; errors name the line.
+  Status ReadLines(std::istream& in) {
+    std::string line;
+    int n = 0;
+    try {
+      while (std::getline(in, line)) {
+        ++n;
+        auto t = Split(line);
+        if (t.empty() || t[0][0] == '#') continue;
+        if (t[0] == "v") {
+          AddVertex(t, n);
+        } else if (t[0] == "vt") {
+          if (t.size() < 3) throw LineError{n, "texture coordinate needs u and v"};
+          UV_.emplace_back(ParseDouble(t[1], n), ParseDouble(t[2], n));
+        } else if (t[0] == "f") {
+          AddFace(t, n);
+        } else if (t[0] == "g" || t[0] == "o") {
+          group_ = t.size() >= 2 ? std::string(t[1]) : "default";
+          current_part_ = -1;
+        } else if (t[0] == "usemtl") {
+          usemtl_ = t.size() >= 2 ? std::string(t[1]) : "";
+          current_part_ = -1;
+        } else if (t[0] == "mtllib" && t.size() >= 2) {
+          Status s = ReadMtl(path_, std::string(t[1]), &mtl_);
+          if (!s.ok()) return s;
+        }
+      }
+    } catch (const LineError& e) {
+      return Status::InputError(path_ + ":" + std::to_string(e.line) + ": " + e.message);
+    } catch (const StatusError& e) {
+      return e.status;
+    }
+    return Status::Ok();
+  }
 
-  auto part_for = [&]() {
-    auto key = std::make_pair(group, usemtl);
-    auto it = part_index.find(key);
-    if (it != part_index.end()) return it->second;
+  // The mesh of the lines read: faces without texture coordinates (in a file with some) point at
+  // one extra (0, 0) entry.
+  Status Finish(Mesh* mesh) {
+    if (V_.empty()) return Status::InputError(path_ + ": no vertices (empty or not an OBJ file)");
+    if (!C_.empty() && C_.size() != V_.size()) {
+      return Status::InputError(path_ + ": only some vertices have colours");
+    }
+    Mesh& m = m_;
+    m.V = StackRows<Eigen::MatrixXd>(V_);
+    m.F = StackRows<Eigen::MatrixXi>(F_);
+    if (!C_.empty()) m.C = StackRows<Eigen::MatrixXf>(C_);
+    if (!UV_.empty()) {
+      if (faces_without_uv_) UV_.emplace_back(0, 0);
+      const int none = static_cast<int>(UV_.size()) - 1;
+      m.UV.resize(UV_.size(), 2);
+      for (size_t i = 0; i < UV_.size(); ++i) m.UV.row(i) = UV_[i];
+      m.FUV.resize(FUV_.size(), 3);
+      for (size_t i = 0; i < FUV_.size(); ++i) {
+        m.FUV.row(i) = FUV_[i][0] < 0 ? Eigen::RowVector3i(none, none, none) : FUV_[i];
+      }
+    }
+    m.face_part = Eigen::Map<Eigen::VectorXi>(face_part_.data(), face_part_.size());
+    if (options_.merge_parts && m.parts.size() > 1) MergeParts(&m);
+    EnsureParts(&m);
+    Status s = ValidateMesh(m, path_);
+    if (!s.ok()) return s;
+    *mesh = std::move(m);
+    return Status::Ok();
+  }
+
+ private:
+  // "v x y z [r g b]".
+  void AddVertex(const std::vector<std::string_view>& t, int n) {
+    if (t.size() < 4) throw LineError{n, "vertex needs 3 coordinates"};
+    V_.emplace_back(ParseDouble(t[1], n), ParseDouble(t[2], n), ParseDouble(t[3], n));
+    CheckMeshSize(path_, V_.size(), F_.size(), options_);
+    if (t.size() >= 7) {
+      C_.emplace_back(ParseDouble(t[4], n), ParseDouble(t[5], n), ParseDouble(t[6], n));
+    }
+  }
+
+  // "f v[/vt[/vn]] ...": the polygon triangulated into the current part.
+  void AddFace(const std::vector<std::string_view>& t, int n) {
+    if (t.size() < 4) throw LineError{n, "face needs at least 3 vertices"};
+    if (current_part_ < 0) current_part_ = PartFor();
+    std::vector<int> poly, tpoly;
+    for (size_t k = 1; k < t.size(); ++k) {
+      std::string_view item = t[k];
+      const size_t s1 = item.find('/');
+      poly.push_back(ParseIndex(item.substr(0, s1), static_cast<int>(V_.size()), n, "vertex"));
+      if (s1 != std::string_view::npos) {
+        std::string_view rest = item.substr(s1 + 1);
+        std::string_view vt = rest.substr(0, rest.find('/'));
+        if (!vt.empty())
+          tpoly.push_back(ParseIndex(vt, static_cast<int>(UV_.size()), n, "texture"));
+      }
+    }
+    if (!tpoly.empty() && tpoly.size() != poly.size()) {
+      throw LineError{n, "some corners of the face have texture coordinates and some do not"};
+    }
+    if (tpoly.empty()) faces_without_uv_ = true;
+    Eigen::MatrixXd PV(poly.size(), 3);
+    for (size_t k = 0; k < poly.size(); ++k) PV.row(k) = V_[poly[k]];
+    std::vector<int> local(poly.size());
+    for (size_t k = 0; k < poly.size(); ++k) local[k] = static_cast<int>(k);
+    for (auto tri : TriangulatePolygon(PV, local)) {
+      F_.emplace_back(poly[tri[0]], poly[tri[1]], poly[tri[2]]);
+      if (tpoly.empty())
+        FUV_.emplace_back(-1, -1, -1);
+      else
+        FUV_.emplace_back(tpoly[tri[0]], tpoly[tri[1]], tpoly[tri[2]]);
+      face_part_.push_back(current_part_);
+    }
+    CheckMeshSize(path_, V_.size(), F_.size(), options_);
+  }
+
+  // The part of the current group and material, made (with its material, texture loaded) on
+  // first use; a group name used with several materials gets "_2", "_3", ... appended.
+  int PartFor() {
+    auto key = std::make_pair(group_, usemtl_);
+    auto it = part_index_.find(key);
+    if (it != part_index_.end()) return it->second;
     int material = -1;
-    if (!usemtl.empty()) {
-      auto mi = material_index.find(usemtl);
-      if (mi == material_index.end()) {
+    if (!usemtl_.empty()) {
+      auto mi = material_index_.find(usemtl_);
+      if (mi == material_index_.end()) {
         Material mat;
-        mat.name = usemtl;
-        auto found = mtl.find(usemtl);
-        if (found != mtl.end()) {
+        mat.name = usemtl_;
+        auto found = mtl_.find(usemtl_);
+        if (found != mtl_.end()) {
           mat.base_color = found->second.kd;
           if (!found->second.map_kd.empty()) {
-            LoadTextureInto(path, found->second.map_kd, options, &texture_cache, &mat);
+            LoadTextureInto(path_, found->second.map_kd, options_, &texture_cache_, &mat);
           }
         }
-        m.materials.push_back(std::move(mat));
-        mi = material_index.emplace(usemtl, static_cast<int>(m.materials.size()) - 1).first;
+        m_.materials.push_back(std::move(mat));
+        mi = material_index_.emplace(usemtl_, static_cast<int>(m_.materials.size()) - 1).first;
       }
       material = mi->second;
     }
-    std::string name = group;
-    for (int k = 2; part_names.count(name); ++k) name = group + "_" + std::to_string(k);
-    part_names.insert(name);
-    m.parts.push_back({name, material});
-    return part_index[key] = static_cast<int>(m.parts.size()) - 1;
-  };
-
-  std::string line;
-  int n = 0;
-  try {
-    while (std::getline(in, line)) {
-      ++n;
-      auto t = Split(line);
-      if (t.empty() || t[0][0] == '#') continue;
-      if (t[0] == "v") {
-        if (t.size() < 4) throw LineError{n, "vertex needs 3 coordinates"};
-        V.emplace_back(ParseDouble(t[1], n), ParseDouble(t[2], n), ParseDouble(t[3], n));
-        CheckMeshSize(path, V.size(), F.size(), options);
-        if (t.size() >= 7) {
-          C.emplace_back(ParseDouble(t[4], n), ParseDouble(t[5], n), ParseDouble(t[6], n));
-        }
-      } else if (t[0] == "vt") {
-        if (t.size() < 3) throw LineError{n, "texture coordinate needs u and v"};
-        UV.emplace_back(ParseDouble(t[1], n), ParseDouble(t[2], n));
-      } else if (t[0] == "f") {
-        if (t.size() < 4) throw LineError{n, "face needs at least 3 vertices"};
-        if (current_part < 0) current_part = part_for();
-        std::vector<int> poly, tpoly;
-        for (size_t k = 1; k < t.size(); ++k) {
-          std::string_view item = t[k];
-          const size_t s1 = item.find('/');
-          poly.push_back(ParseIndex(item.substr(0, s1), static_cast<int>(V.size()), n, "vertex"));
-          if (s1 != std::string_view::npos) {
-            std::string_view rest = item.substr(s1 + 1);
-            std::string_view vt = rest.substr(0, rest.find('/'));
-            if (!vt.empty())
-              tpoly.push_back(ParseIndex(vt, static_cast<int>(UV.size()), n, "texture"));
-          }
-        }
-        if (!tpoly.empty() && tpoly.size() != poly.size()) {
-          throw LineError{n, "some corners of the face have texture coordinates and some do not"};
-        }
-        if (tpoly.empty()) faces_without_uv = true;
-        Eigen::MatrixXd PV(poly.size(), 3);
-        for (size_t k = 0; k < poly.size(); ++k) PV.row(k) = V[poly[k]];
-        std::vector<int> local(poly.size());
-        for (size_t k = 0; k < poly.size(); ++k) local[k] = static_cast<int>(k);
-        for (auto tri : TriangulatePolygon(PV, local)) {
-          F.emplace_back(poly[tri[0]], poly[tri[1]], poly[tri[2]]);
-          if (tpoly.empty())
-            FUV.emplace_back(-1, -1, -1);
-          else
-            FUV.emplace_back(tpoly[tri[0]], tpoly[tri[1]], tpoly[tri[2]]);
-          face_part.push_back(current_part);
-        }
-        CheckMeshSize(path, V.size(), F.size(), options);
-      } else if (t[0] == "g" || t[0] == "o") {
-        group = t.size() >= 2 ? std::string(t[1]) : "default";
-        current_part = -1;
-      } else if (t[0] == "usemtl") {
-        usemtl = t.size() >= 2 ? std::string(t[1]) : "";
-        current_part = -1;
-      } else if (t[0] == "mtllib" && t.size() >= 2) {
-        Status s = ReadMtl(path, std::string(t[1]), &mtl);
-        if (!s.ok()) return s;
-      }
-    }
-  } catch (const LineError& e) {
-    return Status::InputError(path + ":" + std::to_string(e.line) + ": " + e.message);
-  } catch (const StatusError& e) {
-    return e.status;
+    std::string name = group_;
+    for (int k = 2; part_names_.count(name); ++k) name = group_ + "_" + std::to_string(k);
+    part_names_.insert(name);
+    m_.parts.push_back({name, material});
+    return part_index_[key] = static_cast<int>(m_.parts.size()) - 1;
   }
-  if (V.empty()) return Status::InputError(path + ": no vertices (empty or not an OBJ file)");
-  if (!C.empty() && C.size() != V.size()) {
-    return Status::InputError(path + ": only some vertices have colours");
-  }
-  m.V = StackRows<Eigen::MatrixXd>(V);
-  m.F = StackRows<Eigen::MatrixXi>(F);
-  if (!C.empty()) m.C = StackRows<Eigen::MatrixXf>(C);
-  if (!UV.empty()) {
-    if (faces_without_uv) UV.emplace_back(0, 0);
-    const int none = static_cast<int>(UV.size()) - 1;
-    m.UV.resize(UV.size(), 2);
-    for (size_t i = 0; i < UV.size(); ++i) m.UV.row(i) = UV[i];
-    m.FUV.resize(FUV.size(), 3);
-    for (size_t i = 0; i < FUV.size(); ++i) {
-      m.FUV.row(i) = FUV[i][0] < 0 ? Eigen::RowVector3i(none, none, none) : FUV[i];
-    }
-  }
-  m.face_part = Eigen::Map<Eigen::VectorXi>(face_part.data(), face_part.size());
-  if (options.merge_parts && m.parts.size() > 1) MergeParts(&m);
-  EnsureParts(&m);
-  Status s = ValidateMesh(m, path);
-  if (!s.ok()) return s;
-  *mesh = std::move(m);
-  return Status::Ok();
-}
 
-Status WriteObj(const std::string& path, const Mesh& mesh, const MeshWriteOptions& options) {
-  Status s = ValidateMesh(mesh, path);
-  if (!s.ok()) return Status::InvalidArgument(s.message());
-  TextureFiles textures;
-  s = WriteTexturesBeside(path, mesh, options, &textures);
-  if (!s.ok()) return s;
-  const fs::path obj(path);
-  const std::string mtl_name = obj.stem().string() + ".mtl";
-  const std::string mtl_path = (obj.parent_path() / mtl_name).string();
+  const std::string& path_;
+  const MeshReadOptions& options_;
+  std::vector<Eigen::RowVector3d> V_;
+  std::vector<Eigen::RowVector3f> C_;
+  std::vector<Eigen::RowVector2d> UV_;
+  std::vector<Eigen::RowVector3i> F_, FUV_;
+  std::vector<int> face_part_;
+  std::map<std::string, MtlMaterial> mtl_;
+  Mesh m_;  // its materials and parts as they are made
+  std::map<std::string, int> material_index_;
+  std::map<std::pair<std::string, std::string>, int> part_index_;
+  std::set<std::string> part_names_;
+  std::string group_ = "default", usemtl_;
+  int current_part_ = -1;
+  bool faces_without_uv_ = false;
+  TextureCache texture_cache_;
+};
 
-  fmt::memory_buffer mtl;
-  fmt::format_to(std::back_inserter(mtl), "# {}\n", options.generator);
+// The material names the MTL defines: "material<i>" for an unnamed one, blanks made '_', a name
+// taken already made unique with "_<i>".
+std::vector<std::string> MtlNames(const Mesh& mesh) {
   std::vector<std::string> mat_names(mesh.materials.size());
   std::set<std::string> used;
   for (size_t i = 0; i < mesh.materials.size(); ++i) {
@@ -262,16 +280,32 @@ Status WriteObj(const std::string& path, const Mesh& mesh, const MeshWriteOption
     while (used.count(name)) name += "_" + std::to_string(i);
     used.insert(name);
     mat_names[i] = name;
+  }
+  return mat_names;
+}
+
+// The .mtl text: a newmtl block per material, with map_Kd naming its texture file when it has one.
+std::string MtlText(const Mesh& mesh, const std::vector<std::string>& mat_names,
+                    const TextureFiles& textures, const MeshWriteOptions& options) {
+  fmt::memory_buffer mtl;
+  fmt::format_to(std::back_inserter(mtl), "# {}\n", options.generator);
+  for (size_t i = 0; i < mesh.materials.size(); ++i) {
     const auto& kd = mesh.materials[i].base_color;
     fmt::format_to(std::back_inserter(mtl),
-                   "newmtl {}\nKa 0 0 0\nKd {:.4g} {:.4g} {:.4g}\nKs 0 0 0\nillum 1\n", name,
-                   kd.x(), kd.y(), kd.z());
+                   "newmtl {}\nKa 0 0 0\nKd {:.4g} {:.4g} {:.4g}\nKs 0 0 0\nillum 1\n",
+                   mat_names[i], kd.x(), kd.y(), kd.z());
     if (!textures.file_of_material[i].empty()) {
       fmt::format_to(std::back_inserter(mtl), "map_Kd {}\n", textures.file_of_material[i]);
     }
     fmt::format_to(std::back_inserter(mtl), "\n");
   }
+  return fmt::to_string(mtl);
+}
 
+// The .obj text: the vertices (with their colours when every vertex has one), the texture
+// coordinates, then per part a "g" line, its "usemtl" and its faces.
+std::string ObjText(const Mesh& mesh, const std::vector<std::string>& mat_names,
+                    const std::string& mtl_name, const MeshWriteOptions& options) {
   fmt::memory_buffer out;
   fmt::format_to(std::back_inserter(out), "# {}: {} vertices, {} triangles\n", options.generator,
                  mesh.num_vertices(), mesh.num_faces());
@@ -311,15 +345,38 @@ Status WriteObj(const std::string& path, const Mesh& mesh, const MeshWriteOption
       }
     }
   }
+  return fmt::to_string(out);
+}
+
+}  // namespace
+
+Status ReadObj(const std::string& path, Mesh* mesh, const MeshReadOptions& options) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status::InputError(path + ": no such file");
+  ObjReader reader(path, options);
+  if (Status s = reader.ReadLines(in); !s.ok()) return s;
+  return reader.Finish(mesh);
+}
+
+Status WriteObj(const std::string& path, const Mesh& mesh, const MeshWriteOptions& options) {
+  Status s = ValidateMesh(mesh, path);
+  if (!s.ok()) return Status::InvalidArgument(s.message());
+  TextureFiles textures;
+  s = WriteTexturesBeside(path, mesh, options, &textures);
+  if (!s.ok()) return s;
+  const fs::path obj(path);
+  const std::string mtl_name = obj.stem().string() + ".mtl";
+  const std::string mtl_path = (obj.parent_path() / mtl_name).string();
+  const std::vector<std::string> mat_names = MtlNames(mesh);
   if (!mesh.materials.empty()) {
-    s = WriteTextFileAtomically(mtl_path, fmt::to_string(mtl));
+    s = WriteTextFileAtomically(mtl_path, MtlText(mesh, mat_names, textures, options));
     if (!s.ok()) {
       RemoveTextureFiles(textures);
       return s;
     }
     textures.written.push_back(mtl_path);
   }
-  s = WriteTextFileAtomically(path, fmt::to_string(out));
+  s = WriteTextFileAtomically(path, ObjText(mesh, mat_names, mtl_name, options));
   if (!s.ok()) RemoveTextureFiles(textures);
   return s;
 }

@@ -67,9 +67,9 @@ struct Element {
 enum class Format { kAscii, kLittle, kBig };
 
 // Reads one value of a type from the body (text or binary).
-class Body {
+class Values {
  public:
-  Body(std::istream& in, Format f, const std::string& path) : in_(in), f_(f), path_(path) {}
+  Values(std::istream& in, Format f, const std::string& path) : in_(in), f_(f), path_(path) {}
   double Read(Type t) {
     if (f_ == Format::kAscii) {
       std::string tok;
@@ -137,18 +137,18 @@ class Body {
 
 bool IsInteger(Type t) { return t != Type::kFloat32 && t != Type::kFloat64; }
 
-}  // namespace
+struct Header {
+  Format format = Format::kAscii;
+  std::vector<Element> elements;
+  std::string texture;  // from "comment TextureFile NAME", or ""
+};
 
-Status ReadPly(const std::string& path, Mesh* mesh, const MeshReadOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::InputError(path + ": no such file");
+// The header from the "ply" line to "end_header"; errors name the line.
+Status ReadHeader(std::istream& in, const std::string& path, Header* h) {
   std::string line;
   if (!std::getline(in, line) || line.compare(0, 3, "ply") != 0)
     return Status::InputError(path + ": not a PLY file (no 'ply' header)");
-  Format format = Format::kAscii;
   bool have_format = false;
-  std::vector<Element> elements;
-  std::string texture;
   int n = 1;
   while (true) {
     if (!std::getline(in, line)) return Status::InputError(path + ": the header never ends");
@@ -162,25 +162,25 @@ Status ReadPly(const std::string& path, Mesh* mesh, const MeshReadOptions& optio
       std::string f;
       ls >> f;
       if (f == "ascii")
-        format = Format::kAscii;
+        h->format = Format::kAscii;
       else if (f == "binary_little_endian")
-        format = Format::kLittle;
+        h->format = Format::kLittle;
       else if (f == "binary_big_endian")
-        format = Format::kBig;
+        h->format = Format::kBig;
       else
         return Status::InputError(path + ":" + std::to_string(n) + ": unknown format '" + f + "'");
       have_format = true;
     } else if (key == "comment") {
       std::string what, name;
       ls >> what;
-      if (what == "TextureFile" && (ls >> std::ws, std::getline(ls, name))) texture = name;
+      if (what == "TextureFile" && (ls >> std::ws, std::getline(ls, name))) h->texture = name;
     } else if (key == "element") {
       Element e;
       if (!(ls >> e.name >> e.count) || e.count < 0)
         return Status::InputError(path + ":" + std::to_string(n) + ": bad element line");
-      elements.push_back(e);
+      h->elements.push_back(e);
     } else if (key == "property") {
-      if (elements.empty())
+      if (h->elements.empty())
         return Status::InputError(path + ":" + std::to_string(n) + ": property before element");
       Property p;
       std::string t;
@@ -196,121 +196,169 @@ Status ReadPly(const std::string& path, Mesh* mesh, const MeshReadOptions& optio
         if (!ParseType(t, &p.type))
           return Status::InputError(path + ":" + std::to_string(n) + ": unknown type '" + t + "'");
       }
-      elements.back().props.push_back(p);
+      h->elements.back().props.push_back(p);
     } else if (key != "obj_info" && !key.empty()) {
       return Status::InputError(path + ":" + std::to_string(n) + ": unexpected header line");
     }
   }
   if (!have_format) return Status::InputError(path + ": no format line");
+  return Status::Ok();
+}
 
+// What the body's elements give.
+struct Body {
   std::vector<Eigen::RowVector3d> V;
   std::vector<Eigen::RowVector3f> C;
   std::vector<Eigen::RowVector2d> UVv;  // per vertex
   std::vector<Eigen::RowVector2d> UVc;  // per corner (triangulated)
   std::vector<Eigen::RowVector3i> F;
-  Body body(in, format, path);
-  try {
-    for (const Element& e : elements) {
-      auto find = [&](std::initializer_list<const char*> names) {
-        for (const char* nm : names)
-          for (size_t k = 0; k < e.props.size(); ++k)
-            if (e.props[k].name == nm && !e.props[k].list) return static_cast<int>(k);
-        return -1;
-      };
-      if (e.name == "vertex") {
-        const int x = find({"x"}), y = find({"y"}), z = find({"z"});
-        if (x < 0 || y < 0 || z < 0) return Status::InputError(path + ": vertices lack x, y or z");
-        const int r = find({"red", "r", "diffuse_red"}), g = find({"green", "g", "diffuse_green"}),
-                  b = find({"blue", "b", "diffuse_blue"});
-        const int u = find({"u", "s", "texture_u"}), v = find({"v", "t", "texture_v"});
-        std::vector<double> vals(e.props.size());
-        for (long long i = 0; i < e.count; ++i) {
-          for (size_t k = 0; k < e.props.size(); ++k) {
-            const Property& p = e.props[k];
-            if (p.list) {
-              const long long c = static_cast<long long>(body.Read(p.count_type));
-              for (long long j = 0; j < c; ++j) body.Read(p.type);
-            } else {
-              vals[k] = body.Read(p.type);
-            }
-          }
-          V.emplace_back(vals[x], vals[y], vals[z]);
-          CheckMeshSize(path, V.size(), F.size(), options);
-          if (r >= 0 && g >= 0 && b >= 0) {
-            const float s = IsInteger(e.props[r].type) ? 1.f / 255 : 1.f;
-            C.emplace_back(s * vals[r], s * vals[g], s * vals[b]);
-          }
-          if (u >= 0 && v >= 0) UVv.emplace_back(vals[u], vals[v]);
-        }
-      } else if (e.name == "face") {
-        int idx = -1, tex = -1;
-        for (size_t k = 0; k < e.props.size(); ++k) {
-          if (e.props[k].list &&
-              (e.props[k].name == "vertex_indices" || e.props[k].name == "vertex_index"))
-            idx = static_cast<int>(k);
-          if (e.props[k].list && e.props[k].name == "texcoord") tex = static_cast<int>(k);
-        }
-        if (idx < 0) return Status::InputError(path + ": faces lack vertex_indices");
-        for (long long i = 0; i < e.count; ++i) {
-          std::vector<int> poly;
-          std::vector<double> tc;
-          for (size_t k = 0; k < e.props.size(); ++k) {
-            const Property& p = e.props[k];
-            const long long c = p.list ? static_cast<long long>(body.Read(p.count_type)) : 1;
-            if (c < 0 || c > 1000000)
-              return Status::InputError(path + ": face " + std::to_string(i) + ": bad list size");
-            for (long long j = 0; j < c; ++j) {
-              const double val = body.Read(p.type);
-              if (static_cast<int>(k) == idx) poly.push_back(static_cast<int>(val));
-              if (static_cast<int>(k) == tex) tc.push_back(val);
-            }
-          }
-          for (int vi : poly) {
-            if (vi < 0 || vi >= static_cast<int>(V.size()))
-              return Status::InputError(path + ": face " + std::to_string(i) + ": vertex index " +
-                                        std::to_string(vi) + " out of range (" +
-                                        std::to_string(V.size()) + " vertices)");
-          }
-          if (poly.size() < 3) continue;
-          // A fan: scan faces are triangles or small convex polygons.
-          for (size_t j = 1; j + 1 < poly.size(); ++j) {
-            F.emplace_back(poly[0], poly[j], poly[j + 1]);
-            CheckMeshSize(path, V.size(), F.size(), options);
-            if (tc.size() == 2 * poly.size()) {
-              for (size_t c : {size_t{0}, j, j + 1}) UVc.emplace_back(tc[2 * c], tc[2 * c + 1]);
-            }
-          }
-        }
+};
+
+// The first of `names` that is a scalar property of `e`, or -1.
+int FindProperty(const Element& e, std::initializer_list<const char*> names) {
+  for (const char* nm : names)
+    for (size_t k = 0; k < e.props.size(); ++k)
+      if (e.props[k].name == nm && !e.props[k].list) return static_cast<int>(k);
+  return -1;
+}
+
+// The vertex element: positions, colours when red, green and blue are all there, per-vertex
+// texture coordinates when u and v are; list properties read past.
+Status ReadVertices(const Element& e, Values* values, const std::string& path,
+                    const MeshReadOptions& options, Body* body) {
+  const int x = FindProperty(e, {"x"}), y = FindProperty(e, {"y"}), z = FindProperty(e, {"z"});
+  if (x < 0 || y < 0 || z < 0) return Status::InputError(path + ": vertices lack x, y or z");
+  const int r = FindProperty(e, {"red", "r", "diffuse_red"}),
+            g = FindProperty(e, {"green", "g", "diffuse_green"}),
+            b = FindProperty(e, {"blue", "b", "diffuse_blue"});
+  const int u = FindProperty(e, {"u", "s", "texture_u"}),
+            v = FindProperty(e, {"v", "t", "texture_v"});
+  std::vector<double> vals(e.props.size());
+  for (long long i = 0; i < e.count; ++i) {
+    for (size_t k = 0; k < e.props.size(); ++k) {
+      const Property& p = e.props[k];
+      if (p.list) {
+        const long long c = static_cast<long long>(values->Read(p.count_type));
+        for (long long j = 0; j < c; ++j) values->Read(p.type);
       } else {
-        for (long long i = 0; i < e.count; ++i)
-          for (const Property& p : e.props) {
-            const long long c = p.list ? static_cast<long long>(body.Read(p.count_type)) : 1;
-            for (long long j = 0; j < c; ++j) body.Read(p.type);
-          }
+        vals[k] = values->Read(p.type);
       }
+    }
+    body->V.emplace_back(vals[x], vals[y], vals[z]);
+    CheckMeshSize(path, body->V.size(), body->F.size(), options);
+    if (r >= 0 && g >= 0 && b >= 0) {
+      const float s = IsInteger(e.props[r].type) ? 1.f / 255 : 1.f;
+      body->C.emplace_back(s * vals[r], s * vals[g], s * vals[b]);
+    }
+    if (u >= 0 && v >= 0) body->UVv.emplace_back(vals[u], vals[v]);
+  }
+  return Status::Ok();
+}
+
+// The face element: the vertex_indices (or vertex_index) list fanned into triangles, with the
+// per-corner texcoord list when it has two values per corner.
+Status ReadFaces(const Element& e, Values* values, const std::string& path,
+                 const MeshReadOptions& options, Body* body) {
+  int idx = -1, tex = -1;
+  for (size_t k = 0; k < e.props.size(); ++k) {
+    if (e.props[k].list &&
+        (e.props[k].name == "vertex_indices" || e.props[k].name == "vertex_index"))
+      idx = static_cast<int>(k);
+    if (e.props[k].list && e.props[k].name == "texcoord") tex = static_cast<int>(k);
+  }
+  if (idx < 0) return Status::InputError(path + ": faces lack vertex_indices");
+  for (long long i = 0; i < e.count; ++i) {
+    std::vector<int> poly;
+    std::vector<double> tc;
+    for (size_t k = 0; k < e.props.size(); ++k) {
+      const Property& p = e.props[k];
+      const long long c = p.list ? static_cast<long long>(values->Read(p.count_type)) : 1;
+      if (c < 0 || c > 1000000)
+        return Status::InputError(path + ": face " + std::to_string(i) + ": bad list size");
+      for (long long j = 0; j < c; ++j) {
+        const double val = values->Read(p.type);
+        if (static_cast<int>(k) == idx) poly.push_back(static_cast<int>(val));
+        if (static_cast<int>(k) == tex) tc.push_back(val);
+      }
+    }
+    for (int vi : poly) {
+      if (vi < 0 || vi >= static_cast<int>(body->V.size()))
+        return Status::InputError(path + ": face " + std::to_string(i) + ": vertex index " +
+                                  std::to_string(vi) + " out of range (" +
+                                  std::to_string(body->V.size()) + " vertices)");
+    }
+    if (poly.size() < 3) continue;
+    // A fan: scan faces are triangles or small convex polygons.
+    for (size_t j = 1; j + 1 < poly.size(); ++j) {
+      body->F.emplace_back(poly[0], poly[j], poly[j + 1]);
+      CheckMeshSize(path, body->V.size(), body->F.size(), options);
+      if (tc.size() == 2 * poly.size()) {
+        for (size_t c : {size_t{0}, j, j + 1}) body->UVc.emplace_back(tc[2 * c], tc[2 * c + 1]);
+      }
+    }
+  }
+  return Status::Ok();
+}
+
+// Any other element: read past.
+void SkipElement(const Element& e, Values* values) {
+  for (long long i = 0; i < e.count; ++i)
+    for (const Property& p : e.props) {
+      const long long c = p.list ? static_cast<long long>(values->Read(p.count_type)) : 1;
+      for (long long j = 0; j < c; ++j) values->Read(p.type);
+    }
+}
+
+// The mesh of what the body gave: texture coordinates per corner when every triangle has them,
+// else per vertex when every vertex has them.
+Mesh BodyMesh(const Body& body) {
+  Mesh m;
+  m.V = StackRows<Eigen::MatrixXd>(body.V);
+  m.F = StackRows<Eigen::MatrixXi>(body.F);
+  if (!body.C.empty()) m.C = StackRows<Eigen::MatrixXf>(body.C);
+  if (body.UVc.size() == 3 * body.F.size() && !body.F.empty()) {
+    m.UV = StackRows<Eigen::MatrixXd>(body.UVc);
+    m.FUV.resize(body.F.size(), 3);
+    for (int f = 0; f < m.FUV.rows(); ++f) m.FUV.row(f) << 3 * f, 3 * f + 1, 3 * f + 2;
+  } else if (body.UVv.size() == body.V.size()) {
+    m.UV = StackRows<Eigen::MatrixXd>(body.UVv);
+    m.FUV = m.F;
+  }
+  return m;
+}
+
+}  // namespace
+
+Status ReadPly(const std::string& path, Mesh* mesh, const MeshReadOptions& options) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status::InputError(path + ": no such file");
+  Header header;
+  if (Status s = ReadHeader(in, path, &header); !s.ok()) return s;
+
+  Body body;
+  Values values(in, header.format, path);
+  try {
+    for (const Element& e : header.elements) {
+      Status s;
+      if (e.name == "vertex")
+        s = ReadVertices(e, &values, path, options, &body);
+      else if (e.name == "face")
+        s = ReadFaces(e, &values, path, options, &body);
+      else
+        SkipElement(e, &values);
+      if (!s.ok()) return s;
     }
   } catch (const StatusError& e) {
     return e.status;
   }
-  if (V.empty()) return Status::InputError(path + ": no vertices");
-  Mesh m;
-  m.V = StackRows<Eigen::MatrixXd>(V);
-  m.F = StackRows<Eigen::MatrixXi>(F);
-  if (!C.empty()) m.C = StackRows<Eigen::MatrixXf>(C);
-  if (UVc.size() == 3 * F.size() && !F.empty()) {
-    m.UV = StackRows<Eigen::MatrixXd>(UVc);
-    m.FUV.resize(F.size(), 3);
-    for (int f = 0; f < m.FUV.rows(); ++f) m.FUV.row(f) << 3 * f, 3 * f + 1, 3 * f + 2;
-  } else if (UVv.size() == V.size()) {
-    m.UV = StackRows<Eigen::MatrixXd>(UVv);
-    m.FUV = m.F;
-  }
+  if (body.V.empty()) return Status::InputError(path + ": no vertices");
+  Mesh m = BodyMesh(body);
   Material mat;
   mat.name = "material0";
-  if (!texture.empty() && m.UV.rows() > 0) {
+  if (!header.texture.empty() && m.UV.rows() > 0) {
     TextureCache cache;
     try {
-      LoadTextureInto(path, texture, options, &cache, &mat);
+      LoadTextureInto(path, header.texture, options, &cache, &mat);
     } catch (const StatusError& e) {
       return e.status;
     }
