@@ -267,16 +267,21 @@ class ObjReader {
   TextureCache texture_cache_;
 };
 
+// `name` with spaces and tabs made '_' (OBJ and MTL names end at a blank).
+std::string WithoutBlanks(std::string name) {
+  for (auto& c : name)
+    if (c == ' ' || c == '\t') c = '_';
+  return name;
+}
+
 // The material names the MTL defines: "material<i>" for an unnamed one, blanks made '_', a name
 // taken already made unique with "_<i>".
 std::vector<std::string> MtlNames(const Mesh& mesh) {
   std::vector<std::string> mat_names(mesh.materials.size());
   std::set<std::string> used;
   for (size_t i = 0; i < mesh.materials.size(); ++i) {
-    std::string name =
-        mesh.materials[i].name.empty() ? "material" + std::to_string(i) : mesh.materials[i].name;
-    for (auto& c : name)
-      if (c == ' ' || c == '\t') c = '_';
+    std::string name = WithoutBlanks(mesh.materials[i].name.empty() ? "material" + std::to_string(i)
+                                                                    : mesh.materials[i].name);
     while (used.count(name)) name += "_" + std::to_string(i);
     used.insert(name);
     mat_names[i] = name;
@@ -327,9 +332,7 @@ std::string ObjText(const Mesh& mesh, const std::vector<std::string>& mat_names,
       fmt::format_to(std::back_inserter(out), "vt {:.7g} {:.7g}\n", mesh.UV(i, 0), mesh.UV(i, 1));
   }
   for (size_t p = 0; p < mesh.parts.size(); ++p) {
-    std::string gname = mesh.parts[p].name;
-    for (auto& c : gname)
-      if (c == ' ' || c == '\t') c = '_';
+    const std::string gname = WithoutBlanks(mesh.parts[p].name);
     fmt::format_to(std::back_inserter(out), "g {}\n", gname.empty() ? "default" : gname);
     if (mesh.parts[p].material >= 0)
       fmt::format_to(std::back_inserter(out), "usemtl {}\n", mat_names[mesh.parts[p].material]);

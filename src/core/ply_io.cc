@@ -222,6 +222,12 @@ int FindProperty(const Element& e, std::initializer_list<const char*> names) {
   return -1;
 }
 
+// Reads past one property's value (a list: its count, then that many values).
+void SkipProperty(const Property& p, Values* values) {
+  const long long c = p.list ? static_cast<long long>(values->Read(p.count_type)) : 1;
+  for (long long j = 0; j < c; ++j) values->Read(p.type);
+}
+
 // The vertex element: positions, colours when red, green and blue are all there, per-vertex
 // texture coordinates when u and v are; list properties read past.
 Status ReadVertices(const Element& e, Values* values, const std::string& path,
@@ -237,12 +243,10 @@ Status ReadVertices(const Element& e, Values* values, const std::string& path,
   for (long long i = 0; i < e.count; ++i) {
     for (size_t k = 0; k < e.props.size(); ++k) {
       const Property& p = e.props[k];
-      if (p.list) {
-        const long long c = static_cast<long long>(values->Read(p.count_type));
-        for (long long j = 0; j < c; ++j) values->Read(p.type);
-      } else {
+      if (p.list)
+        SkipProperty(p, values);
+      else
         vals[k] = values->Read(p.type);
-      }
     }
     body->V.emplace_back(vals[x], vals[y], vals[z]);
     CheckMeshSize(path, body->V.size(), body->F.size(), options);
@@ -303,10 +307,7 @@ Status ReadFaces(const Element& e, Values* values, const std::string& path,
 // Any other element: read past.
 void SkipElement(const Element& e, Values* values) {
   for (long long i = 0; i < e.count; ++i)
-    for (const Property& p : e.props) {
-      const long long c = p.list ? static_cast<long long>(values->Read(p.count_type)) : 1;
-      for (long long j = 0; j < c; ++j) values->Read(p.type);
-    }
+    for (const Property& p : e.props) SkipProperty(p, values);
 }
 
 // The mesh of what the body gave: texture coordinates per corner when every triangle has them,
