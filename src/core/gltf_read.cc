@@ -1,6 +1,8 @@
 // glTF 2.0 binary (.glb) reading through tinygltf (private to gltf_read.cc and gltf_write.cc):
-// the node graph's triangle primitives in the world frame, materials with embedded or external
-// textures, morph targets (mesh.extras.targetNames) and animation clips of their weights.
+// the node graph's triangle primitives in the world frame, converted from the file's metres to
+// millimetres, materials with embedded or external textures, morph targets' POSITION deltas
+// (mesh.extras.targetNames; headclone computes normals itself) and animation clips of their
+// weights. Any accessor may be sparse.
 #include <tiny_gltf.h>
 
 #include <Eigen/Geometry>
@@ -36,63 +38,26 @@ struct AccessorReader {
     const auto& acc = Get(index);
     const int ncomp = tinygltf::GetNumComponentsInType(acc.type);
     if (ncomp != comps) Fail("accessor " + std::to_string(index) + " has the wrong element type");
-    const unsigned char* base = Data(acc, index);
+    std::vector<float> out(acc.count * comps, 0.f);
     const int csize = tinygltf::GetComponentSizeInBytes(acc.componentType);
-    const size_t stride = Stride(acc, index);
-    std::vector<float> out(acc.count * comps);
-    for (size_t i = 0; i < acc.count; ++i) {
+    ForEachElement(acc, index, [&](size_t i, const unsigned char* p) {
       for (int c = 0; c < comps; ++c) {
-        const unsigned char* p = base + i * stride + c * csize;
-        float v = 0;
-        switch (acc.componentType) {
-          case TINYGLTF_COMPONENT_TYPE_FLOAT:
-            std::memcpy(&v, p, 4);
-            break;
-          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-            v = *p / 255.f;
-            break;
-          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-            uint16_t u;
-            std::memcpy(&u, p, 2);
-            v = u / 65535.f;
-            break;
-          }
-          default:
-            Fail("accessor " + std::to_string(index) + " has an unsupported component type");
-        }
+        const float v = Component(p + c * csize, acc.componentType, index);
         if (!std::isfinite(v))
           Fail("accessor " + std::to_string(index) + " contains NaN or infinite values");
         out[i * comps + c] = v;
       }
-    }
+    });
     return out;
   }
 
   std::vector<uint32_t> Indices(int index) const {
     const auto& acc = Get(index);
     if (acc.type != TINYGLTF_TYPE_SCALAR) Fail("index accessor is not scalar");
-    const unsigned char* base = Data(acc, index);
-    const size_t stride = Stride(acc, index);
-    std::vector<uint32_t> out(acc.count);
-    for (size_t i = 0; i < acc.count; ++i) {
-      const unsigned char* p = base + i * stride;
-      switch (acc.componentType) {
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-          out[i] = *p;
-          break;
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-          uint16_t u;
-          std::memcpy(&u, p, 2);
-          out[i] = u;
-          break;
-        }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-          std::memcpy(&out[i], p, 4);
-          break;
-        default:
-          Fail("index accessor has an unsupported component type");
-      }
-    }
+    std::vector<uint32_t> out(acc.count, 0);
+    ForEachElement(acc, index, [&](size_t i, const unsigned char* p) {
+      out[i] = Integer(p, acc.componentType, "index accessor");
+    });
     return out;
   }
 
@@ -100,48 +65,121 @@ struct AccessorReader {
     if (index < 0 || index >= static_cast<int>(model.accessors.size())) {
       Fail("accessor " + std::to_string(index) + " does not exist");
     }
-    const auto& acc = model.accessors[index];
-    if (acc.sparse.isSparse) Fail("sparse accessors are not supported");
-    return acc;
+    return model.accessors[index];
   }
-  size_t Stride(const tinygltf::Accessor& acc, int index) const {
-    const int s = acc.ByteStride(model.bufferViews[acc.bufferView]);
-    if (s <= 0) Fail("accessor " + std::to_string(index) + " has an invalid stride");
-    return static_cast<size_t>(s);
-  }
-  const unsigned char* Data(const tinygltf::Accessor& acc, int index) const {
-    if (acc.bufferView < 0 || acc.bufferView >= static_cast<int>(model.bufferViews.size())) {
-      Fail("accessor " + std::to_string(index) + " has no buffer view");
-    }
-    const auto& view = model.bufferViews[acc.bufferView];
-    if (view.buffer < 0 || view.buffer >= static_cast<int>(model.buffers.size())) {
-      Fail("buffer view " + std::to_string(acc.bufferView) + " has no buffer");
-    }
-    const auto& buffer = model.buffers[view.buffer];
-    const int csize = tinygltf::GetComponentSizeInBytes(acc.componentType);
-    const int ncomp = tinygltf::GetNumComponentsInType(acc.type);
-    if (csize <= 0 || ncomp <= 0)
-      Fail("accessor " + std::to_string(index) + " has an unknown component or element type");
-    const size_t elem = static_cast<size_t>(csize) * static_cast<size_t>(ncomp);
-    const size_t stride = Stride(acc, index);
-    // Every bound checked without overflow: offsets and counts come from the file.
-    const size_t size = buffer.data.size();
-    bool inside = view.byteOffset <= size && view.byteLength <= size - view.byteOffset &&
-                  acc.byteOffset <= view.byteLength;
-    if (inside && acc.count > 0) {
-      inside = acc.count - 1 <= (std::numeric_limits<size_t>::max() - elem) / stride &&
-               (acc.count - 1) * stride + elem <= view.byteLength - acc.byteOffset;
-    }
-    if (!inside) {
-      Fail("accessor " + std::to_string(index) +
-           " reaches past the end of its buffer (truncated file?)");
-    }
-    return buffer.data.data() + view.byteOffset + acc.byteOffset;
-  }
+
   [[noreturn]] void Fail(const std::string& message) const {
     throw StatusError{Status::InputError(path + ": " + message)};
   }
+
+ private:
+  // f(element, its bytes) for every element the accessor stores: those of its buffer view (none
+  // without one: the elements are zero), then the sparse substitutes, which replace theirs.
+  template <class F>
+  void ForEachElement(const tinygltf::Accessor& acc, int index, F&& f) const {
+    const std::string what = "accessor " + std::to_string(index);
+    const int csize = tinygltf::GetComponentSizeInBytes(acc.componentType);
+    const int ncomp = tinygltf::GetNumComponentsInType(acc.type);
+    if (csize <= 0 || ncomp <= 0) Fail(what + " has an unknown component or element type");
+    const size_t elem = static_cast<size_t>(csize) * static_cast<size_t>(ncomp);
+    if (acc.bufferView >= 0 || !acc.sparse.isSparse) {
+      if (acc.bufferView < 0 || acc.bufferView >= static_cast<int>(model.bufferViews.size()))
+        Fail(what + " has no buffer view");
+      const int s = acc.ByteStride(model.bufferViews[acc.bufferView]);
+      if (s <= 0) Fail(what + " has an invalid stride");
+      const unsigned char* base =
+          ViewData(acc.bufferView, acc.byteOffset, acc.count, elem, static_cast<size_t>(s), what);
+      for (size_t i = 0; i < acc.count; ++i) f(i, base + i * s);
+    }
+    if (!acc.sparse.isSparse) return;
+    const auto& sp = acc.sparse;
+    if (sp.count < 1 || static_cast<size_t>(sp.count) > acc.count)
+      Fail(what + " has a sparse count outside 1.." + std::to_string(acc.count));
+    const int isize = tinygltf::GetComponentSizeInBytes(sp.indices.componentType);
+    if (isize <= 0 || sp.indices.byteOffset < 0 || sp.values.byteOffset < 0)
+      Fail(what + " has invalid sparse indices or values");
+    const unsigned char* idx = ViewData(sp.indices.bufferView, sp.indices.byteOffset, sp.count,
+                                        isize, isize, what + "'s sparse indices");
+    const unsigned char* values = ViewData(sp.values.bufferView, sp.values.byteOffset, sp.count,
+                                           elem, elem, what + "'s sparse values");
+    for (int k = 0; k < sp.count; ++k) {
+      const uint32_t i = Integer(idx + k * isize, sp.indices.componentType, what + "'s sparse indices");
+      if (i >= acc.count)
+        Fail(what + ": sparse index " + std::to_string(i) + " out of range for " +
+             std::to_string(acc.count) + " elements");
+      f(i, values + k * elem);
+    }
+  }
+
+  // The first byte of `count` elements of `elem` bytes, `stride` apart, at `offset` in buffer
+  // view `view`; every bound checked without overflow (offsets and counts come from the file).
+  const unsigned char* ViewData(int view_index, size_t offset, size_t count, size_t elem,
+                                size_t stride, const std::string& what) const {
+    if (view_index < 0 || view_index >= static_cast<int>(model.bufferViews.size()))
+      Fail(what + " has no buffer view");
+    const auto& view = model.bufferViews[view_index];
+    if (view.buffer < 0 || view.buffer >= static_cast<int>(model.buffers.size()))
+      Fail("buffer view " + std::to_string(view_index) + " has no buffer");
+    const size_t size = model.buffers[view.buffer].data.size();
+    bool inside = view.byteOffset <= size && view.byteLength <= size - view.byteOffset &&
+                  offset <= view.byteLength;
+    if (inside && count > 0) {
+      inside = count - 1 <= (std::numeric_limits<size_t>::max() - elem) / stride &&
+               (count - 1) * stride + elem <= view.byteLength - offset;
+    }
+    if (!inside) Fail(what + " reaches past the end of its buffer (truncated file?)");
+    return model.buffers[view.buffer].data.data() + view.byteOffset + offset;
+  }
+
+  float Component(const unsigned char* p, int type, int index) const {
+    switch (type) {
+      case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+        float v;
+        std::memcpy(&v, p, 4);
+        return v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+        return *p / 255.f;
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+        uint16_t u;
+        std::memcpy(&u, p, 2);
+        return u / 65535.f;
+      }
+      default:
+        Fail("accessor " + std::to_string(index) + " has an unsupported component type");
+    }
+  }
+
+  uint32_t Integer(const unsigned char* p, int type, const std::string& what) const {
+    switch (type) {
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+        return *p;
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+        uint16_t u;
+        std::memcpy(&u, p, 2);
+        return u;
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+        uint32_t u;
+        std::memcpy(&u, p, 4);
+        return u;
+      }
+      default:
+        Fail(what + " has an unsupported component type");
+    }
+  }
 };
+
+// glTF's numbers are metres, headclone's millimetres: the millimetres a file's unit is. A file
+// an older headclone wrote (asset.generator "headclone...", no asset.extras.unit "m") is in
+// millimetres; every other file follows the glTF specification.
+double MillimetresPerUnit(const tinygltf::Asset& asset) {
+  const bool metre_mark = asset.extras.IsObject() && asset.extras.Has(kUnitKey) &&
+                          asset.extras.Get(kUnitKey).IsString() &&
+                          asset.extras.Get(kUnitKey).Get<std::string>() == kMetre;
+  const bool older_headclone = asset.generator.rfind("headclone", 0) == 0 && !metre_mark;
+  return older_headclone ? 1.0 : 1.0 / kMetresPerMillimetre;
+}
 
 // glTF gives a vertex one texture coordinate, so writers split vertices along texture seams
 // (WriteGlb does). Vertices that differ in nothing else (position, the file's normal, colour,
@@ -216,9 +254,10 @@ struct GlbReader {
   int targets_mesh = -1, targets_offset = 0, targets_count = 0, targets_pos_acc = -1;
   std::vector<char> reached;
   std::vector<std::pair<int, Eigen::Matrix4d>> pending;
+  const double mm_per_unit;  // lengths in the file to headclone's millimetres
 
   GlbReader(const tinygltf::Model& m, const std::string& p, const MeshReadOptions& o)
-      : model(m), path(p), options(o), reader{m, p} {}
+      : model(m), path(p), options(o), reader{m, p}, mm_per_unit(MillimetresPerUnit(m.asset)) {}
 
   // The mesh material of glTF material `gm` (-1: none), added the first time it is used.
   int MaterialFor(int gm) {
@@ -260,7 +299,7 @@ struct GlbReader {
     const auto p = reader.Floats(pos_acc, 3);
     for (int i = 0; i < nv; ++i) {
       const Eigen::Vector4d q = M * Eigen::Vector4d(p[i * 3], p[i * 3 + 1], p[i * 3 + 2], 1);
-      V.emplace_back(q.x(), q.y(), q.z());
+      V.emplace_back(q.x() * mm_per_unit, q.y() * mm_per_unit, q.z() * mm_per_unit);
       CheckMeshSize(path, V.size(), F.size(), options);
     }
     if (auto n = prim.attributes.find("NORMAL"); n != prim.attributes.end()) {
@@ -444,7 +483,8 @@ struct GlbReader {
         if (d.size() != static_cast<size_t>(targets_count) * 3)
           reader.Fail("morph target size differs from POSITION");
         for (int i = 0; i < targets_count; ++i)
-          for (int c = 0; c < 3; ++c) target.dV(targets_offset + i, c) = d[i * 3 + c];
+          for (int c = 0; c < 3; ++c)
+            target.dV(targets_offset + i, c) = d[i * 3 + c] * mm_per_unit;
       }
       mesh.morph_targets.push_back(std::move(target));
     }

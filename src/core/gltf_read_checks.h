@@ -1,6 +1,6 @@
 // What the glTF reader checks before tinygltf sees a .glb (private to the glTF files; no
 // tinygltf types): the confinement of external files to the model's folder, and the JSON chunk's
-// URIs, required extensions and buffer bounds.
+// URIs, required extensions and buffer bounds; and the length unit the reader and writer share.
 #pragma once
 
 #include <cstdint>
@@ -10,6 +10,13 @@
 #include "core/status.h"
 
 namespace headclone::gltf_detail {
+
+// glTF's unit is the metre, headclone's the millimetre: WriteGlb scales lengths by
+// kMetresPerMillimetre and marks the file with asset.extras {kUnitKey: kMetre}; ReadGlb scales
+// back (docs/formats.md: a file an older headclone wrote has no mark and is in millimetres).
+constexpr double kMetresPerMillimetre = 0.001;
+constexpr const char* kUnitKey = "unit";
+constexpr const char* kMetre = "m";
 
 // A .glb is read whole into memory (tinygltf parses it there): 1 GiB at the most.
 constexpr uintmax_t kMaxGlbBytes = uintmax_t{1} << 30;

@@ -1,12 +1,14 @@
 // glTF 2.0 binary (.glb) writing through tinygltf (private to gltf_write.cc and gltf_read.cc):
-// one mesh with a primitive per part, embedded textures, named morph targets
-// (mesh.extras.targetNames) and animation clips of their weights.
+// one mesh with a primitive per part in metres (glTF's unit; asset.extras.unit "m"), embedded
+// textures, named morph targets (mesh.extras.targetNames) as sparse POSITION and NORMAL deltas,
+// and animation clips of their weights.
 #include <tiny_gltf.h>
 
 #include <map>
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "core/gltf_read_checks.h"
 #include "core/mesh_io.h"
 #include "core/texture_files.h"
 
@@ -52,14 +54,54 @@ class BinBuilder {
     return static_cast<int>(model_->accessors.size()) - 1;
   }
 
-  int AddIndices(const std::vector<uint32_t>& idx) {
+  // Triangle indices into `vertices` glTF vertices: 16-bit when they fit (glTF reserves the
+  // largest value of the type for primitive restart), 32-bit otherwise.
+  int AddIndices(const std::vector<uint32_t>& idx, size_t vertices) {
     tinygltf::Accessor acc;
-    acc.bufferView = AddView(idx.data(), idx.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-    acc.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+    acc.bufferView = AddIndexView(idx, vertices < 65536, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER,
+                                  &acc.componentType);
     acc.type = TINYGLTF_TYPE_SCALAR;
     acc.count = idx.size();
     model_->accessors.push_back(acc);
     return static_cast<int>(model_->accessors.size()) - 1;
+  }
+
+  // A VEC3 float accessor of `count` elements, zero but at `rows` (increasing), which hold
+  // `values` (3 a row): a sparse accessor without a buffer view (none at all when `rows` is
+  // empty), its min/max over every element.
+  int AddSparseVec3(size_t count, const std::vector<uint32_t>& rows,
+                    const std::vector<float>& values) {
+    tinygltf::Accessor acc;
+    acc.bufferView = -1;
+    acc.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+    acc.type = TINYGLTF_TYPE_VEC3;
+    acc.count = count;
+    const bool zeros = rows.size() < count;
+    acc.minValues.assign(3, zeros ? 0.0 : 1e300);
+    acc.maxValues.assign(3, zeros ? 0.0 : -1e300);
+    for (size_t i = 0; i < values.size(); ++i) {
+      acc.minValues[i % 3] = std::min<double>(acc.minValues[i % 3], values[i]);
+      acc.maxValues[i % 3] = std::max<double>(acc.maxValues[i % 3], values[i]);
+    }
+    if (!rows.empty()) {
+      acc.sparse.isSparse = true;
+      acc.sparse.count = static_cast<int>(rows.size());
+      acc.sparse.indices.bufferView =
+          AddIndexView(rows, count <= 65536, 0, &acc.sparse.indices.componentType);
+      acc.sparse.indices.byteOffset = 0;
+      acc.sparse.values.bufferView = AddView(values.data(), values.size() * sizeof(float), 0);
+      acc.sparse.values.byteOffset = 0;
+    }
+    model_->accessors.push_back(acc);
+    return static_cast<int>(model_->accessors.size()) - 1;
+  }
+
+  // `idx` as 16-bit (`shorts`) or 32-bit integers in a view of `target`; `type` gets their type.
+  int AddIndexView(const std::vector<uint32_t>& idx, bool shorts, int target, int* type) {
+    *type = shorts ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT : TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+    if (!shorts) return AddView(idx.data(), idx.size() * 4, target);
+    const std::vector<uint16_t> narrow(idx.begin(), idx.end());
+    return AddView(narrow.data(), narrow.size() * 2, target);
   }
 
   void Finish() {
@@ -115,11 +157,42 @@ GlbVertices SplitUvCorners(const Mesh& mesh, bool uv) {
   return g;
 }
 
-// The vertex attributes' accessors (-1: none) and one POSITION accessor per morph target.
+// The vertex attributes' accessors (-1: none) and the POSITION and NORMAL accessors of each
+// morph target.
 struct GlbAttributes {
   int pos_acc = -1, nrm_acc = -1, tex_acc = -1, col_acc = -1;
-  std::vector<int> target_acc;
+  std::vector<std::pair<int, int>> target_acc;
 };
+
+// `deltas` (rows of glTF vertex `gv_vertex[i]`, times `scale`) as a sparse VEC3 accessor of the
+// glTF vertices whose delta is not zero in float.
+int AddSparseDeltas(const Eigen::MatrixXd& deltas, double scale, const std::vector<int>& gv_vertex,
+                    BinBuilder& bin) {
+  std::vector<uint32_t> rows;
+  std::vector<float> values;
+  for (size_t i = 0; i < gv_vertex.size(); ++i) {
+    float d[3];
+    for (int c = 0; c < 3; ++c) d[c] = static_cast<float>(deltas(gv_vertex[i], c) * scale);
+    if (d[0] == 0.f && d[1] == 0.f && d[2] == 0.f) continue;
+    rows.push_back(static_cast<uint32_t>(i));
+    values.insert(values.end(), d, d + 3);
+  }
+  return bin.AddSparseVec3(gv_vertex.size(), rows, values);
+}
+
+// Each morph target's POSITION deltas (in metres) and NORMAL deltas: the change of the
+// computed vertex normals when the target is applied whole, so that shading follows the shape.
+// Both sparse: a target moves a few hundred of the head's vertices, and only the normals of
+// those and their neighbours change.
+void AddMorphTargets(const Mesh& mesh, const GlbVertices& g, BinBuilder& bin, GlbAttributes* a) {
+  if (mesh.morph_targets.empty()) return;
+  const Eigen::MatrixXd N0 = ComputeVertexNormals(mesh.V, mesh.F);
+  for (const auto& t : mesh.morph_targets) {
+    const int pos = AddSparseDeltas(t.dV, gltf_detail::kMetresPerMillimetre, g.gv_vertex, bin);
+    const Eigen::MatrixXd dN = ComputeVertexNormals(mesh.V + t.dV, mesh.F) - N0;
+    a->target_acc.emplace_back(pos, AddSparseDeltas(dN, 1.0, g.gv_vertex, bin));
+  }
+}
 
 GlbAttributes AddAttributes(const Mesh& mesh, const GlbVertices& g, bool uv, BinBuilder& bin) {
   const std::vector<int>& gv_vertex = g.gv_vertex;
@@ -131,7 +204,7 @@ GlbAttributes AddAttributes(const Mesh& mesh, const GlbVertices& g, bool uv, Bin
   std::vector<float> pos(ng * 3), nrm(ng * 3), tex, col;
   for (size_t i = 0; i < ng; ++i) {
     for (int c = 0; c < 3; ++c) {
-      pos[i * 3 + c] = static_cast<float>(mesh.V(gv_vertex[i], c));
+      pos[i * 3 + c] = static_cast<float>(mesh.V(gv_vertex[i], c) * gltf_detail::kMetresPerMillimetre);
       nrm[i * 3 + c] = static_cast<float>(N(gv_vertex[i], c));
     }
   }
@@ -153,13 +226,7 @@ GlbAttributes AddAttributes(const Mesh& mesh, const GlbVertices& g, bool uv, Bin
       for (int c = 0; c < 3; ++c) col[i * 3 + c] = mesh.C(gv_vertex[i], c);
     a.col_acc = bin.AddFloats(col, TINYGLTF_TYPE_VEC3, 3, TINYGLTF_TARGET_ARRAY_BUFFER, false);
   }
-  for (const auto& t : mesh.morph_targets) {
-    std::vector<float> d(ng * 3);
-    for (size_t i = 0; i < ng; ++i)
-      for (int c = 0; c < 3; ++c) d[i * 3 + c] = static_cast<float>(t.dV(gv_vertex[i], c));
-    a.target_acc.push_back(
-        bin.AddFloats(d, TINYGLTF_TYPE_VEC3, 3, TINYGLTF_TARGET_ARRAY_BUFFER, true));
-  }
+  AddMorphTargets(mesh, g, bin, &a);
   return a;
 }
 
@@ -223,13 +290,14 @@ void AddHeadMesh(const Mesh& mesh, const GlbVertices& g, const GlbAttributes& a,
     if (idx.empty()) continue;
     tinygltf::Primitive prim;
     prim.mode = TINYGLTF_MODE_TRIANGLES;
-    prim.indices = bin.AddIndices(idx);
+    prim.indices = bin.AddIndices(idx, g.gv_vertex.size());
     prim.attributes["POSITION"] = a.pos_acc;
     prim.attributes["NORMAL"] = a.nrm_acc;
     if (a.tex_acc >= 0) prim.attributes["TEXCOORD_0"] = a.tex_acc;
     if (a.col_acc >= 0) prim.attributes["COLOR_0"] = a.col_acc;
     if (mesh.parts[p].material >= 0) prim.material = gltf_material[mesh.parts[p].material];
-    for (int t : a.target_acc) prim.targets.push_back({{"POSITION", t}});
+    for (const auto& [pos, nrm] : a.target_acc)
+      prim.targets.push_back({{"POSITION", pos}, {"NORMAL", nrm}});
     prim.extras =
         tinygltf::Value(tinygltf::Value::Object{{"part", tinygltf::Value(mesh.parts[p].name)}});
     gmesh.primitives.push_back(prim);
@@ -289,6 +357,8 @@ Status WriteGlb(const std::string& path, const Mesh& mesh, const MeshWriteOption
   tinygltf::Model model;
   model.asset.version = "2.0";
   model.asset.generator = options.generator;
+  model.asset.extras = tinygltf::Value(tinygltf::Value::Object{
+      {gltf_detail::kUnitKey, tinygltf::Value(std::string(gltf_detail::kMetre))}});
   BinBuilder bin(&model);
   const GlbAttributes a = AddAttributes(mesh, g, uv, bin);
   std::vector<int> gltf_material;

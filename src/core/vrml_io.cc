@@ -12,6 +12,7 @@
 #include <Inventor/VRMLnodes/SoVRMLPointSet.h>
 #include <Inventor/VRMLnodes/SoVRMLShape.h>
 #include <Inventor/VRMLnodes/SoVRMLTextureCoordinate.h>
+#include <Inventor/VRMLnodes/SoVRMLTransform.h>
 #include <Inventor/actions/SoCallbackAction.h>
 #include <Inventor/errors/SoDebugError.h>
 #include <Inventor/errors/SoReadError.h>
@@ -22,6 +23,7 @@
 #include <Inventor/nodes/SoSeparator.h>
 #include <Inventor/nodes/SoTexture2.h>
 #include <Inventor/nodes/SoTextureCoordinate2.h>
+#include <Inventor/nodes/SoUnits.h>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -45,6 +47,12 @@ namespace fs = std::filesystem;
 namespace {
 
 std::mutex coin_mutex;  // Coin's database and error handlers are process-global
+
+// VRML97's unit is the metre, and so is Open Inventor's when a Units node names one; headclone's
+// is the millimetre. The writers keep the millimetres and put them under a node of this name
+// that scales them to metres for other programs (VRML: a Transform, Inventor: a Units node);
+// the reader makes that node neutral, so headclone reads back exactly the millimetres it wrote.
+constexpr const char* kUnitNodeName = "HC_MILLIMETRES";
 
 void CollectReadError(const SoError* error, void* data) {
   auto* messages = static_cast<std::string*>(data);
@@ -570,6 +578,26 @@ SoCallbackAction::Response CountNode(void* data, SoCallbackAction* action, const
   return SoCallbackAction::CONTINUE;
 }
 
+// The writers' unit node (kUnitNodeName: a top-level node of the file, or the first child of
+// one) made neutral.
+void NeutralizeUnitNode(SoSeparator* root) {
+  auto neutralize = [](SoNode* node) {
+    if (node->getName() != kUnitNodeName) return false;
+    if (node->isOfType(SoVRMLTransform::getClassTypeId()))
+      static_cast<SoVRMLTransform*>(node)->scale.setValue(1, 1, 1);
+    else if (node->isOfType(SoUnits::getClassTypeId()))
+      static_cast<SoUnits*>(node)->units.setValue(SoUnits::METERS);
+    return true;
+  };
+  for (int i = 0; i < root->getNumChildren(); ++i) {
+    SoNode* top = root->getChild(i);
+    if (neutralize(top)) return;
+    if (top->isOfType(SoGroup::getClassTypeId()) && static_cast<SoGroup*>(top)->getNumChildren() &&
+        neutralize(static_cast<SoGroup*>(top)->getChild(0)))
+      return;
+  }
+}
+
 }  // namespace
 
 Status ReadInventorOrVrml(const std::string& path, Mesh* mesh, const MeshReadOptions& options) {
@@ -608,6 +636,7 @@ Status ReadInventorOrVrml(const std::string& path, Mesh* mesh, const MeshReadOpt
                               (read_errors.empty() ? "parse error" : FirstReadError(read_errors)));
   }
   root->ref();
+  NeutralizeUnitNode(root);
   Collector c;
   c.original_of = std::move(original_of);
   c.path = path;
@@ -781,8 +810,9 @@ void AppendVrmlScene(const Mesh& mesh, const TextureFiles& textures, fmt::memory
 void AppendInventorScene(const Mesh& mesh, const TextureFiles& textures, fmt::memory_buffer& out) {
   const bool uv = mesh.has_uvs();
   fmt::format_to(std::back_inserter(out),
-                 "Separator {{\n  ShapeHints {{ vertexOrdering COUNTERCLOCKWISE shapeType "
-                 "UNKNOWN_SHAPE_TYPE creaseAngle 1.2 }}\n");
+                 "Separator {{\n  DEF {} Units {{ units MILLIMETERS }}\n  ShapeHints {{ "
+                 "vertexOrdering COUNTERCLOCKWISE shapeType UNKNOWN_SHAPE_TYPE creaseAngle 1.2 }}\n",
+                 kUnitNodeName);
   AppendPointList(out, "Coordinate3", mesh.V, "  ");
   if (uv) AppendPointList(out, "TextureCoordinate2", mesh.UV, "  ");
   for (size_t p = 0; p < mesh.parts.size(); ++p) {
@@ -811,8 +841,17 @@ void AppendInventorScene(const Mesh& mesh, const TextureFiles& textures, fmt::me
 
 }  // namespace
 
+// The VRML scene in metres: its millimetres under the unit node (kUnitNodeName).
+void AppendVrmlSceneInMetres(const Mesh& mesh, const TextureFiles& textures,
+                             fmt::memory_buffer& out) {
+  fmt::format_to(std::back_inserter(out),
+                 "DEF {} Transform {{\n  scale 0.001 0.001 0.001\n  children [\n", kUnitNodeName);
+  AppendVrmlScene(mesh, textures, out);
+  fmt::format_to(std::back_inserter(out), "  ]\n}}\n");
+}
+
 Status WriteVrml(const std::string& path, const Mesh& mesh, const MeshWriteOptions& options) {
-  return WriteSceneText(path, mesh, options, "#VRML V2.0 utf8", AppendVrmlScene);
+  return WriteSceneText(path, mesh, options, "#VRML V2.0 utf8", AppendVrmlSceneInMetres);
 }
 
 Status WriteInventor(const std::string& path, const Mesh& mesh, const MeshWriteOptions& options) {
