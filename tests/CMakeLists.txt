@@ -18,7 +18,8 @@ endfunction()
 
 headclone_test(core_test core/mesh_test.cc core/image_io_test.cc core/mesh_io_test.cc
                core/vrml_io_test.cc core/mesh_checks_test.cc core/generic_head_test.cc
-               core/pyramid_test.cc core/gltf_validator_test.cc core/hostile_input_test.cc)
+               core/pyramid_test.cc core/gltf_validator_test.cc core/hostile_input_test.cc
+               core/units_test.cc)
 target_compile_definitions(core_test PRIVATE
   HEADCLONE_MAKE_GENERIC_HEAD="$<TARGET_FILE:make_generic_head>")
 add_dependencies(core_test make_generic_head)

@@ -3,6 +3,9 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
@@ -27,7 +30,9 @@ struct AnimateArgs {
 constexpr double kMaxAnimationPixels = 17179869184.0;  // 2^34
 
 // A video written frame by frame as the frames are rendered (no frame is kept in memory) into a
-// temporary file beside it, renamed into place when complete and removed otherwise.
+// temporary file beside it, renamed into place when complete and removed otherwise. The codec
+// follows the extension: .mp4 H.264 and .webm VP9 (what browsers play; through OpenCV's FFmpeg
+// backend, libx264 and libvpx on Debian), .avi Motion JPEG.
 class VideoFile {
  public:
   ~VideoFile() {
@@ -38,11 +43,14 @@ class VideoFile {
     }
   }
 
-  // `out`: the frames' folder, made before the video is opened (the video may go into it).
-  static Status CheckName(const std::string& path, const std::string& out) {
+  // `out`: the frames' folder, made before the video is opened (the video may go into it);
+  // `size`: the frames' width and height.
+  static Status CheckName(const std::string& path, const std::string& out, int size) {
     const std::string ext = fs::path(path).extension().string();
-    if (ext != ".mp4" && ext != ".avi")
-      return Status::InvalidArgument(path + ": the video must be .mp4 or .avi");
+    if (ext != ".mp4" && ext != ".webm" && ext != ".avi")
+      return Status::InvalidArgument(path + ": the video must be .mp4, .webm or .avi");
+    if (ext == ".mp4" && size % 2)
+      return Status::InvalidArgument(path + ": H.264 needs an even frame size (--size)");
     std::error_code ec;
     const fs::path parent = fs::path(path).parent_path();
     const bool into_out =
@@ -58,10 +66,33 @@ class VideoFile {
     const fs::path p(path);
     path_ = path;
     tmp_ = p.parent_path() / ("." + p.stem().string() + ".partial" + p.extension().string());
-    const int fourcc = p.extension() == ".mp4" ? cv::VideoWriter::fourcc('m', 'p', '4', 'v')
-                                               : cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
-    if (!writer_.open(tmp_.string(), fourcc, fps, cv::Size(width, height)))
-      return Status::OutputError(path + ": cannot open a video writer");
+    const std::string ext = p.extension().string();
+    bool opened = false;
+    if (ext == ".avi") {
+      opened = writer_.open(tmp_.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps,
+                            cv::Size(width, height));
+    } else if (ext == ".mp4") {
+      opened =
+          writer_.open(tmp_.string(), cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'),
+                       fps, cv::Size(width, height));
+    } else {
+      // WebM has no codec tags, so OpenCV warns about any fourcc before it takes VP9: stderr is
+      // muted for the call.
+      const int saved = dup(2), null = ::open("/dev/null", O_WRONLY);
+      if (saved >= 0 && null >= 0) dup2(null, 2);
+      opened =
+          writer_.open(tmp_.string(), cv::CAP_FFMPEG, cv::VideoWriter::fourcc('V', 'P', '9', '0'),
+                       fps, cv::Size(width, height));
+      if (saved >= 0 && null >= 0) dup2(saved, 2);
+      if (saved >= 0) close(saved);
+      if (null >= 0) close(null);
+    }
+    if (!opened) {
+      const char* codec = ext == ".mp4" ? "H.264" : ext == ".webm" ? "VP9" : "Motion JPEG";
+      return Status::OutputError(fmt::format(
+          "{}: cannot open a {} video writer (OpenCV's FFmpeg backend without its encoder?)", path,
+          codec));
+    }
     return Status::Ok();
   }
 
@@ -88,6 +119,28 @@ class VideoFile {
   cv::VideoWriter writer_;
   cv::Mat bgr_;
 };
+// On a terminal (without --quiet), one line on stderr rewritten in place: what the command is
+// doing, then the frames rendered so far. Cleared before the command's own messages.
+class StatusLine {
+ public:
+  explicit StatusLine(bool quiet) : on_(!quiet && isatty(STDERR_FILENO)) {}
+  ~StatusLine() { Clear(); }
+  void Show(const std::string& text) {
+    if (!on_) return;
+    std::fprintf(stderr, "\r\033[K%s", text.c_str());
+    std::fflush(stderr);
+    shown_ = true;
+  }
+  void Clear() {
+    if (!shown_) return;
+    std::fprintf(stderr, "\r\033[K");
+    std::fflush(stderr);
+    shown_ = false;
+  }
+
+ private:
+  bool on_, shown_ = false;
+};
 }  // namespace
 
 void RegisterAnimate(CLI::App& app, Context& ctx) {
@@ -110,12 +163,15 @@ void RegisterAnimate(CLI::App& app, Context& ctx) {
   cmd->add_option("--size", args->size, "Frame width and height in pixels")
       ->check(CLI::Range(64, 4096))
       ->capture_default_str();
-  cmd->add_option("--view", args->view, "front, side, right, three-quarter or back")
+  cmd->add_option("--view", args->view,
+                  "front, side (the subject's left), right, three-quarter, back")
+      ->check(CLI::IsMember({"front", "side", "left", "right", "three-quarter", "back"}))
       ->capture_default_str();
   cmd->add_option("--fps", args->fps,
                   "Frames per second (default: the stream's own rate; scripts 25)")
       ->check(FiniteRange(1.0, 240.0));
-  cmd->add_option("--video", args->video, "Also write the frames as a video (.mp4 or .avi)");
+  cmd->add_option("--video", args->video,
+                  "Also write the frames as a video: .mp4 (H.264), .webm (VP9) or .avi (MJPEG)");
   cmd->callback([&ctx, args]() {
     ctx.run = [&ctx, args]() {
       if (args->fap.empty() == args->script.empty())
@@ -124,43 +180,50 @@ void RegisterAnimate(CLI::App& app, Context& ctx) {
       if (!ParseView(args->view, &view))
         return Fail(ctx, Status::InvalidArgument("unknown view '" + args->view + "'"));
       Status s;
-      if (!args->video.empty() && !(s = VideoFile::CheckName(args->video, args->out)).ok())
+      if (!args->video.empty() &&
+          !(s = VideoFile::CheckName(args->video, args->out, args->size)).ok())
         return Fail(ctx, s);
+      StatusLine status(ctx.flags.quiet);
+      auto fail = [&](const Status& failed) {
+        status.Clear();
+        return Fail(ctx, failed);
+      };
+      status.Show("reading " + args->head + " and building its MPA rig ...");
       AnimationInput in;
       if (!(s = LoadAnimationInput(args->head, args->fap, args->script, args->fps, &in)).ok())
-        return Fail(ctx, s);
+        return fail(s);
       const double pixels = static_cast<double>(in.weights.rows()) * args->size * args->size;
       if (pixels > kMaxAnimationPixels) {
-        return Fail(ctx, Status::InvalidArgument(fmt::format(
-                             "{} frames of {} px are {:.3g} pixels to render, more than {:.3g}: "
-                             "choose a smaller --size or --fps",
-                             in.weights.rows(), args->size, pixels, kMaxAnimationPixels)));
+        return fail(Status::InvalidArgument(
+            fmt::format("{} frames of {} px are {:.3g} pixels to render, more than {:.3g}: "
+                        "choose a smaller --size or --fps",
+                        in.weights.rows(), args->size, pixels, kMaxAnimationPixels)));
       }
       const Mesh& head = in.head;
       const MpaRig& rig = in.rig;
       const Eigen::MatrixXd& weights = in.weights;
       const double fps = in.fps;
       const std::string& source = in.source;
-      if (!(s = MakeOutputFolder(args->out)).ok()) return Fail(ctx, s);
+      if (!(s = MakeOutputFolder(args->out)).ok()) return fail(s);
       std::unique_ptr<OffscreenRenderer> renderer;
-      if (!(s = OffscreenRenderer::Create(&renderer)).ok()) return Fail(ctx, s);
+      if (!(s = OffscreenRenderer::Create(&renderer)).ok()) return fail(s);
       const Camera cam = FrameBox(ComputeBoundingBox(head.V), view, args->size, args->size, 1.1);
       Mesh frame = head;
       frame.morph_targets.clear();
       VideoFile video;
       if (!args->video.empty() && !(s = video.Open(args->video, fps, args->size, args->size)).ok())
-        return Fail(ctx, s);
+        return fail(s);
       for (int f = 0; f < weights.rows(); ++f) {
+        status.Show(fmt::format("rendering frame {} of {}", f + 1, weights.rows()));
         rig.Evaluate(weights.row(f).transpose(), &frame.V);
         frame.N.resize(0, 3);
         RenderResult rr;
-        if (!(s = renderer->Render(frame, cam, RenderOptions(), &rr)).ok()) return Fail(ctx, s);
+        if (!(s = renderer->Render(frame, cam, RenderOptions(), &rr)).ok()) return fail(s);
         const std::string name = fmt::format("frame_{:04d}.png", f);
-        if (!(s = WriteImage((fs::path(args->out) / name).string(), rr.color)).ok())
-          return Fail(ctx, s);
+        if (!(s = WriteImage((fs::path(args->out) / name).string(), rr.color)).ok()) return fail(s);
         if (!args->video.empty()) video.Write(rr.color);
       }
-      if (!args->video.empty() && !(s = video.Finish()).ok()) return Fail(ctx, s);
+      if (!args->video.empty() && !(s = video.Finish()).ok()) return fail(s);
       // The head with one morph target per MPA and the clip of their weights.
       Mesh clip = head;
       if (clip.morph_targets.empty()) clip.morph_targets = rig.MorphTargets();
@@ -168,8 +231,10 @@ void RegisterAnimate(CLI::App& app, Context& ctx) {
           MpaClip(rig, weights, fps, clip.morph_targets, fs::path(source).stem().string())};
       MeshWriteOptions wo;
       wo.texture_names_from_materials = true;
+      status.Show("writing animation.glb ...");
       if (!(s = WriteMesh((fs::path(args->out) / "animation.glb").string(), clip, wo)).ok())
-        return Fail(ctx, s);
+        return fail(s);
+      status.Clear();
       spdlog::info("wrote {} frames ({:.1f} s at {} fps) and animation.glb into {}", weights.rows(),
                    weights.rows() / fps, fps, args->out);
       PrintJson(ctx, {{"frames", weights.rows()},

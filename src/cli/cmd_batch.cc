@@ -73,8 +73,13 @@ std::string Clock(double seconds) {
 
 class Progress {
  public:
+  // On a terminal the bar is drawn at once, before the first scan is done.
   Progress(int total, bool quiet) : total_(total), quiet_(quiet), tty_(isatty(STDERR_FILENO)) {
     start_ = std::chrono::steady_clock::now();
+    if (tty_ && !quiet_ && total_ > 0) {
+      Bar(0, 0);
+      std::fflush(stderr);
+    }
   }
   void Done(const BatchItem& it) {
     std::lock_guard<std::mutex> lock(mu_);
@@ -88,11 +93,8 @@ class Progress {
             ? "failed: " + it.error
             : fmt::format("{} ({:.1f} s)", BatchItemStatusName(it.status), it.seconds);
     if (tty_) {
-      const int width = 30, fill = total_ ? width * done_ / total_ : width;
       std::fprintf(stderr, "\r\033[K%s\n", fmt::format("{}: {}", it.name, what).c_str());
-      std::fprintf(stderr, "[%s%s] %d/%d  elapsed %s  ETA %s", std::string(fill, '#').c_str(),
-                   std::string(width - fill, '.').c_str(), done_, total_, Clock(elapsed).c_str(),
-                   Clock(eta).c_str());
+      Bar(elapsed, eta);
       if (done_ == total_) std::fprintf(stderr, "\n");
     } else {
       std::fprintf(stderr, "[%d/%d] %s: %s  (ETA %s)\n", done_, total_, it.name.c_str(),
@@ -102,6 +104,13 @@ class Progress {
   }
 
  private:
+  void Bar(double elapsed, double eta) const {
+    const int width = 30, fill = total_ ? width * done_ / total_ : width;
+    std::fprintf(stderr, "[%s%s] %d/%d  elapsed %s  ETA %s", std::string(fill, '#').c_str(),
+                 std::string(width - fill, '.').c_str(), done_, total_, Clock(elapsed).c_str(),
+                 done_ ? Clock(eta).c_str() : "-");
+  }
+
   int total_, done_ = 0;
   bool quiet_, tty_;
   std::chrono::steady_clock::time_point start_;

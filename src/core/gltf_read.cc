@@ -32,15 +32,18 @@ bool KeepImageBytes(tinygltf::Image* image, const int, std::string*, std::string
 struct AccessorReader {
   const tinygltf::Model& model;
   std::string path;
+  size_t max_elements;  // more is refused before any memory is taken (an accessor without a
+                        // buffer view may claim any count)
 
   // Reads accessor `index` as floats (normalized integers scaled to [0,1]); `comps` per element.
   std::vector<float> Floats(int index, int comps) const {
     const auto& acc = Get(index);
     const int ncomp = tinygltf::GetNumComponentsInType(acc.type);
     if (ncomp != comps) Fail("accessor " + std::to_string(index) + " has the wrong element type");
-    std::vector<float> out(acc.count * comps, 0.f);
+    std::vector<float> out;
     const int csize = tinygltf::GetComponentSizeInBytes(acc.componentType);
     ForEachElement(acc, index, [&](size_t i, const unsigned char* p) {
+      if (out.empty()) out.assign(acc.count * comps, 0.f);  // the accessor checked by now
       for (int c = 0; c < comps; ++c) {
         const float v = Component(p + c * csize, acc.componentType, index);
         if (!std::isfinite(v))
@@ -54,8 +57,9 @@ struct AccessorReader {
   std::vector<uint32_t> Indices(int index) const {
     const auto& acc = Get(index);
     if (acc.type != TINYGLTF_TYPE_SCALAR) Fail("index accessor is not scalar");
-    std::vector<uint32_t> out(acc.count, 0);
+    std::vector<uint32_t> out;
     ForEachElement(acc, index, [&](size_t i, const unsigned char* p) {
+      if (out.empty()) out.assign(acc.count, 0);
       out[i] = Integer(p, acc.componentType, "index accessor");
     });
     return out;
@@ -74,10 +78,15 @@ struct AccessorReader {
 
  private:
   // f(element, its bytes) for every element the accessor stores: those of its buffer view (none
-  // without one: the elements are zero), then the sparse substitutes, which replace theirs.
+  // without one: the elements are zero), then the sparse substitutes, which replace theirs. The
+  // accessor's count and its buffer view's bounds are checked before the first call.
   template <class F>
   void ForEachElement(const tinygltf::Accessor& acc, int index, F&& f) const {
     const std::string what = "accessor " + std::to_string(index);
+    if (acc.count > max_elements) {
+      Fail(what + " has " + std::to_string(acc.count) + " elements, more than a mesh may have (" +
+           std::to_string(max_elements) + ")");
+    }
     const int csize = tinygltf::GetComponentSizeInBytes(acc.componentType);
     const int ncomp = tinygltf::GetNumComponentsInType(acc.type);
     if (csize <= 0 || ncomp <= 0) Fail(what + " has an unknown component or element type");
@@ -103,7 +112,8 @@ struct AccessorReader {
     const unsigned char* values = ViewData(sp.values.bufferView, sp.values.byteOffset, sp.count,
                                            elem, elem, what + "'s sparse values");
     for (int k = 0; k < sp.count; ++k) {
-      const uint32_t i = Integer(idx + k * isize, sp.indices.componentType, what + "'s sparse indices");
+      const uint32_t i =
+          Integer(idx + k * isize, sp.indices.componentType, what + "'s sparse indices");
       if (i >= acc.count)
         Fail(what + ": sparse index " + std::to_string(i) + " out of range for " +
              std::to_string(acc.count) + " elements");
@@ -257,7 +267,11 @@ struct GlbReader {
   const double mm_per_unit;  // lengths in the file to headclone's millimetres
 
   GlbReader(const tinygltf::Model& m, const std::string& p, const MeshReadOptions& o)
-      : model(m), path(p), options(o), reader{m, p}, mm_per_unit(MillimetresPerUnit(m.asset)) {}
+      : model(m),
+        path(p),
+        options(o),
+        reader{m, p, static_cast<size_t>(std::max<int64_t>(o.max_vertices, 3 * o.max_faces))},
+        mm_per_unit(MillimetresPerUnit(m.asset)) {}
 
   // The mesh material of glTF material `gm` (-1: none), added the first time it is used.
   int MaterialFor(int gm) {
@@ -483,8 +497,7 @@ struct GlbReader {
         if (d.size() != static_cast<size_t>(targets_count) * 3)
           reader.Fail("morph target size differs from POSITION");
         for (int i = 0; i < targets_count; ++i)
-          for (int c = 0; c < 3; ++c)
-            target.dV(targets_offset + i, c) = d[i * 3 + c] * mm_per_unit;
+          for (int c = 0; c < 3; ++c) target.dV(targets_offset + i, c) = d[i * 3 + c] * mm_per_unit;
       }
       mesh.morph_targets.push_back(std::move(target));
     }

@@ -204,7 +204,8 @@ GlbAttributes AddAttributes(const Mesh& mesh, const GlbVertices& g, bool uv, Bin
   std::vector<float> pos(ng * 3), nrm(ng * 3), tex, col;
   for (size_t i = 0; i < ng; ++i) {
     for (int c = 0; c < 3; ++c) {
-      pos[i * 3 + c] = static_cast<float>(mesh.V(gv_vertex[i], c) * gltf_detail::kMetresPerMillimetre);
+      pos[i * 3 + c] =
+          static_cast<float>(mesh.V(gv_vertex[i], c) * gltf_detail::kMetresPerMillimetre);
       nrm[i * 3 + c] = static_cast<float>(N(gv_vertex[i], c));
     }
   }

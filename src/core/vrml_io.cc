@@ -805,14 +805,15 @@ void AppendVrmlScene(const Mesh& mesh, const TextureFiles& textures, fmt::memory
   }
 }
 
-// Open Inventor: one Separator with the shared coordinates, then a Separator per part with its
-// material and an IndexedFaceSet.
+// Open Inventor: one Separator with the unit node (Units MILLIMETERS) and the shared
+// coordinates, then a Separator per part with its material and an IndexedFaceSet.
 void AppendInventorScene(const Mesh& mesh, const TextureFiles& textures, fmt::memory_buffer& out) {
   const bool uv = mesh.has_uvs();
-  fmt::format_to(std::back_inserter(out),
-                 "Separator {{\n  DEF {} Units {{ units MILLIMETERS }}\n  ShapeHints {{ "
-                 "vertexOrdering COUNTERCLOCKWISE shapeType UNKNOWN_SHAPE_TYPE creaseAngle 1.2 }}\n",
-                 kUnitNodeName);
+  fmt::format_to(
+      std::back_inserter(out),
+      "Separator {{\n  DEF {} Units {{ units MILLIMETERS }}\n  ShapeHints {{ "
+      "vertexOrdering COUNTERCLOCKWISE shapeType UNKNOWN_SHAPE_TYPE creaseAngle 1.2 }}\n",
+      kUnitNodeName);
   AppendPointList(out, "Coordinate3", mesh.V, "  ");
   if (uv) AppendPointList(out, "TextureCoordinate2", mesh.UV, "  ");
   for (size_t p = 0; p < mesh.parts.size(); ++p) {

@@ -406,7 +406,7 @@ std::vector<Case> Catalogue() {
            "/generic_head.wrl --script {}/s.txt -o {}/a "
            "--video {}/v.mkv",
        2,
-       {"v.mkv", ".mp4 or .avi"}},
+       {"v.mkv", ".mp4, .webm or .avi"}},
       {"animate video folder missing",
        Text("s.txt", "0 1 joy 1\n"),
        "animate " + DefaultGenericModelsFolder() +

@@ -191,6 +191,69 @@ TEST(Cli, AnimatePlaysAScriptOnTheGenericHead) {
             3);
 }
 
+// An MP4's boxes, depth first: `f(type, payload, size)` for each; the containers on the way to the
+// video sample description are entered.
+template <class F>
+void WalkMp4Boxes(const std::string& b, size_t from, size_t to, F&& f) {
+  for (size_t at = from; at + 8 <= to;) {
+    const size_t size = (uint32_t{static_cast<uint8_t>(b[at])} << 24) |
+                        (uint32_t{static_cast<uint8_t>(b[at + 1])} << 16) |
+                        (uint32_t{static_cast<uint8_t>(b[at + 2])} << 8) |
+                        uint32_t{static_cast<uint8_t>(b[at + 3])};
+    if (size < 8 || size > to - at) return;
+    const std::string type = b.substr(at + 4, 4);
+    f(type, at + 8, size - 8);
+    for (const char* c : {"moov", "trak", "mdia", "minf", "stbl"})
+      if (type == c) WalkMp4Boxes(b, at + 8, at + size, f);
+    at += size;
+  }
+}
+
+// The codec of an MP4's video track (its sample entry: "avc1" for H.264), the H.264 profile
+// (avcC's profile_idc) and the number of samples (frames).
+struct Mp4Video {
+  std::string codec;
+  int profile = -1, frames = -1;
+};
+Mp4Video ReadMp4Video(const std::string& b) {
+  Mp4Video v;
+  auto u8 = [&](size_t at) { return static_cast<int>(static_cast<uint8_t>(b[at])); };
+  WalkMp4Boxes(b, 0, b.size(), [&](const std::string& type, size_t at, size_t size) {
+    if (type == "stsd" && size >= 16) {
+      v.codec = b.substr(at + 12, 4);  // version/flags, entry count, the entry's size
+      const size_t avcc = b.find("avcC", at);
+      if (avcc != std::string::npos && avcc + 6 < at + size) v.profile = u8(avcc + 5);
+    }
+    if (type == "stsz" && size >= 12)
+      v.frames = (u8(at + 8) << 24) | (u8(at + 9) << 16) | (u8(at + 10) << 8) | u8(at + 11);
+  });
+  return v;
+}
+
+TEST(Cli, AnimateVideosAreWhatBrowsersPlay) {
+  testing::TempDir dir;
+  std::ofstream(dir.path("s.txt")) << "0 0.4 joy 1\n";
+  const std::string head = DefaultGenericModelsFolder() + "/generic_head.wrl";
+  RunResult r = Headclone("animate " + head + " --script " + dir.path("s.txt") + " -o " +
+                          dir.path("out") + " --size 96 --fps 10 --video " + dir.path("s.mp4"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  // H.264 (not MPEG-4 Part 2, "mp4v") in Baseline, Main or High profile: 8-bit 4:2:0.
+  const Mp4Video mp4 = ReadMp4Video(testing::ReadText(dir.path("s.mp4")));
+  EXPECT_EQ(mp4.codec, "avc1");
+  EXPECT_TRUE(mp4.profile == 66 || mp4.profile == 77 || mp4.profile == 100) << mp4.profile;
+  EXPECT_EQ(mp4.frames, 5);
+  // WebM: the track's CodecID element (0x86, 5 bytes) says VP9.
+  r = Headclone("animate " + head + " --script " + dir.path("s.txt") + " -o " + dir.path("out") +
+                " --size 96 --fps 10 --video " + dir.path("s.webm"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(testing::ReadText(dir.path("s.webm")).find("\x86\x85V_VP9"), std::string::npos);
+  // H.264 frames have even sizes; the message says so before anything is rendered.
+  r = Headclone("--json animate " + head + " --script " + dir.path("s.txt") + " -o " +
+                dir.path("odd") + " --size 95 --video " + dir.path("odd.mp4"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("even"), std::string::npos) << r.out;
+}
+
 TEST(Cli, ViewRunsTheRealWindowUnderXvfbAndSavesAScreenshot) {
   if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0) GTEST_SKIP() << "no xvfb-run";
   testing::TempDir dir;

@@ -175,6 +175,43 @@ TEST(HostileGlb, AccessorsThatDoNotMatchPositionAreRefused) {
   EXPECT_NE(s.message().find("wrap.glb"), std::string::npos) << s.message();
 }
 
+TEST(HostileGlb, SparseAccessorsAreReadAndTheirBoundsChecked) {
+  testing::TempDir dir;
+  // Vertex 2 replaced by (0, 2, 0) through a sparse substitution: a 16-bit index, then 3 floats.
+  std::string bin = TriangleBytes();
+  const uint16_t index[2] = {2, 0};
+  const float value[3] = {0, 2, 0};
+  bin += std::string(reinterpret_cast<const char*>(index), 4) +
+         std::string(reinterpret_cast<const char*>(value), 12);
+  auto doc_with = [&](int sparse_index, int values_length) {
+    nlohmann::json doc = TriangleDoc({{{"mesh", 0}}}, {0});
+    doc["buffers"][0]["byteLength"] = 52;
+    doc["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 36}, {"byteLength", 4}});
+    doc["bufferViews"].push_back(
+        {{"buffer", 0}, {"byteOffset", 40}, {"byteLength", values_length}});
+    doc["accessors"][0]["max"] = {1, 2, 0};
+    doc["accessors"][0]["sparse"] = {{"count", 1},
+                                     {"indices", {{"bufferView", 1}, {"componentType", 5123}}},
+                                     {"values", {{"bufferView", 2}}}};
+    std::string b = bin;
+    std::memcpy(b.data() + 36, &sparse_index, 2);
+    return testing::MakeGlb(doc, b);
+  };
+  Mesh m;
+  const Status ok = ReadBytes(dir, "sparse.glb", doc_with(2, 12), &m);
+  ASSERT_TRUE(ok.ok()) << ok.message();
+  EXPECT_EQ(m.V(2, 1), 2000.0);  // the file's metres in millimetres
+  ExpectRefused(ReadBytes(dir, "index.glb", doc_with(7, 12)), "index.glb",
+                "sparse index 7 out of range");
+  ExpectRefused(ReadBytes(dir, "short.glb", doc_with(2, 8)), "short.glb", "reaches past the end");
+  // Without a buffer view an accessor is zeros; without one and without sparse values it is
+  // not there at all.
+  nlohmann::json doc = TriangleDoc({{{"mesh", 0}}}, {0});
+  doc["accessors"][0].erase("bufferView");
+  ExpectRefused(ReadBytes(dir, "none.glb", testing::MakeGlb(doc, TriangleBytes())), "none.glb",
+                "has no buffer view");
+}
+
 TEST(HostileGlb, RequiredExtensionsThatAreNotReadAreNamed) {
   testing::TempDir dir;
   nlohmann::json doc = TriangleDoc({{{"mesh", 0}}}, {0});
