@@ -32,8 +32,8 @@ bool KeepImageBytes(tinygltf::Image* image, const int, std::string*, std::string
 struct AccessorReader {
   const tinygltf::Model& model;
   std::string path;
-  size_t max_elements;  // more is refused before any memory is taken (an accessor without a
-                        // buffer view may claim any count)
+  size_t max_elements;  // an accessor without a buffer view may claim any count: more than
+                        // this is refused before any memory is taken
 
   // Reads accessor `index` as floats (normalized integers scaled to [0,1]); `comps` per element.
   std::vector<float> Floats(int index, int comps) const {
@@ -79,11 +79,12 @@ struct AccessorReader {
  private:
   // f(element, its bytes) for every element the accessor stores: those of its buffer view (none
   // without one: the elements are zero), then the sparse substitutes, which replace theirs. The
-  // accessor's count and its buffer view's bounds are checked before the first call.
+  // accessor's count (without a buffer view) or its buffer view's bounds are checked before the
+  // first call.
   template <class F>
   void ForEachElement(const tinygltf::Accessor& acc, int index, F&& f) const {
     const std::string what = "accessor " + std::to_string(index);
-    if (acc.count > max_elements) {
+    if (acc.bufferView < 0 && acc.count > max_elements) {  // (a view's bytes bound the rest)
       Fail(what + " has " + std::to_string(acc.count) + " elements, more than a mesh may have (" +
            std::to_string(max_elements) + ")");
     }
