@@ -141,6 +141,31 @@ class StatusLine {
  private:
   bool on_, shown_ = false;
 };
+// Every frame of `in` rendered offscreen into args.out (frame_NNNN.png) and, with args.video,
+// the video; the frame being rendered on `status`.
+Status RenderFrames(const AnimationInput& in, const AnimateArgs& args, View view,
+                    StatusLine* status) {
+  std::unique_ptr<OffscreenRenderer> renderer;
+  Status s = OffscreenRenderer::Create(&renderer);
+  if (!s.ok()) return s;
+  const Camera cam = FrameBox(ComputeBoundingBox(in.head.V), view, args.size, args.size, 1.1);
+  Mesh frame = in.head;
+  frame.morph_targets.clear();
+  VideoFile video;
+  if (!args.video.empty() && !(s = video.Open(args.video, in.fps, args.size, args.size)).ok())
+    return s;
+  for (int f = 0; f < in.weights.rows(); ++f) {
+    status->Show(fmt::format("rendering frame {} of {}", f + 1, in.weights.rows()));
+    in.rig.Evaluate(in.weights.row(f).transpose(), &frame.V);
+    frame.N.resize(0, 3);
+    RenderResult rr;
+    if (!(s = renderer->Render(frame, cam, RenderOptions(), &rr)).ok()) return s;
+    const std::string name = fmt::format("frame_{:04d}.png", f);
+    if (!(s = WriteImage((fs::path(args.out) / name).string(), rr.color)).ok()) return s;
+    if (!args.video.empty()) video.Write(rr.color);
+  }
+  return args.video.empty() ? Status::Ok() : video.Finish();
+}
 }  // namespace
 
 void RegisterAnimate(CLI::App& app, Context& ctx) {
@@ -205,25 +230,7 @@ void RegisterAnimate(CLI::App& app, Context& ctx) {
       const double fps = in.fps;
       const std::string& source = in.source;
       if (!(s = MakeOutputFolder(args->out)).ok()) return fail(s);
-      std::unique_ptr<OffscreenRenderer> renderer;
-      if (!(s = OffscreenRenderer::Create(&renderer)).ok()) return fail(s);
-      const Camera cam = FrameBox(ComputeBoundingBox(head.V), view, args->size, args->size, 1.1);
-      Mesh frame = head;
-      frame.morph_targets.clear();
-      VideoFile video;
-      if (!args->video.empty() && !(s = video.Open(args->video, fps, args->size, args->size)).ok())
-        return fail(s);
-      for (int f = 0; f < weights.rows(); ++f) {
-        status.Show(fmt::format("rendering frame {} of {}", f + 1, weights.rows()));
-        rig.Evaluate(weights.row(f).transpose(), &frame.V);
-        frame.N.resize(0, 3);
-        RenderResult rr;
-        if (!(s = renderer->Render(frame, cam, RenderOptions(), &rr)).ok()) return fail(s);
-        const std::string name = fmt::format("frame_{:04d}.png", f);
-        if (!(s = WriteImage((fs::path(args->out) / name).string(), rr.color)).ok()) return fail(s);
-        if (!args->video.empty()) video.Write(rr.color);
-      }
-      if (!args->video.empty() && !(s = video.Finish()).ok()) return fail(s);
+      if (!(s = RenderFrames(in, *args, view, &status)).ok()) return fail(s);
       // The head with one morph target per MPA and the clip of their weights.
       Mesh clip = head;
       if (clip.morph_targets.empty()) clip.morph_targets = rig.MorphTargets();
