@@ -16,6 +16,12 @@
 
 namespace headclone {
 
+/// VRML97's unit is the metre, and so is Open Inventor's when a Units node names one; headclone's
+/// is the millimetre. The writers keep the millimetres and put them under a node of this name
+/// that scales them to metres for other programs (VRML: a Transform, Inventor: a Units node);
+/// the reader makes that node neutral, so headclone reads back exactly the millimetres it wrote.
+inline constexpr const char* kUnitNodeName = "HC_MILLIMETRES";
+
 struct MeshReadOptions {
   /// VRML/Inventor/OBJ/glTF: merge every shape into a single part instead of one part per shape.
   bool merge_parts = false;

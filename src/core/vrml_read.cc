@@ -13,6 +13,7 @@
 #include <Inventor/VRMLnodes/SoVRMLPointSet.h>
 #include <Inventor/VRMLnodes/SoVRMLShape.h>
 #include <Inventor/VRMLnodes/SoVRMLTextureCoordinate.h>
+#include <Inventor/VRMLnodes/SoVRMLTransform.h>
 #include <Inventor/actions/SoCallbackAction.h>
 #include <Inventor/errors/SoDebugError.h>
 #include <Inventor/errors/SoReadError.h>
@@ -23,6 +24,7 @@
 #include <Inventor/nodes/SoSeparator.h>
 #include <Inventor/nodes/SoTexture2.h>
 #include <Inventor/nodes/SoTextureCoordinate2.h>
+#include <Inventor/nodes/SoUnits.h>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -45,6 +47,26 @@ namespace fs = std::filesystem;
 namespace {
 
 std::mutex coin_mutex;  // Coin's database and error handlers are process-global
+
+// The writers' unit node (kUnitNodeName: a top-level node of the file, or the first child of
+// one) made neutral.
+void NeutralizeUnitNode(SoSeparator* root) {
+  auto neutralize = [](SoNode* node) {
+    if (node->getName() != kUnitNodeName) return false;
+    if (node->isOfType(SoVRMLTransform::getClassTypeId()))
+      static_cast<SoVRMLTransform*>(node)->scale.setValue(1, 1, 1);
+    else if (node->isOfType(SoUnits::getClassTypeId()))
+      static_cast<SoUnits*>(node)->units.setValue(SoUnits::METERS);
+    return true;
+  };
+  for (int i = 0; i < root->getNumChildren(); ++i) {
+    SoNode* top = root->getChild(i);
+    if (neutralize(top)) return;
+    if (top->isOfType(SoGroup::getClassTypeId()) && static_cast<SoGroup*>(top)->getNumChildren() &&
+        neutralize(static_cast<SoGroup*>(top)->getChild(0)))
+      return;
+  }
+}
 
 void CollectReadError(const SoError* error, void* data) {
   auto* messages = static_cast<std::string*>(data);
@@ -476,6 +498,7 @@ Status ParseWithCoin(const std::string& path, const std::string& text, std::stri
 // Walks the scene from `root` into the collector (its status holds the first error).
 void Collect(SoSeparator* root, Collector* c) {
   root->ref();
+  NeutralizeUnitNode(root);
   SoCallbackAction action;
   action.addPreCallback(SoNode::getClassTypeId(), CountNode, c);
   action.addPreCallback(SoVRMLIndexedFaceSet::getClassTypeId(), OnVrmlFaceSet, c);

@@ -131,13 +131,15 @@ void AppendVrmlScene(const Mesh& mesh, const TextureFiles& textures, fmt::memory
   }
 }
 
-// Open Inventor: one Separator with the shared coordinates, then a Separator per part with its
+// Open Inventor: one Separator with the unit node (Units MILLIMETERS) and the shared
+// coordinates, then a Separator per part with its
 // material and an IndexedFaceSet.
 void AppendInventorScene(const Mesh& mesh, const TextureFiles& textures, fmt::memory_buffer& out) {
   const bool uv = mesh.has_uvs();
   fmt::format_to(std::back_inserter(out),
-                 "Separator {{\n  ShapeHints {{ vertexOrdering COUNTERCLOCKWISE shapeType "
-                 "UNKNOWN_SHAPE_TYPE creaseAngle 1.2 }}\n");
+                 "Separator {{\n  DEF {} Units {{ units MILLIMETERS }}\n  ShapeHints {{ "
+                 "vertexOrdering COUNTERCLOCKWISE shapeType UNKNOWN_SHAPE_TYPE creaseAngle 1.2 }}\n",
+                 kUnitNodeName);
   AppendPointList(out, "Coordinate3", mesh.V, "  ");
   if (uv) AppendPointList(out, "TextureCoordinate2", mesh.UV, "  ");
   for (size_t p = 0; p < mesh.parts.size(); ++p) {
@@ -164,10 +166,19 @@ void AppendInventorScene(const Mesh& mesh, const TextureFiles& textures, fmt::me
   fmt::format_to(std::back_inserter(out), "}}\n");
 }
 
+// The VRML scene in metres: its millimetres under the unit node (kUnitNodeName).
+void AppendVrmlSceneInMetres(const Mesh& mesh, const TextureFiles& textures,
+                             fmt::memory_buffer& out) {
+  fmt::format_to(std::back_inserter(out),
+                 "DEF {} Transform {{\n  scale 0.001 0.001 0.001\n  children [\n", kUnitNodeName);
+  AppendVrmlScene(mesh, textures, out);
+  fmt::format_to(std::back_inserter(out), "  ]\n}}\n");
+}
+
 }  // namespace
 
 Status WriteVrml(const std::string& path, const Mesh& mesh, const MeshWriteOptions& options) {
-  return WriteSceneText(path, mesh, options, "#VRML V2.0 utf8", AppendVrmlScene);
+  return WriteSceneText(path, mesh, options, "#VRML V2.0 utf8", AppendVrmlSceneInMetres);
 }
 
 Status WriteInventor(const std::string& path, const Mesh& mesh, const MeshWriteOptions& options) {
