@@ -214,8 +214,8 @@ Status NormalizeSide(const NormalizeOptions& options, const NormalizeCalibration
     } else {
       return Status::InputError(
           "side photo: the background is not a plain backdrop and no profile face is found in "
-          "it; use a side photo against a plain wall, crop it to the head and shoulders, or "
-          "place the points in `headclone edit`");
+          "it; use a side photo against a plain wall, or one cropped to the head and "
+          "shoulders");
     }
     seed.chin_row = seed.box[1] + seed.box[3];
     person = PersonMask(side, seed);
@@ -252,7 +252,8 @@ Status NormalizeSide(const NormalizeOptions& options, const NormalizeCalibration
   };
   if (!collect()) {
     return Status::InputError(
-        "side photo: cannot find the nose, lips and chin on the profile silhouette");
+        "side photo: cannot find the nose, lips and chin on the profile silhouette; use a "
+        "profile taken square from the side, the face's outline clear against the background");
   }
   // Until calibrated (the generic head's own photos, which are the reference) no pitch is fitted.
   const bool calibrated = !calibration.side_height_bias_mm.empty();

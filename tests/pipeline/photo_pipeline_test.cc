@@ -312,6 +312,102 @@ TEST_F(PhotoPath, ASideCameraAFewDegreesOffNinetyStillClones) {
   }
 }
 
+// The photo's backdrop replaced by a room: a wall with a vertical gradient, a bright window,
+// shelves and boxes of many colours in the outer fifths of the photo, clear of the head (things
+// that touch the head's outline are a case the segmentation does not yet handle: a box beside
+// the ear is taken for the person). `truth` receives the subject's own mask.
+Image InARoom(const Image& photo, unsigned seed, std::vector<char>* truth) {
+  const int w = photo.width, h = photo.height;
+  Image out = photo;
+  truth->assign(static_cast<size_t>(w) * h, 0);
+  Eigen::Vector3f backdrop(photo.at(0, 0, 0), photo.at(0, 0, 1), photo.at(0, 0, 2));
+  struct Box {
+    int x0, y0, x1, y1;
+    Eigen::Vector3f c;
+  };
+  std::vector<Box> boxes = {{w * 4 / 5, h / 20, w * 19 / 20, h * 3 / 10, {0.97f, 0.97f, 0.93f}}};
+  uint32_t state = seed * 2654435761u + 1;
+  auto next = [&] { return (state = state * 1664525u + 1013904223u) >> 8 & 0xffff; };
+  for (int k = 0; k < 14; ++k) {
+    const int x0 = static_cast<int>(next() % (w / 10)) + (k % 2 ? w * 4 / 5 : 0),
+              y0 = static_cast<int>(next() % h);
+    boxes.push_back({x0,
+                     y0,
+                     std::min(k % 2 ? w : w / 5, x0 + 10 + static_cast<int>(next() % (w / 10))),
+                     std::min(h, y0 + 10 + static_cast<int>(next() % (h / 5))),
+                     {next() / 65535.f, next() / 65535.f, next() / 65535.f}});
+  }
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const Eigen::Vector3f c(photo.at(x, y, 0), photo.at(x, y, 1), photo.at(x, y, 2));
+      if ((c - backdrop).norm() > 0.02f) {
+        (*truth)[static_cast<size_t>(y) * w + x] = 1;
+        continue;
+      }
+      Eigen::Vector3f wall = Eigen::Vector3f(0.78f, 0.72f, 0.62f) * (0.8f + 0.25f * y / h);
+      for (const Box& b : boxes)
+        if (x >= b.x0 && x < b.x1 && y >= b.y0 && y < b.y1) wall = b.c;
+      for (int ch = 0; ch < 3; ++ch) out.at(x, y, ch) = wall[ch];
+    }
+  return out;
+}
+
+double MaskIoU(const Image& mask, const std::vector<char>& truth, int last_row) {
+  int both = 0, either = 0;
+  for (int y = 0; y <= last_row; ++y)
+    for (int x = 0; x < mask.width; ++x) {
+      const bool a = mask.at(x, y, 0) >= 0.5f, b = truth[static_cast<size_t>(y) * mask.width + x];
+      both += a && b;
+      either += a || b;
+    }
+  return either ? static_cast<double>(both) / either : 0;
+}
+
+TEST_F(PhotoPath, AFrontPhotoInARoomIsSeparatedFromItAndClonesAsAgainstTheBackdrop) {
+  RandomSubject subject;
+  ASSERT_TRUE(generator_.Make(4, {}, &subject).ok());
+  SubjectPhotos photos;
+  ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(), subject.mesh, 1024, &photos).ok());
+  PhotoHead plain;
+  ASSERT_TRUE(pipeline_->Run(photos.front, photos.side, &plain).ok());
+  EXPECT_FALSE(plain.photos.front_m.person_segmented);
+  std::vector<char> truth;
+  const Image front = InARoom(photos.front, 1, &truth);
+  PhotoHead room;
+  Status s = pipeline_->Run(front, photos.side, &room);
+  ASSERT_TRUE(s.ok()) << s.message();
+  ASSERT_TRUE(room.photos.front_m.person_segmented);
+  EXPECT_FALSE(room.photos.side_m.person_segmented);
+  // The person's mask down to the chin (below it the mask stops at a neck's length) against the
+  // render's own silhouette.
+  const int chin = static_cast<int>(room.photos.front_m.landmarks[8].y());
+  EXPECT_GT(MaskIoU(room.photos.front_coverage, truth, chin), 0.95);
+  const double e_plain = MedianError(plain.mesh.V, subject.mesh.V),
+               e_room = MedianError(room.mesh.V, subject.mesh.V),
+               e_generic = MedianError(head_->mesh.V, subject.mesh.V);
+  EXPECT_LT(e_room, e_plain + 0.3) << "room " << e_room << " mm, backdrop " << e_plain << " mm";
+  EXPECT_LT(e_room, 0.85 * e_generic);
+}
+
+// The synthetic subjects' profiles are not found by OpenCV's profile cascade (real profiles
+// are: the LPS photo pair's); in a room the side photo then cannot be read, and the message
+// names the side photo and says what the user can do.
+TEST_F(PhotoPath, ASideInARoomWhoseProfileIsNotFoundIsRefusedWithWhatToDo) {
+  RandomSubject subject;
+  ASSERT_TRUE(generator_.Make(4, {}, &subject).ok());
+  SubjectPhotos photos;
+  ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(), subject.mesh, 1024, &photos).ok());
+  std::vector<char> truth;
+  PhotoHead r;
+  PhotoInput failed = PhotoInput::kFront;
+  Status s = pipeline_->Run(photos.front, InARoom(photos.side, 2, &truth), &r, &failed);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.code(), StatusCode::kInputError);
+  EXPECT_EQ(failed, PhotoInput::kSide);
+  EXPECT_EQ(s.message().rfind("side photo: ", 0), 0u) << s.message();
+  EXPECT_NE(s.message().find("; use "), std::string::npos) << s.message();  // what to do
+}
+
 TEST_F(PhotoPath, PhotosWithoutAFaceOrProfileAreRefused) {
   PhotoHead r;
   Status s = pipeline_->Run(Image(512, 512, 3, 0.9f), Image(), &r);
