@@ -6,6 +6,9 @@
 # are not compared.
 #
 #   tools/compare_builds.sh OLD_BINARY [NEW_BINARY] [--quick]
+#   OLD_GENERIC_MODELS=DIR tools/compare_builds.sh ...   (the old binary reads its generic head
+#                                                       from DIR, e.g. `git archive REV
+#                                                       generic_models | tar -x -C /tmp/old`)
 #
 # NEW_BINARY defaults to build/headclone. The jobs: the demo subject (photos -> head), its
 # animation (frames and animation.glb), the demo clone fitted again as a scan, the generic head
@@ -27,14 +30,15 @@ trap 'rm -rf "$work"' EXIT
 lps=../shared/data/scans/lee-perry-smith
 pair=../shared/data/bench/lps
 
-run_jobs() {  # BINARY OUT
+run_jobs() {  # BINARY OUT (HEADCLONE_GENERIC_MODELS: the generic head that binary reads)
+  local models="${HEADCLONE_GENERIC_MODELS:-generic_models}"
   local hc="$1" out="$2"
   mkdir -p "$out"
   "$hc" -q demo --out "$out/demo" --size 512
   "$hc" -q animate "$out/demo" --script examples/expressions.txt -o "$out/anim" --size 256 \
     --view three-quarter
   "$hc" -q scan "$out/demo/head.obj" --out "$out/demo_scan"
-  "$hc" -q convert generic_models/generic_head.wrl "$out/generic_head.glb" --mpa-targets
+  "$hc" -q convert "$models/generic_head.wrl" "$out/generic_head.glb" --mpa-targets
   "$hc" -q render "$out/generic_head.glb" -o "$out/generic_head.png" --view three-quarter \
     --size 384
   if [ -f "$lps/lps_front_scan.wrl" ]; then
@@ -55,7 +59,11 @@ echo "new: $new"
 for side in old new; do
   bin="$old"; [ "$side" = new ] && bin="$new"
   echo "running $side ..."
-  run_jobs "$bin" "$work/$side"
+  if [ "$side" = old ] && [ -n "${OLD_GENERIC_MODELS:-}" ]; then
+    HEADCLONE_GENERIC_MODELS="$(realpath "$OLD_GENERIC_MODELS")" run_jobs "$bin" "$work/$side"
+  else
+    run_jobs "$bin" "$work/$side"
+  fi
 done
 
 python3 - "$work/old" "$work/new" <<'EOF'
