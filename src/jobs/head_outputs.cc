@@ -39,29 +39,8 @@ const std::vector<std::string> kHeadOutputFiles = {"head.glb",      "head.wrl", 
 
 namespace {
 
-// Every file into `folder` (which exists), each atomically.
-Status WriteAllInto(const std::string& folder, const GenericHead& head, const PhotoHead& r,
-                    OffscreenRenderer* renderer, const HeadOutputOptions& options,
-                    const nlohmann::json& extra, nlohmann::json* report_out) {
-  const fs::path dir(folder);
-  // Every model references (or embeds) one texture.jpg and the generic eye and teeth textures.
-  MeshWriteOptions wo;
-  wo.texture_names_from_materials = true;
-  wo.jpeg_quality = options.jpeg_quality;
-  TextureEncodings encodings;  // each texture encoded once for the four models
-  wo.encodings = &encodings;
-  // head.glb also carries one morph target per MPA (the head plays in any glTF viewer).
-  MpaRig rig;
-  Status s = MpaRig::Create(head, r.mesh, &rig);
-  if (!s.ok()) return s;
-  Mesh with_targets = r.mesh;
-  with_targets.morph_targets = rig.MorphTargets();
-  s = WriteMesh((dir / "head.glb").string(), with_targets, wo);
-  for (const char* name : {"head.wrl", "head.iv", "head.obj"})
-    if (s.ok()) s = WriteMesh((dir / name).string(), r.mesh, wo);
-  if (!s.ok()) return s;
-
-  // features.json: every point, both views, with where it came from; and the 3D points.
+// features.json: every point, both views, with where it came from; and the 3D points.
+Status WriteFeaturesJson(const fs::path& dir, const GenericHead& head, const PhotoHead& r) {
   nlohmann::json pts = nlohmann::json::array();
   for (size_t i = 0; i < head.points.size(); ++i) {
     const DetectedPoint& d = r.features.points[i];
@@ -86,10 +65,13 @@ Status WriteAllInto(const std::string& folder, const GenericHead& head, const Ph
        "is mirrored when it faced right) and 3D points in the generic head's space (mm)."},
       {"side_mirrored", r.photos.side_frame.mirrored},
       {"points", pts}};
-  s = WriteTextFileAtomically((dir / "features.json").string(), features.dump(1) + "\n");
-  if (!s.ok()) return s;
+  return WriteTextFileAtomically((dir / "features.json").string(), features.dump(1) + "\n");
+}
 
-  // preview.png: both photos with the points, and renders of the result.
+// preview.png: both photos with the points, and renders of the result.
+Status WritePreview(const fs::path& dir, const GenericHead& head, const PhotoHead& r,
+                    OffscreenRenderer* renderer) {
+  Status s;
   std::vector<Image> tiles;
   auto draw = [&](Image img, View v) {
     for (size_t i = 0; i < head.points.size(); ++i) {
@@ -127,12 +109,34 @@ Status WriteAllInto(const std::string& folder, const GenericHead& head, const Ph
                std::max(2.0, mosaic.width / 512.0), {0.1f, 0.9f, 0.2f});
   while (mosaic.height > th + th / 2) mosaic = Reduce(mosaic);
   renders.push_back(mosaic);
-  s = WriteImage(
+  return WriteImage(
       (dir / "preview.png").string(),
       VerticalConcat({HorizontalConcat(tiles, {1, 1, 1}), HorizontalConcat(renders, {1, 1, 1})},
                      {1, 1, 1}));
-  if (!s.ok()) return s;
+}
 
+// Per group of feature points: how many the photos measured in all three coordinates, how
+// many in part (the others from the typical-face relation), how many were predicted whole (no
+// photo measured them: the relation, the generic head).
+nlohmann::json PartsJson(const GenericHead& head, const PhotoHead& r) {
+  nlohmann::json parts = nlohmann::json::object();
+  for (size_t i = 0; i < head.points.size(); ++i) {
+    const std::string& src = r.points3d.source[i];
+    const char* kind = src.find("relation") == std::string::npos ? "measured"
+                       : src.rfind("relation x,y", 0) == 0 && src.find("side") == std::string::npos
+                           ? "predicted"
+                           : "partly_measured";
+    auto& g = parts[head.points[i].group];
+    if (g.is_null()) g = {{"measured", 0}, {"partly_measured", 0}, {"predicted", 0}};
+    g[kind] = g[kind].get<int>() + 1;
+  }
+  return parts;
+}
+
+// report.json's contents: `extra`, the stages, the texture's figures, the photos' measures, the
+// head's proportions and which parts were measured, the feature counts.
+nlohmann::json ReportJson(const GenericHead& head, const PhotoHead& r,
+                          const nlohmann::json& extra) {
   nlohmann::json report = extra;
   report["stages"] = nlohmann::json::object();
   double total = 0;
@@ -158,21 +162,7 @@ Status WriteAllInto(const std::string& folder, const GenericHead& head, const Ph
                                 {"depth_mm", r.proportions.depth_mm},
                                 {"height_mm", r.proportions.height_mm},
                                 {"predicted", r.proportions.predicted}};
-  // Per group of feature points: how many the photos measured in all three coordinates, how
-  // many in part (the others from the typical-face relation), how many were predicted whole
-  // (no photo measured them: the relation, the generic head).
-  nlohmann::json parts = nlohmann::json::object();
-  for (size_t i = 0; i < head.points.size(); ++i) {
-    const std::string& src = r.points3d.source[i];
-    const char* kind = src.find("relation") == std::string::npos ? "measured"
-                       : src.rfind("relation x,y", 0) == 0 && src.find("side") == std::string::npos
-                           ? "predicted"
-                           : "partly_measured";
-    auto& g = parts[head.points[i].group];
-    if (g.is_null()) g = {{"measured", 0}, {"partly_measured", 0}, {"predicted", 0}};
-    g[kind] = g[kind].get<int>() + 1;
-  }
-  report["parts"] = parts;
+  report["parts"] = PartsJson(head, r);
   report["photos"] = {{"front_scale", r.photos.front_m.photo_scale},
                       {"side_scale", r.photos.side_m.photo_scale},
                       {"front_person_segmented", r.photos.front_m.person_segmented},
@@ -208,6 +198,35 @@ Status WriteAllInto(const std::string& folder, const GenericHead& head, const Ph
                               {"side_snake", side_snake}};
   report["mesh"] = {{"vertices", r.mesh.num_vertices()}, {"triangles", r.mesh.num_faces()}};
   report["outputs"] = kHeadOutputFiles;
+  return report;
+}
+
+// Every file into `folder` (which exists), each atomically.
+Status WriteAllInto(const std::string& folder, const GenericHead& head, const PhotoHead& r,
+                    OffscreenRenderer* renderer, const HeadOutputOptions& options,
+                    const nlohmann::json& extra, nlohmann::json* report_out) {
+  const fs::path dir(folder);
+  // Every model references (or embeds) one texture.jpg and the generic eye and teeth textures.
+  MeshWriteOptions wo;
+  wo.texture_names_from_materials = true;
+  wo.jpeg_quality = options.jpeg_quality;
+  TextureEncodings encodings;  // each texture encoded once for the four models
+  wo.encodings = &encodings;
+  // head.glb also carries one morph target per MPA (the head plays in any glTF viewer).
+  MpaRig rig;
+  Status s = MpaRig::Create(head, r.mesh, &rig);
+  if (!s.ok()) return s;
+  Mesh with_targets = r.mesh;
+  with_targets.morph_targets = rig.MorphTargets();
+  s = WriteMesh((dir / "head.glb").string(), with_targets, wo);
+  for (const char* name : {"head.wrl", "head.iv", "head.obj"})
+    if (s.ok()) s = WriteMesh((dir / name).string(), r.mesh, wo);
+  if (!s.ok()) return s;
+
+  s = WriteFeaturesJson(dir, head, r);
+  if (s.ok()) s = WritePreview(dir, head, r, renderer);
+  if (!s.ok()) return s;
+  const nlohmann::json report = ReportJson(head, r, extra);
   s = WriteTextFileAtomically((dir / "report.json").string(), report.dump(2) + "\n");
   if (report_out) *report_out = report;
   return s;
