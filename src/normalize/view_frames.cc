@@ -204,18 +204,26 @@ Status NormalizeSide(const NormalizeOptions& options, const NormalizeCalibration
   Image person;
   if (!PlainBackdrop(side, options.background_threshold)) {
     PersonSeed seed;
-    if (as_is.weight > 0 && as_is.weight >= mirrored.weight) {
+    // A profile face the size of the front face (in the photos' own pixels: one camera at about
+    // one distance) seeds the segmentation; a smaller or larger one is something else.
+    const auto& L = r.front_m.landmarks;
+    const double expected = (L[16] - L[0]).norm() / r.front_m.photo_scale * r.side_m.photo_scale;
+    auto plausible = [&](const ProfileFace& f) {
+      return f.weight > 0 && f.box[3] >= 0.6 * expected && f.box[3] <= 2.0 * expected;
+    };
+    const bool as_is_ok = plausible(as_is), mirrored_ok = plausible(mirrored);
+    if (as_is_ok && (!mirrored_ok || as_is.weight >= mirrored.weight)) {
       seed.kind = PersonSeed::Kind::kProfileNoseLeft;
       seed.box = as_is.box.cast<double>();
-    } else if (mirrored.weight > 0) {
+    } else if (mirrored_ok) {
       seed.kind = PersonSeed::Kind::kProfileNoseRight;
       seed.box = mirrored.box.cast<double>();
       seed.box[0] = side.width - mirrored.box[0] - mirrored.box[2];  // into the photo as given
     } else {
       return Status::InputError(
-          "side photo: the background is not a plain backdrop and no profile face is found in "
-          "it; use a side photo against a plain wall, or one cropped to the head and "
-          "shoulders");
+          "side photo: the background is not a plain backdrop and no profile face of the front "
+          "face's size is found in it; use a side photo against a plain wall, or one cropped "
+          "to the head and shoulders");
     }
     seed.chin_row = seed.box[1] + seed.box[3];
     person = PersonMask(side, seed);
