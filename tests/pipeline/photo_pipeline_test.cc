@@ -408,6 +408,33 @@ TEST_F(PhotoPath, ASideInARoomWhoseProfileIsNotFoundIsRefusedWithWhatToDo) {
   EXPECT_NE(s.message().find("; use "), std::string::npos) << s.message();  // what to do
 }
 
+// A front photo whose frame cuts the top of the head off: the top is not measured there, it
+// is predicted from the generic head, and the report and the warnings say so.
+TEST_F(PhotoPath, AHeadTopCutOffByTheFrameIsPredictedAndSaysSo) {
+  RandomSubject subject;
+  ASSERT_TRUE(generator_.Make(2, {}, &subject).ok());
+  SubjectPhotos photos;
+  ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(), subject.mesh, 1024, &photos).ok());
+  PhotoHead whole;
+  ASSERT_TRUE(pipeline_->Run(photos.front, photos.side, &whole).ok());
+  EXPECT_TRUE(whole.proportions.predicted.empty());
+  // Rows down to 30 below the top of the head removed.
+  const int cut = whole.photos.front_m.top_row + 30;
+  Image front(photos.front.width, photos.front.height - cut, 3);
+  for (int y = 0; y < front.height; ++y)
+    for (int x = 0; x < front.width; ++x)
+      for (int c = 0; c < 3; ++c) front.at(x, y, c) = photos.front.at(x, y + cut, c);
+  PhotoHead r;
+  Status s = pipeline_->Run(front, photos.side, &r);
+  ASSERT_TRUE(s.ok()) << s.message();
+  ASSERT_EQ(r.proportions.predicted, std::vector<std::string>{"top of the head"});
+  bool warned = false;
+  for (const auto& w : r.warnings) warned |= w.find("top of the head") != std::string::npos;
+  EXPECT_TRUE(warned);
+  const int top = head_->FindPoint("head_top");
+  EXPECT_EQ(r.points3d.source[top].rfind("relation x,y", 0), 0u) << r.points3d.source[top];
+}
+
 TEST_F(PhotoPath, PhotosWithoutAFaceOrProfileAreRefused) {
   PhotoHead r;
   Status s = pipeline_->Run(Image(512, 512, 3, 0.9f), Image(), &r);
