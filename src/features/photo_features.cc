@@ -198,10 +198,8 @@ void PlaceProfile(const GenericHead& head, const NormalizedPhotos& photos,
     // side frame's heights are those of an orthographic front camera (ViewFrame::Orthographic).
     const ViewPoint& f = r->points[i].front;
     const bool measured = f.seen && f.source != PointSource::kWireframe;
-    if (ff.focal_px <= 0)
-      return measured ? ff.ToModel(f.px).y() : PredictFront(head, front_fit, i).y();
-    const Eigen::Vector2d px = measured ? f.px : ff.ToPixel(PredictFront(head, front_fit, i));
-    return ff.ToModel(ff.Orthographic(px, head.PointPosition(i).z())).y();
+    const Eigen::Vector2d m = measured ? ff.ToModel(f.px) : PredictFront(head, front_fit, i);
+    return ff.OrthographicModel(m, head.PointPosition(i).z()).y();
   };
   for (const Contour* c :
        {&head.side.contours[0], &head.side.contours[1]}) {  // profile, back of head
@@ -321,10 +319,8 @@ void UndoPerspective(const GenericHead& head, const NormalizedPhotos& photos,
   for (size_t i = 0; i < observations->size(); ++i) {
     FeatureObservation& o = (*observations)[i];
     const Eigen::Vector3d g = head.PointPosition(static_cast<int>(i));
-    if (o.in_front && ff.focal_px > 0)
-      o.front = ff.ToModel(ff.Orthographic(ff.ToPixel(o.front), g.z()));
-    if (o.in_side && sf.focal_px > 0)
-      o.side = sf.ToModel(sf.Orthographic(sf.ToPixel(o.side), sf.mirrored ? -g.x() : g.x()));
+    if (o.in_front) o.front = ff.OrthographicModel(o.front, g.z());
+    if (o.in_side) o.side = sf.OrthographicModel(o.side, sf.mirrored ? -g.x() : g.x());
   }
 }
 

@@ -29,8 +29,12 @@ namespace headclone::normalize {
 
 // ---- silhouette.cc
 
-/// The backdrop colour is the median of the border pixels; the subject is what differs from it
-/// by more than `threshold` (RGB distance). Row-major, width * height.
+/// Per channel, the median of the photo's top row and side columns (the bottom row is where the
+/// person leaves the frame).
+Eigen::Vector3f BorderMedian(const Image& img);
+
+/// The backdrop colour is the median of the border pixels (BorderMedian); the subject is what
+/// differs from it by more than `threshold` (RGB distance). Row-major, width * height.
 std::vector<char> ForegroundMask(const Image& img, double threshold);
 
 /// Per row, the first and last subject pixel of runs of at least 3 pixels (-1: none); `top` the

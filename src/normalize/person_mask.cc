@@ -14,33 +14,24 @@ namespace headclone::normalize {
 
 namespace {
 
-// The border pixels' median colour and the fraction of border pixels within `threshold` of it.
+// The fraction of the border pixels (those BorderMedian reads) within `threshold` of their
+// median colour.
 double BorderAgreement(const Image& img, double threshold) {
-  std::vector<Eigen::Vector3f> border;
-  auto push = [&](int x, int y) {
-    border.emplace_back(img.at(x, y, 0), img.at(x, y, 1), img.at(x, y, 2));
+  const Eigen::Vector3f median = BorderMedian(img);
+  size_t agree = 0, n = 0;
+  auto count = [&](int x, int y) {
+    agree += (Eigen::Vector3f(img.at(x, y, 0), img.at(x, y, 1), img.at(x, y, 2)) - median).norm() <=
+             threshold;
+    ++n;
   };
-  for (int x = 0; x < img.width; ++x) push(x, 0);
-  for (int y = 0; y < img.height; ++y) push(0, y), push(img.width - 1, y);
-  Eigen::Vector3f median;
-  for (int c = 0; c < 3; ++c) {
-    std::vector<float> v;
-    v.reserve(border.size());
-    for (const auto& p : border) v.push_back(p[c]);
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    median[c] = v[v.size() / 2];
-  }
-  size_t agree = 0;
-  for (const auto& p : border) agree += (p - median).norm() <= threshold;
-  return static_cast<double>(agree) / border.size();
+  for (int x = 0; x < img.width; ++x) count(x, 0);
+  for (int y = 0; y < img.height; ++y) count(0, y), count(img.width - 1, y);
+  return static_cast<double>(agree) / n;
 }
 
-// The photo at the working size (8-bit, RGB order).
+// The photo (RGB, as Normalize makes it) at the working size, 8-bit.
 cv::Mat WorkingCopy(const Image& img, double scale) {
-  cv::Mat full(img.height, img.width, CV_32FC3);
-  for (int y = 0; y < img.height; ++y)
-    for (int x = 0; x < img.width; ++x)
-      full.at<cv::Vec3f>(y, x) = {img.at(x, y, 0), img.at(x, y, 1), img.at(x, y, 2)};
+  const cv::Mat full(img.height, img.width, CV_32FC3, const_cast<float*>(img.pixels.data()));
   cv::Mat small;
   const cv::Size size(std::max(1, static_cast<int>(std::lround(img.width * scale))),
                       std::max(1, static_cast<int>(std::lround(img.height * scale))));

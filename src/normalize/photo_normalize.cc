@@ -63,10 +63,9 @@ Eigen::Vector2d ViewFrame::Orthographic(const Eigen::Vector2d& px, double depth_
   return principal + (px - principal) * ((D - depth_mm) / D);
 }
 
-Eigen::Vector2d ViewFrame::Perspective(const Eigen::Vector2d& px, double depth_mm) const {
-  if (focal_px <= 0) return px;
-  const double D = focal_px * mm_per_pixel;
-  return principal + (px - principal) * (D / (D - depth_mm));
+Eigen::Vector2d ViewFrame::OrthographicModel(const Eigen::Vector2d& model, double depth_mm) const {
+  if (focal_px <= 0) return model;
+  return ToModel(Orthographic(ToPixel(model), depth_mm));
 }
 
 struct PhotoNormalizer::Impl {

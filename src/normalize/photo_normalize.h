@@ -83,8 +83,9 @@ struct ViewFrame {
   /// the photo shows), to first order: mm_per_pixel holds at depth 0, which the camera sees from
   /// focal_px * mm_per_pixel. `px` itself when the camera is orthographic.
   Eigen::Vector2d Orthographic(const Eigen::Vector2d& px, double depth_mm) const;
-  /// The inverse: where the pinhole camera sees a point that the orthographic one sees at `px`.
-  Eigen::Vector2d Perspective(const Eigen::Vector2d& px, double depth_mm) const;
+  /// Orthographic in the frame's model coordinates: the point the pinhole camera measured at
+  /// `model` as the orthographic one would have (`model` itself when orthographic).
+  Eigen::Vector2d OrthographicModel(const Eigen::Vector2d& model, double depth_mm) const;
 };
 
 struct FrontMeasurements {

@@ -7,8 +7,8 @@
 
 namespace headclone::normalize {
 
-// The backdrop colour: the median of the border pixels; the subject is what differs from it.
-std::vector<char> ForegroundMask(const Image& img, double threshold) {
+// Per channel, the median of the top row's and the side columns' pixels.
+Eigen::Vector3f BorderMedian(const Image& img) {
   std::vector<float> r, g, b;
   auto push = [&](int x, int y) {
     r.push_back(img.at(x, y, 0));
@@ -21,7 +21,13 @@ std::vector<char> ForegroundMask(const Image& img, double threshold) {
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
     return v[v.size() / 2];
   };
-  const float br = median(r), bg = median(g), bb = median(b);
+  return {median(r), median(g), median(b)};
+}
+
+// The backdrop colour: the median of the border pixels; the subject is what differs from it.
+std::vector<char> ForegroundMask(const Image& img, double threshold) {
+  const Eigen::Vector3f backdrop = BorderMedian(img);
+  const float br = backdrop[0], bg = backdrop[1], bb = backdrop[2];
   std::vector<char> mask(static_cast<size_t>(img.width) * img.height, 0);
   for (int y = 0; y < img.height; ++y)
     for (int x = 0; x < img.width; ++x) {

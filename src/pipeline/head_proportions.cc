@@ -57,18 +57,14 @@ bool BackCut(const NormalizedPhotos& photos) {
   return rows > 0 && touching > 0.05 * rows;
 }
 
-void Drop(const GenericHead& head, const std::vector<std::string>& groups, bool front, bool side,
+// The observations of the points `part` picks, in the views given, dropped.
+template <typename Part>
+void Drop(const GenericHead& head, Part part, bool front, bool side,
           std::vector<FeatureObservation>* obs) {
   for (size_t i = 0; i < head.points.size(); ++i) {
-    const std::string& g = head.points[i].group;
-    const bool top =
-        head.points[i].name == "head_top" || head.points[i].name.rfind("crown", 0) == 0;
-    for (const std::string& want : groups) {
-      if (want == "top" ? top : g == want) {
-        if (front) (*obs)[i].in_front = false;
-        if (side) (*obs)[i].in_side = false;
-      }
-    }
+    if (!part(head.points[i])) continue;
+    if (front) (*obs)[i].in_front = false;
+    if (side) (*obs)[i].in_side = false;
   }
 }
 
@@ -91,24 +87,29 @@ HeadProportions CheckHeadProportions(const GenericHead& head, const NormalizedPh
   };
   const double depth_ratio = fit.depth / fit.width, gen_depth = gen.depth / gen.width;
   const double height_ratio = fit.height / fit.width, gen_height = gen.height / gen.width;
-  if (BackCut(photos) || (photos.has_side && outside(depth_ratio, gen_depth))) {
+  const bool back_cut = BackCut(photos), top_cut = TopCut(photos);
+  if (back_cut || (photos.has_side && outside(depth_ratio, gen_depth))) {
     r.predicted.push_back("back of the head");
     r.warnings.push_back(fmt::format(
         "the back of the head {} (a head {:.0f} mm deep for {:.0f} mm wide; the generic head's "
         "ratio is {:.2f}): it is predicted from the generic head, not measured",
-        BackCut(photos) ? "is cut off by the side photo's frame"
-                        : "seen in the side photo is outside the range of real heads",
+        back_cut ? "is cut off by the side photo's frame"
+                 : "seen in the side photo is outside the range of real heads",
         fit.depth, fit.width, gen_depth));
-    Drop(head, {"back"}, false, true, observations);
+    Drop(
+        head, [](const FeaturePoint& p) { return p.group == "back"; }, false, true, observations);
   }
-  if (TopCut(photos) || outside(height_ratio, gen_height)) {
+  if (top_cut || outside(height_ratio, gen_height)) {
     r.predicted.push_back("top of the head");
     r.warnings.push_back(fmt::format(
         "the top of the head {} (a head {:.0f} mm from top to chin for {:.0f} mm wide; the "
         "generic head's ratio is {:.2f}): it is predicted from the generic head, not measured",
-        TopCut(photos) ? "is cut off by the photo's frame" : "is outside the range of real heads",
+        top_cut ? "is cut off by the photo's frame" : "is outside the range of real heads",
         fit.height, fit.width, gen_height));
-    Drop(head, {"top"}, true, true, observations);
+    Drop(
+        head,
+        [](const FeaturePoint& p) { return p.name == "head_top" || p.name.rfind("crown", 0) == 0; },
+        true, true, observations);
   }
   return r;
 }
