@@ -38,3 +38,9 @@ target_link_libraries(editor_bench PRIVATE headclone_editor headclone_bench_comm
 #   (the scan batch's throughput on copies of the LPS scans; --binary PATH runs another build)
 add_executable(batch_bench batch_bench.cc)
 target_link_libraries(batch_bench PRIVATE headclone_jobs headclone_bench_common)
+
+#   build/bench/photo_matrix_bench [--subjects 3] [--size 1024] [--only TEXT]
+#   (the photo path on synthetic subjects: perspective, side yaw, pitch, roll, rooms)
+add_executable(photo_matrix_bench photo_matrix_bench.cc)
+target_link_libraries(photo_matrix_bench PRIVATE headclone_pipeline headclone_synth headclone_eval
+                      headclone_bench_common)

@@ -55,8 +55,9 @@ target_link_libraries(animation_test PRIVATE headclone_animation headclone_viewe
 headclone_test(rangefit_test rangefit/range_fit_test.cc)
 target_link_libraries(rangefit_test PRIVATE headclone_rangefit headclone_synth headclone_eval)
 
-headclone_test(jobs_test jobs/scan_batch_test.cc jobs/batch_shard_test.cc jobs/batch_merge_test.cc)
-target_link_libraries(jobs_test PRIVATE headclone_jobs headclone_synth)
+headclone_test(jobs_test jobs/scan_batch_test.cc jobs/batch_shard_test.cc jobs/batch_merge_test.cc
+               jobs/photo_cameras_test.cc)
+target_link_libraries(jobs_test PRIVATE headclone_jobs headclone_synth PkgConfig::OIIO)  # EXIF inputs
 
 headclone_test(editor_test editor/edit_session_test.cc)
 add_dependencies(editor_test headclone)

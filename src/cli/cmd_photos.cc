@@ -37,8 +37,8 @@ void RegisterPhotos(CLI::App& app, Context& ctx) {
                   "detection is skipped");
   cmd->add_option("--focal-mm", args->focal_mm,
                   "Undo a pinhole camera's perspective (first order): its 35 mm-equivalent "
-                  "focal length for both photos, in mm. Default: orthographic (report.json "
-                  "gives the photos' EXIF focal length)")
+                  "focal length for both photos, in mm; 0: orthographic. Default: each photo's "
+                  "EXIF focal length, orthographic when it has none (report.json says which)")
       ->check(CLI::Range(0.0, 2000.0));
   cmd->add_option("--texture-size", args->pipeline.texture.size,
                   "Width and height of texture.jpg in pixels")

@@ -221,13 +221,18 @@ Status ReadPhotoCameraInfo(const std::string& path, PhotoCameraInfo* info) {
     info->focal_source = "FocalLengthIn35mmFilm";
     return Status::Ok();
   }
-  // The sensor's size from the focal plane's resolution (pixels per unit: 2 inch, 3 cm, 4 mm).
+  // The sensor's size from the focal plane's resolution (pixels per unit: 2 inch, 3 cm, 4 mm) and
+  // the picture's size as the camera took it (PixelX/YDimension: a resized copy keeps them).
   const double f = number("Exif:FocalLength"), xres = number("Exif:FocalPlaneXResolution"),
                yres = number("Exif:FocalPlaneYResolution");
   const int unit = static_cast<int>(number("Exif:FocalPlaneResolutionUnit"));
   const double unit_mm = unit == 3 ? 10.0 : unit == 4 ? 1.0 : 25.4;
+  const double px_w =
+                   number("Exif:PixelXDimension") > 0 ? number("Exif:PixelXDimension") : spec.width,
+               px_h = number("Exif:PixelYDimension") > 0 ? number("Exif:PixelYDimension")
+                                                         : spec.height;
   if (f > 0 && xres > 0 && yres > 0) {
-    const double w_mm = spec.width / xres * unit_mm, h_mm = spec.height / yres * unit_mm;
+    const double w_mm = px_w / xres * unit_mm, h_mm = px_h / yres * unit_mm;
     const double f35 = f * 43.2666 / std::hypot(w_mm, h_mm);
     if (f35 >= 5 && f35 <= 2000) {
       info->focal_35mm = f35;

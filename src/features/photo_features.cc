@@ -77,7 +77,7 @@ bool OnFrontSilhouette(const FeaturePoint& p) {
 }
 
 // 1. Landmarks, and 2. the generic front wireframe fitted to them (scale and translation in the
-// model frame): the fit is returned.
+// model frame, as an orthographic camera would have seen the landmarks): the fit is returned.
 Similarity PlaceLandmarks(const GenericHead& head, const NormalizedPhotos& photos,
                           DetectedFeatures* r) {
   const auto& L = photos.front_m.landmarks;
@@ -92,7 +92,7 @@ Similarity PlaceLandmarks(const GenericHead& head, const NormalizedPhotos& photo
     r->points[i].front = {true, px, 0.9, true, PointSource::kLandmark};
     const Eigen::Vector3d g = head.PointPosition(i);
     gen2.emplace_back(g.x(), g.y());
-    meas2.push_back(ff.ToModel(px));
+    meas2.push_back(ff.OrthographicModel(ff.ToModel(px), g.z()));  // as orthographic
   }
   Eigen::MatrixXd G(gen2.size(), 3), M(gen2.size(), 3);
   for (size_t k = 0; k < gen2.size(); ++k) {
@@ -102,11 +102,20 @@ Similarity PlaceLandmarks(const GenericHead& head, const NormalizedPhotos& photo
   return FitScaleTranslation(G, M);
 }
 
-// A point of the generic front wireframe as the fit places it (model frame, mm).
+// A point of the generic front wireframe as the fit places it (model frame, mm), as an
+// orthographic camera would see it.
 Eigen::Vector2d PredictFront(const GenericHead& head, const Similarity& front_fit, int i) {
   const Eigen::Vector3d g = head.PointPosition(i);
   return Eigen::Vector2d(front_fit.scale * g.x() + front_fit.translation.x(),
                          front_fit.scale * g.y() + front_fit.translation.y());
+}
+
+// Its pixel in the front photo (where the photo's camera sees it).
+Eigen::Vector2d PredictFrontPixel(const GenericHead& head, const NormalizedPhotos& photos,
+                                  const Similarity& front_fit, int i) {
+  const ViewFrame& ff = photos.front_frame;
+  return ff.ToPixel(
+      ff.PerspectiveModel(PredictFront(head, front_fit, i), head.PointPosition(i).z()));
 }
 
 // 3a. The face outline below the ears: onto dlib's jaw contour (landmarks 0..16), nearest point,
@@ -164,7 +173,7 @@ void PlaceFrontOutline(const GenericHead& head, const NormalizedPhotos& photos,
     ViewPoint& d = r->points[i].front;
     if (p.view == FeatureView::kSide || d.seen) continue;
     d.seen = true;
-    d.px = ff.ToPixel(PredictFront(head, front_fit, i));
+    d.px = PredictFrontPixel(head, photos, front_fit, i);
     d.confidence = 0.3;
     d.source = PointSource::kWireframe;
     if (p.group == "outline" && p.name != "head_top" && p.name.rfind("face_temple", 0) != 0 &&
@@ -198,8 +207,8 @@ void PlaceProfile(const GenericHead& head, const NormalizedPhotos& photos,
     // side frame's heights are those of an orthographic front camera (ViewFrame::Orthographic).
     const ViewPoint& f = r->points[i].front;
     const bool measured = f.seen && f.source != PointSource::kWireframe;
-    const Eigen::Vector2d m = measured ? ff.ToModel(f.px) : PredictFront(head, front_fit, i);
-    return ff.OrthographicModel(m, head.PointPosition(i).z()).y();
+    if (!measured) return PredictFront(head, front_fit, i).y();
+    return ff.OrthographicModel(ff.ToModel(f.px), head.PointPosition(i).z()).y();
   };
   for (const Contour* c :
        {&head.side.contours[0], &head.side.contours[1]}) {  // profile, back of head

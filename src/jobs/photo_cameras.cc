@@ -23,15 +23,23 @@ Status ChoosePhotoCameras(const std::string& front, const std::string& side,
   Status st = ReadPhotoCameraInfo(front, &fi);
   if (st.ok() && !side.empty()) st = ReadPhotoCameraInfo(side, &si);
   if (!st.ok()) return st;
-  const double f = focal_35mm.value_or(0);
-  const std::string source =
-      focal_35mm ? "--focal-mm" : "orthographic (the default; --focal-mm sets a pinhole camera)";
-  choice->cameras.front_focal_35mm = f;
-  choice->cameras.side_focal_35mm = side.empty() ? 0 : f;
+  auto choose = [&](const PhotoCameraInfo& exif, double* f) -> std::string {
+    if (focal_35mm) return *f = *focal_35mm, "--focal-mm";
+    if (exif.focal_35mm > 0) return *f = exif.focal_35mm, "EXIF " + exif.focal_source;
+    *f = 0;
+    return "orthographic (the photo's EXIF gives no focal length; --focal-mm sets one)";
+  };
+  double ff = 0, sf = 0;
+  const std::string front_source = choose(fi, &ff);
+  choice->cameras.front_focal_35mm = ff;
+  choice->report["front"] = CameraReport(ff, front_source, fi);
+  if (!side.empty()) {
+    const std::string side_source = choose(si, &sf);
+    choice->cameras.side_focal_35mm = sf;
+    choice->report["side"] = CameraReport(sf, side_source, si);
+  }
   st = choice->cameras.Check();
   if (!st.ok()) return Status::InvalidArgument("--focal-mm: " + st.message());
-  choice->report["front"] = CameraReport(f, source, fi);
-  if (!side.empty()) choice->report["side"] = CameraReport(f, source, si);
   return Status::Ok();
 }
 

@@ -1,11 +1,11 @@
 #pragma once
-// jobs: the cameras of a photo pair (PhotoCameras) from the user's --focal-mm, and what the
-// photos' EXIF says of them, for report.json.
+// jobs: the cameras of a photo pair (PhotoCameras): the user's --focal-mm, else each photo's
+// EXIF focal length, else orthographic; what was chosen and why goes into report.json.
 //
-// The pinhole correction (ViewFrame::Orthographic) is applied only when the user asks for it:
-// on the one pair with a known camera (shared/data/bench/lps-photo, 50 mm equivalent at 1 m) it
-// made the face error worse (docs/photo_path.md), so the EXIF focal length is reported, not
-// used, until the correction is shown to help.
+// A pinhole camera's perspective is undone to first order (ViewFrame::Orthographic). On
+// synthetic subjects photographed from 1 m the clone's error is about half of what the
+// orthographic assumption gives (bench/photo_matrix_bench, docs/photo_path.md); without a focal
+// length the cameras stay orthographic, which is right for studio renders and long lenses.
 
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -21,9 +21,10 @@ struct PhotoCameraChoice {
   nlohmann::json report;  ///< per photo: focal_35mm used, its source, and the EXIF's
 };
 
-/// Both photos take `focal_35mm` when given (0: orthographic), otherwise orthographic cameras;
-/// the report gives each photo's EXIF focal length too. `side` may be empty. Errors name the
-/// file.
+/// Both photos take `focal_35mm` when given (0: orthographic); otherwise each photo its EXIF's
+/// 35 mm-equivalent focal length when the EXIF gives one, else an orthographic camera. The
+/// report gives each photo's choice, its source and the EXIF's figure. `side` may be empty.
+/// Errors name the file.
 Status ChoosePhotoCameras(const std::string& front, const std::string& side,
                           std::optional<double> focal_35mm, PhotoCameraChoice* choice);
 

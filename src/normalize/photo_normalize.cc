@@ -68,6 +68,12 @@ Eigen::Vector2d ViewFrame::OrthographicModel(const Eigen::Vector2d& model, doubl
   return ToModel(Orthographic(ToPixel(model), depth_mm));
 }
 
+Eigen::Vector2d ViewFrame::PerspectiveModel(const Eigen::Vector2d& model, double depth_mm) const {
+  if (focal_px <= 0) return model;
+  const double D = focal_px * mm_per_pixel;
+  return ToModel(principal + (ToPixel(model) - principal) * (D / (D - depth_mm)));
+}
+
 struct PhotoNormalizer::Impl {
   dlib::frontal_face_detector detector;  // each normalizer its own: detection uses its buffers
   std::shared_ptr<const dlib::shape_predictor> predictor;  // read only: shared by the clones

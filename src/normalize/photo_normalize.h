@@ -86,6 +86,9 @@ struct ViewFrame {
   /// Orthographic in the frame's model coordinates: the point the pinhole camera measured at
   /// `model` as the orthographic one would have (`model` itself when orthographic).
   Eigen::Vector2d OrthographicModel(const Eigen::Vector2d& model, double depth_mm) const;
+  /// The inverse of OrthographicModel: where the pinhole camera sees the point an orthographic
+  /// camera would see at `model` (frame coordinates; `model` itself when orthographic).
+  Eigen::Vector2d PerspectiveModel(const Eigen::Vector2d& model, double depth_mm) const;
 };
 
 struct FrontMeasurements {

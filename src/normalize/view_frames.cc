@@ -83,10 +83,25 @@ Status MeasureFrontFrame(const GenericHead& head, double background_threshold,
 
 namespace {
 
-// Which way does the profile face? Below the chin the face side recedes to the neck much more
-// than the back of the head does to the nape. The profile cascade, both ways round, decides when
-// the silhouette cannot (a beard or a scarf hides the chin's recess), and says so when it
-// disagrees with the silhouette. Sets side_m->was_facing_right and side_m->face_box.
+// How far the sharpest bump of an edge stands out over rows from..to: the largest distance,
+// outward (`outward` -1: toward smaller columns), of an edge point beyond the chord between the
+// edge points `w` rows above and below it. The nose stands out of the face side by a
+// centimetre or two; the back of the head, round and smooth, by a few millimetres.
+double SharpestBump(const std::vector<int>& e, int from, int to, int w, int outward) {
+  double best = 0;
+  for (int y = std::max(from, w); y <= to && y + w < static_cast<int>(e.size()); ++y) {
+    if (e[y] < 0 || e[y - w] < 0 || e[y + w] < 0) continue;
+    best = std::max(best, outward * (e[y] - 0.5 * (e[y - w] + e[y + w])));
+  }
+  return best;
+}
+
+// Which way does the profile face? The nose stands out of the face side as nothing stands out
+// of the back of the head; when neither side's sharpest bump is clearly the larger (a bun, a
+// ponytail), below the chin the face side recedes to the neck much more than the back of the
+// head does to the nape. The profile cascade, both ways round, decides when the silhouette
+// cannot (a beard or a scarf hides the chin's recess), and says so when it disagrees with the
+// silhouette. Sets side_m->was_facing_right and side_m->face_box.
 Status FaceDirection(const SideSilhouette& sil, const ProfileFace& as_is,
                      const ProfileFace& mirrored, bool profile_detector, SideMeasurements* side_m,
                      std::vector<std::string>* warnings) {
@@ -97,12 +112,17 @@ Status FaceDirection(const SideSilhouette& sil, const ProfileFace& as_is,
       if (e[y] >= 0) best = want_min ? std::min(best, e[y]) : std::max(best, e[y]);
     return best;
   };
+  const int from = sil.top + hh / 4, to = sil.top + 4 * hh / 5, w = std::max(2, hh / 12);
+  const double left_bump = SharpestBump(sil.left, from, to, w, -1),
+               right_bump = SharpestBump(sil.right, from, to, w, 1);
+  const bool bump_sure = std::max(left_bump, right_bump) >= 0.03 * hh &&
+                         std::max(left_bump, right_bump) >= 2 * std::min(left_bump, right_bump);
   const double left_recess = band(sil.left, 0.85, 0.97, true) - band(sil.left, 0.3, 0.6, true);
   const double right_recess = band(sil.right, 0.3, 0.6, false) - band(sil.right, 0.85, 0.97, false);
-  const bool silhouette_sure = std::abs(right_recess - left_recess) >= 0.02 * hh;
+  const bool silhouette_sure = bump_sure || std::abs(right_recess - left_recess) >= 0.02 * hh;
   const bool cascade_sure = (as_is.weight > 0) != (mirrored.weight > 0);
   if (silhouette_sure) {
-    side_m->was_facing_right = right_recess > left_recess;
+    side_m->was_facing_right = bump_sure ? right_bump > left_bump : right_recess > left_recess;
     if (cascade_sure && (mirrored.weight > 0) != side_m->was_facing_right) {
       warnings->push_back(
           "side photo: the profile detector and the silhouette disagree on which way the "
@@ -193,6 +213,44 @@ void FitSideFrame(const HeightFit& fit, const std::vector<HeightPair>& pairs,
   sf.y0 = ff.y0;
 }
 
+// The person in a side photo that is not against a plain backdrop: GrabCut seeded from the
+// profile cascade's face, when one of the front face's size was found.
+Status SegmentSide(const Image& side, const ProfileFace& as_is, const ProfileFace& mirrored,
+                   NormalizedPhotos* out, Image* person) {
+  NormalizedPhotos& r = *out;
+  PersonSeed seed;
+  // A profile face the size of the front face (in the photos' own pixels: one camera at about
+  // one distance) seeds the segmentation; a smaller or larger one is something else.
+  const auto& L = r.front_m.landmarks;
+  const double expected = (L[16] - L[0]).norm() / r.front_m.photo_scale * r.side_m.photo_scale;
+  auto plausible = [&](const ProfileFace& f) {
+    return f.weight > 0 && f.box[3] >= 0.6 * expected && f.box[3] <= 2.0 * expected;
+  };
+  const bool as_is_ok = plausible(as_is), mirrored_ok = plausible(mirrored);
+  if (as_is_ok && (!mirrored_ok || as_is.weight >= mirrored.weight)) {
+    seed.kind = PersonSeed::Kind::kProfileNoseLeft;
+    seed.box = as_is.box.cast<double>();
+  } else if (mirrored_ok) {
+    seed.kind = PersonSeed::Kind::kProfileNoseRight;
+    seed.box = mirrored.box.cast<double>();
+    seed.box[0] = side.width - mirrored.box[0] - mirrored.box[2];  // into the photo as given
+  } else {
+    return Status::InputError(
+        "side photo: the background is not a plain backdrop and no profile face of the front "
+        "face's size is found in it; use a side photo against a plain wall, or one cropped "
+        "to the head and shoulders");
+  }
+  seed.chin_row = seed.box[1] + seed.box[3];
+  *person = PersonMask(side, seed);
+  if (person->empty()) {
+    return Status::InputError(
+        "side photo: cannot tell the person from the background (the head fills the "
+        "photo?); use a photo that shows the whole head with some background around it");
+  }
+  r.side_m.person_segmented = true;
+  return Status::Ok();
+}
+
 }  // namespace
 
 Status NormalizeSide(const NormalizeOptions& options, const NormalizeCalibration& calibration,
@@ -203,36 +261,8 @@ Status NormalizeSide(const NormalizeOptions& options, const NormalizeCalibration
   // seeded from the profile cascade's face, and the mask turns and mirrors with the photo.
   Image person;
   if (!PlainBackdrop(side, options.background_threshold)) {
-    PersonSeed seed;
-    // A profile face the size of the front face (in the photos' own pixels: one camera at about
-    // one distance) seeds the segmentation; a smaller or larger one is something else.
-    const auto& L = r.front_m.landmarks;
-    const double expected = (L[16] - L[0]).norm() / r.front_m.photo_scale * r.side_m.photo_scale;
-    auto plausible = [&](const ProfileFace& f) {
-      return f.weight > 0 && f.box[3] >= 0.6 * expected && f.box[3] <= 2.0 * expected;
-    };
-    const bool as_is_ok = plausible(as_is), mirrored_ok = plausible(mirrored);
-    if (as_is_ok && (!mirrored_ok || as_is.weight >= mirrored.weight)) {
-      seed.kind = PersonSeed::Kind::kProfileNoseLeft;
-      seed.box = as_is.box.cast<double>();
-    } else if (mirrored_ok) {
-      seed.kind = PersonSeed::Kind::kProfileNoseRight;
-      seed.box = mirrored.box.cast<double>();
-      seed.box[0] = side.width - mirrored.box[0] - mirrored.box[2];  // into the photo as given
-    } else {
-      return Status::InputError(
-          "side photo: the background is not a plain backdrop and no profile face of the front "
-          "face's size is found in it; use a side photo against a plain wall, or one cropped "
-          "to the head and shoulders");
-    }
-    seed.chin_row = seed.box[1] + seed.box[3];
-    person = PersonMask(side, seed);
-    if (person.empty()) {
-      return Status::InputError(
-          "side photo: cannot tell the person from the background (the head fills the "
-          "photo?); use a photo that shows the whole head with some background around it");
-    }
-    r.side_m.person_segmented = true;
+    Status s = SegmentSide(side, as_is, mirrored, &r, &person);
+    if (!s.ok()) return s;
   }
   auto measure = [&](const Image& photo, const Image& mask, SideSilhouette* sil) {
     return mask.empty() ? MeasureSideSilhouette(photo, options.background_threshold, sil)
@@ -258,38 +288,62 @@ Status NormalizeSide(const NormalizeOptions& options, const NormalizeCalibration
   auto collect = [&]() {
     return CollectHeightPairs(sil, r.front_m, r.side_m.face_box, calibration, mm_f, &marks, &pairs);
   };
-  if (!collect()) {
+  // A head pitched by more than a few degrees puts the marks away from the heights the top of
+  // the head and the nose tip predict: the photo is tried turned about the nose tip.
+  Image given, given_person;  // the photo as given, kept at the first turn
+  Eigen::Vector2d c(0, 0);    // the turns' centre: the nose tip as first found
+  double turned = 0;
+  auto turn = [&](double degrees) {
+    if (given.empty()) given = side, given_person = person;
+    side = Rotate(given, c, -degrees);
+    if (!person.empty()) person = Rotate(given_person, c, -degrees);
+    return measure(side, person, &sil) && collect();
+  };
+  bool found = collect();
+  if (marks.count("nose_tip")) c = marks.at("nose_tip");
+  for (double degrees : {6.0, -6.0, 12.0, -12.0, 18.0, -18.0}) {
+    if (found || !marks.count("nose_tip")) break;
+    if ((found = turn(degrees))) turned = degrees;
+  }
+  if (!found) {
     return Status::InputError(
         "side photo: cannot find the nose, lips and chin on the profile silhouette; use a "
         "profile taken square from the side, the face's outline clear against the background");
   }
+  if (turned != 0) c = marks.at("nose_tip");
   // Until calibrated (the generic head's own photos, which are the reference) no pitch is fitted.
   const bool calibrated = !calibration.side_height_bias_mm.empty();
   HeightFit fit = FitSideHeights(pairs, marks.at("nose_tip"), calibrated);
-  r.side_m.pitch_degrees = fit.pitch_degrees;
+  r.side_m.pitch_degrees = turned + fit.pitch_degrees;
   // The camera's principal point follows the photo: its centre, mirrored, turned.
-  Eigen::Vector2d principal(0.5 * side.width, 0.5 * side.height);
-  if (std::abs(fit.pitch_degrees) > options.pitch_correction_degrees) {
+  Eigen::Vector2d principal = Turned({0.5 * side.width, 0.5 * side.height}, c, -turned);
+  if (turned != 0 || std::abs(fit.pitch_degrees) > options.pitch_correction_degrees) {
     // The fit on a pitched profile falls a little short (its marks move along the profile as
-    // it turns): turn the original photo by the total, refit, up to three times.
-    const Image original = side, original_person = person;
-    const Eigen::Vector2d c = marks.at("nose_tip");
+    // it turns): turn the given photo by the total, refit, up to three times. A turn that loses
+    // the profile is taken back, and the last one that kept it stays.
+    if (turned == 0) c = marks.at("nose_tip");
+    double kept = turned;
     for (int round = 0; round < 3; ++round) {
-      // p' = c + R(phi) (p - c): Rotate(image, c, -phi) samples the input at c + R(-phi)(p-c).
-      side = Rotate(original, c, -r.side_m.pitch_degrees);
-      if (!person.empty()) person = Rotate(original_person, c, -r.side_m.pitch_degrees);
-      principal = Turned({0.5 * side.width, 0.5 * side.height}, c, -r.side_m.pitch_degrees);
-      if (!measure(side, person, &sil) || !collect()) {
-        return Status::InputError("side photo: the profile is lost once the head pitch (" +
-                                  std::to_string(r.side_m.pitch_degrees) + " degrees) is undone");
+      if (!turn(r.side_m.pitch_degrees)) {
+        r.warnings.push_back("side photo: the profile is lost with the head pitch (" +
+                             std::to_string(r.side_m.pitch_degrees) + " degrees) undone; " +
+                             std::to_string(kept) + " degrees are undone instead");
+        r.side_m.pitch_degrees = kept;
+        if (!turn(kept))  // it was found there
+          return Status::ProcessingError("side photo: the profile moved between equal turns");
+        break;
       }
+      kept = r.side_m.pitch_degrees;
+      principal = Turned({0.5 * side.width, 0.5 * side.height}, c, -r.side_m.pitch_degrees);
       const double more = FitSideHeights(pairs, marks.at("nose_tip"), true).pitch_degrees;
       if (std::abs(more) < 0.3) break;
       r.side_m.pitch_degrees += more;
     }
-    r.side_m.pitch_corrected = true;
-    r.warnings.push_back("side photo: head pitched by " + std::to_string(r.side_m.pitch_degrees) +
-                         " degrees against the front photo; turned to agree");
+    r.side_m.pitch_corrected = r.side_m.pitch_degrees != 0;
+    if (r.side_m.pitch_corrected) {
+      r.warnings.push_back("side photo: head pitched by " + std::to_string(r.side_m.pitch_degrees) +
+                           " degrees against the front photo; turned to agree");
+    }
   }
   // Scale and offset alone, on the photo as it now is.
   fit = FitSideHeights(pairs, marks.at("nose_tip"), false);
