@@ -32,6 +32,11 @@ class MeshDrawer {
 
  private:
   MeshDrawer() = default;
+  /// The OpenGL texture of `texture`: the cached one of the same content, or a new upload (left
+  /// bound). An upload beyond kMaxCached deletes the oldest cached texture and zeroes its id in
+  /// `mesh_textures` (the ids the mesh being drawn has so far, by material), so that a material
+  /// that used it uploads it again.
+  unsigned Texture(const Image& texture, std::vector<unsigned>* mesh_textures);
   unsigned program_ = 0;
   unsigned white_texture_ = 0;
   // Uploaded textures by content: size plus a sampled checksum of the pixels, so that frames of

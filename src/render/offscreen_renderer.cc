@@ -27,12 +27,43 @@ std::string EglError(const char* what) {
   return std::string(what) + buf;
 }
 
+// The colour attachments: the lit colour and, when asked for, the albedo.
+const GLenum kColorAttachments[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+
 // A multisampled framebuffer to draw into and a single-sample one to read back (one single-sample
 // framebuffer for both without anti-aliasing), kept for the next render of the same size
 // (allocating and first touching tens of megabytes cost more than many renders do).
 struct Framebuffers {
   int width = 0, height = 0, samples = 0, colors = 0;
   GLuint fbo[2] = {0, 0}, color_rb[4] = {0, 0, 0, 0}, depth_rb[2] = {0, 0};
+  // Allocates the framebuffers of the width, height, samples and colors set. One sample is drawn
+  // into the single-sample framebuffer itself: a multisampled renderbuffer asked for one sample
+  // gets the driver's smallest count (4 on llvmpipe), which is not what "1" asks for. Released
+  // again when they are incomplete.
+  Status Allocate() {
+    glGenFramebuffers(2, fbo);
+    glGenRenderbuffers(4, color_rb);
+    glGenRenderbuffers(2, depth_rb);
+    for (int i = samples > 1 ? 0 : 1; i < 2; ++i) {
+      const int n = i == 0 ? samples : 0;
+      glBindFramebuffer(GL_FRAMEBUFFER, fbo[i]);
+      for (int c = 0; c < colors; ++c) {
+        glBindRenderbuffer(GL_RENDERBUFFER, color_rb[2 * i + c]);
+        glRenderbufferStorageMultisample(GL_RENDERBUFFER, n, GL_RGBA8, width, height);
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, kColorAttachments[c], GL_RENDERBUFFER,
+                                  color_rb[2 * i + c]);
+      }
+      glBindRenderbuffer(GL_RENDERBUFFER, depth_rb[i]);
+      glRenderbufferStorageMultisample(GL_RENDERBUFFER, n, GL_DEPTH_COMPONENT32F, width, height);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_rb[i]);
+      glDrawBuffers(colors, kColorAttachments);
+      if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+        Release();
+        return Status::ProcessingError("offscreen framebuffer is incomplete");
+      }
+    }
+    return Status::Ok();
+  }
   void Release() {
     glDeleteFramebuffers(2, fbo);
     glDeleteRenderbuffers(4, color_rb);
@@ -73,6 +104,46 @@ const std::vector<EGLDisplay>& EglDisplays() {
   return displays;
 }
 
+// Resolves the multisampled framebuffer into the single-sample one: each colour attachment on its
+// own, then the depth.
+void Resolve(const Framebuffers& fb) {
+  const int W = fb.width, H = fb.height;
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, fb.fbo[0]);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fb.fbo[1]);
+  for (int c = 0; c < fb.colors; ++c) {
+    glReadBuffer(kColorAttachments[c]);
+    glDrawBuffer(kColorAttachments[c]);
+    glBlitFramebuffer(0, 0, W, H, 0, 0, W, H, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  }
+  glBlitFramebuffer(0, 0, W, H, 0, 0, W, H, GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+}
+
+// Distances from the camera plane, top row first, from the depth buffer's window depths (W x H,
+// bottom row first) of a projection with these planes; +inf where nothing was drawn.
+std::vector<float> EyeDepths(const std::vector<float>& zbuf, int W, int H, bool orthographic,
+                             double near_plane, double far_plane) {
+  std::vector<float> depth(static_cast<size_t>(W) * H, std::numeric_limits<float>::infinity());
+  for (int y = 0; y < H; ++y) {
+    const int src_row = H - 1 - y;
+    for (int x = 0; x < W; ++x) {
+      const size_t si = static_cast<size_t>(src_row) * W + x;
+      const float d = zbuf[si];
+      if (d < 1.f) {
+        const double ndc = 2.0 * d - 1.0;
+        double eye_z;
+        if (orthographic) {
+          eye_z = 0.5 * (ndc * (far_plane - near_plane) + far_plane + near_plane);
+        } else {
+          eye_z = 2.0 * far_plane * near_plane /
+                  (far_plane + near_plane - ndc * (far_plane - near_plane));
+        }
+        depth[static_cast<size_t>(y) * W + x] = static_cast<float>(eye_z);
+      }
+    }
+  }
+  return depth;
+}
+
 }  // namespace
 
 Status RenderOptions::Check() const {
@@ -94,6 +165,29 @@ struct OffscreenRenderer::Impl {
   std::unique_ptr<MeshDrawer> drawer;
   std::string name;
   std::vector<Framebuffers> kept;  // most recently used last
+
+  // The kept framebuffers of this size, sample count and colour attachments (made most recently
+  // used), or new ones in place of the least recently used beyond kKeptFramebuffers.
+  Status FramebuffersFor(int width, int height, int samples, int colors, const Framebuffers** fb) {
+    auto found = std::find_if(kept.begin(), kept.end(), [&](const Framebuffers& f) {
+      return f.width == width && f.height == height && f.samples == samples && f.colors == colors;
+    });
+    if (found != kept.end()) {
+      std::rotate(found, found + 1, kept.end());  // most recently used last
+    } else {
+      if (kept.size() >= kKeptFramebuffers) {
+        kept.front().Release();
+        kept.erase(kept.begin());
+      }
+      Framebuffers made;
+      made.width = width, made.height = height, made.samples = samples, made.colors = colors;
+      const Status s = made.Allocate();
+      if (!s.ok()) return s;
+      kept.push_back(made);
+    }
+    *fb = &kept.back();
+    return Status::Ok();
+  }
 
   ~Impl() {
     if (display != EGL_NO_DISPLAY) {
@@ -177,11 +271,6 @@ Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera,
   if (!eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, impl_->context)) {
     return Status::ProcessingError(EglError("cannot make the OpenGL context current"));
   }
-
-  // Framebuffers: a multisampled one to draw into, a single-sample one to read back; the same
-  // ones as last time when the size, samples and attachments agree. One sample is drawn into the
-  // single-sample framebuffer itself: a multisampled renderbuffer asked for one sample gets the
-  // driver's smallest count (4 on llvmpipe), which is not what "1" asks for.
   const int samples = std::max(1, options.samples);
   GLint max_samples = 1;
   glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
@@ -192,48 +281,10 @@ Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera,
   }
   const bool resolve = samples > 1;
   const int colors = options.albedo ? 2 : 1;  // colour attachments: lit (and albedo)
-  const GLenum attachments[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-  auto& kept = impl_->kept;
-  auto found = std::find_if(kept.begin(), kept.end(), [&](const Framebuffers& f) {
-    return f.width == W && f.height == H && f.samples == samples && f.colors == colors;
-  });
-  if (found != kept.end()) {
-    std::rotate(found, found + 1, kept.end());  // most recently used last
-  } else {
-    if (kept.size() >= kKeptFramebuffers) {
-      kept.front().Release();
-      kept.erase(kept.begin());
-    }
-    Framebuffers fb;
-    fb.width = W, fb.height = H, fb.samples = samples, fb.colors = colors;
-    glGenFramebuffers(2, fb.fbo);
-    glGenRenderbuffers(4, fb.color_rb);
-    glGenRenderbuffers(2, fb.depth_rb);
-    for (int i = resolve ? 0 : 1; i < 2; ++i) {
-      const int n = i == 0 ? samples : 0;
-      glBindFramebuffer(GL_FRAMEBUFFER, fb.fbo[i]);
-      for (int c = 0; c < colors; ++c) {
-        glBindRenderbuffer(GL_RENDERBUFFER, fb.color_rb[2 * i + c]);
-        glRenderbufferStorageMultisample(GL_RENDERBUFFER, n, GL_RGBA8, W, H);
-        glFramebufferRenderbuffer(GL_FRAMEBUFFER, attachments[c], GL_RENDERBUFFER,
-                                  fb.color_rb[2 * i + c]);
-      }
-      glBindRenderbuffer(GL_RENDERBUFFER, fb.depth_rb[i]);
-      glRenderbufferStorageMultisample(GL_RENDERBUFFER, n, GL_DEPTH_COMPONENT32F, W, H);
-      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
-                                fb.depth_rb[i]);
-      glDrawBuffers(colors, attachments);
-      if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-        fb.Release();
-        return Status::ProcessingError("offscreen framebuffer is incomplete");
-      }
-    }
-    kept.push_back(fb);
-  }
-  const GLuint* fbo = kept.back().fbo;
-  const GLuint draw_fbo = resolve ? fbo[0] : fbo[1];
-  glBindFramebuffer(GL_FRAMEBUFFER, draw_fbo);
-  glDrawBuffers(colors, attachments);
+  const Framebuffers* fb = nullptr;
+  if (!(s = impl_->FramebuffersFor(W, H, samples, colors, &fb)).ok()) return s;
+  glBindFramebuffer(GL_FRAMEBUFFER, resolve ? fb->fbo[0] : fb->fbo[1]);
+  glDrawBuffers(colors, kColorAttachments);
   glViewport(0, 0, W, H);
   glClearColor(options.background.x(), options.background.y(), options.background.z(), 1.f);
   glClearDepth(1.0);
@@ -246,17 +297,8 @@ Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera,
   impl_->drawer->Draw(mesh, camera, options, &near_plane, &far_plane);
 
   // Resolve and read back.
-  if (resolve) {
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo[0]);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo[1]);
-    for (int c = 0; c < colors; ++c) {  // each attachment resolved on its own
-      glReadBuffer(attachments[c]);
-      glDrawBuffer(attachments[c]);
-      glBlitFramebuffer(0, 0, W, H, 0, 0, W, H, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-    }
-    glBlitFramebuffer(0, 0, W, H, 0, 0, W, H, GL_DEPTH_BUFFER_BIT, GL_NEAREST);
-  }
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo[1]);
+  if (resolve) Resolve(*fb);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, fb->fbo[1]);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
   Image color = ReadFramebufferColor(W, H);
   Image albedo;
@@ -274,25 +316,7 @@ Status OffscreenRenderer::Render(const Mesh& mesh, const Camera& camera,
   result->height = H;
   result->color = std::move(color);
   result->albedo = std::move(albedo);
-  result->depth.assign(static_cast<size_t>(W) * H, std::numeric_limits<float>::infinity());
-  for (int y = 0; y < H; ++y) {
-    const int src_row = H - 1 - y;
-    for (int x = 0; x < W; ++x) {
-      const size_t si = static_cast<size_t>(src_row) * W + x;
-      const float d = zbuf[si];
-      if (d < 1.f) {
-        const double ndc = 2.0 * d - 1.0;
-        double eye_z;
-        if (camera.orthographic) {
-          eye_z = 0.5 * (ndc * (far_plane - near_plane) + far_plane + near_plane);
-        } else {
-          eye_z = 2.0 * far_plane * near_plane /
-                  (far_plane + near_plane - ndc * (far_plane - near_plane));
-        }
-        result->depth[static_cast<size_t>(y) * W + x] = static_cast<float>(eye_z);
-      }
-    }
-  }
+  result->depth = EyeDepths(zbuf, W, H, camera.orthographic, near_plane, far_plane);
   return Status::Ok();
 }
 
