@@ -115,6 +115,95 @@ bool SibsonCoordinates(const Delaunay& dt, const Point& q, Delaunay::Cell_handle
   }
   return true;
 }
+
+// The sizes and finiteness of Precompute's inputs, and that `bound` names controls.
+Status CheckInputs(const Eigen::MatrixXd& controls, const Eigen::MatrixXd& points,
+                   const std::vector<int>& bound) {
+  const int nc = static_cast<int>(controls.rows()), np = static_cast<int>(points.rows());
+  if (nc < 4 || controls.cols() != 3 || points.cols() != 3) {
+    return Status::InvalidArgument(
+        "DFFD needs at least 4 control points (#C by 3) and #P by 3 points");
+  }
+  if (!controls.allFinite() || !points.allFinite()) {
+    return Status::InvalidArgument("DFFD control points or points are not finite");
+  }
+  if (!bound.empty() && static_cast<int>(bound.size()) != np) {
+    return Status::InvalidArgument("DFFD bound list must have one entry per point");
+  }
+  for (int b : bound) {
+    if (b >= nc) return Status::InvalidArgument("DFFD bound list names a missing control point");
+  }
+  return Status::Ok();
+}
+
+// The box: 3 x 3 x 3 points (#box by 3; 26 without the centre) around the controls and the
+// points, box_margin of their bounding box larger on every side. `diagonal`: the length of that
+// bounding box's diagonal.
+Eigen::MatrixXd BoxPoints(const Eigen::MatrixXd& controls, const Eigen::MatrixXd& points,
+                          const DirichletFfdOptions& options, double* diagonal) {
+  Eigen::Vector3d lo = controls.colwise().minCoeff().transpose(),
+                  hi = controls.colwise().maxCoeff().transpose();
+  if (points.rows() > 0) {
+    lo = lo.cwiseMin(points.colwise().minCoeff().transpose());
+    hi = hi.cwiseMax(points.colwise().maxCoeff().transpose());
+  }
+  const Eigen::Vector3d size = (hi - lo).cwiseMax(1e-9);
+  *diagonal = size.norm();
+  const Eigen::Vector3d blo = lo - options.box_margin * size, bhi = hi + options.box_margin * size;
+  Eigen::MatrixXd box(options.box_centre ? 27 : 26, 3);
+  for (int i = 0, k = 0; i < 27; ++i) {
+    if (i == 13 && !options.box_centre) continue;  // lattice index 13 is the centre
+    const int a = i % 3, b = (i / 3) % 3, c = i / 9;
+    const Eigen::Vector3d t(a * 0.5, b * 0.5, c * 0.5);
+    box.row(k++) = (blo + t.cwiseProduct(bhi - blo)).transpose();
+  }
+  return box;
+}
+
+// The triangulation's nodes (info = node index): the controls, each coordinate jittered by up to
+// `jitter` (a fixed seed: deterministic), then the box points.
+std::vector<std::pair<Point, int>> Nodes(const Eigen::MatrixXd& controls,
+                                         const Eigen::MatrixXd& box, double jitter) {
+  const int nc = static_cast<int>(controls.rows()), nb = static_cast<int>(box.rows());
+  std::mt19937 rng(12345);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<std::pair<Point, int>> nodes;
+  nodes.reserve(nc + nb);
+  for (int j = 0; j < nc; ++j) {
+    nodes.emplace_back(Point(controls(j, 0) + jitter * u(rng), controls(j, 1) + jitter * u(rng),
+                             controls(j, 2) + jitter * u(rng)),
+                       j);
+  }
+  for (int i = 0; i < nb; ++i) nodes.emplace_back(Point(box(i, 0), box(i, 1), box(i, 2)), nc + i);
+  return nodes;
+}
+
+// The weights' triplets (point, node, normalized Sibson coordinate); a bound point has weight 1
+// on its control (`bound_count` counts them). Fails when a point lies outside the hull.
+Status WeightTriplets(const Delaunay& dt, const Eigen::MatrixXd& points,
+                      const std::vector<int>& bound, std::vector<Eigen::Triplet<double>>* triplets,
+                      int* bound_count) {
+  const int np = static_cast<int>(points.rows());
+  triplets->reserve(static_cast<size_t>(np) * 16);
+  std::vector<std::pair<int, double>> coords;  // (node index, unnormalized weight)
+  Delaunay::Cell_handle hint;
+  for (int i = 0; i < np; ++i) {
+    if (!bound.empty() && bound[i] >= 0) {
+      triplets->emplace_back(i, bound[i], 1.0);
+      ++*bound_count;
+      continue;
+    }
+    double norm = 0;
+    const Point q(points(i, 0), points(i, 1), points(i, 2));
+    // (consecutive points are near each other: each starts from the last one's cell)
+    if (!SibsonCoordinates(dt, q, &hint, &coords, &norm) || !(norm > 0)) {
+      return Status::ProcessingError("DFFD point " + std::to_string(i) +
+                                     " lies outside the control hull");
+    }
+    for (const auto& [v, w] : coords) triplets->emplace_back(i, v, w / norm);
+  }
+  return Status::Ok();
+}
 }  // namespace
 
 Status DirichletFfdOptions::Check() const {
@@ -132,56 +221,17 @@ Status DirichletFfd::Precompute(const Eigen::MatrixXd& controls, const Eigen::Ma
   const auto t0 = std::chrono::steady_clock::now();
   Status s = options.Check();
   if (!s.ok()) return s;
+  if (!(s = CheckInputs(controls, points, bound)).ok()) return s;
   const int nc = static_cast<int>(controls.rows()), np = static_cast<int>(points.rows());
-  if (nc < 4 || controls.cols() != 3 || points.cols() != 3) {
-    return Status::InvalidArgument(
-        "DFFD needs at least 4 control points (#C by 3) and #P by 3 points");
-  }
-  if (!controls.allFinite() || !points.allFinite()) {
-    return Status::InvalidArgument("DFFD control points or points are not finite");
-  }
-  if (!bound.empty() && static_cast<int>(bound.size()) != np) {
-    return Status::InvalidArgument("DFFD bound list must have one entry per point");
-  }
-  for (int b : bound) {
-    if (b >= nc) return Status::InvalidArgument("DFFD bound list names a missing control point");
-  }
-
-  // The box: 3 x 3 x 3 points around everything.
-  Eigen::Vector3d lo = controls.colwise().minCoeff().transpose(),
-                  hi = controls.colwise().maxCoeff().transpose();
-  if (np > 0) {
-    lo = lo.cwiseMin(points.colwise().minCoeff().transpose());
-    hi = hi.cwiseMax(points.colwise().maxCoeff().transpose());
-  }
-  const Eigen::Vector3d size = (hi - lo).cwiseMax(1e-9);
-  const Eigen::Vector3d blo = lo - options.box_margin * size, bhi = hi + options.box_margin * size;
-  const int nb = options.box_centre ? 27 : 26;
-  Eigen::MatrixXd box(nb, 3);
-  for (int i = 0, k = 0; i < 27; ++i) {
-    if (i == 13 && !options.box_centre) continue;  // lattice index 13 is the centre
-    const int a = i % 3, b = (i / 3) % 3, c = i / 9;
-    const Eigen::Vector3d t(a * 0.5, b * 0.5, c * 0.5);
-    box.row(k++) = (blo + t.cwiseProduct(bhi - blo)).transpose();
-  }
-
-  // Triangulate jittered controls + box points (info = node index).
-  std::mt19937 rng(12345);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const double jitter = options.jitter * size.norm();
-  std::vector<std::pair<Point, int>> nodes;
-  nodes.reserve(nc + nb);
-  for (int j = 0; j < nc; ++j) {
-    nodes.emplace_back(Point(controls(j, 0) + jitter * u(rng), controls(j, 1) + jitter * u(rng),
-                             controls(j, 2) + jitter * u(rng)),
-                       j);
-  }
-  for (int i = 0; i < nb; ++i) nodes.emplace_back(Point(box(i, 0), box(i, 1), box(i, 2)), nc + i);
+  double diagonal = 0;
+  const Eigen::MatrixXd box = BoxPoints(controls, points, options, &diagonal);
+  const int nb = static_cast<int>(box.rows());
+  const std::vector<std::pair<Point, int>> nodes = Nodes(controls, box, options.jitter * diagonal);
   // The range insertion orders the points by a spatial sort that draws on CGAL's default random
   // generator, which is seeded from the clock: a fixed seed makes the triangulation, and with it
   // the summation order of every weight, the same in every run.
   CGAL::get_default_random() = CGAL::Random(0);
-  Delaunay dt(nodes.begin(), nodes.end());
+  const Delaunay dt(nodes.begin(), nodes.end());
   if (dt.dimension() != 3)
     return Status::ProcessingError("DFFD control points are degenerate (flat)");
   if (static_cast<int>(dt.number_of_vertices()) != nc + nb) {
@@ -189,27 +239,9 @@ Status DirichletFfd::Precompute(const Eigen::MatrixXd& controls, const Eigen::Ma
                                    std::to_string(nc + nb - dt.number_of_vertices()) +
                                    " duplicates)");
   }
-
   std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(static_cast<size_t>(np) * 16);
-  std::vector<std::pair<int, double>> coords;  // (node index, unnormalized weight)
   int bound_count = 0;
-  Delaunay::Cell_handle hint;
-  for (int i = 0; i < np; ++i) {
-    if (!bound.empty() && bound[i] >= 0) {
-      triplets.emplace_back(i, bound[i], 1.0);
-      ++bound_count;
-      continue;
-    }
-    double norm = 0;
-    const Point q(points(i, 0), points(i, 1), points(i, 2));
-    // (consecutive points are near each other: each starts from the last one's cell)
-    if (!SibsonCoordinates(dt, q, &hint, &coords, &norm) || !(norm > 0)) {
-      return Status::ProcessingError("DFFD point " + std::to_string(i) +
-                                     " lies outside the control hull");
-    }
-    for (const auto& [v, w] : coords) triplets.emplace_back(i, v, w / norm);
-  }
+  if (!(s = WeightTriplets(dt, points, bound, &triplets, &bound_count)).ok()) return s;
   ffd->weights_.resize(np, nc + nb);
   ffd->weights_.setFromTriplets(triplets.begin(), triplets.end());
   ffd->weights_.makeCompressed();
