@@ -59,6 +59,65 @@ struct Polyline {
   }
 };
 
+/// The stretch of a contour (its nodes at `q`) from node `first` to node `last`, as node indices;
+/// a closed contour goes the way round whose length is nearer `stroke_length`.
+std::vector<int> Stretch(const std::vector<Eigen::Vector2d>& q, int first, int last, bool closed,
+                         double stroke_length) {
+  const int n = static_cast<int>(q.size());
+  auto walk = [&](int step) {
+    std::vector<int> v;
+    for (int k = first;; k = (k + step + n) % n) {
+      v.push_back(k);
+      if (k == last) break;
+    }
+    return v;
+  };
+  auto path_length = [&](const std::vector<int>& v) {
+    double l = 0;
+    for (size_t j = 1; j < v.size(); ++j) l += (q[v[j]] - q[v[j - 1]]).norm();
+    return l;
+  };
+  std::vector<int> stretch = walk(first < last ? 1 : -1);
+  if (closed) {
+    std::vector<int> other = walk(first < last ? -1 : 1);
+    if (std::abs(path_length(other) - stroke_length) <
+        std::abs(path_length(stretch) - stroke_length))
+      stretch = std::move(other);
+  }
+  return stretch;
+}
+
+/// The stroke's arc length for each node of the stretch: pinned nodes (`anchored`) stay, at
+/// their projection; the other end nodes go to the stroke's ends; the nodes between are spread in
+/// proportion to their spacing before (their positions `q`, by node index).
+std::vector<double> StrokeParameters(const Polyline& line, const std::vector<Eigen::Vector2d>& q,
+                                     const std::vector<int>& stretch,
+                                     const std::vector<bool>& anchored) {
+  const int m = static_cast<int>(stretch.size());
+  std::vector<double> before_s(m, 0), s(m, 0);
+  std::vector<bool> fixed(m);
+  for (int j = 0; j < m; ++j) {
+    if (j > 0) before_s[j] = before_s[j - 1] + (q[stretch[j]] - q[stretch[j - 1]]).norm();
+    fixed[j] = anchored[j] || j == 0 || j == m - 1;
+    if (anchored[j])
+      s[j] = line.Project(q[stretch[j]]);
+    else if (j == m - 1)
+      s[j] = line.length();
+  }
+  for (int a = 0, b = 1; b < m; ++b) {
+    if (!fixed[b]) continue;
+    s[b] = std::max(s[b], s[a]);  // anchors keep the stroke's order
+    for (int j = a + 1; j < b; ++j) {
+      const double span = before_s[b] - before_s[a];
+      const double t =
+          span > 0 ? (before_s[j] - before_s[a]) / span : static_cast<double>(j - a) / (b - a);
+      s[j] = s[a] + t * (s[b] - s[a]);
+    }
+    a = b;
+  }
+  return s;
+}
+
 }  // namespace
 
 std::vector<Eigen::Vector2d> SmoothStroke(const std::vector<Eigen::Vector2d>& stroke,
@@ -248,14 +307,9 @@ Status EditSession::SetAnchored(PointRef p, bool anchored) {
   return Status::Ok();
 }
 
-Status EditSession::Oversketch(View view, const std::vector<Eigen::Vector2d>& stroke,
-                               OversketchSummary* summary) {
-  std::vector<Eigen::Vector2d> smooth = SmoothStroke(stroke, options_.sketch_min_spacing_px);
-  if (smooth.size() < 2) return Status::InvalidArgument("the stroke is too short");
-  const Polyline line(std::move(smooth));
-  // The contour with nodes nearest both ends of the stroke.
+const Contour* EditSession::SnapStroke(View view, const Eigen::Vector2d& start,
+                                       const Eigen::Vector2d& end, int* first, int* last) const {
   const Contour* contour = nullptr;
-  int first = -1, last = -1;
   double best = 1e300;
   for (const Contour* c : Contours(view)) {
     int a = -1, b = -1;
@@ -263,12 +317,22 @@ Status EditSession::Oversketch(View view, const std::vector<Eigen::Vector2d>& st
     double da = snap, db = snap;
     for (int k = 0; k < static_cast<int>(c->nodes.size()); ++k) {
       const Eigen::Vector2d q = Position({generic().FindPoint(c->nodes[k]), view});
-      if ((q - line.p.front()).norm() <= da) da = (q - line.p.front()).norm(), a = k;
-      if ((q - line.p.back()).norm() <= db) db = (q - line.p.back()).norm(), b = k;
+      if ((q - start).norm() <= da) da = (q - start).norm(), a = k;
+      if ((q - end).norm() <= db) db = (q - end).norm(), b = k;
     }
     if (a < 0 || b < 0 || a == b || da + db >= best) continue;
-    best = da + db, contour = c, first = a, last = b;
+    best = da + db, contour = c, *first = a, *last = b;
   }
+  return contour;
+}
+
+Status EditSession::Oversketch(View view, const std::vector<Eigen::Vector2d>& stroke,
+                               OversketchSummary* summary) {
+  std::vector<Eigen::Vector2d> smooth = SmoothStroke(stroke, options_.sketch_min_spacing_px);
+  if (smooth.size() < 2) return Status::InvalidArgument("the stroke is too short");
+  const Polyline line(std::move(smooth));
+  int first = -1, last = -1;
+  const Contour* contour = SnapStroke(view, line.p.front(), line.p.back(), &first, &last);
   if (!contour) {
     return Status::InvalidArgument(
         "the stroke does not start and end near two nodes of one contour (within " +
@@ -281,53 +345,11 @@ Status EditSession::Oversketch(View view, const std::vector<Eigen::Vector2d>& st
     ids[k] = generic().FindPoint(contour->nodes[k]);
     q[k] = Position({ids[k], view});
   }
-  // The stretch from the node at the stroke's start to the one at its end; a closed contour
-  // goes the way round whose length is nearer the stroke's.
-  auto walk = [&](int step) {
-    std::vector<int> v;
-    for (int k = first;; k = (k + step + n) % n) {
-      v.push_back(k);
-      if (k == last) break;
-    }
-    return v;
-  };
-  auto path_length = [&](const std::vector<int>& v) {
-    double l = 0;
-    for (size_t j = 1; j < v.size(); ++j) l += (q[v[j]] - q[v[j - 1]]).norm();
-    return l;
-  };
-  std::vector<int> stretch = walk(first < last ? 1 : -1);
-  if (contour->closed) {
-    std::vector<int> other = walk(first < last ? -1 : 1);
-    if (std::abs(path_length(other) - line.length()) <
-        std::abs(path_length(stretch) - line.length()))
-      stretch = std::move(other);
-  }
-  // Stroke parameters: pinned nodes stay, at their projection; the other end nodes go to the
-  // stroke's ends; the nodes between are spread in proportion to their spacing before.
+  const std::vector<int> stretch = Stretch(q, first, last, contour->closed, line.length());
   const int m = static_cast<int>(stretch.size());
-  std::vector<double> before_s(m, 0), s(m, 0);
-  std::vector<bool> anchored(m), fixed(m);
-  for (int j = 0; j < m; ++j) {
-    if (j > 0) before_s[j] = before_s[j - 1] + (q[stretch[j]] - q[stretch[j - 1]]).norm();
-    anchored[j] = Pinned({ids[stretch[j]], view});
-    fixed[j] = anchored[j] || j == 0 || j == m - 1;
-    if (anchored[j])
-      s[j] = line.Project(q[stretch[j]]);
-    else if (j == m - 1)
-      s[j] = line.length();
-  }
-  for (int a = 0, b = 1; b < m; ++b) {
-    if (!fixed[b]) continue;
-    s[b] = std::max(s[b], s[a]);  // anchors keep the stroke's order
-    for (int j = a + 1; j < b; ++j) {
-      const double span = before_s[b] - before_s[a];
-      const double t =
-          span > 0 ? (before_s[j] - before_s[a]) / span : static_cast<double>(j - a) / (b - a);
-      s[j] = s[a] + t * (s[b] - s[a]);
-    }
-    a = b;
-  }
+  std::vector<bool> anchored(m);
+  for (int j = 0; j < m; ++j) anchored[j] = Pinned({ids[stretch[j]], view});
+  const std::vector<double> s = StrokeParameters(line, q, stretch, anchored);
   const DetectedFeatures before = features_;
   OversketchSummary sum;
   sum.contour = contour->name;

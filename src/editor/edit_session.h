@@ -139,6 +139,10 @@ class EditSession {
  private:
   EditSession() = default;
   void Changed(const DetectedFeatures& before);  // one undo step, revision + 1
+  // The contour of Contours(view) with nodes nearest both ends of a stroke (each within the
+  // sketch snap), with the indices of those nodes among its nodes; null when there is none.
+  const Contour* SnapStroke(View view, const Eigen::Vector2d& start, const Eigen::Vector2d& end,
+                            int* first, int* last) const;
   // Undo/redo: the current state onto `to`, the last of `from` back.
   bool Step(std::vector<DetectedFeatures>* from, std::vector<DetectedFeatures>* to);
   const PhotoPipeline* pipeline_ = nullptr;
