@@ -79,6 +79,72 @@ struct Timed {
   std::map<std::string, double> stages;
 };
 
+// Fits `scan` n times into *r: the median of the fit times, and the stage times of the last fit.
+Status TimedFit(const ScanFitter& fitter, const Mesh& scan, int n, ScanHead* r, Timed* timed) {
+  std::vector<double> secs;
+  const auto fit = [&] { return fitter.Run(scan, r); };
+  const Status s = bench::TimeRuns(n, fit, &secs);
+  if (!s.ok()) return s;
+  timed->median_seconds = bench::Median(secs);
+  timed->stages = r->head.seconds;
+  return Status::Ok();
+}
+
+// The fitted head's accuracy against the scan, and that of the transform the fit produced
+// ("direct"), the coarse (DFFD) and fine-fit stages and the generic head, into (*o)["accuracy"];
+// the scale into (*o)["mm_per_scan_unit"].
+void AccuracyJson(const GenericHead& head, const Mesh& scan, const ScanHead& r, nlohmann::json* o) {
+  const std::vector<std::string> marks = {"eye_outer_corner_l", "eye_outer_corner_r",
+                                          "nose_tip",           "chin_bottom",
+                                          "lip_corner_l",       "lip_corner_r"};
+  // head -> scan, exactly the inverse of the fit's scan -> head similarity.
+  const Eigen::Matrix4d to_scan = r.scan_to_head.inverse();
+  std::vector<Eigen::Vector3d> scan_marks;
+  std::vector<int> head_marks;
+  for (const auto& m : marks) {
+    const int i = head.FindPoint(m);
+    head_marks.push_back(i);
+    scan_marks.push_back(
+        (to_scan * r.head.mesh.V.row(head.points[i].vertex).transpose().homogeneous())
+            .hnormalized());
+  }
+  const double mm_per_unit = 91.0 / (scan_marks[0] - scan_marks[1]).head<2>().norm();
+  (*o)["mm_per_scan_unit"] = mm_per_unit;
+  AccuracyOptions direct;
+  direct.icp_iterations = 0;
+  direct.start = to_scan;
+  const Eigen::Vector3d nose = scan_marks[2];
+  nlohmann::json& a = (*o)["accuracy"];
+  a["fitted"] = HeadAccuracy(head, r.head.mesh.V, scan, scan_marks, head_marks, nose, mm_per_unit);
+  a["fitted_direct"] =
+      HeadAccuracy(head, r.head.mesh.V, scan, scan_marks, head_marks, nose, mm_per_unit, direct);
+  a["coarse_dffd"] = HeadAccuracy(head, r.coarse, scan, scan_marks, head_marks, nose, mm_per_unit);
+  a["fine_fit"] = HeadAccuracy(head, r.fine, scan, scan_marks, head_marks, nose, mm_per_unit);
+  a["generic_head"] =
+      HeadAccuracy(head, head.mesh.V, scan, scan_marks, head_marks, nose, mm_per_unit);
+}
+
+nlohmann::json FitSummaryJson(const ScanFitSummary& s) {
+  return {{"front_depths", s.front_depths},         {"grazing_points", s.grazing_points},
+          {"covers_back", s.covers_back},           {"side_points_dropped", s.side_points_dropped},
+          {"reliable_points", s.reliable_points},   {"fine_vertices", s.fine_vertices},
+          {"refined_vertices", s.refined_vertices}, {"refine_iterations", s.refine_iterations},
+          {"refine_rms_mm", s.refine_rms_mm}};
+}
+
+// The fit time of the scan subdivided twice (about 142k vertices for the full LPS scan).
+Status DenseScanJson(const ScanFitter& fitter, const Mesh& scan, int repeat, nlohmann::json* o) {
+  const Mesh dense = Subdivide(Subdivide(scan));
+  Timed td;
+  ScanHead rd;
+  const Status s = TimedFit(fitter, dense, std::max(1, repeat / 2), &rd, &td);
+  if (!s.ok()) return s;
+  *o = {{"vertices", dense.num_vertices()},
+        {"triangles", dense.num_faces()},
+        {"speed", {{"fit_seconds_median", td.median_seconds}, {"stage_seconds", td.stages}}}};
+  return Status::Ok();
+}
+
 int Run(const std::string& data, int repeat, const ScanFitOptions& options) {
   const std::string dir = data + "/scans/lee-perry-smith/";
   GenericHead head;
@@ -91,18 +157,6 @@ int Run(const std::string& data, int repeat, const ScanFitOptions& options) {
   nlohmann::json out;
   out["setup_seconds"] = setup_watch.Seconds();
   for (const auto& [k, v] : fitter->pipeline().create_seconds()) out["setup_part_seconds"][k] = v;
-  const std::vector<std::string> marks = {"eye_outer_corner_l", "eye_outer_corner_r",
-                                          "nose_tip",           "chin_bottom",
-                                          "lip_corner_l",       "lip_corner_r"};
-  auto run = [&](const Mesh& scan, int n, ScanHead* r, Timed* timed) -> Status {
-    std::vector<double> secs;
-    const auto fit = [&] { return fitter->Run(scan, r); };
-    const Status s = bench::TimeRuns(n, fit, &secs);
-    if (!s.ok()) return s;
-    timed->median_seconds = bench::Median(secs);
-    timed->stages = r->head.seconds;
-    return Status::Ok();
-  };
   for (const std::string name : {"lps_front_scan", "lps_full_scan"}) {
     Mesh scan;
     const Stopwatch read_watch;
@@ -111,36 +165,10 @@ int Run(const std::string& data, int repeat, const ScanFitOptions& options) {
     Timed timed;
     timed.read_seconds = read_watch.Seconds();
     ScanHead r;
-    if (!(st = run(scan, repeat, &r, &timed)).ok()) return bench::Fail(st, 4, name);
-    // head -> scan, exactly the inverse of the fit's scan -> head similarity.
-    const Eigen::Matrix4d to_scan = r.scan_to_head.inverse();
-    std::vector<Eigen::Vector3d> scan_marks;
-    std::vector<int> head_marks;
-    for (const auto& m : marks) {
-      const int i = head.FindPoint(m);
-      head_marks.push_back(i);
-      scan_marks.push_back(
-          (to_scan * r.head.mesh.V.row(head.points[i].vertex).transpose().homogeneous())
-              .hnormalized());
-    }
-    const double mm_per_unit = 91.0 / (scan_marks[0] - scan_marks[1]).head<2>().norm();
+    if (!(st = TimedFit(*fitter, scan, repeat, &r, &timed)).ok()) return bench::Fail(st, 4, name);
     nlohmann::json& o = out["scans"][name];
     o["vertices"] = scan.num_vertices();
-    o["mm_per_scan_unit"] = mm_per_unit;
-    AccuracyOptions direct;
-    direct.icp_iterations = 0;
-    direct.start = to_scan;
-    const Eigen::Vector3d nose = scan_marks[2];
-    o["accuracy"]["fitted"] =
-        HeadAccuracy(head, r.head.mesh.V, scan, scan_marks, head_marks, nose, mm_per_unit);
-    o["accuracy"]["fitted_direct"] =
-        HeadAccuracy(head, r.head.mesh.V, scan, scan_marks, head_marks, nose, mm_per_unit, direct);
-    o["accuracy"]["coarse_dffd"] =
-        HeadAccuracy(head, r.coarse, scan, scan_marks, head_marks, nose, mm_per_unit);
-    o["accuracy"]["fine_fit"] =
-        HeadAccuracy(head, r.fine, scan, scan_marks, head_marks, nose, mm_per_unit);
-    o["accuracy"]["generic_head"] =
-        HeadAccuracy(head, head.mesh.V, scan, scan_marks, head_marks, nose, mm_per_unit);
+    AccuracyJson(head, scan, r, &o);
     // The texture against the scan's own colours: the head re-rendered unlit with the views'
     // cameras, against the views (photo_bench's protocol).
     if (!(st = TextureFidelity(fitter->renderer(), head, r.head, &o["texture"])).ok())
@@ -148,26 +176,11 @@ int Run(const std::string& data, int repeat, const ScanFitOptions& options) {
     o["speed"] = {{"read_seconds", timed.read_seconds},
                   {"fit_seconds_median", timed.median_seconds},
                   {"stage_seconds", timed.stages}};
-    o["summary"] = {{"front_depths", r.summary.front_depths},
-                    {"grazing_points", r.summary.grazing_points},
-                    {"covers_back", r.summary.covers_back},
-                    {"side_points_dropped", r.summary.side_points_dropped},
-                    {"reliable_points", r.summary.reliable_points},
-                    {"fine_vertices", r.summary.fine_vertices},
-                    {"refined_vertices", r.summary.refined_vertices},
-                    {"refine_iterations", r.summary.refine_iterations},
-                    {"refine_rms_mm", r.summary.refine_rms_mm}};
-    if (std::string(name) == "lps_full_scan") {
-      const Mesh dense = Subdivide(Subdivide(scan));
-      Timed td;
-      ScanHead rd;
-      if (!(st = run(dense, std::max(1, repeat / 2), &rd, &td)).ok())
-        return bench::Fail(st, 4, "dense");
-      out["scans"]["lps_full_scan_subdivided"] = {
-          {"vertices", dense.num_vertices()},
-          {"triangles", dense.num_faces()},
-          {"speed", {{"fit_seconds_median", td.median_seconds}, {"stage_seconds", td.stages}}}};
-    }
+    o["summary"] = FitSummaryJson(r.summary);
+    if (name == "lps_full_scan" &&
+        !(st = DenseScanJson(*fitter, scan, repeat, &out["scans"]["lps_full_scan_subdivided"]))
+             .ok())
+      return bench::Fail(st, 4, "dense");
   }
   out["peak_memory_mb"] = PeakMemoryMb();
   return bench::PrintJson(out);
