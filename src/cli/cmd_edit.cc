@@ -19,6 +19,76 @@ struct EditArgs {
   PhotoPipelineOptions pipeline;
   HeadOutputOptions output;
 };
+
+// The editor on the photos of `args` (and the features to start from): reads them, opens the
+// window, saves through WriteHeadOutputs, prints the window's summary.
+int RunEdit(const Context& ctx, const std::shared_ptr<const EditArgs>& args) {
+  if (!args->screenshot.empty() && args->frames == 0)
+    return Fail(ctx, Status::InvalidArgument("--screenshot needs --frames N"));
+  EditorWindowOptions o;
+  Status s;
+  if (!args->script.empty() && !(s = ReadEditorScript(args->script, &o.script)).ok())
+    return Fail(ctx, s);
+  GenericHead head;
+  if (!(s = LoadGenericHead(DefaultGenericModelsFolder(), &head)).ok()) return Fail(ctx, s);
+  Image front, side;
+  if (!(s = ReadImage(args->front, &front)).ok()) return Fail(ctx, s);
+  if (!args->side.empty() && !(s = ReadImage(args->side, &side)).ok()) return Fail(ctx, s);
+  DetectedFeatures given;
+  if (!args->features.empty() && !(s = ReadFeaturesJson(args->features, head, &given)).ok())
+    return Fail(ctx, s);
+  // Before the models load (two seconds): a missing display is said at once.
+  if (!EditorDisplayAvailable())
+    return Fail(ctx, Status::ProcessingError(
+                         "no display for the editor window (run under X, or xvfb-run -a)"));
+  std::unique_ptr<PhotoPipeline> pipeline;
+  if (!(s = PhotoPipeline::Create(head, args->pipeline, &pipeline)).ok()) return Fail(ctx, s);
+  std::unique_ptr<EditSession> session;
+  PhotoInput failed = PhotoInput::kFront;
+  s = EditSession::Create(*pipeline, front, side, args->features.empty() ? nullptr : &given,
+                          EditorOptions(), &session, &failed);
+  if (!s.ok()) {
+    const std::string& which = failed == PhotoInput::kSide ? args->side : args->front;
+    return Fail(ctx, Status(s.code(), which + ": " + s.message()));
+  }
+  o.width = args->width, o.height = args->height;
+  o.max_frames = args->frames;
+  o.screenshot = args->screenshot;
+  o.vsync = !args->no_vsync;
+  o.save = [&head, args](const PhotoHead& result, std::string* message) {
+    // On the window's save thread: a renderer (EGL context) of its own for the previews.
+    std::unique_ptr<OffscreenRenderer> renderer;
+    Status st = OffscreenRenderer::Create(&renderer);
+    if (!st.ok()) return st;
+    nlohmann::json report;
+    st =
+        WriteHeadOutputs(args->out, head, result, renderer.get(), args->output,
+                         {{"front", args->front}, {"side", args->side}, {"edited", true}}, &report);
+    if (st.ok())
+      *message =
+          "saved " + args->out + " (" + fmt::format("{}", fmt::join(kHeadOutputFiles, ", ")) + ")";
+    return st;
+  };
+  EditorSummary summary;
+  if (!(s = RunEditor(session.get(), o, &summary)).ok()) return Fail(ctx, s);
+  for (const auto& m : summary.messages) spdlog::info("{}", m);
+  std::vector<double> u = summary.update_seconds;
+  std::sort(u.begin(), u.end());
+  const double median = u.empty() ? 0 : u[u.size() / 2], worst = u.empty() ? 0 : u.back();
+  spdlog::info("{} frames, {} edits, {} saves; head updates: median {:.0f} ms, worst {:.0f} ms",
+               summary.frames, summary.edits, summary.saves, 1000 * median, 1000 * worst);
+  PrintJson(ctx, {{"frames", summary.frames},
+                  {"seconds", summary.seconds},
+                  {"edits", summary.edits},
+                  {"saves", summary.saves},
+                  {"update_seconds", summary.update_seconds},
+                  {"update_seconds_median", median},
+                  {"messages", summary.messages},
+                  {"out", args->out}});
+  if (!summary.last_save.ok()) return Fail(ctx, summary.last_save);
+  return static_cast<int>(kExitOk);
+}
+
 }  // namespace
 
 void RegisterEdit(CLI::App& app, Context& ctx) {
@@ -55,74 +125,7 @@ void RegisterEdit(CLI::App& app, Context& ctx) {
       ->check(CLI::Range(1, 1000000));
   cmd->add_option("--screenshot", args->screenshot, "Save the last frame (with --frames)");
   cmd->add_flag("--no-vsync", args->no_vsync, "Draw as fast as possible");
-  cmd->callback([&ctx, args]() {
-    ctx.run = [&ctx, args]() {
-      if (!args->screenshot.empty() && args->frames == 0)
-        return Fail(ctx, Status::InvalidArgument("--screenshot needs --frames N"));
-      EditorWindowOptions o;
-      Status s;
-      if (!args->script.empty() && !(s = ReadEditorScript(args->script, &o.script)).ok())
-        return Fail(ctx, s);
-      GenericHead head;
-      if (!(s = LoadGenericHead(DefaultGenericModelsFolder(), &head)).ok()) return Fail(ctx, s);
-      Image front, side;
-      if (!(s = ReadImage(args->front, &front)).ok()) return Fail(ctx, s);
-      if (!args->side.empty() && !(s = ReadImage(args->side, &side)).ok()) return Fail(ctx, s);
-      DetectedFeatures given;
-      if (!args->features.empty() && !(s = ReadFeaturesJson(args->features, head, &given)).ok())
-        return Fail(ctx, s);
-      // Before the models load (two seconds): a missing display is said at once.
-      if (!EditorDisplayAvailable())
-        return Fail(ctx, Status::ProcessingError(
-                             "no display for the editor window (run under X, or xvfb-run -a)"));
-      std::unique_ptr<PhotoPipeline> pipeline;
-      if (!(s = PhotoPipeline::Create(head, args->pipeline, &pipeline)).ok()) return Fail(ctx, s);
-      std::unique_ptr<EditSession> session;
-      PhotoInput failed = PhotoInput::kFront;
-      s = EditSession::Create(*pipeline, front, side, args->features.empty() ? nullptr : &given,
-                              EditorOptions(), &session, &failed);
-      if (!s.ok()) {
-        const std::string& which = failed == PhotoInput::kSide ? args->side : args->front;
-        return Fail(ctx, Status(s.code(), which + ": " + s.message()));
-      }
-      o.width = args->width, o.height = args->height;
-      o.max_frames = args->frames;
-      o.screenshot = args->screenshot;
-      o.vsync = !args->no_vsync;
-      o.save = [&head, args](const PhotoHead& result, std::string* message) {
-        // On the window's save thread: a renderer (EGL context) of its own for the previews.
-        std::unique_ptr<OffscreenRenderer> renderer;
-        Status st = OffscreenRenderer::Create(&renderer);
-        if (!st.ok()) return st;
-        nlohmann::json report;
-        st = WriteHeadOutputs(args->out, head, result, renderer.get(), args->output,
-                              {{"front", args->front}, {"side", args->side}, {"edited", true}},
-                              &report);
-        if (st.ok())
-          *message = "saved " + args->out + " (" +
-                     fmt::format("{}", fmt::join(kHeadOutputFiles, ", ")) + ")";
-        return st;
-      };
-      EditorSummary summary;
-      if (!(s = RunEditor(session.get(), o, &summary)).ok()) return Fail(ctx, s);
-      for (const auto& m : summary.messages) spdlog::info("{}", m);
-      std::vector<double> u = summary.update_seconds;
-      std::sort(u.begin(), u.end());
-      const double median = u.empty() ? 0 : u[u.size() / 2], worst = u.empty() ? 0 : u.back();
-      spdlog::info("{} frames, {} edits, {} saves; head updates: median {:.0f} ms, worst {:.0f} ms",
-                   summary.frames, summary.edits, summary.saves, 1000 * median, 1000 * worst);
-      PrintJson(ctx, {{"frames", summary.frames},
-                      {"seconds", summary.seconds},
-                      {"edits", summary.edits},
-                      {"saves", summary.saves},
-                      {"update_seconds", summary.update_seconds},
-                      {"update_seconds_median", median},
-                      {"messages", summary.messages},
-                      {"out", args->out}});
-      if (!summary.last_save.ok()) return Fail(ctx, summary.last_save);
-      return static_cast<int>(kExitOk);
-    };
-  });
+  cmd->callback([&ctx, args]() { ctx.run = [&ctx, args]() { return RunEdit(ctx, args); }; });
 }
 
 }  // namespace headclone::cli
