@@ -40,7 +40,7 @@ struct Cell {
   std::string name;
   double distance_m = 0;  ///< camera to the face; 0: orthographic (the studio pair)
   double side_yaw = 90;   ///< degrees between the two views' directions
-  double side_pitch = 0;  ///< the head pitched (nose down > 0) in the side photo, degrees
+  double side_pitch = 0;  ///< the head pitched (chin down > 0) in the side photo, degrees
   double front_roll = 0;  ///< the head rolled in the front photo, degrees
   bool front_room = false, side_room = false;
 };
@@ -71,46 +71,19 @@ Mesh Turned(const Mesh& mesh, const Eigen::Vector3d& axis, double degrees) {
   return m;
 }
 
-// The camera of one photo: `yaw` degrees from the front toward the subject's left (0: front, 90:
-// the studio side view), orthographic like the studio's or a pinhole `distance_m` from the face
-// that frames the head as the orthographic one does (same scale at the head's centre).
-Camera CellCamera(const BoundingBox& box, double yaw, double distance_m, int size) {
-  Camera cam = FrameBox(box, View::kFront, size, size, 1.12);
-  const double t = yaw * M_PI / 180;
-  cam.rotation.row(0) = Eigen::Vector3d(std::cos(t), 0, -std::sin(t));
-  cam.rotation.row(1) = Eigen::Vector3d(0, 1, 0);
-  cam.rotation.row(2) = Eigen::Vector3d(std::sin(t), 0, std::cos(t));
-  if (distance_m > 0) {
-    // From the head's centre to the face (or to the side of the head) plus the distance.
-    const Eigen::Vector3d half = 0.5 * (box.max - box.min);
-    const double to_surface = std::abs(std::cos(t)) * half.z() + std::abs(std::sin(t)) * half.x();
-    cam.orthographic = false;
-    cam.distance = 1000 * distance_m + to_surface;
-    const double f = cam.pixels_per_unit * cam.distance;  // same scale at the centre
-    cam.fov_y_degrees = 2 * std::atan(0.5 * size / f) * 180 / M_PI;
-  }
-  return cam;
-}
-
-// The 35 mm-equivalent focal length of a pinhole camera (what --focal-mm takes).
-double Focal35mm(const Camera& cam) {
-  const double f = 0.5 * cam.height / std::tan(0.5 * cam.fov_y_degrees * M_PI / 180);
-  return f * 43.2666 / std::hypot(cam.width, cam.height);
-}
-
 Status CellPhotos(OffscreenRenderer* renderer, const Mesh& subject, const Cell& c, int size,
                   unsigned seed, Image* front, Image* side, double* focal_35mm) {
   const BoundingBox box = ComputeBoundingBox(subject.V);
   const RenderOptions light = StudioLighting();
-  const Camera fc = CellCamera(box, 0, c.distance_m, size);
-  const Camera sc = CellCamera(box, c.side_yaw, c.distance_m, size);
+  const Camera fc = PhotoSetupCamera(box, 0, 1000 * c.distance_m, size);
+  const Camera sc = PhotoSetupCamera(box, c.side_yaw, 1000 * c.distance_m, size);
   RenderResult r;
   Status s =
       renderer->Render(Turned(subject, Eigen::Vector3d::UnitZ(), c.front_roll), fc, light, &r);
   if (!s.ok()) return s;
   *front = std::move(r.color);
-  // Nose down: a turn about +x by a negative angle (y up, z out of the face).
-  if (!(s = renderer->Render(Turned(subject, Eigen::Vector3d::UnitX(), -c.side_pitch), sc, light,
+  // Chin down: a turn about +x by a positive angle (y up, z out of the face).
+  if (!(s = renderer->Render(Turned(subject, Eigen::Vector3d::UnitX(), c.side_pitch), sc, light,
                              &r))
            .ok())
     return s;
@@ -118,7 +91,7 @@ Status CellPhotos(OffscreenRenderer* renderer, const Mesh& subject, const Cell& 
   std::vector<char> truth;
   if (c.front_room) *front = InARoom(*front, seed, &truth);
   if (c.side_room) *side = InARoom(*side, seed + 100, &truth);
-  *focal_35mm = c.distance_m > 0 ? Focal35mm(fc) : 0;
+  *focal_35mm = Focal35mm(fc);
   return Status::Ok();
 }
 

@@ -163,6 +163,26 @@ bool CollectHeightPairs(const SideSilhouette& sil, const FrontMeasurements& fron
                         std::vector<HeightPair>* pairs) {
   pairs->clear();
   if (!FindProfileMarks(sil, front_m, face_box, marks)) return false;
+  // Marks out of their order down the face, or nearer each other than 1 % of the head's height,
+  // are not what their names say (two on one pixel: a mark taken twice, lips pressed into one
+  // line): both leave, the nose tip excepted. A top on the photo's edge is not the head's top.
+  static const char* kOrder[] = {"top",       "nasion",  "nose_tip",  "subnasale",
+                                 "upper_lip", "stomion", "lower_lip", "chin"};
+  const double gap = 0.01 * (sil.last - sil.top);
+  std::vector<std::string> drop;
+  const char* previous = nullptr;
+  for (const char* name : kOrder) {
+    const auto it = marks->find(name);
+    if (it == marks->end()) continue;
+    if (previous && it->second.y() - marks->at(previous).y() < gap) {
+      drop.push_back(previous);
+      drop.push_back(name);
+    }
+    previous = name;
+  }
+  if (sil.top <= 0) drop.push_back("top");
+  for (const std::string& name : drop)
+    if (name != "nose_tip") marks->erase(name);
   for (const auto& [name, front_row] : front_m.mark_rows) {
     const auto it = marks->find(name);
     if (it == marks->end()) continue;

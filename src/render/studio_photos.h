@@ -19,4 +19,14 @@ RenderOptions StudioLighting();
 Status RenderSubjectPhotos(OffscreenRenderer* renderer, const Mesh& mesh, int size,
                            SubjectPhotos* photos, const RenderOptions& lighting = StudioLighting());
 
+/// A camera of a photo taken the way people photograph each other: `yaw_degrees` from the front
+/// toward the subject's left (0: the front view, 90: the studio's side view), orthographic like
+/// the studio's when `distance_mm` is 0, else a pinhole camera `distance_mm` from the head's
+/// surface that frames the head as the orthographic one does (the same scale at the box's
+/// centre: a nearer camera has a wider lens, only the perspective changes).
+Camera PhotoSetupCamera(const BoundingBox& box, double yaw_degrees, double distance_mm, int size);
+
+/// A pinhole camera's 35 mm-equivalent focal length (what `headclone photos --focal-mm` takes).
+double Focal35mm(const Camera& camera);
+
 }  // namespace headclone

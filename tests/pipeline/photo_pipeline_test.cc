@@ -172,6 +172,73 @@ TEST_F(PhotoPath, ASidePhotoWithTheHeadPitchedIsMeasuredAndTurnedToAgree) {
             MedianError(upright.mesh.V, subject.mesh.V) + 0.3);
 }
 
+TEST_F(PhotoPath, AProfilePitchedFurtherThanItsMarksAllowIsFoundTurnedAndTurnedBack) {
+  // Pitched by 12 degrees or more, the profile's marks are not near the heights the top of the
+  // head and the nose tip predict; the side photo is tried turned about the nose tip. Tipped
+  // back, the long neck below a round skull also made the silhouette's recess test take the
+  // back of the head for the face; the nose's bump tells them apart. Chin down, two marks fell on
+  // one pixel and made the side frame 55 % too coarse (a 15 mm clone error); marks out of order
+  // or on top of each other are now left out. Measured: 1.73 mm upright, 2.34 mm tipped back.
+  RandomSubject subject;
+  ASSERT_TRUE(generator_.Make(4, {}, &subject).ok());
+  SubjectPhotos photos, pitched;
+  ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(), subject.mesh, 1024, &photos).ok());
+  PhotoHead upright;
+  ASSERT_TRUE(pipeline_->Run(photos.front, photos.side, &upright).ok());
+  for (double degrees : {-12.0, 12.0}) {
+    ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(),
+                                    Turned(subject.mesh, Eigen::Vector3d::UnitX(), degrees), 1024,
+                                    &pitched)
+                    .ok());
+    PhotoHead r;
+    const Status s = pipeline_->Run(photos.front, pitched.side, &r);
+    ASSERT_TRUE(s.ok()) << degrees << ": " << s.message();
+    EXPECT_FALSE(r.photos.side_m.was_facing_right) << degrees;
+
+    EXPECT_NEAR(r.photos.side_m.pitch_degrees, degrees, 1.5);
+    EXPECT_LT(MedianError(r.mesh.V, subject.mesh.V),
+              MedianError(upright.mesh.V, subject.mesh.V) + 0.75)
+        << degrees << " pitch " << r.photos.side_m.pitch_degrees << ", upright "
+        << MedianError(upright.mesh.V, subject.mesh.V);
+  }
+}
+
+TEST_F(PhotoPath, PhotosFromOneMetreCloneWellWhenTheFocalLengthIsKnown) {
+  // Pinhole cameras 1 m from the face, framing the head as the studio does (a 93 mm-equivalent
+  // lens): with the focal length (from the EXIF or --focal-mm) the perspective is undone and the
+  // clone is far better than the orthographic assumption's and than the generic head. Measured
+  // on subjects 1 and 2: 2.8 mm against 5.1 mm assumed orthographic and 4.5 mm generic (studio
+  // renders: 2.4 mm).
+  PhotoPipelineOptions o;
+  std::unique_ptr<PhotoPipeline> pinhole;
+  double with_focal = 0, orthographic = 0, generic = 0;
+  for (unsigned seed : {1u, 2u}) {
+    RandomSubject subject;
+    ASSERT_TRUE(generator_.Make(seed, {}, &subject).ok());
+    const BoundingBox box = ComputeBoundingBox(subject.mesh.V);
+    const Camera fc = PhotoSetupCamera(box, 0, 1000, 1024),
+                 sc = PhotoSetupCamera(box, 90, 1000, 1024);
+    if (!pinhole) {
+      o.cameras.front_focal_35mm = o.cameras.side_focal_35mm = Focal35mm(fc);
+      ASSERT_TRUE(PhotoPipeline::Create(*head_, o, &pinhole).ok());
+    }
+    RenderResult front, side;
+    ASSERT_TRUE(renderer_->Render(subject.mesh, fc, StudioLighting(), &front).ok());
+    ASSERT_TRUE(renderer_->Render(subject.mesh, sc, StudioLighting(), &side).ok());
+    PhotoHead a, b;
+    ASSERT_TRUE(pinhole->Run(front.color, side.color, &a).ok());
+    ASSERT_TRUE(pipeline_->Run(front.color, side.color, &b).ok());
+    with_focal += MedianError(a.mesh.V, subject.mesh.V);
+    orthographic += MedianError(b.mesh.V, subject.mesh.V);
+    generic += MedianError(head_->mesh.V, subject.mesh.V);
+  }
+  EXPECT_NEAR(o.cameras.front_focal_35mm, 93, 5);
+  EXPECT_LT(with_focal, 0.7 * orthographic)
+      << "focal known " << with_focal / 2 << " mm, orthographic " << orthographic / 2 << " mm";
+  EXPECT_LT(with_focal, 0.75 * generic)
+      << "focal known " << with_focal / 2 << " mm, generic " << generic / 2 << " mm";
+}
+
 TEST_F(PhotoPath, SnakesMovePointsTowardTheSubjectsOwn) {
   // Where the snakes trust a point, it is nearer the subject's own than where the generic
   // wireframe put it (the snakes' start), on average over the points they moved.
