@@ -2,7 +2,7 @@
 # the stages or a job (src/jobs) and prints.
 add_executable(headclone main.cc command.cc cmd_info.cc cmd_convert.cc cmd_render.cc cmd_photos.cc cmd_demo.cc
                          cmd_animate.cc cmd_view.cc cmd_edit.cc animation_input.cc cmd_scan.cc
-                         cmd_batch.cc)
+                         cmd_batch.cc cmd_web.cc)
 target_compile_definitions(headclone PRIVATE HEADCLONE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(headclone PRIVATE headclone_core headclone_render headclone_pipeline headclone_synth headclone_eval headclone_animation headclone_viewer headclone_rangefit headclone_editor headclone_jobs
                       opencv_core opencv_videoio CLI11::CLI11

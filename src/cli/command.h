@@ -44,5 +44,6 @@ void RegisterView(CLI::App& app, Context& ctx);
 void RegisterEdit(CLI::App& app, Context& ctx);
 void RegisterScan(CLI::App& app, Context& ctx);
 void RegisterBatch(CLI::App& app, Context& ctx);
+void RegisterWeb(CLI::App& app, Context& ctx);
 
 }  // namespace headclone::cli
