@@ -62,3 +62,8 @@ headclone_test(editor_test editor/edit_session_test.cc)
 add_dependencies(editor_test headclone)
 target_link_libraries(editor_test PRIVATE headclone_editor headclone_synth
                       nlohmann_json::nlohmann_json)
+
+headclone_test(web_test web/web_page_test.cc)
+add_dependencies(web_test headclone)
+target_compile_definitions(web_test PRIVATE
+  HEADCLONE_PAGE_CHECK="${CMAKE_CURRENT_SOURCE_DIR}/web/page_check.py")
