@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs every Debian package headclone needs to build, test and run. Idempotent: packages that
+# Installs every Debian package headclone needs to build, test and run (chromium: the web page's
+# test, in headless mode). Idempotent: packages that
 # are already installed are left alone, and apt is only called when something is missing.
 # Usage: sudo tools/setup.sh     (or as root)
 set -euo pipefail
@@ -18,7 +19,12 @@ packages=(
   nlohmann-json3-dev libtinygltf-dev libcli11-dev libspdlog-dev libfmt-dev libtbb-dev
   libimgui-dev
   clang libclang-rt-14-dev
+  python3 chromium
 )
+# npm installs three.js for `headclone web` (web/) and the glTF validator of the tests
+# (tools/gltf_validator). Debian's nodejs and npm unless an npm is there already (NodeSource's
+# nodejs carries its own npm and conflicts with Debian's).
+if ! command -v npm > /dev/null 2>&1; then packages+=(nodejs npm); fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -46,7 +46,7 @@ function frame(object) {
   const center = box.getCenter(new THREE.Vector3());
   const radius = Math.max(size.length() / 2, 1e-6);
   const half = Math.max(size.x, size.y, 1e-6) / 2;
-  const distance = (1.2 * half) / Math.tan(THREE.MathUtils.degToRad(camera.fov / 2)) + size.z / 2;
+  const distance = (1.15 * half) / Math.tan(THREE.MathUtils.degToRad(camera.fov / 2));
   camera.near = distance / 100;
   camera.far = distance * 100;
   camera.position.copy(center).add(new THREE.Vector3(0, 0, distance));
