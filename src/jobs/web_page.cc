@@ -144,6 +144,10 @@ Status MoveIntoPlace(const fs::path& staging, const fs::path& folder) {
 Status WriteWebPage(const std::string& glb, const std::string& folder,
                     const WebPageOptions& options, WebPageSummary* summary) {
   if (Status s = options.Check(); !s.ok()) return s;
+  std::error_code same;
+  if (fs::equivalent(fs::absolute(glb).parent_path(), folder, same))
+    return Status::InvalidArgument(folder + ": is the folder of " + glb +
+                                   "; the page goes into a folder of its own");
   Mesh mesh;
   if (Status s = ReadMesh(glb, &mesh); !s.ok()) return s;
   if (Status s = CheckViewerFolder(options.viewer_folder); !s.ok()) return s;

@@ -40,7 +40,8 @@ Status FindHeadGlb(const std::string& head, std::string* glb);
 /// when missing; files of the page's names are replaced, others stay). Everything is written into
 /// a hidden folder inside it first and moved into place, index.html last, so that a failure
 /// leaves no new file (and a folder this call created goes again). An input error naming what to
-/// run when three.js or the page's sources are missing.
+/// run when three.js or the page's sources are missing; an invalid argument when `folder` is the
+/// glb's own folder (the page's head.glb would replace a head folder's files).
 Status WriteWebPage(const std::string& glb, const std::string& folder,
                     const WebPageOptions& options, WebPageSummary* summary);
 

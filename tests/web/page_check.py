@@ -3,7 +3,8 @@
 web test (web_page_test.cc) asks: serves the page folder on 127.0.0.1 (a free port), drives
 Chromium through the DevTools protocol (a minimal WebSocket client: the standard library has
 none), and takes screenshots of the page as loaded, with a morph slider moved to 1, after a clip
-played, and with the clip scrubbed to its middle. Prints a JSON summary on stdout:
+played, with the clip scrubbed to its middle, and with the clip's middle asked for in the
+address (?clip=0&t=...); also opens an address naming a target the head has not. Prints a JSON summary on stdout:
 {"status", "report", "console_errors", "console_warnings", "screenshots": {step: png}}.
 
 Usage: page_check.py PAGE_DIR OUT_DIR TARGET_NAME
@@ -202,9 +203,14 @@ def run(page_dir, out_dir, target):
         for domain in ("Page", "Runtime", "Log"):
             tab.call(f"{domain}.enable")
         url = f"http://127.0.0.1:{server.server_address[1]}/index.html"
-        tab.call("Page.navigate", url=url)
-        tab.wait_event("Page.loadEventFired")
-        status = tab.evaluate(WAIT_READY)
+
+        def open_page(query):
+            """Loads the page with `query`; its data-status once it has drawn the head."""
+            tab.call("Page.navigate", url=url + query)
+            tab.wait_event("Page.loadEventFired")
+            return tab.evaluate(WAIT_READY)
+
+        status = open_page("")
         report = json.loads(tab.evaluate("document.documentElement.dataset.report || '{}'"))
 
         def shot(step):
@@ -232,6 +238,13 @@ def run(page_dir, out_dir, target):
             report["scrub_time"] = tab.evaluate("document.querySelector('.clip output').value")
             report["button"] = tab.evaluate("document.querySelector('.clip button').textContent")
         errors, warnings = console_messages(tab.events)
+        if status == "ready":
+            # The same state from the address, and an address asking for a target there is not.
+            open_page(f"?clip=0&t={report['clips'][0]['duration'] / 2}")
+            shot("linked")
+            report["bad_link_status"] = open_page("?target=no_such_target")
+            report["bad_link_message"] = tab.evaluate(
+                "document.getElementById('message').textContent")
         return {"status": status, "report": report, "console_errors": errors,
                 "console_warnings": warnings, "screenshots": shots}
     finally:

@@ -113,6 +113,9 @@ TEST(WebPage, FailuresLeaveNoPage) {
     EXPECT_EQ(testing::RunHeadclone("web " + head + " --out " + dir.path("page")).code, 3) << head;
     EXPECT_FALSE(fs::exists(dir.path("page"))) << head;
   }
+  // The page into the head's own folder: refused (its head.glb would replace the head's).
+  EXPECT_EQ(testing::RunHeadclone("web " + glb + " --out " + dir.path("")).code, 2);
+  EXPECT_FALSE(fs::exists(dir.path("index.html")));
   if (!ThreeMissing().empty()) return;
   // A folder where the page's index.html goes: an output error, and nothing else moved in.
   fs::create_directories(dir.path("taken/index.html"));
@@ -174,8 +177,14 @@ TEST(WebPage, ShowsTheHeadAndItsControlsInChromium) {
   ASSERT_TRUE(ReadMesh(dir.path("in.glb"), &head).ok());
   EXPECT_EQ(j["report"]["targets"].size(), head.morph_targets.size());
 
+  // An address that names a target the head has not: the page says so.
+  EXPECT_EQ(j["report"]["bad_link_status"], "error");
+  EXPECT_NE(j["report"]["bad_link_message"].get<std::string>().find("no_such_target"),
+            std::string::npos)
+      << j["report"]["bad_link_message"];
+
   std::map<std::string, Image> shots;
-  for (const char* step : {"loaded", "target", "played", "scrubbed"}) {
+  for (const char* step : {"loaded", "target", "played", "scrubbed", "linked"}) {
     ASSERT_TRUE(ReadImage(j["screenshots"][step].get<std::string>(), &shots[step]).ok()) << step;
     ASSERT_GE(shots[step].width, kViewWidth) << step;
   }
@@ -188,6 +197,8 @@ TEST(WebPage, ShowsTheHeadAndItsControlsInChromium) {
   EXPECT_GT(ChangedPixels(shots["loaded"], shots["played"]), 200);
   EXPECT_GT(ChangedPixels(shots["loaded"], shots["scrubbed"]), 200);
   EXPECT_LT(ChangedPixels(shots["target"], shots["scrubbed"]), target_changed / 10);
+  // The address ?clip=0&t=0.5 shows what scrubbing there does.
+  EXPECT_LT(ChangedPixels(shots["scrubbed"], shots["linked"]), target_changed / 10);
 }
 
 }  // namespace

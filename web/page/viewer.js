@@ -87,11 +87,11 @@ async function main() {
   // The state the address asks for.
   const request = readRequest(window.location.search);
   for (const { name, weight } of request.targets) {
-    if (!morphs.set(name, weight)) throw new Error(`no morph target called "${name}"`);
+    if (!morphs.set(name, weight)) throw new Error(`${GLB} has no morph target "${name}"`);
   }
   if (request.clip !== null) {
     const entry = clips.find(request.clip);
-    if (!entry) throw new Error(`no clip "${request.clip}"`);
+    if (!entry) throw new Error(`${GLB} has no clip "${request.clip}"`);
     clips.seek(entry, request.time);
   }
 
@@ -114,4 +114,5 @@ async function main() {
   renderer.setAnimationLoop(draw);
 }
 
-main().catch((error) => reportError(`${GLB}: ${error.message ?? error}`));
+// Loading errors name the file (three.js's messages do), the address's errors the glb.
+main().catch((error) => reportError(String(error.message ?? error)));
