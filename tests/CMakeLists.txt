@@ -19,7 +19,7 @@ endfunction()
 headclone_test(core_test core/mesh_test.cc core/image_io_test.cc core/mesh_io_test.cc
                core/vrml_io_test.cc core/mesh_checks_test.cc core/generic_head_test.cc
                core/pyramid_test.cc core/gltf_validator_test.cc core/hostile_input_test.cc
-               core/units_test.cc)
+               core/units_test.cc core/gltf_names_test.cc)
 target_compile_definitions(core_test PRIVATE
   HEADCLONE_MAKE_GENERIC_HEAD="$<TARGET_FILE:make_generic_head>")
 add_dependencies(core_test make_generic_head)
@@ -48,7 +48,7 @@ headclone_test(texture_test texture/photo_texture_test.cc)
 target_link_libraries(texture_test PRIVATE headclone_pipeline headclone_texture headclone_synth
                       headclone_eval)
 
-headclone_test(animation_test animation/animation_test.cc)
+headclone_test(animation_test animation/animation_test.cc animation/blendshapes_test.cc)
 target_link_libraries(animation_test PRIVATE headclone_animation headclone_viewer headclone_render
                       headclone_synth)
 

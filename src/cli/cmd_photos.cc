@@ -47,11 +47,13 @@ void RegisterPhotos(CLI::App& app, Context& ctx) {
   cmd->add_option("--texture-quality", args->output.jpeg_quality, "JPEG quality of texture.jpg")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
+  AddBlendshapesOption(cmd, &args->output.blendshapes);
   cmd->callback([&ctx, args]() {
     ctx.run = [&ctx, args]() {
-      GenericHead head;
-      Status s = LoadGenericHead(DefaultGenericModelsFolder(), &head);
+      Status s = args->output.Check();
       if (!s.ok()) return Fail(ctx, s);
+      GenericHead head;
+      if (!(s = LoadGenericHead(DefaultGenericModelsFolder(), &head)).ok()) return Fail(ctx, s);
       Image front, side;
       if (!(s = ReadImage(args->front, &front)).ok()) return Fail(ctx, s);
       if (!args->side.empty() && !(s = ReadImage(args->side, &side)).ok()) return Fail(ctx, s);

@@ -27,6 +27,7 @@ void AddScanFitOptions(CLI::App* cmd, ScanFitOptions* fit, HeadOutputOptions* ou
   cmd->add_option("--texture-quality", output->jpeg_quality, "JPEG quality of texture.jpg")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
+  AddBlendshapesOption(cmd, &output->blendshapes);
   cmd->add_option("--render-size", fit->views.render_size,
                   "Pixels of the front and side views the features are found on")
       ->check(CLI::Range(256, 4096))

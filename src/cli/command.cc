@@ -19,6 +19,15 @@ CLI::Validator FiniteRange(double min, double max) {
       "FLOAT in [" + CLI::detail::to_string(min) + " - " + CLI::detail::to_string(max) + "]");
 }
 
+CLI::Option* AddBlendshapesOption(CLI::App* cmd, std::string* set) {
+  return cmd
+      ->add_option("--blendshapes", *set,
+                   "Morph targets of head.glb: mpa (one per MPA) or arkit (the MPAs, the ARKit "
+                   "blendshapes and the Oculus visemes; docs/animation.md)")
+      ->check(CLI::IsMember({"mpa", "arkit"}))
+      ->capture_default_str();
+}
+
 int Fail(const Context& ctx, const Status& status) {
   spdlog::error("{}", status.message());
   const int code = ExitCodeFor(status);

@@ -16,6 +16,10 @@ namespace headclone::cli {
 /// NaN through: every comparison with it is false).
 CLI::Validator FiniteRange(double min, double max);
 
+/// --blendshapes SET (mpa or arkit: head.glb's morph targets, jobs/head_outputs.h) on `cmd`,
+/// bound to `set`.
+CLI::Option* AddBlendshapesOption(CLI::App* cmd, std::string* set);
+
 struct GlobalFlags {
   bool json = false;     ///< machine-readable summary on stdout
   bool quiet = false;    ///< only errors on stderr

@@ -261,7 +261,10 @@ struct GlbReader {
   std::vector<Eigen::RowVector3i> F;
   std::vector<int> face_part;
   bool any_uv = false, all_color = true;
-  std::map<std::pair<int, int>, int> block;  // (position accessor, node) -> vertex offset
+  // (position accessor, the node's world matrix) -> vertex offset: the primitives of a mesh, and
+  // the meshes of nodes in one frame (headclone's part meshes), that share a POSITION accessor
+  // share their vertices; an instance elsewhere gets its own.
+  std::map<std::pair<int, std::vector<double>>, int> block;
   int targets_mesh = -1, targets_offset = 0, targets_count = 0, targets_pos_acc = -1;
   std::vector<char> reached;
   std::vector<std::pair<int, Eigen::Matrix4d>> pending;
@@ -303,11 +306,11 @@ struct GlbReader {
     return material_of[gm] = static_cast<int>(mesh.materials.size()) - 1;
   }
 
-  // The vertices of primitive `prim` of node `ni` (POSITION in the world frame M, NORMAL,
-  // TEXCOORD_0, COLOR_0), once per (position accessor, node); returns their offset.
-  int AddVertexBlock(int ni, const tinygltf::Node& node, const tinygltf::Primitive& prim,
-                     int pos_acc, int nv, const Eigen::Matrix4d& M) {
-    auto key = std::make_pair(pos_acc, ni);
+  // The vertices of primitive `prim` of node `node` (POSITION in the world frame M, NORMAL,
+  // TEXCOORD_0, COLOR_0), once per (position accessor, world frame); returns their offset.
+  int AddVertexBlock(const tinygltf::Node& node, const tinygltf::Primitive& prim, int pos_acc,
+                     int nv, const Eigen::Matrix4d& M) {
+    auto key = std::make_pair(pos_acc, std::vector<double>(M.data(), M.data() + 16));
     if (auto it = block.find(key); it != block.end()) return it->second;
     const int base = static_cast<int>(V.size());
     block[key] = base;
@@ -357,15 +360,16 @@ struct GlbReader {
   }
 
   // One triangle primitive (primitive `pi` of the node's mesh `gm`): its vertices, one part
-  // and the part's faces.
-  void AddPrimitive(int ni, const tinygltf::Node& node, const tinygltf::Mesh& gm, size_t pi,
+  // and the part's faces. The part is named by the primitive's extras.part (headclone before
+  // part meshes), else by its mesh (and its index when the mesh has several primitives).
+  void AddPrimitive(const tinygltf::Node& node, const tinygltf::Mesh& gm, size_t pi,
                     const Eigen::Matrix4d& M) {
     const auto& prim = gm.primitives[pi];
     if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) return;
     auto pos_it = prim.attributes.find("POSITION");
     if (pos_it == prim.attributes.end()) reader.Fail("primitive without POSITION");
     const int nv = static_cast<int>(reader.Get(pos_it->second).count);
-    const int base = AddVertexBlock(ni, node, prim, pos_it->second, nv, M);
+    const int base = AddVertexBlock(node, prim, pos_it->second, nv, M);
     std::vector<uint32_t> idx;
     if (prim.indices >= 0) {
       idx = reader.Indices(prim.indices);
@@ -402,7 +406,7 @@ struct GlbReader {
       if (node.mesh >= static_cast<int>(model.meshes.size()))
         reader.Fail("mesh index out of range");
       const auto& gm = model.meshes[node.mesh];
-      for (size_t pi = 0; pi < gm.primitives.size(); ++pi) AddPrimitive(ni, node, gm, pi, M);
+      for (size_t pi = 0; pi < gm.primitives.size(); ++pi) AddPrimitive(node, gm, pi, M);
     }
   }
 

@@ -1,7 +1,8 @@
 // glTF 2.0 binary (.glb) writing through tinygltf (private to gltf_write.cc and gltf_read.cc):
-// one mesh with a primitive per part in metres (glTF's unit; asset.extras.unit "m"), embedded
-// textures, named morph targets (mesh.extras.targetNames) as sparse POSITION and NORMAL deltas,
-// and animation clips of their weights.
+// a mesh and a node per part, named as the part, under one "head" node, in metres (glTF's unit;
+// asset.extras.unit "m"), embedded textures, named morph targets (mesh.extras.targetNames) as
+// sparse POSITION and NORMAL deltas, and animation clips of their weights. glTF's JSON is UTF-8:
+// a name's bytes that are not UTF-8 are read as Latin-1 (docs/formats.md).
 #include <tiny_gltf.h>
 
 #include <map>
@@ -15,6 +16,43 @@
 namespace headclone {
 
 namespace {
+
+// `name` as UTF-8: its valid UTF-8 sequences as they are, every other byte read as Latin-1
+// (U+0080..U+00FF), the 8-bit encoding an OBJ or VRML file's names most often are in. glTF's
+// JSON must be UTF-8 (the serializer refuses anything else).
+std::string Utf8Name(const std::string& name) {
+  std::string out;
+  const auto* s = reinterpret_cast<const unsigned char*>(name.data());
+  const size_t n = name.size();
+  for (size_t i = 0; i < n;) {
+    const unsigned char c = s[i];
+    // The length of a valid sequence starting here (0: none), with the second byte's range.
+    size_t len = 0;
+    unsigned char lo = 0x80, hi = 0xBF;
+    if (c < 0x80)
+      len = 1;
+    else if (c >= 0xC2 && c <= 0xDF)
+      len = 2;
+    else if (c >= 0xE0 && c <= 0xEF)
+      len = 3, lo = c == 0xE0 ? 0xA0 : 0x80, hi = c == 0xED ? 0x9F : 0xBF;
+    else if (c >= 0xF0 && c <= 0xF4)
+      len = 4, lo = c == 0xF0 ? 0x90 : 0x80, hi = c == 0xF4 ? 0x8F : 0xBF;
+    bool valid = len > 0 && i + len <= n;
+    for (size_t k = 1; valid && k < len; ++k) {
+      const unsigned char b = s[i + k];
+      valid = k == 1 ? b >= lo && b <= hi : b >= 0x80 && b <= 0xBF;
+    }
+    if (valid) {
+      out.append(name, i, len);
+      i += len;
+    } else {  // Latin-1: U+0080..U+00FF in two bytes
+      out.push_back(static_cast<char>(0xC0 | (c >> 6)));
+      out.push_back(static_cast<char>(0x80 | (c & 0x3F)));
+      ++i;
+    }
+  }
+  return out;
+}
 
 class BinBuilder {
  public:
@@ -240,7 +278,7 @@ Status AddMaterials(const std::string& path, const Mesh& mesh, const MeshWriteOp
   for (size_t i = 0; i < mesh.materials.size(); ++i) {
     const Material& m = mesh.materials[i];
     tinygltf::Material gm;
-    gm.name = m.name;
+    gm.name = Utf8Name(m.name);
     gm.doubleSided = true;
     gm.pbrMetallicRoughness.baseColorFactor = {m.base_color.x(), m.base_color.y(), m.base_color.z(),
                                                1.0};
@@ -253,7 +291,7 @@ Status AddMaterials(const std::string& path, const Mesh& mesh, const MeshWriteOp
       s = EncodeTexture(m, format, options, &storage, &bytes);
       if (!s.ok()) return Status::OutputError(path + ": " + s.message());
       tinygltf::Image image;
-      image.name = m.name;
+      image.name = Utf8Name(m.name);
       image.mimeType = format == "jpeg" ? "image/jpeg" : "image/png";
       image.bufferView = bin.AddView(bytes->data(), bytes->size(), 0);
       model.images.push_back(image);
@@ -276,12 +314,18 @@ Status AddMaterials(const std::string& path, const Mesh& mesh, const MeshWriteOp
   return Status::Ok();
 }
 
-// The one mesh (a primitive per part), its node and the scene.
-void AddHeadMesh(const Mesh& mesh, const GlbVertices& g, const GlbAttributes& a,
-                 const std::vector<int>& gltf_material, tinygltf::Model& model, BinBuilder& bin) {
+// A mesh per part, named as the part (what three.js, Blender and Unity show as the object's
+// name), each a node under one "head" node, and the scene. The parts' primitives share the
+// vertex attributes and the morph targets' accessors, and every part mesh has every target
+// (mesh.extras.targetNames, the same names in the same order). Returns the part nodes.
+std::vector<int> AddPartMeshes(const Mesh& mesh, const GlbVertices& g, const GlbAttributes& a,
+                               const std::vector<int>& gltf_material, tinygltf::Model& model,
+                               BinBuilder& bin) {
   const Eigen::MatrixXi& GF = g.GF;
-  tinygltf::Mesh gmesh;
-  gmesh.name = "head";
+  tinygltf::Node root;
+  root.name = "head";
+  model.nodes.push_back(root);
+  std::vector<int> part_nodes;
   for (size_t p = 0; p < mesh.parts.size(); ++p) {
     std::vector<uint32_t> idx;
     for (int f = 0; f < mesh.F.rows(); ++f) {
@@ -299,30 +343,35 @@ void AddHeadMesh(const Mesh& mesh, const GlbVertices& g, const GlbAttributes& a,
     if (mesh.parts[p].material >= 0) prim.material = gltf_material[mesh.parts[p].material];
     for (const auto& [pos, nrm] : a.target_acc)
       prim.targets.push_back({{"POSITION", pos}, {"NORMAL", nrm}});
-    prim.extras =
-        tinygltf::Value(tinygltf::Value::Object{{"part", tinygltf::Value(mesh.parts[p].name)}});
+    tinygltf::Mesh gmesh;
+    gmesh.name = Utf8Name(mesh.parts[p].name);
     gmesh.primitives.push_back(prim);
+    if (!mesh.morph_targets.empty()) {
+      tinygltf::Value::Array names;
+      for (const auto& t : mesh.morph_targets) names.emplace_back(Utf8Name(t.name));
+      gmesh.extras =
+          tinygltf::Value(tinygltf::Value::Object{{"targetNames", tinygltf::Value(names)}});
+      gmesh.weights.assign(mesh.morph_targets.size(), 0.0);
+    }
+    model.meshes.push_back(gmesh);
+    tinygltf::Node node;
+    node.mesh = static_cast<int>(model.meshes.size()) - 1;
+    node.name = gmesh.name;
+    model.nodes.push_back(node);
+    part_nodes.push_back(static_cast<int>(model.nodes.size()) - 1);
   }
-  if (!mesh.morph_targets.empty()) {
-    tinygltf::Value::Array names;
-    for (const auto& t : mesh.morph_targets) names.emplace_back(t.name);
-    gmesh.extras =
-        tinygltf::Value(tinygltf::Value::Object{{"targetNames", tinygltf::Value(names)}});
-    gmesh.weights.assign(mesh.morph_targets.size(), 0.0);
-  }
-  model.meshes.push_back(gmesh);
-  tinygltf::Node node;
-  node.mesh = 0;
-  node.name = "head";
-  model.nodes.push_back(node);
+  model.nodes[0].children = part_nodes;
   tinygltf::Scene scene;
   scene.nodes = {0};
   model.scenes.push_back(scene);
   model.defaultScene = 0;
+  return part_nodes;
 }
 
-// One animation clip per morph animation: its times and every target's weights.
-void AddAnimations(const Mesh& mesh, tinygltf::Model& model, BinBuilder& bin) {
+// One animation clip per morph animation: its times and every target's weights, one sampler
+// that a channel of each part node uses.
+void AddAnimations(const Mesh& mesh, const std::vector<int>& part_nodes, tinygltf::Model& model,
+                   BinBuilder& bin) {
   for (const auto& a : mesh.animations) {
     std::vector<float> times(a.times.size()), weights(a.weights.size());
     for (int k = 0; k < a.times.size(); ++k) times[k] = static_cast<float>(a.times[k]);
@@ -330,17 +379,19 @@ void AddAnimations(const Mesh& mesh, tinygltf::Model& model, BinBuilder& bin) {
       for (int t = 0; t < a.weights.cols(); ++t)
         weights[k * a.weights.cols() + t] = static_cast<float>(a.weights(k, t));
     tinygltf::Animation ga;
-    ga.name = a.name;
+    ga.name = Utf8Name(a.name);
     tinygltf::AnimationSampler sampler;
     sampler.input = bin.AddFloats(times, TINYGLTF_TYPE_SCALAR, 1, 0, true);
     sampler.output = bin.AddFloats(weights, TINYGLTF_TYPE_SCALAR, 1, 0, false);
     sampler.interpolation = "LINEAR";
     ga.samplers.push_back(sampler);
-    tinygltf::AnimationChannel channel;
-    channel.sampler = 0;
-    channel.target_node = 0;
-    channel.target_path = "weights";
-    ga.channels.push_back(channel);
+    for (int node : part_nodes) {
+      tinygltf::AnimationChannel channel;
+      channel.sampler = 0;
+      channel.target_node = node;
+      channel.target_path = "weights";
+      ga.channels.push_back(channel);
+    }
     model.animations.push_back(ga);
   }
 }
@@ -357,7 +408,7 @@ Status WriteGlb(const std::string& path, const Mesh& mesh, const MeshWriteOption
 
   tinygltf::Model model;
   model.asset.version = "2.0";
-  model.asset.generator = options.generator;
+  model.asset.generator = Utf8Name(options.generator);
   model.asset.extras = tinygltf::Value(tinygltf::Value::Object{
       {gltf_detail::kUnitKey, tinygltf::Value(std::string(gltf_detail::kMetre))}});
   BinBuilder bin(&model);
@@ -365,8 +416,8 @@ Status WriteGlb(const std::string& path, const Mesh& mesh, const MeshWriteOption
   std::vector<int> gltf_material;
   s = AddMaterials(path, mesh, options, model, bin, &gltf_material);
   if (!s.ok()) return s;
-  AddHeadMesh(mesh, g, a, gltf_material, model, bin);
-  AddAnimations(mesh, model, bin);
+  const std::vector<int> part_nodes = AddPartMeshes(mesh, g, a, gltf_material, model, bin);
+  AddAnimations(mesh, part_nodes, model, bin);
   bin.Finish();
 
   std::ostringstream stream;

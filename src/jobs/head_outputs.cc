@@ -6,7 +6,7 @@
 #include <atomic>
 #include <filesystem>
 
-#include "animation/mpa_rig.h"
+#include "animation/blendshapes.h"
 #include "core/atomic_file.h"
 #include "core/mesh_io.h"
 #include "core/pyramid.h"
@@ -30,6 +30,19 @@ Image Fit512(const Image& img) {
 Status HeadOutputOptions::Check() const {
   if (jpeg_quality < 1 || jpeg_quality > 100)
     return Status::InvalidArgument("texture quality must be in 1..100");
+  if (BlendshapeSet set; !ParseBlendshapeSet(blendshapes, &set))
+    return Status::InvalidArgument("blendshapes must be mpa or arkit, not '" + blendshapes + "'");
+  return Status::Ok();
+}
+
+Status HeadMorphTargets(const GenericHead& generic, const Mesh& mesh,
+                        const HeadOutputOptions& options, std::vector<MorphTarget>* targets) {
+  if (Status s = options.Check(); !s.ok()) return s;
+  BlendshapeSet set = BlendshapeSet::kMpa;
+  ParseBlendshapeSet(options.blendshapes, &set);
+  MpaRig rig;
+  if (Status s = MpaRig::Create(generic, mesh, &rig); !s.ok()) return s;
+  *targets = BlendshapeTargets(generic, rig, set);
   return Status::Ok();
 }
 
@@ -212,12 +225,11 @@ Status WriteAllInto(const std::string& folder, const GenericHead& head, const Ph
   wo.jpeg_quality = options.jpeg_quality;
   TextureEncodings encodings;  // each texture encoded once for the four models
   wo.encodings = &encodings;
-  // head.glb also carries one morph target per MPA (the head plays in any glTF viewer).
-  MpaRig rig;
-  Status s = MpaRig::Create(head, r.mesh, &rig);
-  if (!s.ok()) return s;
+  // head.glb also carries one morph target per MPA (the head plays in any glTF viewer), and
+  // with --blendshapes arkit the ARKit blendshapes and the visemes.
   Mesh with_targets = r.mesh;
-  with_targets.morph_targets = rig.MorphTargets();
+  Status s = HeadMorphTargets(head, r.mesh, options, &with_targets.morph_targets);
+  if (!s.ok()) return s;
   s = WriteMesh((dir / "head.glb").string(), with_targets, wo);
   for (const char* name : {"head.wrl", "head.iv", "head.obj"})
     if (s.ok()) s = WriteMesh((dir / name).string(), r.mesh, wo);

@@ -14,8 +14,16 @@ namespace headclone {
 
 struct HeadOutputOptions {
   int jpeg_quality = 92;  ///< texture.jpg (1..100)
+  /// head.glb's morph targets (animation/blendshapes.h): "mpa" (one per MPA) or "arkit" (the
+  /// MPAs, the ARKit blendshapes and the Oculus visemes).
+  std::string blendshapes = "mpa";
   Status Check() const;
 };
+
+/// The morph targets `options.blendshapes` names for `mesh`, a head of the generic topology.
+/// Errors say why the mesh cannot carry them.
+Status HeadMorphTargets(const GenericHead& generic, const Mesh& mesh,
+                        const HeadOutputOptions& options, std::vector<MorphTarget>* targets);
 
 /// The files WriteHeadOutputs writes, in order.
 extern const std::vector<std::string> kHeadOutputFiles;

@@ -24,13 +24,17 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ScanPartOptions, ear_radius_mm, rigid_contact
                                    eye_follow_radius_mm, teeth_follow_radius_mm)
 
 nlohmann::json OptionsJson(const ScanJobOptions& o) {
-  return {{"views", o.fit.views},
-          {"depths", o.fit.depths},
-          {"fine", o.fit.fine},
-          {"refine", o.fit.refine},
-          {"parts", o.fit.parts},
-          {"texture_size", o.fit.pipeline.texture.size},
-          {"texture_quality", o.output.jpeg_quality}};
+  nlohmann::json j = {{"views", o.fit.views},
+                      {"depths", o.fit.depths},
+                      {"fine", o.fit.fine},
+                      {"refine", o.fit.refine},
+                      {"parts", o.fit.parts},
+                      {"texture_size", o.fit.pipeline.texture.size},
+                      {"texture_quality", o.output.jpeg_quality}};
+  // Recorded when not the default, so that reports of the default set read as before.
+  if (o.output.blendshapes != HeadOutputOptions().blendshapes)
+    j["blendshapes"] = o.output.blendshapes;
+  return j;
 }
 
 Status ScanJobOptions::Check() const {

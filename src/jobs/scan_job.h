@@ -20,7 +20,8 @@ struct ScanJobOptions {
 
 /// The effective options as report.json and batch.json record them: every option of the scan fit's
 /// own steps (views, depths, fine fit, refinement, parts), the texture's size and the output's
-/// JPEG quality; the photo path's other options are that release's defaults.
+/// JPEG quality, and head.glb's blendshape set when not the default; the photo path's other options
+/// are that release's defaults.
 nlohmann::json OptionsJson(const ScanJobOptions& options);
 
 struct ScanJobSummary {

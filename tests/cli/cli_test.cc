@@ -90,6 +90,41 @@ TEST(Cli, ConvertCarriesTheTextureAlong) {
   EXPECT_EQ(Headclone("convert " + dir.path("m.wrl") + " " + dir.path("no/dir/m.obj")).code, 5);
 }
 
+TEST(Cli, ConvertWritesAPartNameThatIsNotUtf8AsUtf8) {
+  testing::TempDir dir;
+  // An OBJ group named in Latin-1 (0xE4 is a-umlaut): glTF's JSON must be UTF-8.
+  testing::WriteText(dir.path("latin1.obj"),
+                     "v 0 0 0\nv 10 0 0\nv 0 10 0\ng Gesicht\xE4\nf 1 2 3\n");
+  const RunResult r = Headclone("convert " + dir.path("latin1.obj") + " " + dir.path("l.glb"));
+  ASSERT_EQ(r.code, 0);
+  Mesh back;
+  ASSERT_TRUE(ReadMesh(dir.path("l.glb"), &back).ok());
+  EXPECT_EQ(back.parts[0].name, "Gesicht\xC3\xA4");
+}
+
+TEST(Cli, ConvertWithArkitBlendshapesWritesTheArkitAndVisemeTargets) {
+  testing::TempDir dir;
+  const std::string generic = DefaultGenericModelsFolder() + "/generic_head.wrl";
+  RunResult r =
+      Headclone("--json convert " + generic + " " + dir.path("a.glb") + " --blendshapes arkit");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["morph_targets"], 25 + 35 + 14);
+  Mesh back;
+  ASSERT_TRUE(ReadMesh(dir.path("a.glb"), &back).ok());
+  std::map<std::string, int> names;
+  for (const MorphTarget& t : back.morph_targets) ++names[t.name];
+  for (const char* n : {"open_jaw", "jawOpen", "eyeBlinkLeft", "mouthSmileRight", "viseme_aa"})
+    EXPECT_EQ(names[n], 1) << n;
+  EXPECT_EQ(Headclone("convert " + generic + " " + dir.path("b.glb") + " --blendshapes apple").code,
+            2);
+  // A mesh of another topology cannot carry them: bad input.
+  ASSERT_TRUE(WriteMesh(dir.path("box.obj"), testing::MakeBox({0, 0, 0}, {1, 1, 1})).ok());
+  EXPECT_EQ(
+      Headclone("convert " + dir.path("box.obj") + " " + dir.path("c.glb") + " --blendshapes arkit")
+          .code,
+      3);
+}
+
 TEST(Cli, RenderWritesAnImageOfTheMesh) {
   testing::TempDir dir;
   ASSERT_TRUE(WriteMesh(dir.path("m.glb"), testing::MakeTwoPartTexturedMesh()).ok());
