@@ -12,6 +12,10 @@ bool ParseBlendshapeSet(const std::string& name, BlendshapeSet* set) {
   return false;
 }
 
+// The mandible's reach at weight 1 on the generic head (mm): forward (protrusion) and to either
+// side (lateral excursion), within adults' ranges (about 8-10 mm both).
+constexpr double kJawForwardMm = 6, kJawSideMm = 8;
+
 const std::vector<BlendshapeRecipe>& ArkitRecipes() {
   using S = BlendshapeSide;
   // The left eye looks in (toward the nose) when both eyes turn to the subject's right.
@@ -28,6 +32,9 @@ const std::vector<BlendshapeRecipe>& ArkitRecipes() {
       {"eyeLookOutRight", {{"look_right", 1}}, S::kRight},
       {"eyeLookUpRight", {{"look_up", 1}}, S::kRight},
       {"eyeSquintRight", {{"close_lower_lid_r", 1}}, S::kBoth},
+      {"jawForward", {}, S::kBoth, Eigen::Vector3d(0, 0, kJawForwardMm)},
+      {"jawLeft", {}, S::kBoth, Eigen::Vector3d(kJawSideMm, 0, 0)},
+      {"jawRight", {}, S::kBoth, Eigen::Vector3d(-kJawSideMm, 0, 0)},
       {"jawOpen", {{"open_jaw", 1}}, S::kBoth},
       {"mouthClose", {{"raise_upper_lip", -1}, {"lower_lower_lip", -1}}, S::kBoth},
       {"mouthPucker", {{"pucker_lips", 1}}, S::kBoth},
@@ -58,8 +65,6 @@ const std::vector<BlendshapeRecipe>& ArkitRecipes() {
 const std::vector<std::pair<std::string, std::string>>& ArkitMissing() {
   static const std::string kLid =
       "close_upper_lid only closes the lid (0..1); no action raises it past the neutral";
-  static const std::string kJaw =
-      "open_jaw only rotates the jaw; no action moves it forward or aside";
   static const std::string kMouthSide = "no action moves both lips together sideways";
   static const std::string kDimple = "no action pulls the lip corner backward";
   static const std::string kRoll = "no action turns a lip inward (the lip regions move as a whole)";
@@ -69,9 +74,6 @@ const std::vector<std::pair<std::string, std::string>>& ArkitMissing() {
   static const std::vector<std::pair<std::string, std::string>> kMissing = {
       {"eyeWideLeft", kLid},
       {"eyeWideRight", kLid},
-      {"jawForward", kJaw},
-      {"jawLeft", kJaw},
-      {"jawRight", kJaw},
       {"mouthFunnel", "pucker_lips rounds the closed lips; no action opens them into a funnel"},
       {"mouthLeft", kMouthSide},
       {"mouthRight", kMouthSide},
@@ -113,8 +115,30 @@ Eigen::VectorXd LeftSideWeights(const GenericHead& g, const Eigen::MatrixXd& V) 
   return left;
 }
 
-MorphTarget BlendshapeTarget(const MpaRig& rig, const BlendshapeRecipe& r,
+namespace {
+
+// The mandible translated by `shift` (mm at the generic head's size): each vertex of open_jaw's
+// rotations by its weight, scaled by the head's ES over ES0 (a head's actions scale with its
+// FAPU).
+Eigen::MatrixXd JawShift(const GenericHead& g, const MpaRig& rig, const Eigen::Vector3d& shift) {
+  Mesh head;
+  head.V = rig.neutral();
+  const double scale = MeasureFapu(g, head).at("ES") / g.fapu0.at("ES0");
+  Eigen::MatrixXd dV = Eigen::MatrixXd::Zero(head.V.rows(), 3);
+  for (const Mpa& m : g.mpas) {
+    if (m.name != "open_jaw") continue;
+    for (const MpaRotation& rot : m.rotations)
+      for (size_t k = 0; k < rot.vertices.size(); ++k)
+        dV.row(rot.vertices[k]) += rot.weights[k] * scale * shift.transpose();
+  }
+  return dV;
+}
+
+}  // namespace
+
+MorphTarget BlendshapeTarget(const GenericHead& g, const MpaRig& rig, const BlendshapeRecipe& r,
                              const Eigen::VectorXd& left) {
+  if (!r.jaw_shift_mm.isZero()) return {r.name, JawShift(g, rig, r.jaw_shift_mm)};
   Eigen::VectorXd w = Eigen::VectorXd::Zero(rig.num_mpas());
   for (const auto& [mpa, x] : r.pose)
     if (const int i = rig.FindMpa(mpa); i >= 0) w[i] += x;
@@ -131,12 +155,13 @@ std::vector<MorphTarget> BlendshapeTargets(const GenericHead& g, const MpaRig& r
   std::vector<MorphTarget> out = rig.MorphTargets();
   if (set == BlendshapeSet::kMpa) return out;
   const Eigen::VectorXd left = LeftSideWeights(g, rig.neutral());
-  for (const BlendshapeRecipe& r : ArkitRecipes()) out.push_back(BlendshapeTarget(rig, r, left));
+  for (const BlendshapeRecipe& r : ArkitRecipes()) out.push_back(BlendshapeTarget(g, rig, r, left));
   for (const auto& [oculus, script] : OculusVisemes()) {
     const auto pose = std::find_if(Visemes().begin(), Visemes().end(),
                                    [&](const NamedPose& p) { return p.name == script; });
     if (pose->intensities.empty()) continue;  // viseme_sil: the neutral face, a target of zeros
-    out.push_back(BlendshapeTarget(rig, {oculus, pose->intensities, BlendshapeSide::kBoth}, left));
+    out.push_back(
+        BlendshapeTarget(g, rig, {oculus, pose->intensities, BlendshapeSide::kBoth}, left));
   }
   return out;
 }

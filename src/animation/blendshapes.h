@@ -22,11 +22,14 @@ bool ParseBlendshapeSet(const std::string& name, BlendshapeSet* set);
 enum class BlendshapeSide { kBoth, kLeft, kRight };
 
 /// One blendshape: the head at an MPA pose (intensities at weight 1) minus the neutral head,
-/// on one side or both.
+/// on one side or both; or the mandible moved without turning (jaw_shift_mm).
 struct BlendshapeRecipe {
   std::string name;
   std::vector<std::pair<std::string, double>> pose;  ///< MPA name, intensity at weight 1
   BlendshapeSide side = BlendshapeSide::kBoth;
+  /// The mandible translated: every vertex open_jaw turns moves by its open_jaw weight times
+  /// this (mm on the generic head, scaled by the head's ES over ES0). Zero for a pose.
+  Eigen::Vector3d jaw_shift_mm = Eigen::Vector3d::Zero();
 };
 
 /// The ARKit blendshapes (ARFaceAnchor.BlendShapeLocation names) made from MPAs, in Apple's
@@ -46,8 +49,8 @@ const std::vector<std::pair<std::string, std::string>>& OculusVisemes();
 Eigen::VectorXd LeftSideWeights(const GenericHead& generic, const Eigen::MatrixXd& V);
 
 /// The morph target of `recipe` on the rig's head (`left`: LeftSideWeights of its neutral).
-MorphTarget BlendshapeTarget(const MpaRig& rig, const BlendshapeRecipe& recipe,
-                             const Eigen::VectorXd& left);
+MorphTarget BlendshapeTarget(const GenericHead& generic, const MpaRig& rig,
+                             const BlendshapeRecipe& recipe, const Eigen::VectorXd& left);
 
 /// The morph targets of `set`: the rig's MPA targets first, then for kArkit the ARKit
 /// blendshapes (ArkitRecipes) and the visemes (OculusVisemes, each the script viseme's pose)

@@ -77,7 +77,7 @@ TEST_F(Blendshapes, ArkitNamesAreApplesEachOnceAndTheOnesNotBuiltAreListed) {
   std::set<std::string> all = built;
   all.insert(missing.begin(), missing.end());
   EXPECT_EQ(all, apple);
-  EXPECT_EQ(built.size(), 35u);
+  EXPECT_EQ(built.size(), 38u);
   // The set written: 25 MPAs, the built ARKit names and the visemes but viseme_sil (the
   // neutral face), every name once.
   ASSERT_EQ(targets_.size(), head_->mpas.size() + built.size() + 14);
@@ -127,6 +127,27 @@ TEST_F(Blendshapes, JawOpenLowersTheChinAndMouthSmileLeftRaisesTheLeftCorner) {
   EXPECT_GT(Moved("noseSneerLeft", "nose_wing_l").y(), 0.5);
   EXPECT_LT(Moved("noseSneerLeft", "nose_wing_r").norm(),
             0.05 * Moved("noseSneerLeft", "nose_wing_l").norm());
+}
+
+TEST_F(Blendshapes, JawForwardLeftAndRightMoveTheMandibleWithoutTurningIt) {
+  const Eigen::Vector3d forward = Moved("jawForward", "chin_bottom");
+  const Eigen::Vector3d left = Moved("jawLeft", "chin_bottom");
+  const Eigen::Vector3d right = Moved("jawRight", "chin_bottom");
+  // The chin follows the mandible whole (open_jaw's weight 1 there): 6 and 8 mm on the
+  // generic head, scaled by the subject's eye distance.
+  EXPECT_GT(forward.z(), 4.0);
+  EXPECT_NEAR(forward.x(), 0.0, 1e-12);
+  EXPECT_NEAR(forward.y(), 0.0, 1e-12);
+  EXPECT_GT(left.x(), 6.0);  // toward the subject's left, +x
+  EXPECT_LT((left + right).norm(), 1e-12);
+  // The upper teeth and the nose stay; the lower teeth go with the chin.
+  for (const MorphTarget* t : {&Target("jawForward"), &Target("jawLeft")}) {
+    EXPECT_EQ(t->dV.row(head_->points[head_->FindPoint("nose_tip")].vertex).norm(), 0.0);
+    for (int v : PartVertices(subject_.mesh, {"teeth_upper"})) EXPECT_EQ(t->dV.row(v).norm(), 0.0);
+    for (int v : PartVertices(subject_.mesh, {"teeth_lower"}))
+      EXPECT_NEAR(t->dV.row(v).norm(),
+                  t->dV.row(head_->points[head_->FindPoint("chin_bottom")].vertex).norm(), 1e-9);
+  }
 }
 
 TEST_F(Blendshapes, LeftAndRightOfASplitActionSumToTheSymmetricAction) {
