@@ -8,7 +8,8 @@
 
 namespace headclone::cli {
 
-/// --texture-size, --texture-quality, --blendshapes, --render-size, --depth-neighbours, --no-fine-fit and
+/// --texture-size, --texture-quality, --blendshapes, --render-size, --depth-neighbours,
+/// --no-fine-fit and
 /// --no-refine, bound to `fit` and `output` (the two flags to `no_fine` and `no_refine`).
 void AddScanFitOptions(CLI::App* cmd, ScanFitOptions* fit, HeadOutputOptions* output, bool* no_fine,
                        bool* no_refine);
