@@ -40,6 +40,9 @@ void RegisterPhotos(CLI::App& app, Context& ctx) {
                   "focal length for both photos, in mm; 0: orthographic. Default: each photo's "
                   "EXIF focal length, orthographic when it has none (report.json says which)")
       ->check(CLI::Range(0.0, 2000.0));
+  cmd->add_flag("--require-side", args->pipeline.normalize.require_side,
+                "Refuse the pair (exit 3) when the side photo's profile cannot be read; by "
+                "default it is left out with a warning and the depth is predicted");
   cmd->add_option("--texture-size", args->pipeline.texture.size,
                   "Width and height of texture.jpg in pixels")
       ->check(CLI::Range(256, 8192))

@@ -49,6 +49,11 @@ struct NormalizeOptions {
   /// texture all work on the smaller copy, and features.json's pixels refer to it. A head in a
   /// 2048-pixel photo framed to the shoulders is still about 600 pixels tall.
   int max_photo_side = 2048;
+  /// A side photo whose profile cannot be read (no face side, no marks, no person found against
+  /// its background) is left out, with a warning naming why and what to do, and the depth comes
+  /// from the typical-face relation (report.json's `parts` says predicted). True: such a pair is
+  /// refused instead (an input error naming the side photo), for runs that would rather retake it.
+  bool require_side = false;
   Status Check() const;
 };
 

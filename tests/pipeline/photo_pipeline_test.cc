@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <Eigen/Geometry>
 
 #include "eval/shape_error.h"
@@ -418,17 +420,36 @@ TEST_F(PhotoPath, AFrontPhotoInARoomIsSeparatedFromItAndClonesAsAgainstTheBackdr
 }
 
 // The synthetic subjects' profiles are not found by OpenCV's profile cascade (real profiles
-// are: the LPS photo pair's); in a room the side photo then cannot be read, and the message
-// names the side photo and says what the user can do.
-TEST_F(PhotoPath, ASideInARoomWhoseProfileIsNotFoundIsRefusedWithWhatToDo) {
+// are: the LPS photo pair's); in a room the side photo then cannot be read. It is left out with
+// a warning that says why and what the user can do, and the head is cloned as from the front
+// alone; with NormalizeOptions::require_side the pair is refused, naming the side photo.
+TEST_F(PhotoPath, ASideInARoomWhoseProfileIsNotFoundIsLeftOutWithWhatToDo) {
   RandomSubject subject;
   ASSERT_TRUE(generator_.Make(4, {}, &subject).ok());
   SubjectPhotos photos;
   ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(), subject.mesh, 1024, &photos).ok());
   std::vector<char> truth;
-  PhotoHead r;
+  const Image room = InARoom(photos.side, 2, &truth);
+  PhotoHead r, front_only;
   PhotoInput failed = PhotoInput::kFront;
-  Status s = pipeline_->Run(photos.front, InARoom(photos.side, 2, &truth), &r, &failed);
+  Status s = pipeline_->Run(photos.front, room, &r, &failed);
+  ASSERT_TRUE(s.ok()) << s.message();
+  EXPECT_FALSE(r.photos.has_side);
+  EXPECT_FALSE(r.points3d.side_used);
+  const auto left_out = std::find_if(r.warnings.begin(), r.warnings.end(), [](const auto& w) {
+    return w.rfind("side photo: ", 0) == 0 && w.find("; use ") != std::string::npos &&
+           w.find("left out") != std::string::npos;
+  });
+  EXPECT_NE(left_out, r.warnings.end());
+  // As from the front photo alone, down to the vertex.
+  ASSERT_TRUE(pipeline_->Run(photos.front, Image(), &front_only).ok());
+  EXPECT_EQ(r.mesh.V, front_only.mesh.V);
+
+  PhotoPipelineOptions strict;
+  strict.normalize.require_side = true;
+  std::unique_ptr<PhotoPipeline> p;
+  ASSERT_TRUE(PhotoPipeline::Create(*head_, strict, &p).ok());
+  s = p->Run(photos.front, room, &r, &failed);
   ASSERT_FALSE(s.ok());
   EXPECT_EQ(s.code(), StatusCode::kInputError);
   EXPECT_EQ(failed, PhotoInput::kSide);
