@@ -31,6 +31,13 @@ class PhotoPath : public ::testing::Test {
     renderer_.reset();
     delete head_;
   }
+  // Subject `seed`, its studio photos at 1024 pixels and the clone of that pair.
+  static void CloneUpright(unsigned seed, RandomSubject* subject, SubjectPhotos* photos,
+                           PhotoHead* upright) {
+    ASSERT_TRUE(generator_.Make(seed, {}, subject).ok());
+    ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(), subject->mesh, 1024, photos).ok());
+    ASSERT_TRUE(pipeline_->Run(photos->front, photos->side, upright).ok());
+  }
   static double MedianError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
     return MeasureShapeError(*head_, a, b).median;
   }
@@ -144,11 +151,9 @@ Mesh Turned(const Mesh& mesh, const Eigen::Vector3d& axis, double degrees) {
 
 TEST_F(PhotoPath, ASidePhotoWithTheHeadPitchedIsMeasuredAndTurnedToAgree) {
   RandomSubject subject;
-  ASSERT_TRUE(generator_.Make(4, {}, &subject).ok());
   SubjectPhotos photos, pitched;
-  ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(), subject.mesh, 1024, &photos).ok());
   PhotoHead upright;
-  ASSERT_TRUE(pipeline_->Run(photos.front, photos.side, &upright).ok());
+  ASSERT_NO_FATAL_FAILURE(CloneUpright(4, &subject, &photos, &upright));
   EXPECT_FALSE(upright.photos.side_m.pitch_corrected);
   EXPECT_LT(std::abs(upright.photos.side_m.pitch_degrees), 1.5);
   // The side photo taken with the head tipped forward (chin down) by 7 degrees.
@@ -182,11 +187,9 @@ TEST_F(PhotoPath, AProfilePitchedFurtherThanItsMarksAllowIsFoundTurnedAndTurnedB
   // one pixel and made the side frame 55 % too coarse (a 15 mm clone error); marks out of order
   // or on top of each other are now left out. Measured: 1.73 mm upright, 2.34 mm tipped back.
   RandomSubject subject;
-  ASSERT_TRUE(generator_.Make(4, {}, &subject).ok());
   SubjectPhotos photos, pitched;
-  ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(), subject.mesh, 1024, &photos).ok());
   PhotoHead upright;
-  ASSERT_TRUE(pipeline_->Run(photos.front, photos.side, &upright).ok());
+  ASSERT_NO_FATAL_FAILURE(CloneUpright(4, &subject, &photos, &upright));
   for (double degrees : {-12.0, 12.0}) {
     ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(),
                                     Turned(subject.mesh, Eigen::Vector3d::UnitX(), degrees), 1024,
@@ -334,11 +337,9 @@ TEST_F(PhotoPath, AMissingOrBrokenFaceDetectorFileIsNamed) {
 
 TEST_F(PhotoPath, AHeadTurnedAboutTheVerticalIsMeasuredAndTurnedBack) {
   RandomSubject subject;
-  ASSERT_TRUE(generator_.Make(4, {}, &subject).ok());
   SubjectPhotos photos, turned;
-  ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(), subject.mesh, 1024, &photos).ok());
   PhotoHead upright;
-  ASSERT_TRUE(pipeline_->Run(photos.front, photos.side, &upright).ok());
+  ASSERT_NO_FATAL_FAILURE(CloneUpright(4, &subject, &photos, &upright));
   EXPECT_FALSE(upright.yaw_corrected);
   EXPECT_LT(std::abs(upright.yaw_degrees), 2.0);
   // Both photos of the head turned toward its left (the side camera is then off the profile by
@@ -363,11 +364,9 @@ TEST_F(PhotoPath, ASideCameraAFewDegreesOffNinetyStillClones) {
   // mix in a little width (sin 5 degrees = 0.09) and the profile silhouette stays near the
   // midline, so the clone is as good: nothing is corrected (and neither photo shows the angle).
   RandomSubject subject;
-  ASSERT_TRUE(generator_.Make(4, {}, &subject).ok());
   SubjectPhotos photos, off;
-  ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(), subject.mesh, 1024, &photos).ok());
   PhotoHead upright;
-  ASSERT_TRUE(pipeline_->Run(photos.front, photos.side, &upright).ok());
+  ASSERT_NO_FATAL_FAILURE(CloneUpright(4, &subject, &photos, &upright));
   const double upright_error = MedianError(upright.mesh.V, subject.mesh.V);
   for (double degrees : {5.0, -5.0, 8.0}) {
     ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(),
@@ -484,7 +483,7 @@ TEST_F(PhotoPath, AHeadTopCutOffByTheFrameIsPredictedAndSaysSo) {
   EXPECT_EQ(r.points3d.source[top].rfind("relation x,y", 0), 0u) << r.points3d.source[top];
 }
 
-TEST_F(PhotoPath, PhotosWithoutAFaceOrProfileAreRefused) {
+TEST_F(PhotoPath, AFrontWithoutAFaceIsRefusedAndAFrontGivenAsTheProfileIsLeftOut) {
   PhotoHead r;
   Status s = pipeline_->Run(Image(512, 512, 3, 0.9f), Image(), &r);
   EXPECT_EQ(s.code(), StatusCode::kInputError);
@@ -492,8 +491,12 @@ TEST_F(PhotoPath, PhotosWithoutAFaceOrProfileAreRefused) {
   SubjectPhotos photos;
   ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(), head_->mesh, 768, &photos).ok());
   s = pipeline_->Run(photos.front, photos.front, &r);  // a front photo given as the profile
-  EXPECT_EQ(s.code(), StatusCode::kInputError) << s.message();
-  EXPECT_NE(s.message().find("side photo"), std::string::npos);
+  ASSERT_TRUE(s.ok()) << s.message();
+  EXPECT_FALSE(r.photos.has_side);
+  const bool said = std::any_of(r.warnings.begin(), r.warnings.end(), [](const std::string& w) {
+    return w.find("does not look like a profile") != std::string::npos;
+  });
+  EXPECT_TRUE(said);
 }
 
 TEST_F(PhotoPath, RunsOnTheLpsRenders) {
