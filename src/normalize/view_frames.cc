@@ -163,18 +163,17 @@ bool CollectHeightPairs(const SideSilhouette& sil, const FrontMeasurements& fron
                         std::vector<HeightPair>* pairs) {
   pairs->clear();
   if (!FindProfileMarks(sil, front_m, face_box, marks)) return false;
-  // Marks out of their order down the face, or nearer each other than 1 % of the head's height,
-  // are not what their names say (two on one pixel: a mark taken twice, lips pressed into one
-  // line): both leave, the nose tip excepted. A top on the photo's edge is not the head's top.
+  // Marks out of their order down the face, or two on one row (one extremum taken for two
+  // marks), are not what their names say: both leave, the nose tip excepted. A top on the
+  // photo's edge is not the head's top.
   static const char* kOrder[] = {"top",       "nasion",  "nose_tip",  "subnasale",
                                  "upper_lip", "stomion", "lower_lip", "chin"};
-  const double gap = 0.01 * (sil.last - sil.top);
   std::vector<std::string> drop;
   const char* previous = nullptr;
   for (const char* name : kOrder) {
     const auto it = marks->find(name);
     if (it == marks->end()) continue;
-    if (previous && it->second.y() - marks->at(previous).y() < gap) {
+    if (previous && it->second.y() - marks->at(previous).y() < 1) {
       drop.push_back(previous);
       drop.push_back(name);
     }
@@ -343,7 +342,7 @@ Status NormalizeSide(const NormalizeOptions& options, const NormalizeCalibration
     // the profile is taken back, and the last one that kept it stays.
     if (turned == 0) c = marks.at("nose_tip");
     double kept = turned;
-    for (int round = 0; round < 3; ++round) {
+    for (int round = 0;; ++round) {
       if (!turn(r.side_m.pitch_degrees)) {
         r.warnings.push_back("side photo: the profile is lost with the head pitch (" +
                              std::to_string(r.side_m.pitch_degrees) + " degrees) undone; " +
@@ -356,7 +355,7 @@ Status NormalizeSide(const NormalizeOptions& options, const NormalizeCalibration
       kept = r.side_m.pitch_degrees;
       principal = Turned({0.5 * side.width, 0.5 * side.height}, c, -r.side_m.pitch_degrees);
       const double more = FitSideHeights(pairs, marks.at("nose_tip"), true).pitch_degrees;
-      if (std::abs(more) < 0.3) break;
+      if (std::abs(more) < 0.3 || round == 2) break;  // the pitch reported is the turn applied
       r.side_m.pitch_degrees += more;
     }
     r.side_m.pitch_corrected = r.side_m.pitch_degrees != 0;
