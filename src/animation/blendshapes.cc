@@ -156,9 +156,10 @@ std::vector<MorphTarget> BlendshapeTargets(const GenericHead& g, const MpaRig& r
   if (set == BlendshapeSet::kMpa) return out;
   const Eigen::VectorXd left = LeftSideWeights(g, rig.neutral());
   for (const BlendshapeRecipe& r : ArkitRecipes()) out.push_back(BlendshapeTarget(g, rig, r, left));
-  for (const auto& [oculus, script] : OculusVisemes()) {
+  for (const auto& viseme : OculusVisemes()) {  // (Oculus name, the script's viseme)
+    const std::string& oculus = viseme.first;
     const auto pose = std::find_if(Visemes().begin(), Visemes().end(),
-                                   [&](const NamedPose& p) { return p.name == script; });
+                                   [&](const NamedPose& p) { return p.name == viseme.second; });
     if (pose->intensities.empty()) continue;  // viseme_sil: the neutral face, a target of zeros
     out.push_back(
         BlendshapeTarget(g, rig, {oculus, pose->intensities, BlendshapeSide::kBoth}, left));
