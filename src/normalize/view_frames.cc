@@ -163,21 +163,19 @@ bool CollectHeightPairs(const SideSilhouette& sil, const FrontMeasurements& fron
                         std::vector<HeightPair>* pairs) {
   pairs->clear();
   if (!FindProfileMarks(sil, front_m, face_box, marks)) return false;
-  // Marks out of their order down the face, or two on one row (one extremum taken for two
-  // marks), are not what their names say: both leave, the nose tip excepted. A top on the
-  // photo's edge is not the head's top.
-  static const char* kOrder[] = {"top",       "nasion",  "nose_tip",  "subnasale",
-                                 "upper_lip", "stomion", "lower_lip", "chin"};
+  // Marks out of their order down the face (that of FrontRowsOfMarks), or two on one row (one
+  // extremum taken for two marks), are not what their names say: both leave, the nose tip
+  // excepted. A top on the photo's edge is not the head's top.
   std::vector<std::string> drop;
-  const char* previous = nullptr;
-  for (const char* name : kOrder) {
+  const std::string* previous = nullptr;
+  for (const auto& [name, front_row] : front_m.mark_rows) {
     const auto it = marks->find(name);
     if (it == marks->end()) continue;
-    if (previous && it->second.y() - marks->at(previous).y() < 1) {
-      drop.push_back(previous);
+    if (previous && it->second.y() - marks->at(*previous).y() < 1) {
+      drop.push_back(*previous);
       drop.push_back(name);
     }
-    previous = name;
+    previous = &name;
   }
   if (sil.top <= 0) drop.push_back("top");
   for (const std::string& name : drop)
