@@ -48,7 +48,8 @@ headclone_test(texture_test texture/photo_texture_test.cc)
 target_link_libraries(texture_test PRIVATE headclone_pipeline headclone_texture headclone_synth
                       headclone_eval)
 
-headclone_test(animation_test animation/animation_test.cc animation/blendshapes_test.cc)
+headclone_test(animation_test animation/animation_test.cc animation/blendshapes_test.cc
+               animation/eyes_test.cc)
 target_link_libraries(animation_test PRIVATE headclone_animation headclone_viewer headclone_render
                       headclone_synth)
 

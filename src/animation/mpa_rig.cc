@@ -104,9 +104,42 @@ void MpaRig::CarryMuscles(const GenericHead& g, const Mpa& m, const Mesh& head, 
   }
 }
 
+std::vector<MpaRig::EyeFrame> MpaRig::EyeFrames(const GenericHead& g, const Mesh& head) {
+  std::vector<EyeFrame> eyes;
+  for (const char* part : {"eye_l", "eye_r"}) {
+    const std::vector<int> ball = PartVertices(g.mesh, {part});
+    if (ball.size() < 4) continue;
+    auto mean_spread = [&](const Eigen::MatrixXd& V, Eigen::Vector3d* mean) {
+      *mean = Eigen::Vector3d::Zero();
+      for (int v : ball) *mean += V.row(v).transpose();
+      *mean /= ball.size();
+      double ss = 0;
+      for (int v : ball) ss += (V.row(v).transpose() - *mean).squaredNorm();
+      return std::sqrt(ss / ball.size());
+    };
+    EyeFrame e;
+    e.generic_spread = mean_spread(g.mesh.V, &e.generic_mean);
+    const double spread = mean_spread(head.V, &e.head_mean);
+    e.scale = e.generic_spread > 0 ? spread / e.generic_spread : 1.0;
+    eyes.push_back(e);
+  }
+  return eyes;
+}
+
 MpaRig::Rotation MpaRig::CarryRotation(const GenericHead& g, const MpaRotation& rot,
-                                       const Mesh& head, const Eigen::MatrixXd& offset) {
+                                       const Mesh& head, const Eigen::MatrixXd& offset,
+                                       const std::vector<EyeFrame>& eyes) {
   Rotation q;
+  q.axis = rot.axis.normalized();
+  q.angle_radians = rot.angle_degrees * M_PI / 180;
+  q.vertices = rot.vertices;
+  q.weights = rot.weights;
+  // The eyeball's vertices lie on a sphere, so their RMS distance from their mean is its radius.
+  for (const EyeFrame& e : eyes) {
+    if ((rot.pivot - e.generic_mean).norm() >= e.generic_spread) continue;
+    q.pivot = e.head_mean + e.scale * (rot.pivot - e.generic_mean);
+    return q;
+  }
   // The pivot moves with the region: the affine map (least squares) that takes the region's
   // generic vertices to the head's, applied to the generic pivot.
   const int n = static_cast<int>(rot.vertices.size());
@@ -123,10 +156,6 @@ MpaRig::Rotation MpaRig::CarryRotation(const GenericHead& g, const MpaRotation& 
     q.pivot = rot.pivot + (n > 0 ? Eigen::Vector3d(offset.row(rot.vertices[0]).transpose())
                                  : Eigen::Vector3d::Zero());
   }
-  q.axis = rot.axis.normalized();
-  q.angle_radians = rot.angle_degrees * M_PI / 180;
-  q.vertices = rot.vertices;
-  q.weights = rot.weights;
   return q;
 }
 
@@ -139,6 +168,7 @@ Status MpaRig::Create(const GenericHead& g, const Mesh& head, MpaRig* rig) {
   r.neutral_ = head.V;
   const std::map<std::string, double> fapu = MeasureFapu(g, head);
   const Eigen::MatrixXd offset = head.V - g.mesh.V;
+  const std::vector<EyeFrame> eyes = EyeFrames(g, head);
   for (const Mpa& m : g.mpas) {
     r.names_.push_back(m.name);
     r.range_.emplace_back(m.min, m.max);
@@ -148,7 +178,7 @@ Status MpaRig::Create(const GenericHead& g, const Mesh& head, MpaRig* rig) {
     a.vertices = m.vertices;
     if (!m.vertices.empty()) CarryMuscles(g, m, head, scale, &a);
     for (const MpaRotation& rot : m.rotations)
-      a.rotations.push_back(CarryRotation(g, rot, head, offset));
+      a.rotations.push_back(CarryRotation(g, rot, head, offset, eyes));
     r.actions_.push_back(std::move(a));
   }
   r.BuildPlayback();

@@ -65,9 +65,19 @@ class MpaRig {
   // displacements they make at intensity 1.
   static void CarryMuscles(const GenericHead& generic, const Mpa& m, const Mesh& head, double scale,
                            Action* a);
-  // Rotation `rot` with its pivot carried to `head` (`offset`: head minus generic vertices).
+  // An eyeball on the generic head and on this head, where the fit placed it by a scale and a
+  // translation (deform/restore_parts.h).
+  struct EyeFrame {
+    Eigen::Vector3d generic_mean, head_mean;
+    double generic_spread = 0, scale = 1;  // RMS distance of its vertices from their mean
+  };
+  static std::vector<EyeFrame> EyeFrames(const GenericHead& generic, const Mesh& head);
+  // Rotation `rot` with its pivot carried to `head` (`offset`: head minus generic vertices). A
+  // pivot inside an eyeball (the lids', the eyes' own) moves with that eyeball, so the lids turn
+  // about the same point of their eyeball as on the generic head and stay in front of it.
   static Rotation CarryRotation(const GenericHead& generic, const MpaRotation& rot,
-                                const Mesh& head, const Eigen::MatrixXd& offset);
+                                const Mesh& head, const Eigen::MatrixXd& offset,
+                                const std::vector<EyeFrame>& eyes);
   void BuildPlayback();  // the vertex-major tables below, from actions_
 
   std::vector<std::string> names_;

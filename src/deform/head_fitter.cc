@@ -3,6 +3,14 @@
 #include "deform/restore_parts.h"
 
 namespace headclone {
+namespace {
+
+// The least distance of the lids outside the eyeballs: the generic head's own lids keep 1.4 mm;
+// 1 mm leaves room for the linearized lid rotations of glTF morph targets (a 22-degree turn's
+// chord sags 0.3 mm).
+constexpr double kLidClearanceMm = 1.0;
+
+}  // namespace
 
 Status HeadFitter::Create(const GenericHead& head, const DirichletFfdOptions& options,
                           HeadFitter* f) {
@@ -17,6 +25,7 @@ Status HeadFitter::Create(const GenericHead& head, const DirichletFfdOptions& op
   // The two tooth rows move as one so that their bite stays closed.
   f->rigid_groups_ = {PartVertices(head.mesh, {"eye_l"}), PartVertices(head.mesh, {"eye_r"}),
                       PartVertices(head.mesh, {"teeth_upper", "teeth_lower"})};
+  f->lids_ = LidClearance::Create(head.mesh, kLidClearanceMm);
   return DirichletFfd::Precompute(f->controls_, V, bound, options, &f->ffd_);
 }
 
@@ -24,6 +33,7 @@ Mesh HeadFitter::Fit(const Eigen::MatrixXd& targets) const {
   Mesh mesh = head_->mesh;
   mesh.V = ffd_.Apply(targets - controls_);
   for (const auto& g : rigid_groups_) RestorePartShape(head_->mesh.V, g, &mesh.V);
+  lids_.Apply(&mesh.V);
   mesh.N.resize(0, 3);
   return mesh;
 }
