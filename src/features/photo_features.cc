@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "features/contour_snakes.h"
+#include "features/eye_aperture.h"
 
 namespace headclone {
 
@@ -100,6 +101,37 @@ Similarity PlaceLandmarks(const GenericHead& head, const NormalizedPhotos& photo
     M.row(k) << meas2[k].x(), meas2[k].y(), 0;
   }
   return FitScaleTranslation(G, M);
+}
+
+// dlib's points of a closed eye stand an almond open: where the eye is closed (eye_aperture.h),
+// the lid points meet on its lash line instead, a twentieth of the eye's width apart (two feature
+// points never coincide for the DFFD).
+void CloseClosedEyes(const GenericHead& head, const NormalizedPhotos& photos, DetectedFeatures* r) {
+  const auto& L = photos.front_m.landmarks;
+  struct Eye {
+    int first;             // dlib's first point of the eye
+    const char* upper[3];  // the upper lid points at dlib's points first+1, between, first+2
+    const char* lower[3];  // the lower lid points under them
+  };
+  const Eye eyes[2] = {{36,
+                        {"upper_lid_outer_r", "upper_lid_center_r", "upper_lid_inner_r"},
+                        {"lower_lid_outer_r", "lower_lid_center_r", "lower_lid_inner_r"}},
+                       {42,
+                        {"upper_lid_inner_l", "upper_lid_center_l", "upper_lid_outer_l"},
+                        {"lower_lid_inner_l", "lower_lid_center_l", "lower_lid_outer_l"}}};
+  for (int k = 0; k < 2; ++k) {
+    std::array<Eigen::Vector2d, 6> six;
+    for (int j = 0; j < 6; ++j) six[j] = L[eyes[k].first + j];
+    const EyeAperture a = MeasureEyeAperture(photos.front, six);
+    r->eyes[k] = a;
+    if (!a.closed) continue;
+    const double gap = 0.025 * a.width_px;
+    for (int j = 0; j < 3; ++j) {
+      const int u = head.FindPoint(eyes[k].upper[j]), l = head.FindPoint(eyes[k].lower[j]);
+      if (u >= 0) r->points[u].front.px.y() = a.lid_line_y[j] - gap;
+      if (l >= 0) r->points[l].front.px.y() = a.lid_line_y[j] + gap;
+    }
+  }
 }
 
 // A point of the generic front wireframe as the fit places it (model frame, mm), as an
@@ -377,6 +409,7 @@ Status DetectPhotoFeatures(const GenericHead& head, const NormalizedPhotos& phot
   DetectedFeatures r;
   r.points.assign(head.points.size(), {});
   const Similarity front_fit = PlaceLandmarks(head, photos, &r);
+  CloseClosedEyes(head, photos, &r);
   PlaceFrontOutline(head, photos, front_fit, &r);
   if (photos.has_side) {
     PlaceProfile(head, photos, front_fit, &r);

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "features/eye_aperture.h"
 #include "features/structured_snake.h"
 #include "normalize/photo_normalize.h"
 #include "points/feature_points_3d.h"
@@ -69,6 +70,9 @@ struct DetectionCalibration {
 
 struct DetectedFeatures {
   std::vector<DetectedPoint> points;  ///< indexed like GenericHead::points
+  /// The subject's right and left eye in the front photo (eye_aperture.h); a closed eye's lid
+  /// points were moved onto its lash line.
+  std::array<EyeAperture, 2> eyes{};
   /// The measurements handed to the 3D stage, corrected by `calibration` when given
   /// (wireframe-predicted points are left out: the 3D stage's own relations place them).
   std::vector<FeatureObservation> Observations(

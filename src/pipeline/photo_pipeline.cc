@@ -273,6 +273,12 @@ Status PhotoPipeline::Rebuild(PhotoHead* result, const PhotoTexturer* texturer) 
   if (!(s = Texture(&r, texturer)).ok()) return s;
   r.warnings = r.photos.warnings;
   for (const auto& w : r.points3d.warnings) r.warnings.push_back(w);
+  const bool right = r.features.eyes[0].closed, left = r.features.eyes[1].closed;
+  if (right || left)
+    r.warnings.push_back(std::string("front photo: the ") +
+                         (right && left ? "eyes are" : right ? "right eye is" : "left eye is") +
+                         " closed, so the clone's lids are closed; its eyeballs and their iris "
+                         "colour are the generic head's");
   return Status::Ok();
 }
 

@@ -9,6 +9,7 @@
 #include "animation/mpa_rig.h"
 #include "core/image.h"
 #include "deform/head_fitter.h"
+#include "features/eye_aperture.h"
 #include "render/offscreen_renderer.h"
 #include "support/generic_head_suite.h"
 
@@ -155,6 +156,47 @@ TEST_F(Eyes, ClosedLidsHideTheEyeballsInARender) {
       WriteImage(std::string("/tmp/an/b") + (pressed ? "p" : "g") + ".png", b.color);
       WriteImage(std::string("/tmp/an/oa") + (pressed ? "p" : "g") + ".png", open_a.color);
       WriteImage(std::string("/tmp/an/ob") + (pressed ? "p" : "g") + ".png", open_b.color);
+    }
+  }
+}
+
+TEST_F(Eyes, AClosedEyeIsToldFromAnOpenOneInAPhoto) {
+  std::unique_ptr<OffscreenRenderer> renderer;
+  ASSERT_TRUE(OffscreenRenderer::Create(&renderer).ok());
+  MpaRig rig;
+  ASSERT_TRUE(MpaRig::Create(*head_, head_->mesh, &rig).ok());
+  const int size = 768;
+  const Camera cam = FrameBox(ComputeBoundingBox(head_->mesh.V), View::kFront, size, size, 1.1);
+  // dlib's order: the subject's right eye from its outer corner, the left from its inner corner;
+  // both times the open eye's points, as dlib draws them on a closed eye too.
+  const std::vector<std::vector<std::string>> six = {
+      {"eye_outer_corner_r", "upper_lid_outer_r", "upper_lid_inner_r", "eye_inner_corner_r",
+       "lower_lid_inner_r", "lower_lid_outer_r"},
+      {"eye_inner_corner_l", "upper_lid_inner_l", "upper_lid_outer_l", "eye_outer_corner_l",
+       "lower_lid_outer_l", "lower_lid_inner_l"}};
+  for (const bool closed : {false, true}) {
+    Mesh m = head_->mesh;
+    if (closed)
+      rig.Evaluate(Set(rig, {"close_upper_lid_l", "close_upper_lid_r", "close_lower_lid_l",
+                             "close_lower_lid_r"}),
+                   &m.V);
+    m.N.resize(0, 3);
+    RenderResult photo;
+    ASSERT_TRUE(renderer->Render(m, cam, RenderOptions(), &photo).ok());
+    for (const auto& names : six) {
+      std::array<Eigen::Vector2d, 6> px;
+      for (int k = 0; k < 6; ++k)
+        px[k] = cam.Project(head_->PointPosition(head_->FindPoint(names[k])));
+      const EyeAperture a = MeasureEyeAperture(photo.color, px);
+      EXPECT_EQ(a.closed, closed) << names[0] << " opening " << a.opening_px << " of "
+                                  << a.width_px;
+      if (!closed) EXPECT_GT(a.opening_px, 0.2 * a.width_px) << names[0];
+      if (!closed) continue;
+      // Where the closed lids meet: the closed upper lid's centre.
+      const int centre =
+          head_->FindPoint(names[0].back() == 'r' ? "upper_lid_center_r" : "upper_lid_center_l");
+      const double meet = cam.Project(m.V.row(head_->points[centre].vertex).transpose()).y();
+      EXPECT_NEAR(a.lid_line_y[1], meet, 0.08 * a.width_px) << names[0];
     }
   }
 }
