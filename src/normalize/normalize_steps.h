@@ -151,7 +151,9 @@ struct ProfileFace {
 };
 
 /// The side photo (RGB) made to face left, its pitch against the front photo undone, and its
-/// frame fitted to the front frame's heights: r->side, r->side_m, r->side_frame, r->has_side.
+/// frame fitted to the front frame's heights (r->front_m and r->front_frame measured, r->side_m's
+/// photo_scale set): r->side, r->side_m, r->side_frame, r->side_coverage, r->has_side and the
+/// side's warnings, written only on success (on an error *r is as it was given).
 /// `focal_35mm`: the side camera's (PhotoCameras; 0: orthographic).
 Status NormalizeSide(const NormalizeOptions& options, const NormalizeCalibration& calibration,
                      double focal_35mm, Image side, const ProfileFace& as_is,

@@ -306,21 +306,15 @@ Status PhotoNormalizer::Normalize(const GenericHead& head, const Image& front_in
       as_is = DetectProfile(impl_->profile, side, false);
       mirrored = DetectProfile(impl_->profile, side, true);
     }
-    const SideMeasurements side_given = r.side_m;
-    const size_t warnings_given = r.warnings.size();
     s = NormalizeSide(options_, calibration_, cameras_.side_focal_35mm, std::move(side), as_is,
                       mirrored, &r);
     if (!s.ok() && (options_.require_side || s.code() != StatusCode::kInputError)) {
       if (failed) *failed = PhotoInput::kSide;
       return s;
     }
-    if (!s.ok()) {  // the side photo left out: the pair is cloned as from the front alone
-      r.side_m = side_given;
-      r.warnings.resize(warnings_given);
-      r.side = Image();
-      r.side_coverage = Image();
-      r.side_frame = ViewFrame();
-      r.has_side = false;
+    // The side photo left out (NormalizeSide wrote nothing into r): the pair is cloned as from
+    // the front alone.
+    if (!s.ok()) {
       r.warnings.push_back(s.message() +
                            " (the side photo is left out: depth comes from the typical-face "
                            "relation)");

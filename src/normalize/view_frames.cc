@@ -191,55 +191,82 @@ bool CollectHeightPairs(const SideSilhouette& sil, const FrontMeasurements& fron
   return pairs->size() >= 4;
 }
 
+// The side photo's part of NormalizedPhotos, built apart by NormalizeSide and written into the
+// result only once the profile is read (the photo and its mask are TurnedProfile's).
+struct SideResult {
+  SideMeasurements m;
+  ViewFrame frame;
+  std::vector<std::string> warnings;
+};
+
+// The side photo facing left, as turned about the nose tip so far, and what is read on it.
+struct TurnedProfile {
+  Image photo;
+  Image person;  // the person's mask, turned and mirrored with the photo; empty: a plain backdrop
+  SideSilhouette sil;
+  std::map<std::string, Eigen::Vector2d> marks;
+  std::vector<HeightPair> pairs;
+  Eigen::Vector2d principal = Eigen::Vector2d::Zero();  // the camera's, in the photo as turned
+};
+
+// The side silhouette of `photo`: against a plain backdrop its colour decides, otherwise the
+// person's mask. False when it shows no subject.
+bool ReadSilhouette(const Image& photo, const Image& person, double background_threshold,
+                    SideSilhouette* sil) {
+  return person.empty()
+             ? MeasureSideSilhouette(photo, background_threshold, sil)
+             : SideSilhouetteFromMask(MaskPixels(person), person.width, person.height, sil);
+}
+
 // The side frame from the fit (front rows v_f = a + k v_s: the side frame shares the front
 // frame's heights), the per-mark height residuals, and the chin's check (against `hh`, the head
 // height in rows of the side photo as given).
-void FitSideFrame(const HeightFit& fit, const std::vector<HeightPair>& pairs,
-                  const SideSilhouette& sil, const std::map<std::string, Eigen::Vector2d>& marks,
-                  int hh, const Image& side, NormalizedPhotos* out) {
-  NormalizedPhotos& r = *out;
-  const ViewFrame& ff = r.front_frame;
+void FitSideFrame(const HeightFit& fit, const TurnedProfile& p, int hh, const ViewFrame& ff,
+                  SideResult* side) {
+  const SideSilhouette& sil = p.sil;
+  const std::map<std::string, Eigen::Vector2d>& marks = p.marks;
+  SideMeasurements& m = side->m;
   const double mm_f = ff.mm_per_pixel;
-  r.side_m.front_edge = sil.left;
-  r.side_m.back_edge = sil.right;
-  r.side_m.top_row = sil.top;
-  r.side_m.marks = marks;
+  m.front_edge = sil.left;
+  m.back_edge = sil.right;
+  m.top_row = sil.top;
+  m.marks = marks;
   const double chin_side = (ff.origin.y() - fit.a) / fit.k;
-  for (const HeightPair& p : pairs) {
-    const double v = fit.a + fit.k * p.side.y();
-    r.side_m.height_residual_mm[p.name] = mm_f * (v - p.front_row) + p.bias_mm;
+  for (const HeightPair& pair : p.pairs) {
+    const double v = fit.a + fit.k * pair.side.y();
+    m.height_residual_mm[pair.name] = mm_f * (v - pair.front_row) + pair.bias_mm;
   }
   const auto chin_mark = marks.find("chin");
   if (chin_mark != marks.end() && std::abs(chin_mark->second.y() - chin_side) > 0.08 * hh) {
-    r.warnings.push_back("side photo: the chin seen in the silhouette (row " +
-                         std::to_string(static_cast<int>(chin_mark->second.y())) +
-                         ") disagrees with the front photo's heights (row " +
-                         std::to_string(static_cast<int>(chin_side)) + ")");
+    side->warnings.push_back("side photo: the chin seen in the silhouette (row " +
+                             std::to_string(static_cast<int>(chin_mark->second.y())) +
+                             ") disagrees with the front photo's heights (row " +
+                             std::to_string(static_cast<int>(chin_side)) + ")");
   }
-  int chin_row_side = std::clamp(static_cast<int>(chin_side), 0, side.height - 1);
+  int chin_row_side = std::clamp(static_cast<int>(chin_side), 0, p.photo.height - 1);
   while (chin_row_side > 0 && sil.left[chin_row_side] < 0) --chin_row_side;
-  r.side_m.nose_tip = marks.at("nose_tip");
-  r.side_m.chin = {sil.left[chin_row_side] + 0.5, chin_side};
-  ViewFrame& sf = r.side_frame;
-  sf.width = side.width;
-  sf.height = side.height;
-  sf.mirrored = r.side_m.was_facing_right;
-  sf.mm_per_pixel = mm_f * fit.k;  // heights agree between the views
-  sf.h_sign = -1;                  // the nose points to image left: image right is -z
-  sf.origin = {r.side_m.nose_tip.x(), chin_side};  // z = 0 at the nose tip
+  m.nose_tip = marks.at("nose_tip");
+  m.chin = {sil.left[chin_row_side] + 0.5, chin_side};
+  ViewFrame& sf = side->frame;
+  sf.width = p.photo.width;
+  sf.height = p.photo.height;
+  sf.mirrored = m.was_facing_right;
+  sf.mm_per_pixel = mm_f * fit.k;           // heights agree between the views
+  sf.h_sign = -1;                           // the nose points to image left: image right is -z
+  sf.origin = {m.nose_tip.x(), chin_side};  // z = 0 at the nose tip
   sf.y0 = ff.y0;
 }
 
 // The person in a side photo that is not against a plain backdrop: GrabCut seeded from the
-// profile cascade's face, when one of the front face's size was found.
+// profile cascade's face, when one of the front face's size was found. Sets
+// side_m->person_segmented.
 Status SegmentSide(const Image& side, const ProfileFace& as_is, const ProfileFace& mirrored,
-                   NormalizedPhotos* out, Image* person) {
-  NormalizedPhotos& r = *out;
+                   const FrontMeasurements& front_m, SideMeasurements* side_m, Image* person) {
   PersonSeed seed;
   // A profile face the size of the front face (in the photos' own pixels: one camera at about
   // one distance) seeds the segmentation; a smaller or larger one is something else.
-  const auto& L = r.front_m.landmarks;
-  const double expected = (L[16] - L[0]).norm() / r.front_m.photo_scale * r.side_m.photo_scale;
+  const auto& L = front_m.landmarks;
+  const double expected = (L[16] - L[0]).norm() / front_m.photo_scale * side_m->photo_scale;
   auto plausible = [&](const ProfileFace& f) {
     return f.weight > 0 && f.box[3] >= 0.6 * expected && f.box[3] <= 2.0 * expected;
   };
@@ -264,7 +291,81 @@ Status SegmentSide(const Image& side, const ProfileFace& as_is, const ProfileFac
         "side photo: cannot tell the person from the background (the head fills the "
         "photo?); use a photo that shows the whole head with some background around it");
   }
-  r.side_m.person_segmented = true;
+  side_m->person_segmented = true;
+  return Status::Ok();
+}
+
+// The profile's marks and their height pairs on `p` (facing left), with the head's pitch against
+// the front photo undone. The marks' heights against the front landmarks give a scale, an offset
+// and the pitch between the views (Ceres, Huber loss). A head pitched by more than a few degrees
+// puts the marks away from the heights the top of the head and the nose tip predict: when they do
+// not pair, the photo is tried turned about the nose tip by 6, 12 and 18 degrees either way. A
+// pitch turned so, or fitted beyond options.pitch_correction_degrees, is then turned away. Sets
+// p (the photo, its mask, silhouette, marks and pairs as turned, and the principal point),
+// side->m.pitch_degrees and pitch_corrected, and warnings on side.
+Status UndoPitch(const NormalizeOptions& options, const NormalizeCalibration& calibration,
+                 const FrontMeasurements& front_m, double mm_f, TurnedProfile* p,
+                 SideResult* side) {
+  auto collect = [&]() {
+    return CollectHeightPairs(p->sil, front_m, side->m.face_box, calibration, mm_f, &p->marks,
+                              &p->pairs);
+  };
+  Image given, given_person;  // the photo as given, kept at the first turn
+  Eigen::Vector2d c(0, 0);    // the turns' centre: the nose tip as first found
+  double turned = 0;
+  auto turn = [&](double degrees) {
+    if (given.empty()) given = p->photo, given_person = p->person;
+    p->photo = Rotate(given, c, -degrees);
+    if (!p->person.empty()) p->person = Rotate(given_person, c, -degrees);
+    return ReadSilhouette(p->photo, p->person, options.background_threshold, &p->sil) && collect();
+  };
+  bool found = collect();
+  if (p->marks.count("nose_tip")) c = p->marks.at("nose_tip");
+  for (double degrees : {6.0, -6.0, 12.0, -12.0, 18.0, -18.0}) {
+    if (found || !p->marks.count("nose_tip")) break;
+    if ((found = turn(degrees))) turned = degrees;
+  }
+  if (!found) {
+    return Status::InputError(
+        "side photo: cannot find the nose, lips and chin on the profile silhouette; use a "
+        "profile taken square from the side, the face's outline clear against the background");
+  }
+  if (turned != 0) c = p->marks.at("nose_tip");
+  // Until calibrated (the generic head's own photos, which are the reference) no pitch is fitted.
+  const bool calibrated = !calibration.side_height_bias_mm.empty();
+  const HeightFit fit = FitSideHeights(p->pairs, p->marks.at("nose_tip"), calibrated);
+  double& pitch = side->m.pitch_degrees;
+  pitch = turned + fit.pitch_degrees;
+  // The camera's principal point follows the photo: its centre, mirrored, turned.
+  p->principal = Turned({0.5 * p->photo.width, 0.5 * p->photo.height}, c, -turned);
+  if (turned == 0 && !(std::abs(fit.pitch_degrees) > options.pitch_correction_degrees))
+    return Status::Ok();
+  // The fit on a pitched profile falls a little short (its marks move along the profile as it
+  // turns): turn the given photo by the total, refit, up to three times. A turn that loses the
+  // profile is taken back, and the last one that kept it stays.
+  if (turned == 0) c = p->marks.at("nose_tip");
+  double kept = turned;
+  for (int round = 0;; ++round) {
+    if (!turn(pitch)) {
+      side->warnings.push_back("side photo: the profile is lost with the head pitch (" +
+                               std::to_string(pitch) + " degrees) undone; " + std::to_string(kept) +
+                               " degrees are undone instead");
+      pitch = kept;
+      if (!turn(kept))  // it was found there
+        return Status::ProcessingError("side photo: the profile moved between equal turns");
+      break;
+    }
+    kept = pitch;
+    p->principal = Turned({0.5 * p->photo.width, 0.5 * p->photo.height}, c, -pitch);
+    const double more = FitSideHeights(p->pairs, p->marks.at("nose_tip"), true).pitch_degrees;
+    if (std::abs(more) < 0.3 || round == 2) break;  // the pitch reported is the turn applied
+    pitch += more;
+  }
+  side->m.pitch_corrected = pitch != 0;
+  if (side->m.pitch_corrected) {
+    side->warnings.push_back("side photo: head pitched by " + std::to_string(pitch) +
+                             " degrees against the front photo; turned to agree");
+  }
   return Status::Ok();
 }
 
@@ -274,101 +375,41 @@ Status NormalizeSide(const NormalizeOptions& options, const NormalizeCalibration
                      double focal_35mm, Image side, const ProfileFace& as_is,
                      const ProfileFace& mirrored, NormalizedPhotos* out) {
   NormalizedPhotos& r = *out;
+  SideResult result;
+  result.m = r.side_m;  // as given: its photo_scale
+  TurnedProfile p;
+  p.photo = std::move(side);
   // Against a plain backdrop its colour decides; otherwise the person is separated by GrabCut,
   // seeded from the profile cascade's face, and the mask turns and mirrors with the photo.
-  Image person;
-  if (!PlainBackdrop(side, options.background_threshold)) {
-    Status s = SegmentSide(side, as_is, mirrored, &r, &person);
+  if (!PlainBackdrop(p.photo, options.background_threshold)) {
+    Status s = SegmentSide(p.photo, as_is, mirrored, r.front_m, &result.m, &p.person);
     if (!s.ok()) return s;
   }
-  auto measure = [&](const Image& photo, const Image& mask, SideSilhouette* sil) {
-    return mask.empty() ? MeasureSideSilhouette(photo, options.background_threshold, sil)
-                        : SideSilhouetteFromMask(MaskPixels(mask), mask.width, mask.height, sil);
-  };
-  SideSilhouette sil;
-  if (!measure(side, person, &sil))
+  if (!ReadSilhouette(p.photo, p.person, options.background_threshold, &p.sil))
     return Status::InputError("side photo: no subject against the backdrop");
-  const int hh = sil.last - sil.top;
-  Status s = FaceDirection(sil, as_is, mirrored, options.profile_detector, &r.side_m, &r.warnings);
+  const int hh = p.sil.last - p.sil.top;
+  Status s =
+      FaceDirection(p.sil, as_is, mirrored, options.profile_detector, &result.m, &result.warnings);
   if (!s.ok()) return s;
-  if (r.side_m.was_facing_right) {  // mirror so that the nose points to image left
-    side = Mirrored(side);
-    if (!person.empty()) person = Mirrored(person);
-    MirrorSilhouette(side.width, &sil);
-    r.warnings.push_back("side photo faced right: mirrored");
+  if (result.m.was_facing_right) {  // mirror so that the nose points to image left
+    p.photo = Mirrored(p.photo);
+    if (!p.person.empty()) p.person = Mirrored(p.person);
+    MirrorSilhouette(p.photo.width, &p.sil);
+    result.warnings.push_back("side photo faced right: mirrored");
   }
-  // The marks' heights against the front landmarks: a scale, an offset and the head's pitch
-  // between the views (Ceres, Huber loss).
-  std::vector<HeightPair> pairs;
-  const double mm_f = r.front_frame.mm_per_pixel;
-  std::map<std::string, Eigen::Vector2d> marks;
-  auto collect = [&]() {
-    return CollectHeightPairs(sil, r.front_m, r.side_m.face_box, calibration, mm_f, &marks, &pairs);
-  };
-  // A head pitched by more than a few degrees puts the marks away from the heights the top of
-  // the head and the nose tip predict: the photo is tried turned about the nose tip.
-  Image given, given_person;  // the photo as given, kept at the first turn
-  Eigen::Vector2d c(0, 0);    // the turns' centre: the nose tip as first found
-  double turned = 0;
-  auto turn = [&](double degrees) {
-    if (given.empty()) given = side, given_person = person;
-    side = Rotate(given, c, -degrees);
-    if (!person.empty()) person = Rotate(given_person, c, -degrees);
-    return measure(side, person, &sil) && collect();
-  };
-  bool found = collect();
-  if (marks.count("nose_tip")) c = marks.at("nose_tip");
-  for (double degrees : {6.0, -6.0, 12.0, -12.0, 18.0, -18.0}) {
-    if (found || !marks.count("nose_tip")) break;
-    if ((found = turn(degrees))) turned = degrees;
-  }
-  if (!found) {
-    return Status::InputError(
-        "side photo: cannot find the nose, lips and chin on the profile silhouette; use a "
-        "profile taken square from the side, the face's outline clear against the background");
-  }
-  if (turned != 0) c = marks.at("nose_tip");
-  // Until calibrated (the generic head's own photos, which are the reference) no pitch is fitted.
-  const bool calibrated = !calibration.side_height_bias_mm.empty();
-  HeightFit fit = FitSideHeights(pairs, marks.at("nose_tip"), calibrated);
-  r.side_m.pitch_degrees = turned + fit.pitch_degrees;
-  // The camera's principal point follows the photo: its centre, mirrored, turned.
-  Eigen::Vector2d principal = Turned({0.5 * side.width, 0.5 * side.height}, c, -turned);
-  if (turned != 0 || std::abs(fit.pitch_degrees) > options.pitch_correction_degrees) {
-    // The fit on a pitched profile falls a little short (its marks move along the profile as
-    // it turns): turn the given photo by the total, refit, up to three times. A turn that loses
-    // the profile is taken back, and the last one that kept it stays.
-    if (turned == 0) c = marks.at("nose_tip");
-    double kept = turned;
-    for (int round = 0;; ++round) {
-      if (!turn(r.side_m.pitch_degrees)) {
-        r.warnings.push_back("side photo: the profile is lost with the head pitch (" +
-                             std::to_string(r.side_m.pitch_degrees) + " degrees) undone; " +
-                             std::to_string(kept) + " degrees are undone instead");
-        r.side_m.pitch_degrees = kept;
-        if (!turn(kept))  // it was found there
-          return Status::ProcessingError("side photo: the profile moved between equal turns");
-        break;
-      }
-      kept = r.side_m.pitch_degrees;
-      principal = Turned({0.5 * side.width, 0.5 * side.height}, c, -r.side_m.pitch_degrees);
-      const double more = FitSideHeights(pairs, marks.at("nose_tip"), true).pitch_degrees;
-      if (std::abs(more) < 0.3 || round == 2) break;  // the pitch reported is the turn applied
-      r.side_m.pitch_degrees += more;
-    }
-    r.side_m.pitch_corrected = r.side_m.pitch_degrees != 0;
-    if (r.side_m.pitch_corrected) {
-      r.warnings.push_back("side photo: head pitched by " + std::to_string(r.side_m.pitch_degrees) +
-                           " degrees against the front photo; turned to agree");
-    }
-  }
+  s = UndoPitch(options, calibration, r.front_m, r.front_frame.mm_per_pixel, &p, &result);
+  if (!s.ok()) return s;
   // Scale and offset alone, on the photo as it now is.
-  fit = FitSideHeights(pairs, marks.at("nose_tip"), false);
-  FitSideFrame(fit, pairs, sil, marks, hh, side, &r);
-  r.side_frame.focal_px = FocalPixels(focal_35mm, side.width, side.height);
-  r.side_frame.principal = principal;
-  r.side = std::move(side);
-  r.side_coverage = std::move(person);  // empty against a plain backdrop
+  const HeightFit fit = FitSideHeights(p.pairs, p.marks.at("nose_tip"), false);
+  FitSideFrame(fit, p, hh, r.front_frame, &result);
+  result.frame.focal_px = FocalPixels(focal_35mm, p.photo.width, p.photo.height);
+  result.frame.principal = p.principal;
+  // The profile is read: the side's part of the result.
+  r.side = std::move(p.photo);
+  r.side_coverage = std::move(p.person);  // empty against a plain backdrop
+  r.side_m = std::move(result.m);
+  r.side_frame = result.frame;
+  r.warnings.insert(r.warnings.end(), result.warnings.begin(), result.warnings.end());
   r.has_side = true;
   return Status::Ok();
 }
