@@ -166,6 +166,62 @@ Status RenderFrames(const AnimationInput& in, const AnimateArgs& args, View view
   }
   return args.video.empty() ? Status::Ok() : video.Finish();
 }
+
+// animation.glb in the folder `out`: the head with one morph target per MPA and the clip of their
+// weights.
+Status WriteClip(const AnimationInput& in, const std::string& out) {
+  Mesh clip = in.head;
+  if (clip.morph_targets.empty()) clip.morph_targets = in.rig.MorphTargets();
+  clip.animations = {
+      MpaClip(in.rig, in.weights, in.fps, clip.morph_targets, fs::path(in.source).stem().string())};
+  MeshWriteOptions wo;
+  wo.texture_names_from_materials = true;
+  return WriteMesh((fs::path(out) / "animation.glb").string(), clip, wo);
+}
+
+// The animate command once parsed: the head and its expressions read, the frames (and the video)
+// rendered, animation.glb written.
+int RunAnimate(const Context& ctx, const AnimateArgs& args) {
+  if (args.fap.empty() == args.script.empty())
+    return Fail(ctx, Status::InvalidArgument("give --fap FILE or --script FILE"));
+  View view;
+  if (!ParseView(args.view, &view))
+    return Fail(ctx, Status::InvalidArgument("unknown view '" + args.view + "'"));
+  Status s;
+  if (!args.video.empty() && !(s = VideoFile::CheckName(args.video, args.out, args.size)).ok())
+    return Fail(ctx, s);
+  StatusLine status(ctx.flags.quiet);
+  auto fail = [&](const Status& failed) {
+    status.Clear();
+    return Fail(ctx, failed);
+  };
+  status.Show("reading " + args.head + " and building its MPA rig ...");
+  AnimationInput in;
+  if (!(s = LoadAnimationInput(args.head, args.fap, args.script, args.fps, &in)).ok())
+    return fail(s);
+  const double pixels = static_cast<double>(in.weights.rows()) * args.size * args.size;
+  if (pixels > kMaxAnimationPixels) {
+    return fail(Status::InvalidArgument(
+        fmt::format("{} frames of {} px are {:.3g} pixels to render, more than {:.3g}: "
+                    "choose a smaller --size or --fps",
+                    in.weights.rows(), args.size, pixels, kMaxAnimationPixels)));
+  }
+  if (!(s = MakeOutputFolder(args.out)).ok()) return fail(s);
+  if (!(s = RenderFrames(in, args, view, &status)).ok()) return fail(s);
+  status.Show("writing animation.glb ...");
+  if (!(s = WriteClip(in, args.out)).ok()) return fail(s);
+  status.Clear();
+  const Eigen::Index frames = in.weights.rows();
+  spdlog::info("wrote {} frames ({:.1f} s at {} fps) and animation.glb into {}", frames,
+               frames / in.fps, in.fps, args.out);
+  PrintJson(ctx, {{"frames", frames},
+                  {"fps", in.fps},
+                  {"seconds", frames / in.fps},
+                  {"mpas", in.rig.num_mpas()},
+                  {"outputs", {"frame_0000.png ...", "animation.glb"}},
+                  {"video", args.video}});
+  return static_cast<int>(kExitOk);
+}
 }  // namespace
 
 void RegisterAnimate(CLI::App& app, Context& ctx) {
@@ -197,62 +253,7 @@ void RegisterAnimate(CLI::App& app, Context& ctx) {
       ->check(FiniteRange(1.0, 240.0));
   cmd->add_option("--video", args->video,
                   "Also write the frames as a video: .mp4 (H.264), .webm (VP9) or .avi (MJPEG)");
-  cmd->callback([&ctx, args]() {
-    ctx.run = [&ctx, args]() {
-      if (args->fap.empty() == args->script.empty())
-        return Fail(ctx, Status::InvalidArgument("give --fap FILE or --script FILE"));
-      View view;
-      if (!ParseView(args->view, &view))
-        return Fail(ctx, Status::InvalidArgument("unknown view '" + args->view + "'"));
-      Status s;
-      if (!args->video.empty() &&
-          !(s = VideoFile::CheckName(args->video, args->out, args->size)).ok())
-        return Fail(ctx, s);
-      StatusLine status(ctx.flags.quiet);
-      auto fail = [&](const Status& failed) {
-        status.Clear();
-        return Fail(ctx, failed);
-      };
-      status.Show("reading " + args->head + " and building its MPA rig ...");
-      AnimationInput in;
-      if (!(s = LoadAnimationInput(args->head, args->fap, args->script, args->fps, &in)).ok())
-        return fail(s);
-      const double pixels = static_cast<double>(in.weights.rows()) * args->size * args->size;
-      if (pixels > kMaxAnimationPixels) {
-        return fail(Status::InvalidArgument(
-            fmt::format("{} frames of {} px are {:.3g} pixels to render, more than {:.3g}: "
-                        "choose a smaller --size or --fps",
-                        in.weights.rows(), args->size, pixels, kMaxAnimationPixels)));
-      }
-      const Mesh& head = in.head;
-      const MpaRig& rig = in.rig;
-      const Eigen::MatrixXd& weights = in.weights;
-      const double fps = in.fps;
-      const std::string& source = in.source;
-      if (!(s = MakeOutputFolder(args->out)).ok()) return fail(s);
-      if (!(s = RenderFrames(in, *args, view, &status)).ok()) return fail(s);
-      // The head with one morph target per MPA and the clip of their weights.
-      Mesh clip = head;
-      if (clip.morph_targets.empty()) clip.morph_targets = rig.MorphTargets();
-      clip.animations = {
-          MpaClip(rig, weights, fps, clip.morph_targets, fs::path(source).stem().string())};
-      MeshWriteOptions wo;
-      wo.texture_names_from_materials = true;
-      status.Show("writing animation.glb ...");
-      if (!(s = WriteMesh((fs::path(args->out) / "animation.glb").string(), clip, wo)).ok())
-        return fail(s);
-      status.Clear();
-      spdlog::info("wrote {} frames ({:.1f} s at {} fps) and animation.glb into {}", weights.rows(),
-                   weights.rows() / fps, fps, args->out);
-      PrintJson(ctx, {{"frames", weights.rows()},
-                      {"fps", fps},
-                      {"seconds", weights.rows() / fps},
-                      {"mpas", rig.num_mpas()},
-                      {"outputs", {"frame_0000.png ...", "animation.glb"}},
-                      {"video", args->video}});
-      return static_cast<int>(kExitOk);
-    };
-  });
+  cmd->callback([&ctx, args]() { ctx.run = [&ctx, args]() { return RunAnimate(ctx, *args); }; });
 }
 
 }  // namespace headclone::cli
