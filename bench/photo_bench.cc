@@ -28,6 +28,7 @@
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "bench_common.h"
@@ -60,6 +61,12 @@ double ScanDepthAt(const Mesh& scan, double x, double y) {
   return best;
 }
 
+// The studio pair's orthographic cameras (camera.json): pixels per scan unit, the scan's y at the
+// photos' centre row and half the photos' size.
+struct StudioCamera {
+  double s = 0, cy = 0, half = 0;
+};
+
 // Landmark error of the detected features against the scan's projected geometry: each 3D
 // feature point, mapped from the photos' frames into scan coordinates through the frames the
 // normalization recovered and camera.json (no alignment fitted), against the scan: for points the
@@ -67,7 +74,7 @@ double ScanDepthAt(const Mesh& scan, double x, double y) {
 // the scan's front-most surface under that pixel; for every point, the distance to the scan's
 // surface. Medians per feature group and per 3D rule, in mm.
 nlohmann::json FeatureErrors(const GenericHead& head, const PhotoHead& r, const Mesh& scan,
-                             double s, double cy, double half, double mm_per_unit) {
+                             const StudioCamera& cam, double mm_per_unit) {
   SurfaceIndex surface;
   if (!SurfaceIndex::Build(scan.V, scan.F, &surface).ok()) return {};
   std::map<std::string, std::vector<double>> depth, dist;
@@ -75,7 +82,8 @@ nlohmann::json FeatureErrors(const GenericHead& head, const PhotoHead& r, const 
     const Eigen::Vector3d q = r.points3d.points.row(i).transpose();
     const Eigen::Vector2d uf = r.photos.front_frame.ToPixel({q.x(), q.y()});
     const Eigen::Vector2d us = r.photos.side_frame.ToPixel({q.z(), q.y()});
-    const Eigen::Vector3d p((uf.x() - half) / s, cy - (uf.y() - half) / s, -(us.x() - half) / s);
+    const Eigen::Vector3d p((uf.x() - cam.half) / cam.s, cam.cy - (uf.y() - cam.half) / cam.s,
+                            -(us.x() - cam.half) / cam.s);
     const std::string& group = head.points[i].group;
     const double d = (surface.Closest(p).point - p).norm() * mm_per_unit;
     dist[group].push_back(d);
@@ -119,129 +127,183 @@ Eigen::Vector3d CastRay(const Mesh& scan, const Eigen::Vector3d& origin,
   return origin + best * dir;
 }
 
-int Run(const std::string& data, const std::string& pair, const std::string& focal_mm) {
-  const bool photo_pair = !pair.empty();
-  const std::string lps = photo_pair ? pair : data + "/bench/lps",
-                    scan_path = data + "/scans/lee-perry-smith/lps_full_scan.wrl";
-  std::ifstream cam_in(lps + "/camera.json");
-  if (!cam_in) {
-    std::fprintf(stderr, "%s/camera.json not found (pass --data or --pair)\n", lps.c_str());
-    return 3;
-  }
-  const nlohmann::json cam = nlohmann::json::parse(cam_in);
-  // The studio pair's orthographic cameras; a photo pair's pinhole cameras (camera.json's
-  // `photos`), used to measure only.
-  const double s = photo_pair ? 0 : cam["pixels_per_unit"].get<double>(),
-               cy = photo_pair ? 0 : cam["center_y"].get<double>(),
-               half = photo_pair ? 0 : cam["size"].get<double>() / 2;
+// What the benchmark reads: camera.json, the generic head, the photos and the scan.
+struct BenchInputs {
+  bool photo_pair = false;  // a photo pair (--pair) rather than the studio renders
+  nlohmann::json cam;
+  StudioCamera studio;  // all 0 for a photo pair
   GenericHead head;
+  std::string front_path, side_path;
   Image front, side;
   Mesh scan;
-  Status st = LoadGenericHead(DefaultGenericModelsFolder(), &head);
-  const std::string ext = photo_pair ? ".jpg" : ".png";
-  if (st.ok()) st = ReadImage(lps + "/front" + ext, &front);
-  if (st.ok()) st = ReadImage(lps + "/side" + ext, &side);
-  if (st.ok()) st = ReadMesh(scan_path, &scan);
-  if (!st.ok()) return bench::Fail(st, 3);
-  const Stopwatch cold_watch;  // creation, then creation plus the first run
-  // A photo pair's cameras as `headclone photos` chooses them (its EXIF or the default).
-  PhotoPipelineOptions options;
-  PhotoCameraChoice cameras;
-  if (photo_pair) {
-    std::optional<double> focal;
-    if (!focal_mm.empty()) focal = std::stod(focal_mm);
-    st = ChoosePhotoCameras(lps + "/front" + ext, lps + "/side" + ext, focal, &cameras);
-    if (!st.ok()) return bench::Fail(st, 3);
-    options.cameras = cameras.cameras;
-  }
-  std::unique_ptr<PhotoPipeline> pipeline;
-  st = PhotoPipeline::Create(head, options, &pipeline);
-  const double create_s = cold_watch.Seconds();
-  PhotoHead cold;
-  if (st.ok()) st = pipeline->Run(front, side, &cold);
-  const double cold_s = cold_watch.Seconds();
-  if (!st.ok()) return bench::Fail(st, 4);
-  PhotoHead r;
-  const std::vector<double> warm =
-      bench::TimeRuns(photo_pair ? 1 : 5, [&] { pipeline->Run(front, side, &r); });
+};
 
-  // Scan coordinates of detected front points: (x, y) from camera.json, z the scan's front-most
-  // surface there.
-  auto scan_point = [&](const std::string& name) {
-    const Eigen::Vector2d px = r.features.points[head.FindPoint(name)].front.px;
-    if (photo_pair) {  // the pixel's ray through the front camera onto the scan
-      const nlohmann::json& c = cam["photos"]["front"];
-      Eigen::Matrix3d K, R;
-      Eigen::Vector3d t;
-      for (int i = 0; i < 3; ++i) {
-        t[i] = c["t"][i];
-        for (int j = 0; j < 3; ++j) K(i, j) = c["K"][i][j], R(i, j) = c["R"][i][j];
-      }
-      // The photo as normalized was scaled down; camera.json's pixel centres are at integer
-      // coordinates, headclone's at + 0.5.
-      const Eigen::Vector2d full = px / r.photos.front_m.photo_scale;
-      const Eigen::Vector3d ray =
-          R.transpose() * (K.inverse() * Eigen::Vector3d(full.x() - 0.5, full.y() - 0.5, 1));
-      return CastRay(scan, -R.transpose() * t, ray.normalized());
+// The inputs from `lps` (the photos' folder) and the scan at `scan_path`.
+Status LoadInputs(const std::string& lps, const std::string& scan_path, BenchInputs* in) {
+  std::ifstream cam_in(lps + "/camera.json");
+  if (!cam_in) return Status::InputError(lps + "/camera.json not found (pass --data or --pair)");
+  in->cam = nlohmann::json::parse(cam_in);
+  // The studio pair's orthographic cameras; a photo pair's pinhole cameras (camera.json's
+  // `photos`), used to measure only.
+  if (!in->photo_pair) {
+    in->studio = {in->cam["pixels_per_unit"].get<double>(), in->cam["center_y"].get<double>(),
+                  in->cam["size"].get<double>() / 2};
+  }
+  const std::string ext = in->photo_pair ? ".jpg" : ".png";
+  in->front_path = lps + "/front" + ext;
+  in->side_path = lps + "/side" + ext;
+  Status st = LoadGenericHead(DefaultGenericModelsFolder(), &in->head);
+  if (st.ok()) st = ReadImage(in->front_path, &in->front);
+  if (st.ok()) st = ReadImage(in->side_path, &in->side);
+  if (st.ok()) st = ReadMesh(scan_path, &in->scan);
+  return st;
+}
+
+// The pipeline created and run on the inputs: the first (cold) run, then the warm ones (five on
+// the studio pair, one on a photo pair), timed.
+struct PipelineRuns {
+  std::unique_ptr<PhotoPipeline> pipeline;
+  PhotoHead cold, warm;  // warm: the last warm run's
+  double create_s = 0, cold_s = 0;
+  std::vector<double> warm_s;
+};
+
+// `cold_watch` started before anything of the pipeline's: creation, then creation plus the first
+// run.
+Status RunPipeline(const BenchInputs& in, const PhotoPipelineOptions& options,
+                   const Stopwatch& cold_watch, PipelineRuns* runs) {
+  Status st = PhotoPipeline::Create(in.head, options, &runs->pipeline);
+  runs->create_s = cold_watch.Seconds();
+  if (st.ok()) st = runs->pipeline->Run(in.front, in.side, &runs->cold);
+  runs->cold_s = cold_watch.Seconds();
+  if (!st.ok()) return st;
+  runs->warm_s = bench::TimeRuns(in.photo_pair ? 1 : 5,
+                                 [&] { runs->pipeline->Run(in.front, in.side, &runs->warm); });
+  return Status::Ok();
+}
+
+// Scan coordinates of the detected front point `name`: on the studio pair (x, y) from
+// camera.json and z the scan's front-most vertex there; on a photo pair the pixel's ray through
+// the front camera onto the scan.
+Eigen::Vector3d ScanPointOf(const BenchInputs& in, const PhotoHead& r, const std::string& name) {
+  const Eigen::Vector2d px = r.features.points[in.head.FindPoint(name)].front.px;
+  if (in.photo_pair) {
+    const nlohmann::json& c = in.cam["photos"]["front"];
+    Eigen::Matrix3d K, R;
+    Eigen::Vector3d t;
+    for (int i = 0; i < 3; ++i) {
+      t[i] = c["t"][i];
+      for (int j = 0; j < 3; ++j) K(i, j) = c["K"][i][j], R(i, j) = c["R"][i][j];
     }
-    const double x = (px.x() - half) / s, y = cy - (px.y() - half) / s;
-    double z = -1e300;
-    for (int v = 0; v < scan.V.rows(); ++v)
-      if (std::hypot(scan.V(v, 0) - x, scan.V(v, 1) - y) < 0.08) z = std::max(z, scan.V(v, 2));
-    return Eigen::Vector3d(x, y, z);
-  };
+    // The photo as normalized was scaled down; camera.json's pixel centres are at integer
+    // coordinates, headclone's at + 0.5.
+    const Eigen::Vector2d full = px / r.photos.front_m.photo_scale;
+    const Eigen::Vector3d ray =
+        R.transpose() * (K.inverse() * Eigen::Vector3d(full.x() - 0.5, full.y() - 0.5, 1));
+    return CastRay(in.scan, -R.transpose() * t, ray.normalized());
+  }
+  const StudioCamera& cam = in.studio;
+  const Mesh& scan = in.scan;
+  const double x = (px.x() - cam.half) / cam.s, y = cam.cy - (px.y() - cam.half) / cam.s;
+  double z = -1e300;
+  for (int v = 0; v < scan.V.rows(); ++v)
+    if (std::hypot(scan.V(v, 0) - x, scan.V(v, 1) - y) < 0.08) z = std::max(z, scan.V(v, 2));
+  return Eigen::Vector3d(x, y, z);
+}
+
+// The accuracy of the fitted head and of the generic one against the scan (eval/head_accuracy.h),
+// aligned through the marks' scan points; `mm_per_unit` receives the scale (the outer eye
+// corners 91 mm apart).
+nlohmann::json Accuracy(const BenchInputs& in, const PhotoHead& r, double* mm_per_unit) {
   const std::vector<std::string> marks = {"eye_outer_corner_l", "eye_outer_corner_r",
                                           "nose_tip",           "chin_bottom",
                                           "lip_corner_l",       "lip_corner_r"};
   std::vector<Eigen::Vector3d> scan_marks;
   std::vector<int> head_marks;
   for (const auto& m : marks) {
-    scan_marks.push_back(scan_point(m));
-    head_marks.push_back(head.FindPoint(m));
+    scan_marks.push_back(ScanPointOf(in, r, m));
+    head_marks.push_back(in.head.FindPoint(m));
   }
   const double eye_units = (scan_marks[0] - scan_marks[1]).head<2>().norm();
-  const double mm_per_unit = 91.0 / eye_units;
+  *mm_per_unit = 91.0 / eye_units;
+  nlohmann::json j;
+  j["fitted"] =
+      HeadAccuracy(in.head, r.mesh.V, in.scan, scan_marks, head_marks, scan_marks[2], *mm_per_unit);
+  j["generic_head"] = HeadAccuracy(in.head, in.head.mesh.V, in.scan, scan_marks, head_marks,
+                                   scan_marks[2], *mm_per_unit);
+  j["mm_per_scan_unit"] = *mm_per_unit;
+  return j;
+}
+
+// Cold and warm times, per stage and in all, and the peak memory.
+nlohmann::json Speed(const BenchInputs& in, const PipelineRuns& runs) {
+  // Cold for the shape alone (issue #4): creation plus the first run's stages before texture.
+  double cold_shape_s = runs.create_s;
+  for (const auto& [k, v] : runs.cold.seconds)
+    if (k != "texture") cold_shape_s += v;
+  nlohmann::json j = {
+      {"cold_seconds", runs.cold_s},        {"create_seconds", runs.create_s},
+      {"cold_shape_seconds", cold_shape_s}, {"warm_seconds_median", bench::Median(runs.warm_s)},
+      {"peak_memory_mb", PeakMemoryMb()},   {"photo_size", {in.front.width, in.front.height}}};
+  for (const auto& [k, v] : runs.warm.seconds) j["warm_stage_seconds"][k] = v;
+  for (const auto& [k, v] : runs.pipeline->create_seconds()) j["create_part_seconds"][k] = v;
+  for (const auto& [k, v] : runs.cold.seconds) j["cold_stage_seconds"][k] = v;
+  return j;
+}
+
+// Texture fidelity (issue #5): the textured head re-rendered unlit against the photos (the
+// studio pair's orthographic renders only), and the mosaic's seams and coverage.
+Status Texture(const BenchInputs& in, const PipelineRuns& runs, nlohmann::json* out) {
+  const PhotoHead& r = runs.warm;
+  nlohmann::json fidelity;
+  Status st = TextureFidelity(runs.pipeline->renderer(), in.head, r, &fidelity);
+  if (!st.ok()) return st;
+  nlohmann::json& j = *out;
+  j["front"] = fidelity["front"];
+  j["side"] = fidelity["side"];
+  j["seam_gradient_ratio"] = r.texture.seam_gradient_ratio;
+  j["boundary_step_ratio"] = r.texture.boundary_step_ratio;
+  j["boundary_vertices"] = r.texture.boundary_vertices;
+  j["photo_coverage"] = r.texture.photo_coverage;
+  j["size"] = r.texture.image.width;
+  const auto texture_s = r.seconds.find("texture");
+  j["seconds"] = texture_s == r.seconds.end() ? 0.0 : texture_s->second;
+  return Status::Ok();
+}
+
+int Run(const std::string& data, const std::string& pair, const std::string& focal_mm) {
+  BenchInputs in;
+  in.photo_pair = !pair.empty();
+  const std::string lps = in.photo_pair ? pair : data + "/bench/lps";
+  Status st = LoadInputs(lps, data + "/scans/lee-perry-smith/lps_full_scan.wrl", &in);
+  if (!st.ok()) return bench::Fail(st, 3);
+  const Stopwatch cold_watch;  // creation, then creation plus the first run
+  // A photo pair's cameras as `headclone photos` chooses them (its EXIF or the default).
+  PhotoPipelineOptions options;
+  PhotoCameraChoice cameras;
+  if (in.photo_pair) {
+    std::optional<double> focal;
+    if (!focal_mm.empty()) focal = std::stod(focal_mm);
+    st = ChoosePhotoCameras(in.front_path, in.side_path, focal, &cameras);
+    if (!st.ok()) return bench::Fail(st, 3);
+    options.cameras = cameras.cameras;
+  }
+  PipelineRuns runs;
+  if (!(st = RunPipeline(in, options, cold_watch, &runs)).ok()) return bench::Fail(st, 4);
+  const PhotoHead& r = runs.warm;
   nlohmann::json out;
-  out["accuracy"]["fitted"] =
-      HeadAccuracy(head, r.mesh.V, scan, scan_marks, head_marks, scan_marks[2], mm_per_unit);
-  out["accuracy"]["generic_head"] =
-      HeadAccuracy(head, head.mesh.V, scan, scan_marks, head_marks, scan_marks[2], mm_per_unit);
-  out["accuracy"]["mm_per_scan_unit"] = mm_per_unit;
-  if (photo_pair) {
+  double mm_per_unit = 1;
+  out["accuracy"] = Accuracy(in, r, &mm_per_unit);
+  if (in.photo_pair) {
     out["pair"] = pair;
     out["cameras"] = cameras.report;
     out["warnings"] = r.photos.warnings;
   } else {
-    out["features"] = FeatureErrors(head, r, scan, s, cy, half, mm_per_unit);
+    out["features"] = FeatureErrors(in.head, r, in.scan, in.studio, mm_per_unit);
   }
-  // Cold for the shape alone (issue #4): creation plus the first run's stages before texture.
-  double cold_shape_s = create_s;
-  for (const auto& [k, v] : cold.seconds)
-    if (k != "texture") cold_shape_s += v;
-  out["speed"] = {{"cold_seconds", cold_s},
-                  {"create_seconds", create_s},
-                  {"cold_shape_seconds", cold_shape_s},
-                  {"warm_seconds_median", bench::Median(warm)},
-                  {"peak_memory_mb", PeakMemoryMb()},
-                  {"photo_size", {front.width, front.height}}};
-  for (const auto& [k, v] : r.seconds) out["speed"]["warm_stage_seconds"][k] = v;
-  for (const auto& [k, v] : pipeline->create_seconds()) out["speed"]["create_part_seconds"][k] = v;
-  for (const auto& [k, v] : cold.seconds) out["speed"]["cold_stage_seconds"][k] = v;
-
-  // Texture fidelity (issue #5): the textured head re-rendered unlit against the photos (the
-  // studio pair's orthographic renders only).
-  if (photo_pair) return bench::PrintJson(out);
-  nlohmann::json fidelity;
-  if (!(st = TextureFidelity(pipeline->renderer(), head, r, &fidelity)).ok())
-    return bench::Fail(st, 4);
-  out["texture"]["front"] = fidelity["front"];
-  out["texture"]["side"] = fidelity["side"];
-  out["texture"]["seam_gradient_ratio"] = r.texture.seam_gradient_ratio;
-  out["texture"]["boundary_step_ratio"] = r.texture.boundary_step_ratio;
-  out["texture"]["boundary_vertices"] = r.texture.boundary_vertices;
-  out["texture"]["photo_coverage"] = r.texture.photo_coverage;
-  out["texture"]["size"] = r.texture.image.width;
-  out["texture"]["seconds"] = r.seconds["texture"];
+  out["speed"] = Speed(in, runs);
+  if (in.photo_pair) return bench::PrintJson(out);
+  if (!(st = Texture(in, runs, &out["texture"])).ok()) return bench::Fail(st, 4);
   return bench::PrintJson(out);
 }
 
