@@ -18,7 +18,6 @@
 // --only NAME: just the cell NAME ("1 m"), or with a final * the cells whose names start so
 // ("1 m, side*").
 
-#include <Eigen/Geometry>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -32,6 +31,7 @@
 #include "render/studio_photos.h"
 #include "synth/random_subject.h"
 #include "synth/room_backdrop.h"
+#include "synth/turned_mesh.h"
 
 namespace headclone {
 namespace {
@@ -62,13 +62,6 @@ std::vector<Cell> Matrix() {
   cells.push_back({"1 m, room behind both", 1.0, 90, 0, 0, true, true});
   cells.push_back({"1 m, room behind both, side yaw 80", 1.0, 80, 0, 0, true, true});
   return cells;
-}
-
-Mesh Turned(const Mesh& mesh, const Eigen::Vector3d& axis, double degrees) {
-  Mesh m = mesh;
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(degrees * M_PI / 180.0, axis).toRotationMatrix();
-  m.V = (mesh.V * R.transpose()).eval();
-  return m;
 }
 
 Status CellPhotos(OffscreenRenderer* renderer, const Mesh& subject, const Cell& c, int size,
@@ -135,7 +128,7 @@ int Run(int subjects, int size, const std::string& only) {
       PhotoPipelineOptions o;
       o.cameras.front_focal_35mm = o.cameras.side_focal_35mm = focal_35mm;
       const Status c = PhotoPipeline::Create(head, o, &p);
-      if (!c.ok()) throw StatusError(c);
+      if (!c.ok()) throw StatusError{c};
     }
     return p.get();
   };

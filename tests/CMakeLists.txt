@@ -35,7 +35,8 @@ target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json)
 headclone_test(deform_test deform/dirichlet_ffd_test.cc)
 target_link_libraries(deform_test PRIVATE headclone_deform)
 
-headclone_test(points_test points/feature_points_3d_test.cc synth/random_subject_test.cc)
+headclone_test(points_test points/feature_points_3d_test.cc synth/random_subject_test.cc
+               synth/turned_mesh_test.cc)
 target_link_libraries(points_test PRIVATE headclone_points headclone_synth)
 
 headclone_test(features_test features/structured_snake_test.cc features/photo_features_test.cc)

@@ -13,6 +13,7 @@
 #include "support/fixtures.h"
 #include "synth/random_subject.h"
 #include "synth/room_backdrop.h"
+#include "synth/turned_mesh.h"
 
 namespace headclone {
 namespace {
@@ -139,14 +140,6 @@ TEST_F(PhotoPath, AHeadRolledInTheFrontPhotoIsMeasuredAndTurnedUpright) {
   // and corrected, 1.95 mm upright; 2.8 mm when the roll was left in).
   EXPECT_LT(MedianError(r.mesh.V, subject.mesh.V),
             MedianError(upright.mesh.V, subject.mesh.V) + 0.3);
-}
-
-// The subject's mesh turned by `degrees` about `axis` through the origin.
-Mesh Turned(const Mesh& mesh, const Eigen::Vector3d& axis, double degrees) {
-  Mesh m = mesh;
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(degrees * M_PI / 180.0, axis).toRotationMatrix();
-  m.V = (mesh.V * R.transpose()).eval();
-  return m;
 }
 
 TEST_F(PhotoPath, ASidePhotoWithTheHeadPitchedIsMeasuredAndTurnedToAgree) {
