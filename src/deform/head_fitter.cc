@@ -25,6 +25,7 @@ Status HeadFitter::Create(const GenericHead& head, const DirichletFfdOptions& op
   // The two tooth rows move as one so that their bite stays closed.
   f->rigid_groups_ = {PartVertices(head.mesh, {"eye_l"}), PartVertices(head.mesh, {"eye_r"}),
                       PartVertices(head.mesh, {"teeth_upper", "teeth_lower"})};
+  f->seal_ = LidSeal::Create(head);
   f->lids_ = LidClearance::Create(head.mesh, kLidClearanceMm);
   return DirichletFfd::Precompute(f->controls_, V, bound, options, &f->ffd_);
 }
@@ -33,6 +34,7 @@ Mesh HeadFitter::Fit(const Eigen::MatrixXd& targets) const {
   Mesh mesh = head_->mesh;
   mesh.V = ffd_.Apply(targets - controls_);
   for (const auto& g : rigid_groups_) RestorePartShape(head_->mesh.V, g, &mesh.V);
+  seal_.Apply(targets, &mesh.V);
   lids_.Apply(&mesh.V);
   mesh.N.resize(0, 3);
   return mesh;

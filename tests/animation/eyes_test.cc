@@ -160,6 +160,42 @@ TEST_F(Eyes, ClosedLidsHideTheEyeballsInARender) {
   }
 }
 
+TEST_F(Eyes, LidPointsPutTogetherCloseTheEyesWithNoEyeballShowing) {
+  HeadFitter fitter;
+  ASSERT_TRUE(HeadFitter::Create(*head_, DirichletFfdOptions(), &fitter).ok());
+  // The upper lid points laid 1.5 mm above the lower ones, as a closed eye's detection gives.
+  Eigen::MatrixXd targets = fitter.controls();
+  for (const char* side : {"_l", "_r"})
+    for (const char* at : {"inner", "center", "outer"}) {
+      const int u = head_->FindPoint(std::string("upper_lid_") + at + side),
+                l = head_->FindPoint(std::string("lower_lid_") + at + side);
+      targets.row(u) = targets.row(l) + Eigen::RowVector3d(0, 1.5, 0);
+    }
+  const Mesh closed = fitter.Fit(targets);
+  std::unique_ptr<OffscreenRenderer> renderer;
+  ASSERT_TRUE(OffscreenRenderer::Create(&renderer).ok());
+  const int size = 512;
+  const Camera cam = FrameBox(ComputeBoundingBox(closed.V), View::kFront, size, size, 1.1);
+  RenderResult a, b;
+  Mesh shown = closed;
+  shown.N.resize(0, 3);
+  ASSERT_TRUE(renderer->Render(shown, cam, RenderOptions(), &a).ok());
+  ASSERT_TRUE(renderer->Render(WithoutEyeballs(closed), cam, RenderOptions(), &b).ok());
+  int differ = 0;
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x)
+      if (std::abs(a.color.at(x, y, 0) - b.color.at(x, y, 0)) > 0.02) ++differ;
+  EXPECT_EQ(differ, 0);
+  if (std::getenv("EYES_DEBUG")) {
+    WriteImage("/tmp/an/seal_a.png", a.color);
+    WriteImage("/tmp/an/seal_b.png", b.color);
+  }
+  // An open eye is left open: the generic head's own points give the generic head's lids.
+  const Mesh open = fitter.Fit(fitter.controls());
+  for (int v : PartVertices(head_->mesh, {"skin"}))
+    ASSERT_LT((open.V.row(v) - head_->mesh.V.row(v)).norm(), 1e-6);
+}
+
 TEST_F(Eyes, AClosedEyeIsToldFromAnOpenOneInAPhoto) {
   std::unique_ptr<OffscreenRenderer> renderer;
   ASSERT_TRUE(OffscreenRenderer::Create(&renderer).ok());
