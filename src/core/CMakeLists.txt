@@ -1,9 +1,11 @@
 # core: mesh, image and feature-point data plus all file I/O. Third-party readers stay private:
 # OpenImageIO only in image_io.cc, Coin3D only in vrml_read.cc, tinygltf only in gltf_read.cc and
 # gltf_write.cc. VRML/Inventor text is checked before Coin parses it (vrml_prescan.cc, behind the
-# internal vrml_prescan.h) and written by hand (vrml_write.cc).
+# internal vrml_prescan.h) and written by hand (vrml_write.cc). data_folder.cc finds the data of
+# an installed binary (share/headclone beside its bin/) before the compiled-in source tree paths.
 add_library(headclone_core
   atomic_file.cc
+  data_folder.cc
   image_io.cc
   memory.cc
   mesh.cc

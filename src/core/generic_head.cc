@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "core/data_folder.h"
 #include "core/mesh_io.h"
 
 namespace headclone {
@@ -311,12 +312,12 @@ int GenericHead::FindPoint(const std::string& name) const {
 }
 
 std::string DefaultGenericModelsFolder() {
-  if (const char* env = std::getenv("HEADCLONE_GENERIC_MODELS"); env && *env) return env;
 #ifdef HEADCLONE_GENERIC_MODELS_DIR
-  return HEADCLONE_GENERIC_MODELS_DIR;
+  const std::string compiled = HEADCLONE_GENERIC_MODELS_DIR;
 #else
-  return "generic_models";
+  const std::string compiled = "generic_models";
 #endif
+  return FindDataPath("HEADCLONE_GENERIC_MODELS", "generic_models", compiled);
 }
 
 Status WriteGenericHeadTables(const std::string& folder, const GenericHead& head) {

@@ -109,8 +109,9 @@ Status WriteGenericHeadTables(const std::string& folder, const GenericHead& head
 
 std::string FeatureViewName(FeatureView v);
 
-/// The folder of the generic model: $HEADCLONE_GENERIC_MODELS if set, else the source tree's
-/// generic_models/ baked in at build time.
+/// The folder of the generic model: $HEADCLONE_GENERIC_MODELS if set, else the installed copy
+/// (share/headclone/generic_models beside the executable's bin/), else the source tree's
+/// generic_models/ baked in at build time (core/data_folder.h).
 std::string DefaultGenericModelsFolder();
 
 }  // namespace headclone

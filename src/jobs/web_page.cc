@@ -4,22 +4,22 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cstdlib>
 #include <filesystem>
 
 #include "core/atomic_file.h"
+#include "core/data_folder.h"
 #include "core/mesh_io.h"
 
 namespace headclone {
 namespace fs = std::filesystem;
 
 std::string DefaultWebViewerFolder() {
-  if (const char* env = std::getenv("HEADCLONE_WEB_VIEWER"); env && *env) return env;
 #ifdef HEADCLONE_WEB_VIEWER_DIR
-  return HEADCLONE_WEB_VIEWER_DIR;
+  const std::string compiled = HEADCLONE_WEB_VIEWER_DIR;
 #else
-  return "web";
+  const std::string compiled = "web";
 #endif
+  return FindDataPath("HEADCLONE_WEB_VIEWER", "web", compiled);
 }
 
 Status WebPageOptions::Check() const {

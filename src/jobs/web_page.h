@@ -13,7 +13,8 @@
 namespace headclone {
 
 /// The folder of the page's sources and of three.js (web/node_modules/three, `npm ci` in web/):
-/// $HEADCLONE_WEB_VIEWER if set, else the source tree's web/.
+/// $HEADCLONE_WEB_VIEWER if set, else the installed copy (share/headclone/web beside the
+/// executable's bin/), else the source tree's web/ (core/data_folder.h).
 std::string DefaultWebViewerFolder();
 
 struct WebPageOptions {

@@ -13,6 +13,7 @@
 #include <future>
 #include <memory>
 
+#include "core/data_folder.h"
 #include "normalize/normalize_steps.h"
 
 namespace headclone {
@@ -25,7 +26,9 @@ using normalize::ProfileFace;
 using normalize::Rotate;
 using normalize::Turned;
 
-std::string DefaultFaceDetectorFile() { return HEADCLONE_FACE_DETECTOR_FILE; }
+std::string DefaultFaceDetectorFile() {
+  return FindDataPath(nullptr, "models/frontal_face_detector.dat", HEADCLONE_FACE_DETECTOR_FILE);
+}
 
 Status NormalizeOptions::Check() const {
   if (!(background_threshold > 0 && background_threshold < 1)) {

@@ -18,7 +18,8 @@
 namespace headclone {
 
 /// The face detector file the build writes (tools/make_face_detector): dlib's frontal face
-/// detector in dlib's plain serialization.
+/// detector in dlib's plain serialization; the installed copy (share/headclone/models beside the
+/// executable's bin/) when there is one, else the build tree's (core/data_folder.h).
 std::string DefaultFaceDetectorFile();
 
 struct NormalizeOptions {
