@@ -35,6 +35,7 @@ set(HEADCLONE_FACE_DETECTOR_FILE ${CMAKE_BINARY_DIR}/models/frontal_face_detecto
 
 add_subdirectory(src)
 add_subdirectory(tools)
+include(cmake/Install.cmake)
 
 if(HEADCLONE_BUILD_TESTS)
   enable_testing()

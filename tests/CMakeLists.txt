@@ -28,9 +28,16 @@ target_link_libraries(core_test PRIVATE PkgConfig::OIIO nlohmann_json::nlohmann_
 headclone_test(render_test render/offscreen_renderer_test.cc)
 target_link_libraries(render_test PRIVATE headclone_render)
 
-headclone_test(cli_test cli/cli_test.cc cli/bad_input_catalogue_test.cc)
+headclone_test(cli_test cli/cli_test.cc cli/bad_input_catalogue_test.cc cli/completion_test.cc)
 add_dependencies(cli_test headclone)
 target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json)
+
+# cmake --install into a temporary prefix, moved, run on its own data; the bash completion.
+headclone_test(install_test cli/install_test.cc)
+add_dependencies(install_test headclone bash_completion face_detector)
+target_link_libraries(install_test PRIVATE headclone_jobs)
+target_compile_definitions(install_test PRIVATE CMAKE_COMMAND="${CMAKE_COMMAND}"
+                           HEADCLONE_BUILD_DIR="${PROJECT_BINARY_DIR}")
 
 headclone_test(deform_test deform/dirichlet_ffd_test.cc)
 target_link_libraries(deform_test PRIVATE headclone_deform)

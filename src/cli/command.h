@@ -49,5 +49,7 @@ void RegisterEdit(CLI::App& app, Context& ctx);
 void RegisterScan(CLI::App& app, Context& ctx);
 void RegisterBatch(CLI::App& app, Context& ctx);
 void RegisterWeb(CLI::App& app, Context& ctx);
+/// `completion bash`: walks `app` when it runs, so register it with the others, in any order.
+void RegisterCompletion(CLI::App& app, Context& ctx);
 
 }  // namespace headclone::cli

@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
   RegisterScan(app, ctx);
   RegisterBatch(app, ctx);
   RegisterWeb(app, ctx);
+  RegisterCompletion(app, ctx);
   for (CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
     sub->footer(sub->get_footer() +
                 "\n\nGlobal flags, before or after the subcommand: --json (a machine-readable "
