@@ -189,7 +189,7 @@ void RegisterAnimate(CLI::App& app, Context& ctx) {
       ->check(CLI::Range(64, 4096))
       ->capture_default_str();
   cmd->add_option("--view", args->view,
-                  "front, side (the subject's left), right, three-quarter, back")
+                  "front, side or left (the subject's left), right, three-quarter, back")
       ->check(CLI::IsMember({"front", "side", "left", "right", "three-quarter", "back"}))
       ->capture_default_str();
   cmd->add_option("--fps", args->fps,

@@ -162,7 +162,18 @@ int RunBatch(const Context& ctx, const BatchArgs& args) {
   o.job.fit.refine.enabled = !args.no_refine;
   std::unique_ptr<Progress> progress;
   ScanBatchCallbacks callbacks;
+  // ScanFitter::Create takes seconds before the first scan starts: said on a terminal.
+  bool preparing = !ctx.flags.quiet && isatty(STDERR_FILENO);
+  if (preparing) {
+    std::fprintf(stderr, "reading the generic head and preparing the scan fitter ...");
+    std::fflush(stderr);
+  }
+  const auto prepared = [&preparing]() {
+    if (preparing) std::fprintf(stderr, "\r\033[K");
+    preparing = false;
+  };
   callbacks.started = [&](const std::vector<BatchItem>& items) {
+    prepared();
     int skipped = 0, todo = 0;
     for (const BatchItem& it : items) {
       if (it.status == BatchItemStatus::kFailed) spdlog::error("{}", it.error);
@@ -177,7 +188,9 @@ int RunBatch(const Context& ctx, const BatchArgs& args) {
   callbacks.cancelled = []() { return g_stop_signal.load() != 0; };
   CatchStopSignals();
   ScanBatchSummary summary;
-  if (Status s = RunScanBatch(o, callbacks, &summary); !s.ok()) return Fail(ctx, s);
+  const Status run = RunScanBatch(o, callbacks, &summary);
+  prepared();  // when it failed before it started
+  if (!run.ok()) return Fail(ctx, run);
   for (const auto& w : summary.warnings) spdlog::warn("{}", w);
   if (summary.cancelled)
     spdlog::warn(

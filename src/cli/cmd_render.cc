@@ -27,7 +27,7 @@ void RegisterRender(CLI::App& app, Context& ctx) {
   cmd->add_option("mesh", args->mesh, "Mesh to render (.wrl .iv .obj .glb)")->required();
   cmd->add_option("-o,--output", args->out, "Image to write (.png .jpg .tif)")->required();
   cmd->add_option("--view", args->view,
-                  "front, side (the subject's left), right, three-quarter, back")
+                  "front, side or left (the subject's left), right, three-quarter, back")
       ->check(CLI::IsMember({"front", "side", "left", "right", "three-quarter", "back"}))
       ->capture_default_str();
   cmd->add_option("--size", args->size, "Image width and height in pixels")

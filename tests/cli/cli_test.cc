@@ -51,6 +51,51 @@ TEST(Cli, BadArgumentsExitWithTwo) {
   EXPECT_NE(j["error"].get<std::string>().find("--size"), std::string::npos) << j["error"];
 }
 
+TEST(Cli, EverySubcommandsHelpListsTheGlobalFlagsAndAViewsChoices) {
+  for (const char* sub : {"info", "convert", "render", "photos", "demo", "animate", "view", "edit",
+                          "scan", "batch", "web", "completion"}) {
+    const RunResult r = Headclone(std::string(sub) + " --help");
+    EXPECT_EQ(r.code, 0) << sub;
+    for (const char* flag : {"--json", "--quiet", "--verbose"})
+      EXPECT_NE(r.out.find(flag), std::string::npos) << sub << " " << flag;
+  }
+  for (const char* sub : {"animate", "render"})
+    EXPECT_NE(Headclone(std::string(sub) + " --help")
+                  .out.find("--view TEXT:{front,side,left,right,three-quarter,back}"),
+              std::string::npos)
+        << sub;
+  // --json after the subcommand also gives a usage error as JSON.
+  const nlohmann::json j = nlohmann::json::parse(Headclone("photos --json").out, nullptr, false);
+  ASSERT_TRUE(j.is_object());
+  EXPECT_EQ(j["exit_code"], 2);
+  EXPECT_NE(j["error"].get<std::string>().find("--front"), std::string::npos) << j["error"];
+}
+
+// What a command shows on a terminal (util-linux's script gives it one), stdout and stderr.
+RunResult OnATerminal(const std::string& args) {
+  return testing::RunCommand("script -qfec \"'" HEADCLONE_BINARY "' " + args + "\" /dev/null");
+}
+
+TEST(Cli, AnimateAndBatchShowWhatTheyDoOnATerminalFromTheStart) {
+  if (std::system("command -v script > /dev/null 2>&1") != 0) GTEST_SKIP() << "no script";
+  testing::TempDir dir;
+  std::ofstream(dir.path("s.txt")) << "0 0.2 joy 1\n";
+  const std::string head = DefaultGenericModelsFolder() + "/generic_head.wrl";
+  RunResult r = OnATerminal("animate " + head + " --script " + dir.path("s.txt") + " -o " +
+                            dir.path("anim") + " --size 64 --fps 10");
+  EXPECT_EQ(r.code, 0) << r.out;
+  const size_t reading = r.out.find("building its MPA rig");
+  EXPECT_LT(reading, r.out.find("rendering frame 1 of 3")) << r.out;
+  // The batch says so while its fitter is prepared, then draws its bar before the first scan.
+  testing::WriteText(dir.path("bad.wrl"), "#VRML V2.0 utf8\nShape { geometry IndexedFace");
+  r = OnATerminal("batch " + dir.path("bad.wrl") + " --out " + dir.path("heads"));
+  EXPECT_EQ(r.code, 3) << r.out;
+  const size_t preparing = r.out.find("reading the generic head and preparing the scan fitter");
+  EXPECT_EQ(preparing, 0u) << r.out;  // the first thing shown
+  EXPECT_LT(preparing, r.out.find("] 0/1")) << r.out;
+  EXPECT_LT(r.out.find("] 0/1"), r.out.find("bad: failed")) << r.out;
+}
+
 TEST(Cli, InfoReportsCountsAsJson) {
   testing::TempDir dir;
   ASSERT_TRUE(WriteMesh(dir.path("m.obj"), testing::MakeTwoPartTexturedMesh()).ok());
