@@ -36,6 +36,7 @@ void AddCommands(CLI::App& app, Context& ctx) {
   RegisterScan(app, ctx);
   RegisterBatch(app, ctx);
   RegisterWeb(app, ctx);
+  RegisterCompletion(app, ctx);
   for (CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
     sub->footer(sub->get_footer() +
                 "\n\nGlobal flags, before or after the subcommand: --json (a machine-readable "
