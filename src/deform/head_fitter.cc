@@ -25,7 +25,7 @@ Status HeadFitter::Create(const GenericHead& head, const DirichletFfdOptions& op
   // The two tooth rows move as one so that their bite stays closed.
   f->rigid_groups_ = {PartVertices(head.mesh, {"eye_l"}), PartVertices(head.mesh, {"eye_r"}),
                       PartVertices(head.mesh, {"teeth_upper", "teeth_lower"})};
-  f->seal_ = LidSeal::Create(head);
+  f->seal_ = OpeningSeal::Create(head, HeadOpenings());
   f->lids_ = LidClearance::Create(head.mesh, kLidClearanceMm);
   return DirichletFfd::Precompute(f->controls_, V, bound, options, &f->ffd_);
 }

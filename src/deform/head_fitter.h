@@ -1,15 +1,16 @@
 #pragma once
 // The generic head deformed by moving its feature points: the Dirichlet FFD of every vertex on
 // the feature points (precomputed once per generic head), with the eyes and the teeth restored
-// to their generic shape and placed by scale and translation (paper 2.3.1), the eyes whose lid
-// points meet closed (lid_seal.h), and the lids kept in front of the eyeballs (lid_clearance.h).
+// to their generic shape and placed by scale and translation (paper 2.3.1), the eyes and the mouth
+// whose points meet closed (opening_seal.h), and the lids kept in front of the eyeballs
+// (lid_clearance.h).
 
 #include <vector>
 
 #include "core/generic_head.h"
 #include "deform/dirichlet_ffd.h"
 #include "deform/lid_clearance.h"
-#include "deform/lid_seal.h"
+#include "deform/opening_seal.h"
 
 namespace headclone {
 
@@ -27,7 +28,7 @@ class HeadFitter {
   DirichletFfd ffd_;
   Eigen::MatrixXd controls_;
   std::vector<std::vector<int>> rigid_groups_;  ///< left eye, right eye, both tooth rows together
-  LidSeal seal_;
+  OpeningSeal seal_;
   LidClearance lids_;
 };
 

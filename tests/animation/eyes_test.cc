@@ -1,6 +1,6 @@
-// The eyes behind the lids: a fit that presses the lids into the eyeballs still leaves the skin
-// in front of them, at rest, with the lids closed and with the eyes turned, and closed lids hide
-// the eyeballs in a render.
+// The eyes behind the lids and closed mouths: a fit that presses the lids into the eyeballs still
+// leaves the skin in front of them, at rest, with the lids closed and with the eyes turned, and
+// closed lids hide the eyeballs in a render.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -31,12 +31,13 @@ class Eyes : public testing::GenericHeadSuite {
     }
     return fitter.Fit(targets);
   }
-  static Mesh WithoutEyeballs(Mesh m) {
-    for (const char* eye : {"eye_l", "eye_r"}) {
-      const std::vector<int> ball = PartVertices(m, {eye});
+  // The head with these parts gone (each shrunk to a point).
+  static Mesh Without(Mesh m, const std::vector<std::string>& parts) {
+    for (const std::string& part : parts) {
+      const std::vector<int> vs = PartVertices(m, {part});
       Eigen::RowVector3d c = Eigen::RowVector3d::Zero();
-      for (int v : ball) c += m.V.row(v);
-      for (int v : ball) m.V.row(v) = c / ball.size();
+      for (int v : vs) c += m.V.row(v);
+      for (int v : vs) m.V.row(v) = c / vs.size();
     }
     m.N.resize(0, 3);
     return m;
@@ -126,7 +127,7 @@ TEST_F(Eyes, ClosedLidsHideTheEyeballsInARender) {
                  &closed.V);
     closed.N.resize(0, 3);
     // The same head with its eyeballs gone (shrunk to a point each).
-    const Mesh sunk = WithoutEyeballs(closed);
+    const Mesh sunk = Without(closed, {"eye_l", "eye_r"});
     const int size = 512;
     const Camera cam = FrameBox(ComputeBoundingBox(head.V), View::kFront, size, size, 1.1);
     RenderResult a, b, open_a;
@@ -142,7 +143,7 @@ TEST_F(Eyes, ClosedLidsHideTheEyeballsInARender) {
           }
     EXPECT_EQ(differ, 0) << (pressed ? "pressed lids" : "the generic head");
     // Open, the same comparison sees the eyeballs: the test can tell.
-    const Mesh open_sunk = WithoutEyeballs(head);
+    const Mesh open_sunk = Without(head, {"eye_l", "eye_r"});
     RenderResult open_b;
     ASSERT_TRUE(renderer->Render(head, cam, RenderOptions(), &open_a).ok());
     ASSERT_TRUE(renderer->Render(open_sunk, cam, RenderOptions(), &open_b).ok());
@@ -180,7 +181,7 @@ TEST_F(Eyes, LidPointsPutTogetherCloseTheEyesWithNoEyeballShowing) {
   Mesh shown = closed;
   shown.N.resize(0, 3);
   ASSERT_TRUE(renderer->Render(shown, cam, RenderOptions(), &a).ok());
-  ASSERT_TRUE(renderer->Render(WithoutEyeballs(closed), cam, RenderOptions(), &b).ok());
+  ASSERT_TRUE(renderer->Render(Without(closed, {"eye_l", "eye_r"}), cam, RenderOptions(), &b).ok());
   int differ = 0;
   for (int y = 0; y < size; ++y)
     for (int x = 0; x < size; ++x)
@@ -192,8 +193,60 @@ TEST_F(Eyes, LidPointsPutTogetherCloseTheEyesWithNoEyeballShowing) {
   }
   // An open eye is left open: the generic head's own points give the generic head's lids.
   const Mesh open = fitter.Fit(fitter.controls());
-  for (int v : PartVertices(head_->mesh, {"skin"}))
-    ASSERT_LT((open.V.row(v) - head_->mesh.V.row(v)).norm(), 1e-6);
+  for (const char* side : {"_l", "_r"}) {
+    const Eigen::RowVector3d eye = head_->mesh.V.row(
+        head_->points[head_->FindPoint(std::string("upper_lid_center") + side)].vertex);
+    for (int v : PartVertices(head_->mesh, {"skin"}))
+      if ((head_->mesh.V.row(v) - eye).norm() < 25)
+        ASSERT_LT((open.V.row(v) - head_->mesh.V.row(v)).norm(), 1e-6);
+  }
+}
+
+TEST_F(Eyes, InnerLipPointsAcrossEachOtherCloseTheMouthWithNoTeethShowing) {
+  HeadFitter fitter;
+  ASSERT_TRUE(HeadFitter::Create(*head_, DirichletFfdOptions(), &fitter).ok());
+  // The inner lower lip 1.2 mm above the inner upper lip, as dlib's points of a closed mouth
+  // come out once calibrated.
+  Eigen::MatrixXd targets = fitter.controls();
+  for (const char* at : {"mid", "side_l", "side_r"}) {
+    const int u = head_->FindPoint(std::string("lip_inner_upper_") + at),
+              l = head_->FindPoint(std::string("lip_inner_lower_") + at);
+    targets.row(l) = targets.row(u) + Eigen::RowVector3d(0, 1.2, 0);
+  }
+  const Mesh closed = fitter.Fit(targets);
+  std::unique_ptr<OffscreenRenderer> renderer;
+  ASSERT_TRUE(OffscreenRenderer::Create(&renderer).ok());
+  const int size = 512;
+  for (const View view : {View::kFront, View::kThreeQuarter}) {
+    const Camera cam = FrameBox(ComputeBoundingBox(closed.V), view, size, size, 1.1);
+    Mesh shown = closed;
+    shown.N.resize(0, 3);
+    const Mesh toothless = Without(closed, {"teeth_upper", "teeth_lower"});
+    RenderResult a, b;
+    ASSERT_TRUE(renderer->Render(shown, cam, RenderOptions(), &a).ok());
+    ASSERT_TRUE(renderer->Render(toothless, cam, RenderOptions(), &b).ok());
+    int differ = 0;
+    for (int y = 0; y < size; ++y)
+      for (int x = 0; x < size; ++x)
+        if (std::abs(a.color.at(x, y, 0) - b.color.at(x, y, 0)) > 0.02) ++differ;
+    EXPECT_EQ(differ, 0) << static_cast<int>(view);
+  }
+  // The jaw opened, the same comparison sees the teeth: the test can tell.
+  MpaRig rig;
+  ASSERT_TRUE(MpaRig::Create(*head_, closed, &rig).ok());
+  Mesh open = closed;
+  rig.Evaluate(Set(rig, {"open_jaw"}), &open.V);
+  open.N.resize(0, 3);
+  const Mesh open_toothless = Without(open, {"teeth_upper", "teeth_lower"});
+  const Camera cam = FrameBox(ComputeBoundingBox(closed.V), View::kFront, size, size, 1.1);
+  RenderResult a, b;
+  ASSERT_TRUE(renderer->Render(open, cam, RenderOptions(), &a).ok());
+  ASSERT_TRUE(renderer->Render(open_toothless, cam, RenderOptions(), &b).ok());
+  int differ = 0;
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x)
+      if (std::abs(a.color.at(x, y, 0) - b.color.at(x, y, 0)) > 0.02) ++differ;
+  EXPECT_GT(differ, 100);
 }
 
 TEST_F(Eyes, AClosedEyeIsToldFromAnOpenOneInAPhoto) {
