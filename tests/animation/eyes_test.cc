@@ -1,6 +1,7 @@
-// The eyes behind the lids and closed mouths: a fit that presses the lids into the eyeballs still
-// leaves the skin in front of them, at rest, with the lids closed and with the eyes turned, and
-// closed lids hide the eyeballs in a render.
+// The eyes behind the lids, and closed eyes and mouths: a fit that presses the lids into the
+// eyeballs still leaves the skin in front of them (at rest, with the lids closed, with the eyes
+// turned); closed lids, lid points put together and crossed inner lip points hide the eyeballs
+// and the teeth in a render; a closed eye in a photo is told from an open one.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
