@@ -3,14 +3,6 @@
 #include "deform/restore_parts.h"
 
 namespace headclone {
-namespace {
-
-// The least distance of the lids outside the eyeballs: the generic head's own lids keep 1.4 mm;
-// 1 mm leaves room for the linearized lid rotations of glTF morph targets (a 22-degree turn's
-// chord sags 0.3 mm).
-constexpr double kLidClearanceMm = 1.0;
-
-}  // namespace
 
 Status HeadFitter::Create(const GenericHead& head, const DirichletFfdOptions& options,
                           HeadFitter* f) {

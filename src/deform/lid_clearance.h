@@ -13,6 +13,11 @@
 
 namespace headclone {
 
+/// The least distance of the lids outside the eyeballs: the generic head's own lids keep 1.4 mm;
+/// 1 mm leaves room for the linearized lid rotations of glTF morph targets (a 22-degree turn's
+/// chord sags 0.3 mm).
+inline constexpr double kLidClearanceMm = 1.0;
+
 class LidClearance {
  public:
   /// `generic`: the generic head (parts "eye_l", "eye_r", "skin"); `clearance_mm`: the least

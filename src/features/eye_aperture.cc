@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 namespace headclone {
@@ -96,6 +97,7 @@ EyeAperture MeasureEyeAperture(const Image& im, const std::array<Eigen::Vector2d
     return c(0) >= darkest && c(0) <= brightest && (c(0) < 0.05 || Redness(c) >= least_red);
   };
   std::vector<double> heights;
+  std::vector<std::pair<double, Eigen::Vector3d>> eye_pixels;  // luminance, RGB; middle columns
   std::array<std::vector<double>, 3> line_rows;  // per lid point, the eye rows near its column
   const std::array<double, 3> at = {e[1].x(), 0.5 * (e[1].x() + e[2].x()), e[2].x()};
   const int reach = std::max(1, static_cast<int>(0.05 * w));
@@ -110,6 +112,9 @@ EyeAperture MeasureEyeAperture(const Image& im, const std::array<Eigen::Vector2d
       if (is_skin(x, y)) continue;
       ++count;
       sum += y;
+      if (x >= xa && x <= xb && im.channels >= 3)
+        eye_pixels.emplace_back(YCrCb(im, x, y)(0),
+                                Eigen::Vector3d(im.at(x, y, 0), im.at(x, y, 1), im.at(x, y, 2)));
     }
     if (x >= xa && x <= xb) heights.push_back(count);
     if (count == 0) continue;
@@ -118,7 +123,18 @@ EyeAperture MeasureEyeAperture(const Image& im, const std::array<Eigen::Vector2d
   }
   a.opening_px = Median(heights);
   a.closed = a.opening_px < kClosedEyeOpening * w;
-  if (!a.closed) return a;
+  if (!a.closed) {
+    std::sort(eye_pixels.begin(), eye_pixels.end(),
+              [](const auto& p, const auto& q) { return p.first < q.first; });
+    const size_t lo = eye_pixels.size() * 15 / 100, hi = eye_pixels.size() * 55 / 100;
+    if (hi - lo < 20) return a;
+    std::array<std::vector<double>, 3> ch;
+    for (size_t k = lo; k < hi; ++k)
+      for (int c = 0; c < 3; ++c) ch[c].push_back(eye_pixels[k].second(c));
+    for (int c = 0; c < 3; ++c) a.iris_rgb(c) = Median(ch[c]);
+    a.iris_seen = true;
+    return a;
+  }
   for (int k = 0; k < 3; ++k) {
     const double fallback = k == 0 ? e[5].y() : k == 2 ? e[4].y() : 0.5 * (e[4].y() + e[5].y());
     a.lid_line_y[k] = line_rows[k].empty() ? fallback : Median(line_rows[k]);

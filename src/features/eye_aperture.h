@@ -23,6 +23,11 @@ struct EyeAperture {
   /// Closed: the row where the lids meet at the outer lid point, the middle and the inner lid
   /// point (dlib's order along the upper lid: 1, between 1 and 2, 2).
   std::array<double, 3> lid_line_y{};
+  /// Open: the iris's colour (RGB, 0..1), the median of the eye pixels in the middle of the eye
+  /// between their 15th and 55th percentile of luminance (brighter than pupil and lashes, darker
+  /// than the sclera and highlights). iris_seen is false for a closed eye or under 20 such pixels.
+  bool iris_seen = false;
+  Eigen::Vector3d iris_rgb = Eigen::Vector3d::Zero();
 };
 
 /// The opening (a fraction of the eye's width) under which an eye counts as closed: an open

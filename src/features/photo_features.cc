@@ -106,24 +106,17 @@ Similarity PlaceLandmarks(const GenericHead& head, const NormalizedPhotos& photo
 // dlib's points of a closed eye stand an almond open: where the eye is closed (eye_aperture.h),
 // the lid points meet on its lash line instead, a twentieth of the eye's width apart (two feature
 // points never coincide for the DFFD).
-void CloseClosedEyes(const GenericHead& head, const NormalizedPhotos& photos, DetectedFeatures* r) {
-  const auto& L = photos.front_m.landmarks;
+void CloseClosedEyes(const GenericHead& head, DetectedFeatures* r) {
   struct Eye {
-    int first;             // dlib's first point of the eye
-    const char* upper[3];  // the upper lid points at dlib's points first+1, between, first+2
+    const char* upper[3];  // the upper lid points at dlib's second and third point, and between
     const char* lower[3];  // the lower lid points under them
   };
-  const Eye eyes[2] = {{36,
-                        {"upper_lid_outer_r", "upper_lid_center_r", "upper_lid_inner_r"},
+  const Eye eyes[2] = {{{"upper_lid_outer_r", "upper_lid_center_r", "upper_lid_inner_r"},
                         {"lower_lid_outer_r", "lower_lid_center_r", "lower_lid_inner_r"}},
-                       {42,
-                        {"upper_lid_inner_l", "upper_lid_center_l", "upper_lid_outer_l"},
+                       {{"upper_lid_inner_l", "upper_lid_center_l", "upper_lid_outer_l"},
                         {"lower_lid_inner_l", "lower_lid_center_l", "lower_lid_outer_l"}}};
   for (int k = 0; k < 2; ++k) {
-    std::array<Eigen::Vector2d, 6> six;
-    for (int j = 0; j < 6; ++j) six[j] = L[eyes[k].first + j];
-    const EyeAperture a = MeasureEyeAperture(photos.front, six);
-    r->eyes[k] = a;
+    const EyeAperture& a = r->eyes[k];
     if (!a.closed) continue;
     const double gap = 0.025 * a.width_px;
     for (int j = 0; j < 3; ++j) {
@@ -311,6 +304,16 @@ constexpr std::pair<PointSource, const char*> kPointSourceNames[] = {
 };
 }  // namespace
 
+std::array<EyeAperture, 2> MeasureEyes(const NormalizedPhotos& photos) {
+  std::array<EyeAperture, 2> eyes;
+  for (int k = 0; k < 2; ++k) {
+    std::array<Eigen::Vector2d, 6> six;
+    for (int j = 0; j < 6; ++j) six[j] = photos.front_m.landmarks[36 + 6 * k + j];
+    eyes[k] = MeasureEyeAperture(photos.front, six);
+  }
+  return eyes;
+}
+
 const char* PointSourceName(PointSource source) {
   for (const auto& [s, name] : kPointSourceNames)
     if (s == source) return name;
@@ -409,7 +412,8 @@ Status DetectPhotoFeatures(const GenericHead& head, const NormalizedPhotos& phot
   DetectedFeatures r;
   r.points.assign(head.points.size(), {});
   const Similarity front_fit = PlaceLandmarks(head, photos, &r);
-  CloseClosedEyes(head, photos, &r);
+  r.eyes = MeasureEyes(photos);
+  CloseClosedEyes(head, &r);
   PlaceFrontOutline(head, photos, front_fit, &r);
   if (photos.has_side) {
     PlaceProfile(head, photos, front_fit, &r);

@@ -79,6 +79,9 @@ struct DetectedFeatures {
       const NormalizedPhotos& photos, const DetectionCalibration* calibration = nullptr) const;
 };
 
+/// The subject's right and left eye in the front photo, from dlib's six points of each.
+std::array<EyeAperture, 2> MeasureEyes(const NormalizedPhotos& photos);
+
 /// The observations as orthographic cameras with the view frames' scales would have made them,
 /// for photos taken with a pinhole camera (ViewFrame::focal_px > 0; unchanged otherwise): to
 /// first order, each point at the generic head's depth toward that camera (front: z; side: x on

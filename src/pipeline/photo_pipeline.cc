@@ -5,8 +5,26 @@
 
 #include "core/stopwatch.h"
 #include "render/studio_photos.h"
+#include "texture/iris_tint.h"
 
 namespace headclone {
+namespace {
+
+// The eyeballs' texture in the iris colour the front photo shows (the mean over the open eyes
+// that show one); the generic head's where no eye does.
+void TintEyes(const std::array<EyeAperture, 2>& eyes, Mesh* mesh) {
+  Eigen::Vector3d rgb = Eigen::Vector3d::Zero();
+  int seen = 0;
+  for (const EyeAperture& a : eyes)
+    if (a.iris_seen) rgb += a.iris_rgb, ++seen;
+  const int part = mesh->FindPart("eye_l");
+  if (seen == 0 || part < 0) return;
+  const int material = mesh->parts[part].material;
+  if (material < 0) return;
+  TintIris(rgb / seen, &mesh->materials[material].texture);
+}
+
+}  // namespace
 
 double MeasureYawDegrees(const NormalizedPhotos& photos, double depth_scale,
                          const std::vector<std::pair<double, double>>& lever) {
@@ -229,7 +247,8 @@ Status PhotoPipeline::RunWithFeatures(const Image& front, const Image& side,
     }
   }
   r.features = features;
-  if (!(s = Rebuild(&r)).ok()) return s;  // `failed` stays kFront
+  r.features.eyes = MeasureEyes(r.photos);  // features.json does not carry them
+  if (!(s = Rebuild(&r)).ok()) return s;    // `failed` stays kFront
   *out = std::move(r);
   return Status::Ok();
 }
@@ -271,12 +290,15 @@ Status PhotoPipeline::Rebuild(PhotoHead* result, const PhotoTexturer* texturer) 
   r.seconds["points"] = Since(t);
   Deform(&r);
   if (!(s = Texture(&r, texturer)).ok()) return s;
+  TintEyes(r.features.eyes, &r.mesh);
   r.warnings = r.photos.warnings;
   for (const auto& w : r.points3d.warnings) r.warnings.push_back(w);
   const bool right = r.features.eyes[0].closed, left = r.features.eyes[1].closed;
   if (right || left)
     r.warnings.push_back(std::string("front photo: the ") +
-                         (right && left ? "eyes are" : right ? "right eye is" : "left eye is") +
+                         (right && left ? "eyes are"
+                          : right       ? "right eye is"
+                                        : "left eye is") +
                          " closed, so the clone's lids are closed; its eyeballs and their iris "
                          "colour are the generic head's");
   return Status::Ok();

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/stopwatch.h"
+#include "deform/lid_clearance.h"
 #include "rangefit/fine_fit.h"
 #include "rangefit/scan_depths.h"
 #include "rangefit/scan_orientation.h"
@@ -73,6 +74,7 @@ Status ScanFitOptions::Check() const {
 struct ScanFitter::Prepared {
   ScanTopology topology;
   SurfaceRefinementSystem refinement;
+  LidClearance lids;  // the refinement moves the lids onto the scan's, the eyeballs follow
 };
 
 Status ScanFitter::Create(const GenericHead& head, const ScanFitOptions& options,
@@ -86,6 +88,7 @@ Status ScanFitter::Create(const GenericHead& head, const ScanFitOptions& options
   auto prepared = std::make_shared<Prepared>();
   prepared->topology = PrepareScanTopology(head, options.parts);
   prepared->refinement = PrepareSurfaceRefinement(head.mesh, prepared->topology, options.refine);
+  prepared->lids = LidClearance::Create(head.mesh, kLidClearanceMm);
   f->prepared_ = prepared;
   *out = std::move(f);
   return Status::Ok();
@@ -245,6 +248,7 @@ Status ScanFitter::Run(const Mesh& scan_in, ScanHead* out) const {
                   viewed.views.winding != 0, r.coarse, options_.refine, &V, &sum);
   }
   ApplyFollowers(topology, r.coarse, &V);
+  prepared_->lids.Apply(&V);
   h.mesh.V = V;
   h.mesh.N.resize(0, 3);
   if (options_.refine.enabled) h.seconds["refine"] = Since(t);
