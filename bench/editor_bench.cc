@@ -67,7 +67,7 @@ int Run(const std::string& data, int repeat) {
       edit_s.push_back(TimeRun([&] { st = edit(); }));
       if (!st.ok()) return bench::Fail(st, 4, name);
       PhotoHead built;
-      build_s.push_back(TimeRun([&] { st = session->BuildHead(session->features(), &built); }));
+      build_s.push_back(TimeRun([&] { st = session->BuildHead(session->state(), &built); }));
       if (!st.ok()) return 4;
       points_s.push_back(built.seconds["points"]);
       deform_s.push_back(built.seconds["deform"]);
@@ -90,11 +90,11 @@ int Run(const std::string& data, int repeat) {
     PhotoHead built;
     undo_s.push_back(TimeRun([&] {
       session->Undo();
-      st = session->BuildHead(session->features(), &built);
+      st = session->BuildHead(session->state(), &built);
     }));
   }
   PhotoHead full;
-  const double save_s = TimeRun([&] { st = session->Finalize(session->features(), &full); });
+  const double save_s = TimeRun([&] { st = session->Finalize(session->state(), &full); });
   out["update_seconds_median"] = Median(all);
   out["update_seconds_max"] = all.empty() ? 0 : *std::max_element(all.begin(), all.end());
   out["undo_update_seconds_median"] = Median(undo_s);

@@ -70,7 +70,7 @@ target_link_libraries(jobs_test PRIVATE headclone_jobs headclone_synth PkgConfig
 
 headclone_test(editor_test editor/edit_session_test.cc)
 add_dependencies(editor_test headclone)
-target_link_libraries(editor_test PRIVATE headclone_editor headclone_synth
+target_link_libraries(editor_test PRIVATE headclone_editor headclone_synth headclone_animation
                       nlohmann_json::nlohmann_json)
 
 headclone_test(web_test web/web_page_test.cc)

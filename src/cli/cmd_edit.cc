@@ -6,6 +6,7 @@
 
 #include "cli/command.h"
 #include "editor/editor_window.h"
+#include "editor/edits_file.h"
 #include "jobs/head_outputs.h"
 #include "viewer/editor_gui.h"
 
@@ -13,7 +14,7 @@ namespace headclone::cli {
 
 namespace {
 struct EditArgs {
-  std::string front, side, out, features, script, screenshot;
+  std::string front, side, out, features, edits, script, screenshot;
   int width = 1600, height = 720, frames = 0;
   bool no_vsync = false;
   PhotoPipelineOptions pipeline;
@@ -37,6 +38,8 @@ int RunEdit(const Context& ctx, const std::shared_ptr<const EditArgs>& args) {
   DetectedFeatures given;
   if (!args->features.empty() && !(s = ReadFeaturesJson(args->features, head, &given)).ok())
     return Fail(ctx, s);
+  std::vector<ReliefEdit> reliefs;
+  if (!args->edits.empty() && !(s = ReadEditsJson(args->edits, &reliefs)).ok()) return Fail(ctx, s);
   // Before the models load (two seconds): a missing display is said at once.
   if (!EditorDisplayAvailable())
     return Fail(ctx, Status::ProcessingError(
@@ -46,7 +49,7 @@ int RunEdit(const Context& ctx, const std::shared_ptr<const EditArgs>& args) {
   std::unique_ptr<EditSession> session;
   PhotoInput failed = PhotoInput::kFront;
   s = EditSession::Create(*pipeline, front, side, args->features.empty() ? nullptr : &given,
-                          EditorOptions(), &session, &failed);
+                          EditorOptions(), &session, &failed, &reliefs);
   if (!s.ok()) {
     const std::string& which = failed == PhotoInput::kSide ? args->side : args->front;
     return Fail(ctx, Status(s.code(), which + ": " + s.message()));
@@ -55,7 +58,7 @@ int RunEdit(const Context& ctx, const std::shared_ptr<const EditArgs>& args) {
   o.max_frames = args->frames;
   o.screenshot = args->screenshot;
   o.vsync = !args->no_vsync;
-  o.save = [&head, args](const PhotoHead& result, std::string* message) {
+  o.save = [&head, args](const PhotoHead& result, const EditState& state, std::string* message) {
     // On the window's save thread: a renderer (EGL context) of its own for the previews.
     std::unique_ptr<OffscreenRenderer> renderer;
     Status st = OffscreenRenderer::Create(&renderer);
@@ -64,9 +67,11 @@ int RunEdit(const Context& ctx, const std::shared_ptr<const EditArgs>& args) {
     st =
         WriteHeadOutputs(args->out, head, result, renderer.get(), args->output,
                          {{"front", args->front}, {"side", args->side}, {"edited", true}}, &report);
+    // The reliefs beside features.json, for `photos --edits` and `edit --edits`.
+    if (st.ok()) st = WriteEditsJson(args->out + "/edits.json", state.reliefs);
     if (st.ok())
-      *message =
-          "saved " + args->out + " (" + fmt::format("{}", fmt::join(kHeadOutputFiles, ", ")) + ")";
+      *message = "saved " + args->out + " (" +
+                 fmt::format("{}", fmt::join(kHeadOutputFiles, ", ")) + ", edits.json)";
     return st;
   };
   EditorSummary summary;
@@ -102,8 +107,11 @@ void RegisterEdit(CLI::App& app, Context& ctx) {
       "Needs a display (under no X server: xvfb-run -a headclone edit ...). Drag a point to move\n"
       "it (it becomes yours, pinned); draw over a contour to replace the stretch between the\n"
       "stroke's ends; right click or A pins and unpins; R reruns the selected contour's snakes;\n"
+      "E switches to the relief tool: drag round an area, then draw in it to push it in (I) or\n"
+      "pull it out (O; J and K change the height); Space starts a new region.\n"
       "Ctrl+Z / Ctrl+Y undo and redo; Ctrl+S saves into --out the files `headclone photos`\n"
-      "writes (features.json included, for `photos --features`). H shows every shortcut.\n"
+      "writes (features.json included, for `photos --features`) and edits.json (the reliefs,\n"
+      "for `photos --edits`). H shows every shortcut.\n"
       "--script F.json plays recorded input events (docs/editor.md); with --frames N the run\n"
       "stops after N frames and --screenshot saves the last one.");
   cmd->add_option("--front", args->front, "Front photo (JPEG, PNG, TIFF)")->required();
@@ -111,6 +119,8 @@ void RegisterEdit(CLI::App& app, Context& ctx) {
   cmd->add_option("--out", args->out, "Output folder written on save")->required();
   cmd->add_option("--features", args->features,
                   "Start from a features.json (a previous save, or `photos` output)");
+  cmd->add_option("--edits", args->edits,
+                  "Start from the reliefs of an edits.json (a previous save)");
   cmd->add_option("--texture-size", args->pipeline.texture.size,
                   "Width and height of the saved texture.jpg in pixels")
       ->check(CLI::Range(256, 8192))

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include "cli/command.h"
+#include "editor/edits_file.h"
 #include "jobs/head_outputs.h"
 #include "jobs/photo_cameras.h"
 
@@ -10,7 +11,7 @@ namespace headclone::cli {
 
 namespace {
 struct PhotosArgs {
-  std::string front, side, out, features;
+  std::string front, side, out, features, edits;
   std::optional<double> focal_mm;
   PhotoPipelineOptions pipeline;
   HeadOutputOptions output;
@@ -35,6 +36,9 @@ void RegisterPhotos(CLI::App& app, Context& ctx) {
   cmd->add_option("--features", args->features,
                   "Reuse a features.json (edited: set a moved point's \"source\" to \"operator\"); "
                   "detection is skipped");
+  cmd->add_option("--edits", args->edits,
+                  "Replay the reliefs of an edits.json (`headclone edit` saves one beside "
+                  "features.json) on the head; written into the folder too");
   cmd->add_option("--focal-mm", args->focal_mm,
                   "Undo a pinhole camera's perspective (first order): its 35 mm-equivalent "
                   "focal length for both photos, in mm; 0: orthographic. Default: each photo's "
@@ -60,6 +64,9 @@ void RegisterPhotos(CLI::App& app, Context& ctx) {
       Image front, side;
       if (!(s = ReadImage(args->front, &front)).ok()) return Fail(ctx, s);
       if (!args->side.empty() && !(s = ReadImage(args->side, &side)).ok()) return Fail(ctx, s);
+      std::vector<ReliefEdit> reliefs;
+      if (!args->edits.empty() && !(s = ReadEditsJson(args->edits, &reliefs)).ok())
+        return Fail(ctx, s);
       PhotoCameraChoice cameras;
       s = ChoosePhotoCameras(args->front, args->side, args->focal_mm, &cameras);
       if (!s.ok()) return Fail(ctx, s);
@@ -75,6 +82,10 @@ void RegisterPhotos(CLI::App& app, Context& ctx) {
       } else {
         s = pipeline->Run(front, side, &result, &failed);
       }
+      // The operator's reliefs, on the head as the editor's save makes it.
+      if (s.ok() && !reliefs.empty() &&
+          !(s = ApplyReliefs(head, reliefs, ReliefOptions(), &result)).ok())
+        return Fail(ctx, Status(s.code(), args->edits + ": " + s.message()));
       if (!s.ok()) {
         const std::string& which = failed == PhotoInput::kSide       ? args->side
                                    : failed == PhotoInput::kFeatures ? args->features
@@ -87,8 +98,10 @@ void RegisterPhotos(CLI::App& app, Context& ctx) {
       extra["cameras"] = cameras.report;
       s = WriteHeadOutputs(args->out, head, result, pipeline->renderer(), args->output, extra,
                            &report);
+      if (s.ok() && !args->edits.empty()) s = WriteEditsJson(args->out + "/edits.json", reliefs);
       if (!s.ok()) return Fail(ctx, s);
-      spdlog::info("wrote {} ({})", args->out, fmt::join(kHeadOutputFiles, ", "));
+      spdlog::info("wrote {} ({}{})", args->out, fmt::join(kHeadOutputFiles, ", "),
+                   args->edits.empty() ? "" : ", edits.json");
       PrintJson(ctx, report);
       return static_cast<int>(kExitOk);
     };

@@ -12,7 +12,7 @@ Status EditorOptions::Check() const {
         "negative");
   if (preview_texture_size < 256 || preview_texture_size > 8192)
     return Status::InvalidArgument("editor: the preview texture size must be in 256..8192");
-  return Status::Ok();
+  return relief.Check();
 }
 
 namespace {
@@ -153,7 +153,8 @@ std::vector<Eigen::Vector2d> SmoothStroke(const std::vector<Eigen::Vector2d>& st
 
 Status EditSession::Create(const PhotoPipeline& pipeline, const Image& front, const Image& side,
                            const DetectedFeatures* given, const EditorOptions& options,
-                           std::unique_ptr<EditSession>* out, PhotoInput* failed) {
+                           std::unique_ptr<EditSession>* out, PhotoInput* failed,
+                           const std::vector<ReliefEdit>* reliefs) {
   if (failed) *failed = PhotoInput::kFront;
   Status s = options.Check();
   if (!s.ok()) return s;
@@ -174,29 +175,31 @@ Status EditSession::Create(const PhotoPipeline& pipeline, const Image& front, co
   }
   if (!s.ok()) return s;
   e->photos_ = r.photos;
-  e->features_ = r.features;
+  e->state_.features = r.features;
+  if (reliefs) e->state_.reliefs = *reliefs;
   if (!(s = pipeline.Rebuild(&r, &e->preview_texturer_)).ok()) return s;
+  if (!(s = ApplyReliefs(pipeline.head(), e->state_.reliefs, options.relief, &r)).ok()) return s;
   e->head_ = std::move(r);
   *out = std::move(e);
   return Status::Ok();
 }
 
 bool EditSession::Placed(PointRef p) const {
-  if (p.point < 0 || p.point >= static_cast<int>(features_.points.size())) return false;
+  if (p.point < 0 || p.point >= static_cast<int>(state_.features.points.size())) return false;
   if (IsSide(p.view) && !photos_.has_side) return false;
   // Wireframe predictions are shown too (the 3D stage does not use them until moved).
-  return features_.points[p.point].view(p.view).source != PointSource::kNone;
+  return state_.features.points[p.point].view(p.view).source != PointSource::kNone;
 }
 
 Eigen::Vector2d EditSession::Position(PointRef p) const {
   // Where the 3D stage takes the detection to be (wireframe predictions where they are).
-  return pipeline_->CalibratedPixel(photos_, features_.points[p.point], p.point, p.view);
+  return pipeline_->CalibratedPixel(photos_, state_.features.points[p.point], p.point, p.view);
 }
 
 PointRef EditSession::Pick(View view, const Eigen::Vector2d& px) const {
   PointRef best;
   double best_d = options_.pick_radius_px * tolerance_scale_;
-  for (int i = 0; i < static_cast<int>(features_.points.size()); ++i) {
+  for (int i = 0; i < static_cast<int>(state_.features.points.size()); ++i) {
     const PointRef p{i, view};
     if (!Placed(p)) continue;
     const double d = (Position(p) - px).norm();
@@ -224,8 +227,8 @@ const Contour* EditSession::ContourOf(PointRef p) const {
   return nullptr;
 }
 
-void EditSession::Changed(const DetectedFeatures& before) {
-  undo_.push_back(before);
+void EditSession::Changed(EditState before) {
+  undo_.push_back(std::move(before));
   redo_.clear();
   ++revision_;
 }
@@ -234,11 +237,11 @@ void EditSession::PointerDown(View view, const Eigen::Vector2d& px, bool stroke)
   pressed_ = true;
   pointer_view_ = view;
   stroke_.clear();
-  const PointRef hit = stroke ? PointRef() : Pick(view, px);
+  const PointRef hit = stroke || tool_ == EditorTool::kRelief ? PointRef() : Pick(view, px);
   dragging_ = hit.valid();
   if (dragging_) {
     selected_ = hit;
-    drag_before_ = features_;
+    drag_before_ = state_.features;
     drag_offset_ = Position(hit) - px;  // the point keeps its place under the pointer
   } else {
     stroke_.push_back(px);
@@ -253,7 +256,7 @@ void EditSession::PointerMove(const Eigen::Vector2d& px) {
   }
   const Eigen::Vector2d to = px + drag_offset_;
   if (Position(selected_) == to) return;
-  Place(&features_.points[selected_.point], selected_.view, to, true);
+  Place(&state_.features.points[selected_.point], selected_.view, to, true);
   ++revision_;  // the head follows the drag; the undo step is taken on release
 }
 
@@ -263,8 +266,8 @@ Status EditSession::PointerUp(const Eigen::Vector2d& px) {
   pressed_ = false;
   if (dragging_) {
     dragging_ = false;
-    if (features_.points[selected_.point] != drag_before_.points[selected_.point]) {
-      undo_.push_back(std::move(drag_before_));
+    if (state_.features.points[selected_.point] != drag_before_.points[selected_.point]) {
+      undo_.push_back({std::move(drag_before_), state_.reliefs});
       redo_.clear();
     }
     drag_before_ = DetectedFeatures();
@@ -272,6 +275,7 @@ Status EditSession::PointerUp(const Eigen::Vector2d& px) {
   }
   std::vector<Eigen::Vector2d> stroke = std::move(stroke_);
   stroke_.clear();
+  if (tool_ == EditorTool::kRelief) return ReliefPointerUp(std::move(stroke));
   double length = 0;
   for (size_t i = 1; i < stroke.size(); ++i) length += (stroke[i] - stroke[i - 1]).norm();
   if (length < options_.pick_radius_px * tolerance_scale_) {  // a click beside the points
@@ -283,24 +287,24 @@ Status EditSession::PointerUp(const Eigen::Vector2d& px) {
 
 Status EditSession::MovePoint(PointRef p, const Eigen::Vector2d& px) {
   if (!Placed(p)) return Status::InvalidArgument("that point is not shown in this view");
-  const DetectedFeatures before = features_;
-  Place(&features_.points[p.point], p.view, px, true);
+  const EditState before = state_;
+  Place(&state_.features.points[p.point], p.view, px, true);
   Changed(before);
   return Status::Ok();
 }
 
 bool EditSession::Pinned(PointRef p) const {
   if (!Placed(p)) return false;
-  const ViewPoint& v = features_.points[p.point].view(p.view);
+  const ViewPoint& v = state_.features.points[p.point].view(p.view);
   return v.anchored && v.source == PointSource::kOperator;
 }
 
 Status EditSession::SetAnchored(PointRef p, bool anchored) {
   if (!Placed(p)) return Status::InvalidArgument("that point is not shown in this view");
-  ViewPoint& v = features_.points[p.point].view(p.view);
+  ViewPoint& v = state_.features.points[p.point].view(p.view);
   if (anchored ? v.anchored && v.source == PointSource::kOperator : !v.anchored)
     return Status::Ok();
-  const DetectedFeatures before = features_;
+  const EditState before = state_;
   v.anchored = anchored;
   if (anchored) v.source = PointSource::kOperator;  // the operator vouches for it: a pin
   Changed(before);
@@ -350,7 +354,7 @@ Status EditSession::Oversketch(View view, const std::vector<Eigen::Vector2d>& st
   std::vector<bool> anchored(m);
   for (int j = 0; j < m; ++j) anchored[j] = Pinned({ids[stretch[j]], view});
   const std::vector<double> s = StrokeParameters(line, q, stretch, anchored);
-  const DetectedFeatures before = features_;
+  const EditState before = state_;
   OversketchSummary sum;
   sum.contour = contour->name;
   sum.stretch = stretch;
@@ -359,7 +363,7 @@ Status EditSession::Oversketch(View view, const std::vector<Eigen::Vector2d>& st
       ++sum.anchored;
       continue;
     }
-    Place(&features_.points[ids[stretch[j]]], view, line.At(s[j]), false);
+    Place(&state_.features.points[ids[stretch[j]]], view, line.At(s[j]), false);
     ++sum.moved;
   }
   Changed(before);
@@ -368,26 +372,109 @@ Status EditSession::Oversketch(View view, const std::vector<Eigen::Vector2d>& st
 }
 
 Status EditSession::RerunSnakes(View view, const std::string& contour, int* moved) {
-  DetectedFeatures f = features_;
+  DetectedFeatures f = state_.features;
   if (!RefineContourWithSnake(generic(), photos_, view, contour, pipeline_->options().features,
                               &f)) {
     return Status::InvalidArgument("the snakes cannot run on contour " + contour +
                                    " (unknown, not placed, or too small)");
   }
   int changed = 0;
-  for (size_t i = 0; i < f.points.size(); ++i) changed += f.points[i] != features_.points[i];
+  for (size_t i = 0; i < f.points.size(); ++i) changed += f.points[i] != state_.features.points[i];
   if (moved) *moved = changed;
   if (changed == 0) return Status::Ok();
-  const DetectedFeatures before = std::move(features_);
-  features_ = std::move(f);
-  Changed(before);
+  EditState before = state_;
+  state_.features = std::move(f);
+  Changed(std::move(before));
   return Status::Ok();
 }
 
-bool EditSession::Step(std::vector<DetectedFeatures>* from, std::vector<DetectedFeatures>* to) {
+namespace {
+
+/// Photo pixels as edits.json keeps them (1/100, as features.json), so that the live head, the
+/// saved one and the replay's are the same.
+std::vector<Eigen::Vector2d> RoundPixels(std::vector<Eigen::Vector2d> p) {
+  for (auto& q : p) q = (q * 100).array().round() / 100;
+  return p;
+}
+
+double PolygonArea(const std::vector<Eigen::Vector2d>& p) {
+  double a = 0;
+  for (size_t i = 0, j = p.size() - 1; i < p.size(); j = i++)
+    a += p[j].x() * p[i].y() - p[i].x() * p[j].y();
+  return std::abs(a) / 2;
+}
+
+}  // namespace
+
+void EditSession::SetTool(EditorTool tool) {
+  if (tool != tool_) EndReliefRegion();
+  tool_ = tool;
+}
+
+void EditSession::SetReliefMm(double mm) {
+  relief_mm_ = std::clamp(mm, -options_.relief.max_height_mm, options_.relief.max_height_mm);
+}
+
+Status EditSession::SetReliefRegion(View view, const std::vector<Eigen::Vector2d>& outline) {
+  if (view != View::kFront && view != View::kSide)
+    return Status::InvalidArgument("a relief region is drawn on the front or the side photo");
+  if (IsSide(view) && !photos_.has_side) return Status::InvalidArgument("there is no side photo");
+  std::vector<Eigen::Vector2d> region =
+      RoundPixels(SmoothStroke(outline, options_.sketch_min_spacing_px));
+  if (region.size() > 1 && region.back() == region.front()) region.pop_back();
+  if (region.size() < 3 || PolygonArea(region) < 20)
+    return Status::InvalidArgument("the relief region encloses too little (draw round an area)");
+  region_ = std::move(region);
+  region_view_ = view;
+  return Status::Ok();
+}
+
+Status EditSession::AddReliefStroke(const std::vector<Eigen::Vector2d>& stroke, double mm) {
+  if (region_.empty()) return Status::InvalidArgument("draw the relief's region first");
+  if (!(std::abs(mm) <= options_.relief.max_height_mm) || mm == 0)
+    return Status::InvalidArgument("a relief stroke's height must be nonzero and at most " +
+                                   std::to_string(options_.relief.max_height_mm) + " mm");
+  ReliefStroke s;
+  s.points = RoundPixels(SmoothStroke(stroke, options_.sketch_min_spacing_px));
+  s.mm = mm;
+  bool enters = false;
+  for (const auto& p : s.points) enters |= InsidePolygon(region_, p);
+  if (!enters) return Status::InvalidArgument("the relief stroke does not enter its region");
+  EditState before = state_;
+  std::vector<ReliefEdit>& r = state_.reliefs;
+  // Undo may have taken the region's relief away: then this stroke starts it again.
+  if (r.empty() || r.back().view != region_view_ || r.back().region != region_)
+    r.push_back({region_view_, region_, {}});
+  r.back().strokes.push_back(std::move(s));
+  Changed(std::move(before));
+  return Status::Ok();
+}
+
+Status EditSession::AddRelief(const ReliefEdit& relief) {
+  if (relief.view != View::kFront && relief.view != View::kSide)
+    return Status::InvalidArgument("a relief region is drawn on the front or the side photo");
+  if (IsSide(relief.view) && !photos_.has_side)
+    return Status::InvalidArgument("there is no side photo");
+  if (relief.region.size() < 3) return Status::InvalidArgument("the relief region needs 3 points");
+  for (const ReliefStroke& s : relief.strokes)
+    if (s.points.empty() || !(std::abs(s.mm) <= options_.relief.max_height_mm))
+      return Status::InvalidArgument("a relief stroke is empty or higher than the largest");
+  EditState before = state_;
+  state_.reliefs.push_back(relief);
+  Changed(std::move(before));
+  return Status::Ok();
+}
+
+Status EditSession::ReliefPointerUp(std::vector<Eigen::Vector2d> stroke) {
+  if (region_.empty() || region_view_ != pointer_view_)
+    return SetReliefRegion(pointer_view_, stroke);
+  return AddReliefStroke(stroke, relief_mm_);
+}
+
+bool EditSession::Step(std::vector<EditState>* from, std::vector<EditState>* to) {
   if (from->empty() || pressed_) return false;
-  to->push_back(std::move(features_));
-  features_ = std::move(from->back());
+  to->push_back(std::move(state_));
+  state_ = std::move(from->back());
   from->pop_back();
   ++revision_;
   return true;
@@ -397,11 +484,12 @@ bool EditSession::Undo() { return Step(&undo_, &redo_); }
 
 bool EditSession::Redo() { return Step(&redo_, &undo_); }
 
-Status EditSession::BuildHead(const DetectedFeatures& features, PhotoHead* head) const {
+Status EditSession::BuildHead(const EditState& state, PhotoHead* head) const {
   PhotoHead r;
   r.photos = photos_;
-  r.features = features;
-  const Status s = pipeline_->Rebuild(&r, &preview_texturer_);
+  r.features = state.features;
+  Status s = pipeline_->Rebuild(&r, &preview_texturer_);
+  if (s.ok()) s = ApplyReliefs(generic(), state.reliefs, options_.relief, &r);
   if (!s.ok()) return s;
   *head = std::move(r);
   return Status::Ok();
@@ -414,16 +502,21 @@ void EditSession::SetHead(PhotoHead head, int revision) {
 
 Status EditSession::Rebuild() {
   PhotoHead h;
-  const Status s = BuildHead(features_, &h);
+  const Status s = BuildHead(state_, &h);
   if (!s.ok()) return s;
   SetHead(std::move(h), revision_);
   return Status::Ok();
 }
 
-Status EditSession::Finalize(const DetectedFeatures& features, PhotoHead* result) const {
-  DetectedFeatures as_saved = features;
+Status EditSession::Finalize(const EditState& state, PhotoHead* result) const {
+  DetectedFeatures as_saved = state.features;
   RoundFeaturePixels(&as_saved);
-  return pipeline_->RunWithFeatures(front_, side_, as_saved, result);
+  PhotoHead r;
+  Status s = pipeline_->RunWithFeatures(front_, side_, as_saved, &r);
+  if (s.ok()) s = ApplyReliefs(generic(), state.reliefs, options_.relief, &r);
+  if (!s.ok()) return s;
+  *result = std::move(r);
+  return Status::Ok();
 }
 
 }  // namespace headclone

@@ -2,14 +2,17 @@
 // The operator editor's logic (`headclone edit`; paper 2.3.1: feedback between the feature
 // detection and the resulting head). On the two normalized photos the operator picks, drags and
 // anchors feature points, oversketches a stretch of a contour (FaceSketch's oversketching, seed
-// 000, sections 3.2 and 4), reruns the snakes of one contour, undoes and redoes; the head is
-// rebuilt from the features after each change. Plain calls on plain data, no window: the tests
-// drive it with synthetic pointer events, the window (editor_window.h) with the mouse.
+// 000, sections 3.2 and 4), reruns the snakes of one contour, pushes and pulls the surface by
+// drawing (Relief, seed 002: editor/relief.h), undoes and redoes; the head is rebuilt from the
+// features, then the reliefs replayed on it, after each change. Plain calls on plain data, no
+// window: the tests drive it with synthetic pointer events, the window (editor_window.h) with the
+// mouse.
 
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "editor/relief.h"
 #include "pipeline/photo_pipeline.h"
 #include "render/camera.h"
 
@@ -24,6 +27,9 @@ struct EditorOptions {
   /// Catmull-Rom resampling (the hand's jitter).
   double sketch_min_spacing_px = 3;
   int preview_texture_size = 512;  ///< texture of the live head; saving uses the full size
+  /// The relief's construction (live and saved heads); `headclone photos --edits` replays with
+  /// the defaults.
+  ReliefOptions relief;
   Status Check() const;
 };
 
@@ -43,18 +49,32 @@ struct OversketchSummary {
   int anchored = 0;          ///< anchored nodes in the stretch (not moved)
 };
 
+/// Everything the operator changed, what one undo step restores: the features, and the reliefs
+/// applied in order to the head built from them.
+struct EditState {
+  DetectedFeatures features;
+  std::vector<ReliefEdit> reliefs;
+};
+
+/// What the pointer draws: points and oversketch strokes, or the relief's region and strokes.
+enum class EditorTool { kPoints, kRelief };
+
 class EditSession {
  public:
   /// Detects the features on the photos (or takes `given`, an edited features.json) and builds
   /// the first head. `pipeline` must outlive the session. On an error, `failed` (when given) is
-  /// set to the photo it is about as PhotoPipeline::Run does.
+  /// set to the photo it is about as PhotoPipeline::Run does. `reliefs`, when given, are the
+  /// reliefs to start from (an edits.json).
   static Status Create(const PhotoPipeline& pipeline, const Image& front, const Image& side,
                        const DetectedFeatures* given, const EditorOptions& options,
-                       std::unique_ptr<EditSession>* session, PhotoInput* failed = nullptr);
+                       std::unique_ptr<EditSession>* session, PhotoInput* failed = nullptr,
+                       const std::vector<ReliefEdit>* reliefs = nullptr);
 
   const GenericHead& generic() const { return pipeline_->head(); }
   const EditorOptions& options() const { return options_; }
-  const DetectedFeatures& features() const { return features_; }
+  const DetectedFeatures& features() const { return state_.features; }
+  const std::vector<ReliefEdit>& reliefs() const { return state_.reliefs; }
+  const EditState& state() const { return state_; }
   /// The last head built (normalized photos, 3D points, the mesh with the preview texture).
   const PhotoHead& head() const { return head_; }
   bool has_side() const { return photos_.has_side; }
@@ -82,14 +102,16 @@ class EditSession {
   /// The first of Contours(p.view) with p among its nodes, or null.
   const Contour* ContourOf(PointRef p) const;
 
-  // The pointer (the window's mouse, the tests' synthetic events). A press on a point grabs it
-  // and a drag moves it (one undo step on release; the point becomes the operator's, anchored);
-  // a press elsewhere, or with `stroke` (Shift in the window), starts a stroke, and the release
-  // oversketches with it.
+  // The pointer (the window's mouse, the tests' synthetic events). With the points tool, a press
+  // on a point grabs it and a drag moves it (one undo step on release; the point becomes the
+  // operator's, anchored); a press elsewhere, or with `stroke` (Shift in the window), starts a
+  // stroke, and the release oversketches with it. With the relief tool every press starts a
+  // stroke: the first one released is the region (SetReliefRegion), each later one inside it
+  // pushes or pulls by relief_mm() (AddReliefStroke), until EndReliefRegion.
   void PointerDown(View view, const Eigen::Vector2d& px, bool stroke = false);
   void PointerMove(const Eigen::Vector2d& px);
-  /// Ends the drag or the stroke; a stroke that is not near a contour is refused (an error
-  /// that says so, nothing changed).
+  /// Ends the drag or the stroke; a stroke that is not near a contour (a relief stroke outside
+  /// its region) is refused (an error that says so, nothing changed).
   Status PointerUp(const Eigen::Vector2d& px);
   PointRef selected() const { return selected_; }
   void Select(PointRef p) { selected_ = p; }
@@ -99,6 +121,15 @@ class EditSession {
   void SetToleranceScale(double scale) { tolerance_scale_ = scale > 0 ? scale : 1; }
   const std::vector<Eigen::Vector2d>& stroke() const { return stroke_; }
   View pointer_view() const { return pointer_view_; }
+  /// The tool; changing it ends the relief region being drawn on.
+  void SetTool(EditorTool tool);
+  EditorTool tool() const { return tool_; }
+  /// The relief brush's height (mm, + pulls out, - pushes in), clamped to the relief's largest.
+  void SetReliefMm(double mm);
+  double relief_mm() const { return relief_mm_; }
+  /// The relief region being drawn on (empty: none), in relief_view().
+  const std::vector<Eigen::Vector2d>& relief_region() const { return region_; }
+  View relief_view() const { return region_view_; }
 
   // Edits: each is one undo step.
   /// Places the point at `px`: source "operator", confidence 1, anchored (pinned).
@@ -117,43 +148,59 @@ class EditSession {
   /// The structured snake of one contour from its current nodes, keeping their shape (anchored
   /// nodes kept): a stretch drawn near an edge snaps onto it. `moved`: how many nodes it moved.
   Status RerunSnakes(View view, const std::string& contour, int* moved = nullptr);
+  /// Starts a relief region in `view` (kFront or kSide): the outline is filtered and resampled as
+  /// a stroke and closed; it must enclose at least 20 square pixels. Not an edit (nothing moves
+  /// until a stroke is drawn in it); replaces a region being drawn on.
+  Status SetReliefRegion(View view, const std::vector<Eigen::Vector2d>& outline);
+  /// A push or pull stroke in the current region, `mm` high (filtered and resampled; a click is a
+  /// dot): one undo step. The region's first stroke adds a relief to the state, later ones are
+  /// added to it (the map is made again from all of them). Refused when no region is being drawn
+  /// on or the stroke does not enter it.
+  Status AddReliefStroke(const std::vector<Eigen::Vector2d>& stroke, double mm);
+  /// Ends the region: the next relief stroke (with the relief tool) draws a new one.
+  void EndReliefRegion() { region_.clear(); }
+  /// A whole relief at once (pixels as given): one undo step.
+  Status AddRelief(const ReliefEdit& relief);
   bool Undo();
   bool Redo();
   bool can_undo() const { return !undo_.empty(); }
   bool can_redo() const { return !redo_.empty(); }
 
   // The head.
-  /// Builds the head from `features` on this session's normalized photos, with the preview
-  /// texture. Const and self-contained: the window runs it on a second thread.
-  Status BuildHead(const DetectedFeatures& features, PhotoHead* head) const;
-  /// Takes a head BuildHead made from the features of `revision`.
+  /// Builds the head from `state`'s features on this session's normalized photos, with the
+  /// preview texture, then applies its reliefs. Const and self-contained: the window runs it on a
+  /// second thread.
+  Status BuildHead(const EditState& state, PhotoHead* head) const;
+  /// Takes a head BuildHead made from the state of `revision`.
   void SetHead(PhotoHead head, int revision);
   /// BuildHead on the current features, then SetHead.
   Status Rebuild();
-  /// The full result as `headclone photos --features` makes it from `features` with their
-  /// pixels as features.json keeps them (RoundFeaturePixels; the photos normalized again, the
-  /// full-size texture): what saving writes. Const and self-contained, as
-  /// BuildHead (the window saves on a second thread, from a copy of the features).
-  Status Finalize(const DetectedFeatures& features, PhotoHead* result) const;
+  /// The full result as `headclone photos --features --edits` makes it from `state`, its
+  /// features' pixels as features.json keeps them (RoundFeaturePixels; the photos normalized
+  /// again, the full-size texture), its reliefs replayed: what saving writes. Const and
+  /// self-contained, as BuildHead (the window saves on a second thread, from a copy).
+  Status Finalize(const EditState& state, PhotoHead* result) const;
 
  private:
   EditSession() = default;
-  void Changed(const DetectedFeatures& before);  // one undo step, revision + 1
+  void Changed(EditState before);  // one undo step, revision + 1
   // The contour of Contours(view) with nodes nearest both ends of a stroke (each within the
   // sketch snap), with the indices of those nodes among its nodes; null when there is none.
   const Contour* SnapStroke(View view, const Eigen::Vector2d& start, const Eigen::Vector2d& end,
                             int* first, int* last) const;
   // Undo/redo: the current state onto `to`, the last of `from` back.
-  bool Step(std::vector<DetectedFeatures>* from, std::vector<DetectedFeatures>* to);
+  bool Step(std::vector<EditState>* from, std::vector<EditState>* to);
+  // The relief tool's release: the region, or a stroke in it.
+  Status ReliefPointerUp(std::vector<Eigen::Vector2d> stroke);
   const PhotoPipeline* pipeline_ = nullptr;
   EditorOptions options_;
   Image front_, side_;
   PhotoTexturer preview_texturer_;
   NormalizedPhotos photos_;  // as Create made them; read by BuildHead on the window's worker
-  DetectedFeatures features_;
+  EditState state_;
   PhotoHead head_;
   int revision_ = 0, head_revision_ = 0;
-  std::vector<DetectedFeatures> undo_, redo_;
+  std::vector<EditState> undo_, redo_;
   PointRef selected_;
   bool pressed_ = false, dragging_ = false;
   View pointer_view_ = View::kFront;
@@ -161,6 +208,10 @@ class EditSession {
   Eigen::Vector2d drag_offset_ = Eigen::Vector2d::Zero();
   double tolerance_scale_ = 1;
   std::vector<Eigen::Vector2d> stroke_;
+  EditorTool tool_ = EditorTool::kPoints;
+  double relief_mm_ = 2;
+  std::vector<Eigen::Vector2d> region_;  // the relief region being drawn on
+  View region_view_ = View::kFront;
 };
 
 /// The stroke's samples with those closer than `min_spacing` to the last kept one dropped (the

@@ -69,10 +69,10 @@ struct EditorWindowOptions {
   std::vector<ScriptEvent> script;
   int max_frames = 0;
   std::string screenshot;
-  /// Writes the outputs (Ctrl+S, the Save button) of EditSession::Finalize on the features of
-  /// the moment; runs on a second thread (give it its own offscreen renderer). `message`: what
-  /// it wrote.
-  std::function<Status(const PhotoHead& result, std::string* message)> save;
+  /// Writes the outputs (Ctrl+S, the Save button) of EditSession::Finalize on the state of the
+  /// moment (`state`: its features and reliefs, for edits.json); runs on a second thread (give it
+  /// its own offscreen renderer). `message`: what it wrote.
+  std::function<Status(const PhotoHead& result, const EditState& state, std::string* message)> save;
 };
 
 struct EditorSummary {

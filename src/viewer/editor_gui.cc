@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <future>
 
 #include "render/offscreen_renderer.h"
@@ -55,6 +56,25 @@ void DrawPhotoPanel(ImDrawList* dl, const EditorLayout& layout, const EditSessio
       dl->AddCircleFilled(Im(q), 3.5f, col);
     if (session.selected() == r) dl->AddCircle(Im(q), 8.f, IM_COL32(255, 255, 255, 255), 0, 2.f);
   }
+  // The relief region being drawn on (dashed orange), and its strokes: red pushes, green pulls.
+  if (!session.relief_region().empty() && session.relief_view() == v) {
+    std::vector<ImVec2> line;
+    for (const auto& s : session.relief_region()) line.push_back(Im(layout.ToScreen(v, s)));
+    dl->AddPolyline(line.data(), static_cast<int>(line.size()), IM_COL32(255, 150, 40, 230),
+                    ImDrawFlags_Closed, 2.f);
+    const std::vector<ReliefEdit>& r = session.reliefs();
+    if (!r.empty() && r.back().view == v && r.back().region == session.relief_region()) {
+      for (const ReliefStroke& st : r.back().strokes) {
+        line.clear();
+        for (const auto& s : st.points) line.push_back(Im(layout.ToScreen(v, s)));
+        const ImU32 col = st.mm < 0 ? IM_COL32(230, 60, 60, 230) : IM_COL32(60, 210, 90, 230);
+        if (line.size() == 1)
+          dl->AddCircleFilled(line[0], 3.f, col);
+        else
+          dl->AddPolyline(line.data(), static_cast<int>(line.size()), col, 0, 2.5f);
+      }
+    }
+  }
   if (session.stroke().size() > 1 && session.pointer_view() == v) {
     std::vector<ImVec2> line;
     for (const auto& s : session.stroke()) line.push_back(Im(layout.ToScreen(v, s)));
@@ -73,6 +93,10 @@ constexpr const char* kHelp =
     "  wheel, middle drag  zoom, pan\n"
     "Head\n"
     "  drag, wheel         orbit, zoom\n"
+    "Relief (E: on / off)\n"
+    "  drag round an area  the region (Space: a new one)\n"
+    "  drag in it          push in (I) or pull out (O)\n"
+    "  J, K                the brush 0.5 mm lower, higher\n"
     "Keys\n"
     "  A  pin / unpin the selected point\n"
     "  R  rerun the snakes of its contour\n"
@@ -165,6 +189,13 @@ class EditorWindow {
   // The operator's actions.
   void TogglePin(PointRef p);
   void Rerun();
+  void ReliefKey(int key);
+  std::string BrushName() const {
+    char s[48];
+    const double mm = session_->relief_mm();
+    std::snprintf(s, sizeof s, "%s %.1f mm", mm < 0 ? "push in" : "pull out", std::abs(mm));
+    return s;
+  }
   // Input.
   EditorLayout Layout() const;
   int PanelAt(const EditorLayout& layout, const Eigen::Vector2d& p) const;
@@ -187,7 +218,7 @@ class EditorWindow {
   PhotoZoom zoom_[2];
   double yaw_ = kYaw, pitch_ = 0, head_zoom_ = kZoom;
   bool help_ = false;
-  std::string message_ = "Drag a point, or draw over a contour. H: help.";
+  std::string message_ = "Drag a point, or draw over a contour; E: relief. H: help.";
   int view_in_drag_ = -1;  // the panel a left drag started in: 0 front, 1 side, 2 head
   // The head's rebuild and the save run on second threads.
   std::future<Built> building_;
@@ -230,7 +261,7 @@ void EditorWindow::UpdateHead(bool last_frame) {
   }
   if (!building_.valid() && session_->head_revision() != session_->revision()) {
     building_revision_ = session_->revision();
-    DetectedFeatures f = session_->features();
+    EditState f = session_->state();
     building_ = std::async(std::launch::async, [session = session_, f = std::move(f)]() {
       Built b;
       b.first = session->BuildHead(f, &b.second);
@@ -265,13 +296,13 @@ void EditorWindow::Save() {
     return;
   }
   Say("saving ...");
-  DetectedFeatures f = session_->features();
+  EditState f = session_->state();
   saving_ =
       std::async(std::launch::async, [session = session_, f = std::move(f), &options = options_]() {
         std::pair<Status, std::string> r;
         PhotoHead full;
         r.first = session->Finalize(f, &full);
-        if (r.first.ok()) r.first = options.save(full, &r.second);
+        if (r.first.ok()) r.first = options.save(full, f, &r.second);
         return r;
       });
 }
@@ -295,6 +326,27 @@ void EditorWindow::Rerun() {
   const Status s = session_->RerunSnakes(p.view, c->name, &moved);
   Say(s.ok() ? "snakes on " + c->name + ": " + std::to_string(moved) + " points moved"
              : s.message());
+}
+
+// The relief tool's keys: E toggles it, I and O push in and pull out, J and K change the height
+// by 0.5 mm, Space ends the region.
+void EditorWindow::ReliefKey(int key) {
+  const bool on = session_->tool() == EditorTool::kRelief;
+  const double mm = session_->relief_mm();
+  if (key == GLFW_KEY_E) {
+    session_->SetTool(on ? EditorTool::kPoints : EditorTool::kRelief);
+    Say(on ? "points and contours" : "relief: drag round an area, then push (I) or pull (O) in it");
+    return;
+  }
+  if (!on) return;
+  if (key == GLFW_KEY_I || key == GLFW_KEY_O)
+    session_->SetReliefMm(key == GLFW_KEY_I ? -std::abs(mm) : std::abs(mm));
+  else if (key == GLFW_KEY_J || key == GLFW_KEY_K)
+    session_->SetReliefMm(
+        std::copysign(std::max(0.5, std::abs(mm) + (key == GLFW_KEY_K ? 0.5 : -0.5)), mm));
+  else if (key == GLFW_KEY_SPACE)
+    session_->EndReliefRegion();
+  Say(key == GLFW_KEY_SPACE ? "relief: draw the next region" : "relief: " + BrushName());
 }
 
 EditorLayout EditorWindow::Layout() const {
@@ -343,8 +395,15 @@ void EditorWindow::HandlePointer(const EditorLayout& layout) {
   }
   if (ImGui::IsMouseReleased(ImGuiMouseButton_Left) && view_in_drag_ >= 0) {
     if (view_in_drag_ < 2) {
+      const bool relief = session_->tool() == EditorTool::kRelief,
+                 had_region = !session_->relief_region().empty();
       const Status s = session_->PointerUp(layout.ToPhoto(ViewOf(view_in_drag_), mouse));
-      if (!s.ok()) Say(s.message());
+      if (!s.ok())
+        Say(s.message());
+      else if (relief)
+        Say(had_region && session_->relief_view() == ViewOf(view_in_drag_)
+                ? "relief: " + BrushName()
+                : "relief: region drawn; draw in it to push in (I) or pull out (O)");
     }
     view_in_drag_ = -1;
   }
@@ -389,6 +448,11 @@ void EditorWindow::HandleKeys() {
     if (session_->Redo()) Say("redone");
   } else if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_S)) {
     Save();
+  } else if (!ctrl && (ImGui::IsKeyPressed(GLFW_KEY_E) || ImGui::IsKeyPressed(GLFW_KEY_I) ||
+                       ImGui::IsKeyPressed(GLFW_KEY_O) || ImGui::IsKeyPressed(GLFW_KEY_J) ||
+                       ImGui::IsKeyPressed(GLFW_KEY_K) || ImGui::IsKeyPressed(GLFW_KEY_SPACE))) {
+    for (int k : {GLFW_KEY_E, GLFW_KEY_I, GLFW_KEY_O, GLFW_KEY_J, GLFW_KEY_K, GLFW_KEY_SPACE})
+      if (ImGui::IsKeyPressed(k)) ReliefKey(k);
   } else if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_A)) {
     TogglePin(session_->selected());
   } else if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_R)) {
@@ -400,6 +464,7 @@ void EditorWindow::HandleKeys() {
     help_ = !help_;
   } else if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) {
     session_->Select(PointRef());
+    session_->EndReliefRegion();
   }
 }
 

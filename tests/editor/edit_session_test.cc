@@ -8,7 +8,9 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "animation/mpa_rig.h"
 #include "editor/editor_window.h"
+#include "editor/edits_file.h"
 #include "features/structured_snake.h"
 #include "render/studio_photos.h"
 #include "support/fixtures.h"
@@ -79,6 +81,35 @@ class Editor : public ::testing::Test {
     for (size_t i = 0; i < a.points.size(); ++i) {
       EXPECT_TRUE(a.points[i] == b.points[i]) << head_->points[i].name;
     }
+  }
+  /// A relief through the pointer, as the window does: the relief tool, a circle of `radius`
+  /// photo pixels round the left cheek (the region), then a horizontal stroke `mm` high through
+  /// its middle, or through `through` when given. Returns the stroke as drawn.
+  std::vector<Eigen::Vector2d> DrawRelief(double radius, double mm,
+                                          Eigen::Vector2d through = {-1, -1}) {
+    session_->SetTool(EditorTool::kRelief);
+    const int revision = session_->revision();
+    const Eigen::Vector2d c = Front("cheek_center_l");
+    session_->PointerDown(View::kFront, c + Eigen::Vector2d(radius, 0));
+    for (int i = 1; i <= 72; ++i)
+      session_->PointerMove(
+          c + radius * Eigen::Vector2d(std::cos(i * M_PI / 36), std::sin(i * M_PI / 36)));
+    EXPECT_TRUE(session_->PointerUp(c + Eigen::Vector2d(radius, 0)).ok());
+    EXPECT_FALSE(session_->relief_region().empty());
+    EXPECT_EQ(session_->revision(), revision) << "a region alone changes nothing";
+    session_->SetReliefMm(mm);
+    if (through.x() < 0) through = c;
+    const std::vector<Eigen::Vector2d> stroke = Stroke(
+        {through - Eigen::Vector2d(radius / 3, 0), through + Eigen::Vector2d(radius / 3, 0)});
+    session_->PointerDown(View::kFront, stroke.front());
+    for (size_t i = 1; i < stroke.size(); ++i) session_->PointerMove(stroke[i]);
+    const Status s = session_->PointerUp(stroke.back());
+    EXPECT_TRUE(s.ok()) << s.message();
+    return stroke;
+  }
+  /// The radius of the cheek's region: a third of the distance between the cheeks' centres.
+  double CheekRadius() const {
+    return (Front("cheek_center_l") - Front("cheek_center_r")).norm() / 3;
   }
   static GenericHead* head_;
   static std::unique_ptr<PhotoPipeline> pipeline_;
@@ -329,10 +360,132 @@ TEST_F(Editor, TheHeadFollowsAnEditAndMatchesWhatSavingMakes) {
   // Saving redoes the photo path on these features at the full texture size: the same shape,
   // but for the 1/100 pixel features.json keeps (measured: 0.0023 mm at most).
   PhotoHead full;
-  ASSERT_TRUE(session_->Finalize(session_->features(), &full).ok());
+  ASSERT_TRUE(session_->Finalize(session_->state(), &full).ok());
   EXPECT_EQ(full.texture.image.width, PhotoPipelineOptions().texture.size);
   ASSERT_EQ(full.mesh.V.rows(), session_->head().mesh.V.rows());
   EXPECT_LT((full.mesh.V - session_->head().mesh.V).cwiseAbs().maxCoeff(), 0.01);
+}
+
+TEST_F(Editor, AReliefMovesTheVerticesInsideItsRegionAlongTheirNormalsByTheDrawnHeight) {
+  const PhotoHead before = session_->head();
+  const Eigen::MatrixXd N = ComputeVertexNormals(before.mesh.V, before.mesh.F);
+  const Camera cam = PhotoCamera(before, View::kFront);
+  const Eigen::MatrixXd P = HeadInPhotoFrame(before).V;
+  const Eigen::Vector3d toward = cam.rotation.row(2).transpose();
+  // The stroke passes through the skin vertex seen nearest the cheek's centre (the mesh is
+  // coarser than the photo: vertices are pixels apart).
+  const Eigen::Vector2d c = Front("cheek_center_l");
+  Eigen::Vector2d through = c;
+  double nearest = 1e300;
+  const int skin = before.mesh.FindPart("skin");
+  for (int f = 0; f < before.mesh.num_faces(); ++f) {
+    if (before.mesh.face_part(f) != skin) continue;
+    const int v = before.mesh.F(f, 0);
+    const Eigen::Vector2d px = cam.Project(P.row(v).transpose());
+    if (N.row(v).dot(toward.transpose()) > 0.5 && (px - c).norm() < nearest)
+      nearest = (px - c).norm(), through = px;
+  }
+  for (const double mm : {3.0, -3.0}) {
+    const std::vector<Eigen::Vector2d> stroke = DrawRelief(CheekRadius(), mm, through);
+    ASSERT_EQ(session_->reliefs().size(), 1u);
+    ASSERT_TRUE(session_->Rebuild().ok());
+    const Eigen::MatrixXd& V = session_->head().mesh.V;
+    ASSERT_EQ(V.rows(), before.mesh.V.rows());
+    int moved = 0, at_stroke = 0;
+    for (int v = 0; v < V.rows(); ++v) {
+      const Eigen::Vector2d px = cam.Project(P.row(v).transpose());
+      const Eigen::Vector3d d = (V.row(v) - before.mesh.V.row(v)).transpose();
+      if (!InsidePolygon(session_->relief_region(), px) || N.row(v).dot(toward.transpose()) <= 0) {
+        // Outside the region, or turned away from the view: bit for bit as before.
+        EXPECT_TRUE(V.row(v) == before.mesh.V.row(v)) << v;
+        continue;
+      }
+      if (d.norm() == 0) continue;
+      ++moved;
+      // Along the normal, outward for a pull, inward for a push, never beyond the height.
+      const Eigen::Vector3d n = N.row(v).transpose();
+      EXPECT_LT((d - d.dot(n) * n).norm(), 1e-9 + 1e-9 * d.norm()) << v;
+      EXPECT_GT(d.dot(n) * mm, 0) << v;
+      EXPECT_LE(d.norm(), std::abs(mm) * 1.001) << v;
+      if (DistanceToPolyline(px, stroke) < 1.0) {
+        ++at_stroke;
+        EXPECT_NEAR(d.dot(n), mm, 0.1 * std::abs(mm)) << v;
+      }
+    }
+    EXPECT_GT(moved, 30);
+    EXPECT_GE(at_stroke, 1);
+    // Undo takes the relief away: the head is as before, bit for bit.
+    ASSERT_TRUE(session_->Undo());
+    EXPECT_TRUE(session_->reliefs().empty());
+    ASSERT_TRUE(session_->Rebuild().ok());
+    EXPECT_TRUE(session_->head().mesh.V == before.mesh.V);
+    session_->SetTool(EditorTool::kPoints);
+  }
+}
+
+TEST_F(Editor, AReliefHoldsThePinsAndTheAnimationStillMovesTheEditedHead) {
+  const PointRef pin{Id("cheek_center_l"), View::kFront};
+  ASSERT_TRUE(session_->Placed(pin));
+  ASSERT_TRUE(session_->SetAnchored(pin, true).ok());
+  ASSERT_TRUE(session_->Rebuild().ok());
+  const Eigen::MatrixXd before = session_->head().mesh.V;
+  DrawRelief(CheekRadius(), 4.0);
+  // A stroke outside the region is refused, nothing changed.
+  const int revision = session_->revision();
+  EXPECT_FALSE(session_->AddReliefStroke({Front("nose_tip")}, 2.0).ok());
+  EXPECT_EQ(session_->revision(), revision);
+  ASSERT_TRUE(session_->Rebuild().ok());
+  const Eigen::MatrixXd& V = session_->head().mesh.V;
+  const int vertex = head_->points[pin.point].vertex;
+  EXPECT_TRUE(V.row(vertex) == before.row(vertex)) << "the pinned point moved";
+  EXPECT_GT((V - before).rowwise().norm().maxCoeff(), 2.0) << "the relief did not pull";
+  // The expression rig on the edited head: a displacement action moves its region.
+  MpaRig rig;
+  ASSERT_TRUE(MpaRig::Create(*head_, session_->head().mesh, &rig).ok());
+  int mpa = rig.FindMpa("puff_cheek_l");
+  if (mpa < 0) mpa = rig.FindMpa("stretch_cornerlip_l");
+  ASSERT_GE(mpa, 0);
+  ASSERT_FALSE(rig.muscles(mpa).empty());
+  Eigen::MatrixXd neutral = session_->head().mesh.V, posed = neutral;
+  rig.Evaluate(Eigen::VectorXd::Zero(rig.num_mpas()), &neutral);
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(rig.num_mpas());
+  w[mpa] = rig.max(mpa);
+  rig.Evaluate(w, &posed);
+  EXPECT_GT((posed - neutral).rowwise().norm().maxCoeff(), 1.0);
+}
+
+TEST_F(Editor, TheSavedReliefsReplayToTheSavedHeadBitForBit) {
+  DrawRelief(CheekRadius(), 2.5);
+  session_->SetReliefMm(-1.5);
+  ASSERT_TRUE(session_
+                  ->AddReliefStroke({Front("cheek_center_l") + Eigen::Vector2d(0, 8)},
+                                    session_->relief_mm())
+                  .ok());
+  ASSERT_EQ(session_->reliefs().size(), 1u);
+  ASSERT_EQ(session_->reliefs()[0].strokes.size(), 2u);
+  PhotoHead saved;
+  ASSERT_TRUE(session_->Finalize(session_->state(), &saved).ok());
+  // What `headclone photos --features --edits` does: the features as features.json keeps them,
+  // the photo path, the reliefs read back from edits.json.
+  testing::TempDir dir;
+  ASSERT_TRUE(WriteEditsJson(dir.path("edits.json"), session_->reliefs()).ok());
+  std::vector<ReliefEdit> read;
+  ASSERT_TRUE(ReadEditsJson(dir.path("edits.json"), &read).ok());
+  EXPECT_TRUE(read == session_->reliefs());
+  DetectedFeatures rounded = session_->features();
+  RoundFeaturePixels(&rounded);
+  PhotoHead replayed;
+  ASSERT_TRUE(pipeline_->RunWithFeatures(photos_->front, photos_->side, rounded, &replayed).ok());
+  const Eigen::MatrixXd plain = replayed.mesh.V;
+  ASSERT_TRUE(ApplyReliefs(*head_, read, ReliefOptions(), &replayed).ok());
+  EXPECT_TRUE(replayed.mesh.V == saved.mesh.V);
+  EXPECT_FALSE(plain == saved.mesh.V);
+  // A bad file is refused with its name.
+  testing::WriteText(dir.path("bad.json"),
+                     R"({"reliefs": [{"view": "back", "region": [], "strokes": []}]})");
+  const Status bad = ReadEditsJson(dir.path("bad.json"), &read);
+  EXPECT_EQ(bad.code(), StatusCode::kInputError);
+  EXPECT_NE(bad.message().find("bad.json"), std::string::npos);
 }
 
 // The real window under Xvfb: `headclone edit` plays a scripted drag of a jaw point, an
