@@ -544,6 +544,26 @@ void EditInTheWindowAndSave(const GenericHead& head, const PhotoPipeline& pipeli
   for (size_t k = 0; k + 1 < chin.size(); ++k)
     for (int i = 1; i <= 8; ++i) mouse(screen(chin[k] + (chin[k + 1] - chin[k]) * i / 8.0));
   script.push_back({{"frame", frame++}, {"release", "left"}});
+  // A relief: E, a circle round the left cheek (the region), O and a stroke across it (pull out,
+  // 2 mm), then Space (the region ends).
+  frame += 5;
+  script.push_back({{"frame", frame++}, {"key", "E"}});
+  const Eigen::Vector2d cheek = session->Position({head.FindPoint("cheek_center_l"), View::kFront});
+  const double radius =
+      (cheek - session->Position({head.FindPoint("cheek_center_r"), View::kFront})).norm() / 4;
+  mouse(screen(cheek + Eigen::Vector2d(radius, 0)));
+  script.push_back({{"frame", frame++}, {"press", "left"}});
+  for (int i = 1; i <= 36; ++i)
+    mouse(
+        screen(cheek + radius * Eigen::Vector2d(std::cos(i * M_PI / 18), std::sin(i * M_PI / 18))));
+  script.push_back({{"frame", frame++}, {"release", "left"}});
+  script.push_back({{"frame", frame++}, {"key", "O"}});
+  mouse(screen(cheek - Eigen::Vector2d(radius / 3, 0)));
+  script.push_back({{"frame", frame++}, {"press", "left"}});
+  for (int i = 1; i <= 8; ++i)
+    mouse(screen(cheek + Eigen::Vector2d(radius / 3 * (i / 4.0 - 1), 0)));
+  script.push_back({{"frame", frame++}, {"release", "left"}});
+  script.push_back({{"frame", frame++}, {"key", "Space"}});
   frame += 5;
   script.push_back({{"frame", frame++}, {"key", "S"}, {"ctrl", true}});
   testing::WriteText(dir.path("script.json"), script.dump());
@@ -573,10 +593,27 @@ void EditInTheWindowAndSave(const GenericHead& head, const PhotoPipeline& pipeli
   EXPECT_EQ(saved.points[jaw].front.source, PointSource::kOperator);
   EXPECT_TRUE(saved.points[jaw].front.anchored);
   EXPECT_EQ(saved.points[head.FindPoint(outline->nodes[9])].front.source, PointSource::kSketch);
-  // The same outputs as the photo path on those features.
-  const WindowRun again = RunJson("--json photos" + common + " --features " +
-                                  dir.path("edited/features.json") + " --out " + dir.path("again"));
+  // The relief: one region, one stroke pulling out 2 mm (the brush's start).
+  std::vector<ReliefEdit> reliefs;
+  ASSERT_TRUE(ReadEditsJson(dir.path("edited/edits.json"), &reliefs).ok());
+  ASSERT_EQ(reliefs.size(), 1u);
+  ASSERT_EQ(reliefs[0].strokes.size(), 1u);
+  EXPECT_EQ(reliefs[0].strokes[0].mm, 2.0);
+  // The same outputs as the photo path on those features and edits.
+  const WindowRun again =
+      RunJson("--json photos" + common + " --features " + dir.path("edited/features.json") +
+              " --edits " + dir.path("edited/edits.json") + " --out " + dir.path("again"));
   ASSERT_EQ(again.code, 0);
+  for (const char* f : {"head.glb", "head.wrl", "edits.json"})
+    EXPECT_TRUE(testing::ReadText(dir.path(std::string("edited/") + f)) ==
+                testing::ReadText(dir.path(std::string("again/") + f)))
+        << f;
+  // The relief is in the saved head: without the edits the photo path makes another.
+  const WindowRun plain = RunJson("--json photos" + common + " --features " +
+                                  dir.path("edited/features.json") + " --out " + dir.path("plain"));
+  ASSERT_EQ(plain.code, 0);
+  EXPECT_FALSE(testing::ReadText(dir.path("edited/head.obj")) ==
+               testing::ReadText(dir.path("plain/head.obj")));
   EXPECT_TRUE(testing::ReadText(dir.path("edited/head.obj")) ==
               testing::ReadText(dir.path("again/head.obj")));
   EXPECT_TRUE(
