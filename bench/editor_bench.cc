@@ -1,9 +1,10 @@
 // editor_bench: how fast the operator editor's head follows an edit (issue #8: under 200 ms), on
 // ../shared/data/bench/lps (renders of a real textured scan), as JSON on stdout.
 //
-// Each edit the issue names (a jaw point dragged, the chin line oversketched), a rerun of one
-// contour's snakes and an undo is timed on its own, then the head rebuilt from the features
-// (EditSession::BuildHead: 3D points, DFFD, the 512-pixel preview texture) is timed; each
+// Each edit the issues name (a jaw point dragged, the chin line oversketched, a relief stroke on
+// the cheek), a rerun of one contour's snakes and an undo is timed on its own, then the head
+// rebuilt from the features (EditSession::BuildHead: 3D points, DFFD, the 512-pixel preview
+// texture) is timed; each
 // --repeat times (undone in between), medians reported, with the rebuild's stages. The window
 // adds a frame at most (it takes a finished rebuild on its next frame). Saving (Finalize: the
 // photos normalized again and the full-size texture) is timed too.
@@ -25,6 +26,7 @@ namespace headclone {
 namespace {
 
 using bench::Median;
+using bench::Percentile;
 using bench::TimeRun;
 
 int Run(const std::string& data, int repeat) {
@@ -53,16 +55,29 @@ int Run(const std::string& data, int repeat) {
           session->Position({head.FindPoint(outline->nodes[std::min(k + 1, 10)]), View::kFront});
       chin.push_back(a + (b - a) * i / 20.0 + Eigen::Vector2d(0, 8));
     }
+  // A relief on the left cheek: a circle a quarter of the cheeks' distance across and a stroke
+  // pulling out 2 mm through it (the head is rebuilt, then the relief applied).
+  const Eigen::Vector2d cheek = session->Position({head.FindPoint("cheek_center_l"), View::kFront});
+  const double radius =
+      (cheek - session->Position({head.FindPoint("cheek_center_r"), View::kFront})).norm() / 4;
+  std::vector<Eigen::Vector2d> circle;
+  for (int i = 0; i < 72; ++i)
+    circle.push_back(cheek +
+                     radius * Eigen::Vector2d(std::cos(i * M_PI / 36), std::sin(i * M_PI / 36)));
+  if (!(st = session->SetReliefRegion(View::kFront, circle)).ok()) return bench::Fail(st, 3);
+  const std::vector<Eigen::Vector2d> pull = {cheek - Eigen::Vector2d(radius / 3, 0), cheek,
+                                             cheek + Eigen::Vector2d(radius / 3, 0)};
   const std::vector<std::pair<std::string, std::function<Status()>>> edits = {
       {"drag_jaw_point",
        [&] { return session->MovePoint(jaw, session->Position(jaw) + Eigen::Vector2d(12, -5)); }},
       {"oversketch_chin", [&] { return session->Oversketch(View::kFront, chin); }},
       {"rerun_snakes_nose", [&] { return session->RerunSnakes(View::kFront, "nose"); }},
+      {"relief_stroke_cheek", [&] { return session->AddReliefStroke(pull, 2.0); }},
   };
   nlohmann::json out;
   std::vector<double> all;
   for (const auto& [name, edit] : edits) {
-    std::vector<double> edit_s, build_s, points_s, deform_s, texture_s;
+    std::vector<double> edit_s, build_s, points_s, deform_s, texture_s, relief_s, update_s;
     for (int r = 0; r < repeat; ++r) {
       edit_s.push_back(TimeRun([&] { st = edit(); }));
       if (!st.ok()) return bench::Fail(st, 4, name);
@@ -72,7 +87,9 @@ int Run(const std::string& data, int repeat) {
       points_s.push_back(built.seconds["points"]);
       deform_s.push_back(built.seconds["deform"]);
       texture_s.push_back(built.seconds["texture"]);
+      relief_s.push_back(built.seconds.count("relief") ? built.seconds["relief"] : 0.0);
       all.push_back(edit_s.back() + build_s.back());
+      update_s.push_back(all.back());
       session->SetHead(std::move(built), session->revision());
       session->Undo();
     }
@@ -81,8 +98,10 @@ int Run(const std::string& data, int repeat) {
                           {"rebuild_stage_seconds_median",
                            {{"points", Median(points_s)},
                             {"deform", Median(deform_s)},
-                            {"texture", Median(texture_s)}}},
-                          {"update_seconds_median", Median(edit_s) + Median(build_s)}};
+                            {"texture", Median(texture_s)},
+                            {"relief", Median(relief_s)}}},
+                          {"update_seconds_median", Median(edit_s) + Median(build_s)},
+                          {"update_seconds_p90", Percentile(update_s, 0.9)}};
   }
   std::vector<double> undo_s;
   for (int r = 0; r < repeat; ++r) {

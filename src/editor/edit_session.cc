@@ -1,6 +1,7 @@
 #include "editor/edit_session.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 namespace headclone {
@@ -489,8 +490,13 @@ Status EditSession::BuildHead(const EditState& state, PhotoHead* head) const {
   r.photos = photos_;
   r.features = state.features;
   Status s = pipeline_->Rebuild(&r, &preview_texturer_);
-  if (s.ok()) s = ApplyReliefs(generic(), state.reliefs, options_.relief, &r);
   if (!s.ok()) return s;
+  if (!state.reliefs.empty()) {
+    const auto start = std::chrono::steady_clock::now();
+    if (!(s = ApplyReliefs(generic(), state.reliefs, options_.relief, &r)).ok()) return s;
+    r.seconds["relief"] =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
   *head = std::move(r);
   return Status::Ok();
 }
