@@ -76,7 +76,9 @@ int Run(const std::string& data, int repeat) {
   };
   nlohmann::json out;
   std::vector<double> all;
-  for (const auto& [name, edit] : edits) {
+  for (const auto& named : edits) {
+    const std::string& name = named.first;
+    const std::function<Status()>& edit = named.second;  // captured below: no binding (clang 14)
     std::vector<double> edit_s, build_s, points_s, deform_s, texture_s, relief_s, update_s;
     for (int r = 0; r < repeat; ++r) {
       edit_s.push_back(TimeRun([&] { st = edit(); }));

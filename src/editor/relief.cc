@@ -102,6 +102,39 @@ class DepthWindow {
   std::vector<double> depth_;
 };
 
+/// The membrane on an nx by ny grid: 4 u - (sum of the four neighbours) = 0 at every cell whose
+/// `index` is 0 (unknown), the cells marked -2 fixed at their `value`, those marked -1 (and
+/// beyond the grid) 0. Writes the unknowns' values; false when the solve fails.
+bool SolveMembrane(int nx, int ny, std::vector<int>* index, std::vector<double>* value) {
+  std::vector<int> unknown;
+  for (int c = 0; c < nx * ny; ++c)
+    if ((*index)[c] == 0) (*index)[c] = static_cast<int>(unknown.size()), unknown.push_back(c);
+  if (unknown.empty()) return true;
+  const int m = static_cast<int>(unknown.size());
+  std::vector<Eigen::Triplet<double>> t;
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(m);
+  for (int i = 0; i < m; ++i) {
+    const int c = unknown[i], x = c % nx, y = c / nx;
+    t.emplace_back(i, i, 4.0);
+    const int nb[4][2] = {{x - 1, y}, {x + 1, y}, {x, y - 1}, {x, y + 1}};
+    for (const auto& q : nb) {
+      if (q[0] < 0 || q[1] < 0 || q[0] >= nx || q[1] >= ny) continue;
+      const int d = q[1] * nx + q[0];
+      if ((*index)[d] >= 0)
+        t.emplace_back(i, (*index)[d], -1.0);
+      else
+        rhs[i] += (*value)[d];  // fixed, or outside (0)
+    }
+  }
+  Eigen::SparseMatrix<double> A(m, m);
+  A.setFromTriplets(t.begin(), t.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
+  if (solver.info() != Eigen::Success) return false;
+  const Eigen::VectorXd u = solver.solve(rhs);
+  for (int i = 0; i < m; ++i) (*value)[unknown[i]] = u[i];
+  return true;
+}
+
 }  // namespace
 
 Status ReliefField::Create(const ReliefEdit& edit, const std::vector<Eigen::Vector2d>& held,
@@ -151,35 +184,9 @@ Status ReliefField::Create(const ReliefEdit& edit, const std::vector<Eigen::Vect
     }
   }
   for (const auto& p : held) fix(p, 0.0);
-  // The membrane: 4 u - (sum of the four neighbours) = 0 at every unknown cell.
-  std::vector<int> unknown;
-  for (int c = 0; c < n; ++c)
-    if (index[c] == 0) index[c] = static_cast<int>(unknown.size()), unknown.push_back(c);
-  if (!unknown.empty()) {
-    const int m = static_cast<int>(unknown.size());
-    std::vector<Eigen::Triplet<double>> t;
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(m);
-    for (int i = 0; i < m; ++i) {
-      const int c = unknown[i], x = c % f.nx_, y = c / f.nx_;
-      t.emplace_back(i, i, 4.0);
-      const int nb[4][2] = {{x - 1, y}, {x + 1, y}, {x, y - 1}, {x, y + 1}};
-      for (const auto& q : nb) {
-        if (q[0] < 0 || q[1] < 0 || q[0] >= f.nx_ || q[1] >= f.ny_) continue;
-        const int d = q[1] * f.nx_ + q[0];
-        if (index[d] >= 0)
-          t.emplace_back(i, index[d], -1.0);
-        else
-          rhs[i] += f.value_[d];  // fixed, or outside (0)
-      }
-    }
-    Eigen::SparseMatrix<double> A(m, m);
-    A.setFromTriplets(t.begin(), t.end());
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
-    if (solver.info() != Eigen::Success)
-      return Status::ProcessingError("relief: the membrane could not be solved");
-    const Eigen::VectorXd u = solver.solve(rhs);
-    for (int i = 0; i < m; ++i) f.value_[unknown[i]] = u[i];
-  }
+  // The membrane through the fixed cells.
+  if (!SolveMembrane(f.nx_, f.ny_, &index, &f.value_))
+    return Status::ProcessingError("relief: the membrane could not be solved");
   // The blend band: the smooth step of the distance to the border, applied per query (At).
   f.blend_px_ = options.blend_mm / mm_per_px;
   *field = std::move(f);
