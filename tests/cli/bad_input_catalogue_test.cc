@@ -364,6 +364,13 @@ std::vector<Case> Catalogue() {
        "photos --front {}/front.png --side {}/side.png --features {}/features.json --out {}/o",
        3,
        {"features.json", "malformed JSON"}},
+      {"edits in no view",
+       Both(Photos(), Text("edits.json",
+                           "{\"reliefs\": [{\"view\": \"back\", \"region\": [], "
+                           "\"strokes\": []}]}")),
+       "photos --front {}/front.png --side {}/side.png --edits {}/edits.json --out {}/o",
+       3,
+       {"edits.json", "relief 1", "front or side"}},
       // ---------------------------------------------------------------- scan and batch
       {"scan empty", Text("e.wrl", ""), "scan {}/e.wrl --out {}/o", 3, {"e.wrl", "empty"}},
       {"scan not a head", GoodObj(), "scan {}/good.obj --out {}/o", 4, {"good.obj"}},
