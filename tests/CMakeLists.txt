@@ -58,7 +58,8 @@ target_link_libraries(texture_test PRIVATE headclone_pipeline headclone_texture 
 
 headclone_test(animation_test animation/animation_test.cc animation/blendshapes_test.cc
                animation/eyes_test.cc)
-target_link_libraries(animation_test PRIVATE headclone_animation headclone_features headclone_viewer headclone_render
+target_link_libraries(animation_test PRIVATE headclone_animation headclone_features headclone_texture
+                      headclone_viewer headclone_render
                       headclone_synth)
 
 headclone_test(rangefit_test rangefit/range_fit_test.cc)

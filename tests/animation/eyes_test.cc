@@ -13,6 +13,7 @@
 #include "features/eye_aperture.h"
 #include "render/offscreen_renderer.h"
 #include "support/generic_head_suite.h"
+#include "texture/iris_tint.h"
 
 namespace headclone {
 namespace {
@@ -289,6 +290,58 @@ TEST_F(Eyes, AClosedEyeIsToldFromAnOpenOneInAPhoto) {
       EXPECT_NEAR(a.lid_line_y[1], meet, 0.08 * a.width_px) << names[0];
     }
   }
+}
+
+TEST_F(Eyes, TheIrisTakesThePhotosColour) {
+  // The generic eye texture tinted brown: its iris has that mean, its pupil and sclera are kept.
+  Mesh brown = head_->mesh;
+  const int material = brown.parts[brown.FindPart("eye_l")].material;
+  ASSERT_GE(material, 0);
+  Image& tex = brown.materials[material].texture;
+  const Image generic_tex = tex;
+  const Eigen::Vector3d target(0.40, 0.24, 0.12);
+  ASSERT_GT(TintIris(target, &tex), 1000);
+  const int c = tex.width / 2;
+  for (int ch = 0; ch < 3; ++ch) {
+    EXPECT_EQ(tex.at(c, c, ch), generic_tex.at(c, c, ch));          // pupil
+    EXPECT_EQ(tex.at(c, c / 4, ch), generic_tex.at(c, c / 4, ch));  // sclera
+  }
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (int y = 0; y < tex.height; ++y)
+    for (int x = 0; x < tex.width; ++x) {
+      bool changed = false;
+      for (int ch = 0; ch < 3; ++ch) changed |= tex.at(x, y, ch) != generic_tex.at(x, y, ch);
+      if (!changed) continue;
+      for (int ch = 0; ch < 3; ++ch) mean(ch) += tex.at(x, y, ch);
+      ++n;
+    }
+  ASSERT_GT(n, 1000);
+  EXPECT_LT((mean / n - target).cwiseAbs().maxCoeff(), 0.02);
+  // Photographed, each eye's measured iris has the tint's hue (the light scales all channels),
+  // and the generic head's own iris is told from it.
+  std::unique_ptr<OffscreenRenderer> renderer;
+  ASSERT_TRUE(OffscreenRenderer::Create(&renderer).ok());
+  const int size = 768;
+  const Camera cam = FrameBox(ComputeBoundingBox(brown.V), View::kFront, size, size, 1.1);
+  const std::vector<std::string> right = {"eye_outer_corner_r", "upper_lid_outer_r",
+                                          "upper_lid_inner_r",  "eye_inner_corner_r",
+                                          "lower_lid_inner_r",  "lower_lid_outer_r"};
+  std::array<Eigen::Vector2d, 6> px;
+  for (int k = 0; k < 6; ++k) px[k] = cam.Project(head_->PointPosition(head_->FindPoint(right[k])));
+  RenderResult photo, generic_photo;
+  ASSERT_TRUE(renderer->Render(brown, cam, RenderOptions(), &photo).ok());
+  ASSERT_TRUE(renderer->Render(head_->mesh, cam, RenderOptions(), &generic_photo).ok());
+  const EyeAperture a = MeasureEyeAperture(photo.color, px),
+                    g = MeasureEyeAperture(generic_photo.color, px);
+  ASSERT_TRUE(a.iris_seen);
+  ASSERT_TRUE(g.iris_seen);
+  EXPECT_NEAR(a.iris_rgb.x() / a.iris_rgb.y(), target.x() / target.y(),
+              0.2 * target.x() / target.y());
+  EXPECT_NEAR(a.iris_rgb.z() / a.iris_rgb.y(), target.z() / target.y(),
+              0.2 * target.z() / target.y());
+  // The generic iris, brown within and blue without, is about grey.
+  EXPECT_GT(a.iris_rgb.x() / a.iris_rgb.y(), 1.3 * g.iris_rgb.x() / g.iris_rgb.y());
 }
 
 }  // namespace
