@@ -2,7 +2,8 @@
 # OpenImageIO only in image_io.cc, Coin3D only in vrml_read.cc, tinygltf only in gltf_read.cc and
 # gltf_write.cc. VRML/Inventor text is checked before Coin parses it (vrml_prescan.cc, behind the
 # internal vrml_prescan.h) and written by hand (vrml_write.cc). data_folder.cc finds the data of
-# an installed binary (share/headclone beside its bin/) before the compiled-in source tree paths.
+# an installed binary (share/headclone beside its bin/) before the compiled-in source tree paths;
+# json_file.cc reads a JSON file with the file named in its errors.
 add_library(headclone_core
   atomic_file.cc
   data_folder.cc
@@ -19,6 +20,7 @@ add_library(headclone_core
   vrml_read.cc
   vrml_write.cc
   generic_head.cc
+  json_file.cc
   mesh_checks.cc
   pyramid.cc
 )

@@ -22,11 +22,10 @@ std::string FindDataPath(const char* env, const std::string& installed,
                          const std::string& compiled) {
   if (env)
     if (const char* value = std::getenv(env); value && *value) return value;
-  if (const std::string folder = InstalledDataFolder(); !folder.empty()) {
-    const fs::path path = fs::path(folder) / installed;
-    std::error_code ec;
-    if (fs::exists(path, ec)) return path.string();
-  }
+  // An installed binary uses its installed data only: a missing item is reported there, never
+  // quietly taken from a source tree that happens to be on the machine.
+  if (const std::string folder = InstalledDataFolder(); !folder.empty())
+    return (fs::path(folder) / installed).string();
   return compiled;
 }
 

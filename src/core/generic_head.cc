@@ -2,13 +2,13 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
 #include "core/atomic_file.h"
 #include "core/data_folder.h"
+#include "core/json_file.h"
 #include "core/mesh_io.h"
 
 namespace headclone {
@@ -58,17 +58,6 @@ std::string DumpTable(const json& j) {
   std::string s;
   Dump(j, 0, &s);
   return s + "\n";
-}
-
-Status ReadJson(const std::string& path, json* j) {
-  std::ifstream in(path);
-  if (!in) return Status::InputError(path + ": cannot open");
-  try {
-    *j = json::parse(in);
-  } catch (const json::exception& e) {
-    return Status::InputError(path + ": malformed JSON: " + e.what());
-  }
-  return Status::Ok();
 }
 
 FeatureView ParseView(const std::string& s) {
@@ -340,8 +329,8 @@ Status LoadGenericHead(const std::string& folder, GenericHead* head) {
   const std::string fp_path = (fs::path(folder) / kFeaturePointsFile).string();
   const std::string wf_path = (fs::path(folder) / kWireframesFile).string();
   const std::string an_path = (fs::path(folder) / kAnimationFile).string();
-  if (!(s = ReadJson(fp_path, &fp)).ok() || !(s = ReadJson(wf_path, &wf)).ok() ||
-      !(s = ReadJson(an_path, &an)).ok()) {
+  if (!(s = ReadJsonFile(fp_path, &fp)).ok() || !(s = ReadJsonFile(wf_path, &wf)).ok() ||
+      !(s = ReadJsonFile(an_path, &an)).ok()) {
     return s;
   }
   try {

@@ -56,7 +56,7 @@ std::vector<OpeningPoints> HeadOpenings() {
       {"eye_inner_corner_l", "eye_outer_corner_l", "upper_lid_center_l", "lower_lid_center_l", 0.1},
       {"eye_inner_corner_r", "eye_outer_corner_r", "upper_lid_center_r", "lower_lid_center_r", 0.1},
       {"lip_inner_corner_r", "lip_inner_corner_l", "lip_inner_upper_mid", "lip_inner_lower_mid",
-       0.05}};
+       0.0}};
 }
 
 OpeningSeal OpeningSeal::Create(const GenericHead& head,

@@ -26,8 +26,8 @@ struct OpeningPoints {
 };
 
 /// The eyes (closed under a tenth of the eye's width: an open eye's lids are a third of it
-/// apart, a narrowed eye's a sixth) and the mouth (closed under a twentieth of its width: parted
-/// lips are a tenth apart and more).
+/// apart, a narrowed eye's a sixth) and the mouth (closed when its inner lip points cross: the
+/// generic head's own closed lips are 0.4 mm apart and stay as they are).
 std::vector<OpeningPoints> HeadOpenings();
 
 class OpeningSeal {

@@ -1,10 +1,10 @@
 #include "editor/edits_file.h"
 
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
+#include "core/json_file.h"
 
 namespace headclone {
 
@@ -52,14 +52,8 @@ Status WriteEditsJson(const std::string& path, const std::vector<ReliefEdit>& re
 }
 
 Status ReadEditsJson(const std::string& path, std::vector<ReliefEdit>* reliefs) {
-  std::ifstream in(path);
-  if (!in) return Status::InputError(path + ": cannot open");
   nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    return Status::InputError(path + ": malformed JSON: " + e.what());
-  }
+  if (Status s = ReadJsonFile(path, &j); !s.ok()) return s;
   std::vector<ReliefEdit> out;
   try {
     for (const auto& r : j.at("reliefs")) {

@@ -1,9 +1,9 @@
 // features.json: the detected points as `headclone photos` writes them, read back (possibly
 // edited by an operator).
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "core/json_file.h"
 #include "features/photo_features.h"
 
 namespace headclone {
@@ -23,14 +23,8 @@ void RoundFeaturePixels(DetectedFeatures* f) {
 constexpr double kMaxFeaturePixel = 1e6;
 
 Status ReadFeaturesJson(const std::string& path, const GenericHead& head, DetectedFeatures* out) {
-  std::ifstream in(path);
-  if (!in) return Status::InputError(path + ": cannot open");
   nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    return Status::InputError(path + ": malformed JSON: " + e.what());
-  }
+  if (Status s = ReadJsonFile(path, &j); !s.ok()) return s;
   DetectedFeatures r;
   r.points.assign(head.points.size(), {});
   std::vector<char> seen(head.points.size(), 0);

@@ -8,7 +8,6 @@
 #include <algorithm>
 
 #include "animation/mpa_rig.h"
-#include "core/image.h"
 #include "deform/head_fitter.h"
 #include "features/eye_aperture.h"
 #include "render/offscreen_renderer.h"
@@ -44,6 +43,26 @@ class Eyes : public testing::GenericHeadSuite {
     m.N.resize(0, 3);
     return m;
   }
+  // Pixels whose colour differs by more than 0.02 in a channel between renders of `a` and `b`
+  // (normals recomputed); -1 when a render fails.
+  static int DifferingPixels(OffscreenRenderer* renderer, Mesh a, Mesh b, const Camera& cam) {
+    a.N.resize(0, 3);
+    b.N.resize(0, 3);
+    RenderResult ra, rb;
+    if (!renderer->Render(a, cam, RenderOptions(), &ra).ok() ||
+        !renderer->Render(b, cam, RenderOptions(), &rb).ok())
+      return -1;
+    int differ = 0;
+    for (int y = 0; y < ra.height; ++y)
+      for (int x = 0; x < ra.width; ++x)
+        for (int ch = 0; ch < 3; ++ch)
+          if (std::abs(ra.color.at(x, y, ch) - rb.color.at(x, y, ch)) > 0.02) {
+            ++differ;
+            break;
+          }
+    return differ;
+  }
+  static inline const std::vector<std::string> kEyes = {"eye_l", "eye_r"};
   static Eigen::VectorXd Set(const MpaRig& rig, const std::vector<std::string>& mpas) {
     Eigen::VectorXd w = Eigen::VectorXd::Zero(rig.num_mpas());
     for (const auto& m : mpas) w[rig.FindMpa(m)] = 1.0;
@@ -127,39 +146,11 @@ TEST_F(Eyes, ClosedLidsHideTheEyeballsInARender) {
     rig.Evaluate(Set(rig, {"close_upper_lid_l", "close_upper_lid_r", "close_lower_lid_l",
                            "close_lower_lid_r"}),
                  &closed.V);
-    closed.N.resize(0, 3);
-    // The same head with its eyeballs gone (shrunk to a point each).
-    const Mesh sunk = Without(closed, {"eye_l", "eye_r"});
-    const int size = 512;
-    const Camera cam = FrameBox(ComputeBoundingBox(head.V), View::kFront, size, size, 1.1);
-    RenderResult a, b, open_a;
-    ASSERT_TRUE(renderer->Render(closed, cam, RenderOptions(), &a).ok());
-    ASSERT_TRUE(renderer->Render(sunk, cam, RenderOptions(), &b).ok());
-    int differ = 0;
-    for (int y = 0; y < size; ++y)
-      for (int x = 0; x < size; ++x)
-        for (int ch = 0; ch < 3; ++ch)
-          if (std::abs(a.color.at(x, y, ch) - b.color.at(x, y, ch)) > 0.02) {
-            ++differ;
-            break;
-          }
-    EXPECT_EQ(differ, 0) << (pressed ? "pressed lids" : "the generic head");
+    const Camera cam = FrameBox(ComputeBoundingBox(head.V), View::kFront, 512, 512, 1.1);
+    const char* what = pressed ? "pressed lids" : "the generic head";
+    EXPECT_EQ(DifferingPixels(renderer.get(), closed, Without(closed, kEyes), cam), 0) << what;
     // Open, the same comparison sees the eyeballs: the test can tell.
-    const Mesh open_sunk = Without(head, {"eye_l", "eye_r"});
-    RenderResult open_b;
-    ASSERT_TRUE(renderer->Render(head, cam, RenderOptions(), &open_a).ok());
-    ASSERT_TRUE(renderer->Render(open_sunk, cam, RenderOptions(), &open_b).ok());
-    int open_differ = 0;
-    for (int y = 0; y < size; ++y)
-      for (int x = 0; x < size; ++x)
-        if (std::abs(open_a.color.at(x, y, 0) - open_b.color.at(x, y, 0)) > 0.02) ++open_differ;
-    EXPECT_GT(open_differ, 100);
-    if (std::getenv("EYES_DEBUG")) {
-      WriteImage(std::string("/tmp/an/a") + (pressed ? "p" : "g") + ".png", a.color);
-      WriteImage(std::string("/tmp/an/b") + (pressed ? "p" : "g") + ".png", b.color);
-      WriteImage(std::string("/tmp/an/oa") + (pressed ? "p" : "g") + ".png", open_a.color);
-      WriteImage(std::string("/tmp/an/ob") + (pressed ? "p" : "g") + ".png", open_b.color);
-    }
+    EXPECT_GT(DifferingPixels(renderer.get(), head, Without(head, kEyes), cam), 100) << what;
   }
 }
 
@@ -177,30 +168,18 @@ TEST_F(Eyes, LidPointsPutTogetherCloseTheEyesWithNoEyeballShowing) {
   const Mesh closed = fitter.Fit(targets);
   std::unique_ptr<OffscreenRenderer> renderer;
   ASSERT_TRUE(OffscreenRenderer::Create(&renderer).ok());
-  const int size = 512;
-  const Camera cam = FrameBox(ComputeBoundingBox(closed.V), View::kFront, size, size, 1.1);
-  RenderResult a, b;
-  Mesh shown = closed;
-  shown.N.resize(0, 3);
-  ASSERT_TRUE(renderer->Render(shown, cam, RenderOptions(), &a).ok());
-  ASSERT_TRUE(renderer->Render(Without(closed, {"eye_l", "eye_r"}), cam, RenderOptions(), &b).ok());
-  int differ = 0;
-  for (int y = 0; y < size; ++y)
-    for (int x = 0; x < size; ++x)
-      if (std::abs(a.color.at(x, y, 0) - b.color.at(x, y, 0)) > 0.02) ++differ;
-  EXPECT_EQ(differ, 0);
-  if (std::getenv("EYES_DEBUG")) {
-    WriteImage("/tmp/an/seal_a.png", a.color);
-    WriteImage("/tmp/an/seal_b.png", b.color);
-  }
+  const Camera cam = FrameBox(ComputeBoundingBox(closed.V), View::kFront, 512, 512, 1.1);
+  EXPECT_EQ(DifferingPixels(renderer.get(), closed, Without(closed, kEyes), cam), 0);
   // An open eye is left open: the generic head's own points give the generic head's lids.
   const Mesh open = fitter.Fit(fitter.controls());
   for (const char* side : {"_l", "_r"}) {
     const Eigen::RowVector3d eye = head_->mesh.V.row(
         head_->points[head_->FindPoint(std::string("upper_lid_center") + side)].vertex);
-    for (int v : PartVertices(head_->mesh, {"skin"}))
-      if ((head_->mesh.V.row(v) - eye).norm() < 25)
+    for (int v : PartVertices(head_->mesh, {"skin"})) {
+      if ((head_->mesh.V.row(v) - eye).norm() < 25) {
         ASSERT_LT((open.V.row(v) - head_->mesh.V.row(v)).norm(), 1e-6);
+      }
+    }
   }
 }
 
@@ -218,37 +197,19 @@ TEST_F(Eyes, InnerLipPointsAcrossEachOtherCloseTheMouthWithNoTeethShowing) {
   const Mesh closed = fitter.Fit(targets);
   std::unique_ptr<OffscreenRenderer> renderer;
   ASSERT_TRUE(OffscreenRenderer::Create(&renderer).ok());
-  const int size = 512;
+  const std::vector<std::string> teeth = {"teeth_upper", "teeth_lower"};
   for (const View view : {View::kFront, View::kThreeQuarter}) {
-    const Camera cam = FrameBox(ComputeBoundingBox(closed.V), view, size, size, 1.1);
-    Mesh shown = closed;
-    shown.N.resize(0, 3);
-    const Mesh toothless = Without(closed, {"teeth_upper", "teeth_lower"});
-    RenderResult a, b;
-    ASSERT_TRUE(renderer->Render(shown, cam, RenderOptions(), &a).ok());
-    ASSERT_TRUE(renderer->Render(toothless, cam, RenderOptions(), &b).ok());
-    int differ = 0;
-    for (int y = 0; y < size; ++y)
-      for (int x = 0; x < size; ++x)
-        if (std::abs(a.color.at(x, y, 0) - b.color.at(x, y, 0)) > 0.02) ++differ;
-    EXPECT_EQ(differ, 0) << static_cast<int>(view);
+    const Camera cam = FrameBox(ComputeBoundingBox(closed.V), view, 512, 512, 1.1);
+    EXPECT_EQ(DifferingPixels(renderer.get(), closed, Without(closed, teeth), cam), 0)
+        << static_cast<int>(view);
   }
   // The jaw opened, the same comparison sees the teeth: the test can tell.
   MpaRig rig;
   ASSERT_TRUE(MpaRig::Create(*head_, closed, &rig).ok());
   Mesh open = closed;
   rig.Evaluate(Set(rig, {"open_jaw"}), &open.V);
-  open.N.resize(0, 3);
-  const Mesh open_toothless = Without(open, {"teeth_upper", "teeth_lower"});
-  const Camera cam = FrameBox(ComputeBoundingBox(closed.V), View::kFront, size, size, 1.1);
-  RenderResult a, b;
-  ASSERT_TRUE(renderer->Render(open, cam, RenderOptions(), &a).ok());
-  ASSERT_TRUE(renderer->Render(open_toothless, cam, RenderOptions(), &b).ok());
-  int differ = 0;
-  for (int y = 0; y < size; ++y)
-    for (int x = 0; x < size; ++x)
-      if (std::abs(a.color.at(x, y, 0) - b.color.at(x, y, 0)) > 0.02) ++differ;
-  EXPECT_GT(differ, 100);
+  const Camera cam = FrameBox(ComputeBoundingBox(closed.V), View::kFront, 512, 512, 1.1);
+  EXPECT_GT(DifferingPixels(renderer.get(), open, Without(open, teeth), cam), 100);
 }
 
 TEST_F(Eyes, AClosedEyeIsToldFromAnOpenOneInAPhoto) {
@@ -281,8 +242,10 @@ TEST_F(Eyes, AClosedEyeIsToldFromAnOpenOneInAPhoto) {
       const EyeAperture a = MeasureEyeAperture(photo.color, px);
       EXPECT_EQ(a.closed, closed) << names[0] << " opening " << a.opening_px << " of "
                                   << a.width_px;
-      if (!closed) EXPECT_GT(a.opening_px, 0.2 * a.width_px) << names[0];
-      if (!closed) continue;
+      if (!closed) {
+        EXPECT_GT(a.opening_px, 0.2 * a.width_px) << names[0];
+        continue;
+      }
       // Where the closed lids meet: the closed upper lid's centre.
       const int centre =
           head_->FindPoint(names[0].back() == 'r' ? "upper_lid_center_r" : "upper_lid_center_l");

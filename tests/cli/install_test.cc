@@ -1,6 +1,6 @@
-// `cmake --install` as a user runs it: the prefix, moved elsewhere, runs real jobs on its own data.
-// The installed binary's compiled-in source and build tree paths are overwritten (same length,
-// pointing nowhere), so that only the installed data can be found (core/data_folder.h).
+// `cmake --install` as a user runs it: the prefix, moved elsewhere, runs real jobs on its own data,
+// and with an installed item removed it says so instead of falling back to the source tree
+// (core/data_folder.h).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -29,30 +29,6 @@ void InstallAndMove(const fs::path& prefix, const fs::path& moved) {
                                                        "' --prefix '" + prefix.string() + "'");
   ASSERT_EQ(r.code, 0) << r.out;
   fs::rename(prefix, moved);
-}
-
-// A path of `length` characters that does not exist: "/" and z's.
-std::string Nowhere(size_t length) {
-  std::string path = "/" + std::string(length - 1, 'z');
-  EXPECT_FALSE(fs::exists(path)) << path;
-  return path;
-}
-
-// Overwrites every occurrence of the source and build tree paths in the executable with a path
-// of the same length that does not exist; returns how many there were.
-int PointCompiledPathsNowhere(const fs::path& exe) {
-  std::string bytes = Bytes(exe);
-  int count = 0;
-  for (const std::string& tree : {kBuild, kSource}) {
-    const std::string nowhere = Nowhere(tree.size());
-    for (size_t at = bytes.find(tree); at != std::string::npos; at = bytes.find(tree, at)) {
-      bytes.replace(at, tree.size(), nowhere);
-      ++count;
-    }
-  }
-  std::ofstream(exe, std::ios::binary | std::ios::trunc) << bytes;  // keeps the file's mode
-  EXPECT_EQ(Bytes(exe).find(kSource), std::string::npos);
-  return count;
 }
 
 // Runs a binary with the data environment variables unset (plus `env`), stderr into stdout.
@@ -92,7 +68,6 @@ TEST(Install, MovedPrefixRunsTheDemoOnItsOwnDataAsTheBuildTreeDoes) {
   testing::TempDir dir;
   InstallAndMove(dir.dir() / "prefix", dir.dir() / "moved");
   const fs::path exe = dir.dir() / "moved/bin/headclone";
-  EXPECT_GT(PointCompiledPathsNowhere(exe), 0) << "the binary names no source tree path";
 
   testing::CommandResult r =
       RunClean(exe, "-q demo --size 256 --out '" + dir.path("installed") + "'");
@@ -138,7 +113,6 @@ TEST(Install, MovedPrefixWritesAWebPageFromItsOwnViewer) {
   testing::TempDir dir;
   InstallAndMove(dir.dir() / "prefix", dir.dir() / "moved");
   const fs::path exe = dir.dir() / "moved/bin/headclone";
-  PointCompiledPathsNowhere(exe);
   const fs::path data = dir.dir() / "moved/share/headclone";
   testing::CommandResult r =
       RunClean(exe, "-q convert '" + (data / "generic_models/generic_head.wrl").string() + "' '" +
@@ -148,7 +122,7 @@ TEST(Install, MovedPrefixWritesAWebPageFromItsOwnViewer) {
   ASSERT_EQ(r.code, 0) << r.out;
   for (const auto& [source, dest] : kWebPageFiles)
     EXPECT_TRUE(Bytes(dir.dir() / "page" / dest) == Bytes(kSource + "/web/" + source)) << dest;
-  // Without the installed viewer there is none: the message names the nowhere path.
+  // Without the installed viewer there is none: the message names the installed path.
   fs::remove_all(data / "web");
   r = RunClean(exe, "web '" + dir.path("head.glb") + "' --out '" + dir.path("none") + "'");
   EXPECT_EQ(r.code, 3) << r.out;
