@@ -32,6 +32,8 @@ set(HEADCLONE_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(HEADCLONE_GENERIC_MODELS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/generic_models)
 # Written by the build (tools/make_face_detector), read by the normalizer.
 set(HEADCLONE_FACE_DETECTOR_FILE ${CMAKE_BINARY_DIR}/models/frontal_face_detector.dat)
+# Written by the build (tools/make_calibration), read by the photo pipeline.
+set(HEADCLONE_CALIBRATION_FILE ${CMAKE_BINARY_DIR}/models/detection_calibration.json)
 
 add_subdirectory(src)
 add_subdirectory(tools)

@@ -5,7 +5,8 @@
 set(data share/headclone)
 install(TARGETS headclone RUNTIME DESTINATION bin)
 install(DIRECTORY generic_models/ DESTINATION ${data}/generic_models)
-install(FILES ${HEADCLONE_FACE_DETECTOR_FILE} DESTINATION ${data}/models)
+install(FILES ${HEADCLONE_FACE_DETECTOR_FILE} ${HEADCLONE_CALIBRATION_FILE}
+        DESTINATION ${data}/models)
 install(DIRECTORY examples/ DESTINATION ${data}/examples)
 # The web viewer (jobs/web_page.cc's kWebPageFiles, in the layout of web/): the page's sources
 # and the three.js files it imports, from the npm package tools/build.sh installs (skipped when it

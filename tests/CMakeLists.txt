@@ -34,7 +34,7 @@ target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json)
 
 # cmake --install into a temporary prefix, moved, run on its own data; the bash completion.
 headclone_test(install_test cli/install_test.cc)
-add_dependencies(install_test headclone bash_completion face_detector)
+add_dependencies(install_test headclone bash_completion face_detector detection_calibration)
 target_link_libraries(install_test PRIVATE headclone_jobs)
 target_compile_definitions(install_test PRIVATE CMAKE_COMMAND="${CMAKE_COMMAND}"
                            HEADCLONE_BUILD_DIR="${PROJECT_BINARY_DIR}")
@@ -49,8 +49,9 @@ target_link_libraries(points_test PRIVATE headclone_points headclone_synth)
 headclone_test(features_test features/structured_snake_test.cc features/photo_features_test.cc)
 target_link_libraries(features_test PRIVATE headclone_features)
 
-headclone_test(pipeline_test pipeline/photo_pipeline_test.cc)
+headclone_test(pipeline_test pipeline/photo_pipeline_test.cc pipeline/calibration_file_test.cc)
 target_link_libraries(pipeline_test PRIVATE headclone_pipeline headclone_synth headclone_eval)
+add_dependencies(pipeline_test detection_calibration)
 
 headclone_test(texture_test texture/photo_texture_test.cc)
 target_link_libraries(texture_test PRIVATE headclone_pipeline headclone_texture headclone_synth

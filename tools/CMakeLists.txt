@@ -39,3 +39,18 @@ add_custom_command(OUTPUT ${HEADCLONE_FACE_DETECTOR_FILE}
   COMMENT "Writing dlib's face detector to ${HEADCLONE_FACE_DETECTOR_FILE}")
 add_custom_target(face_detector ALL DEPENDS ${HEADCLONE_FACE_DETECTOR_FILE})
 add_dependencies(headclone_normalize face_detector)
+
+# The calibration on the generic head's own photos (pipeline/calibration_file.h) for the photo
+# path's and the scan path's default options, which every process would otherwise measure again
+# (a few seconds): written after the generic head and the face detector, and again whenever the
+# code that measures it changes (make_calibration links it). Never committed: it depends on the
+# renderer of the machine that builds.
+add_executable(make_calibration make_calibration.cc)
+target_link_libraries(make_calibration PRIVATE headclone_rangefit)
+file(GLOB generic_model_files CONFIGURE_DEPENDS ${HEADCLONE_GENERIC_MODELS_DIR}/*)
+add_custom_command(OUTPUT ${HEADCLONE_CALIBRATION_FILE}
+  COMMAND make_calibration ${HEADCLONE_GENERIC_MODELS_DIR} ${HEADCLONE_CALIBRATION_FILE}
+  DEPENDS make_calibration ${HEADCLONE_FACE_DETECTOR_FILE} ${generic_model_files}
+  COMMENT "Writing the calibration on the generic head's photos to ${HEADCLONE_CALIBRATION_FILE}")
+add_custom_target(detection_calibration ALL DEPENDS ${HEADCLONE_CALIBRATION_FILE})
+add_dependencies(headclone detection_calibration)

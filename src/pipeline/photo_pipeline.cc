@@ -3,6 +3,8 @@
 #include <chrono>
 #include <future>
 
+#include <spdlog/spdlog.h>
+
 #include "core/stopwatch.h"
 #include "render/studio_photos.h"
 
@@ -48,6 +50,29 @@ Status PhotoPipelineOptions::Check() const {
   return s;
 }
 
+namespace {
+
+// Per generic height (mm, 2 mm apart, from below the mouth to above the eyes): how far behind the
+// nose tip the generic head's widest points lie (PhotoPipeline::silhouette_lever_).
+std::vector<std::pair<double, double>> SilhouetteLever(const GenericHead& head) {
+  std::vector<std::pair<double, double>> lever;
+  const Eigen::Vector3d nose = head.PointPosition(head.FindPoint("nose_tip"));
+  const double top = head.PointPosition(head.FindPoint("eye_outer_corner_l")).y() + 10;
+  const double bottom = head.PointPosition(head.FindPoint("lip_corner_l")).y() - 10;
+  for (double y = bottom; y <= top; y += 2) {
+    double lo = 1e300, hi = -1e300, z_lo = 0, z_hi = 0;
+    for (int v = 0; v < head.mesh.num_vertices(); ++v) {
+      if (std::abs(head.mesh.V(v, 1) - y) > 2) continue;
+      if (head.mesh.V(v, 0) < lo) lo = head.mesh.V(v, 0), z_lo = head.mesh.V(v, 2);
+      if (head.mesh.V(v, 0) > hi) hi = head.mesh.V(v, 0), z_hi = head.mesh.V(v, 2);
+    }
+    if (hi > lo) lever.emplace_back(y, nose.z() - 0.5 * (z_lo + z_hi));
+  }
+  return lever;
+}
+
+}  // namespace
+
 Status PhotoPipeline::Create(const GenericHead& head, const PhotoPipelineOptions& options,
                              std::unique_ptr<PhotoPipeline>* out) {
   Status s = options.Check();
@@ -56,7 +81,7 @@ Status PhotoPipeline::Create(const GenericHead& head, const PhotoPipelineOptions
   p->head_ = &head;
   p->options_ = options;
   // The landmark model takes most of a second to load: it loads on a second thread while this
-  // one prepares the DFFD weights and photographs the generic head.
+  // one prepares the DFFD weights and the calibration.
   const auto t0 = std::chrono::steady_clock::now();
   double models_s = 0;
   std::future<Status> models = std::async(std::launch::async, [&] {
@@ -72,26 +97,18 @@ Status PhotoPipeline::Create(const GenericHead& head, const PhotoPipelineOptions
   s = HeadFitter::Create(head, options.dffd, &p->fitter_);
   lap("dffd");
   if (s.ok()) {
-    // The generic head's widest points behind its nose tip, by height, eyes to mouth.
-    const Eigen::Vector3d nose = head.PointPosition(head.FindPoint("nose_tip"));
-    const double top = head.PointPosition(head.FindPoint("eye_outer_corner_l")).y() + 10;
-    const double bottom = head.PointPosition(head.FindPoint("lip_corner_l")).y() - 10;
-    for (double y = bottom; y <= top; y += 2) {
-      double lo = 1e300, hi = -1e300, z_lo = 0, z_hi = 0;
-      for (int v = 0; v < head.mesh.num_vertices(); ++v) {
-        if (std::abs(head.mesh.V(v, 1) - y) > 2) continue;
-        if (head.mesh.V(v, 0) < lo) lo = head.mesh.V(v, 0), z_lo = head.mesh.V(v, 2);
-        if (head.mesh.V(v, 0) > hi) hi = head.mesh.V(v, 0), z_hi = head.mesh.V(v, 2);
-      }
-      if (hi > lo) p->silhouette_lever_.emplace_back(y, nose.z() - 0.5 * (z_lo + z_hi));
-    }
+    p->silhouette_lever_ = SilhouetteLever(head);
     s = PhotoTexturer::Create(head, options.texture, &p->texturer_);
   }
-  // Calibration on the generic head's own photos (the studio set-up of render/studio_photos).
   if (s.ok()) s = OffscreenRenderer::Create(&p->renderer_);
   lap("renderer");
+  if (s.ok()) p->calibration_loaded_ = p->LoadCalibration();
+  lap("calibration_file");
+  // Else the calibration on the generic head's own photos (the studio set-up of
+  // render/studio_photos).
   SubjectPhotos photos;
-  if (s.ok()) s = RenderSubjectPhotos(p->renderer_.get(), head.mesh, 1024, &photos);
+  if (s.ok() && !p->calibration_loaded_)
+    s = RenderSubjectPhotos(p->renderer_.get(), head.mesh, 1024, &photos);
   lap("calibration_render");
   const Status m = models.get();  // joined before any return: the thread writes into p
   p->create_seconds_["models"] = models_s;
@@ -99,31 +116,59 @@ Status PhotoPipeline::Create(const GenericHead& head, const PhotoPipelineOptions
   t = std::chrono::steady_clock::now();
   if (!s.ok()) return s;
   if (!m.ok()) return m;
-  NormalizedPhotos normalized;
-  if (!(s = p->normalizer_->Normalize(head, photos.front, photos.side, &normalized)).ok()) {
-    return Status::ProcessingError("calibration on the generic head failed: " + s.message());
-  }
-  // The heights of the profile marks against the front landmarks: what the generic head's own
-  // photos show is the definitions' difference, taken off every later side frame.
-  NormalizeCalibration nc;
-  nc.side_height_bias_mm = normalized.side_m.height_residual_mm;
-  p->normalizer_->SetCalibration(nc);
-  // The same photos again: the face is where the detector found it the first time.
-  const Eigen::Vector4i face = normalized.front_m.face_box;
-  const bool upright = !normalized.front_m.roll_corrected;
-  if (!(s = p->normalizer_->Normalize(head, photos.front, photos.side, &normalized,
-                                      upright ? &face : nullptr))
-           .ok()) {
-    return Status::ProcessingError("calibration on the generic head failed: " + s.message());
-  }
-  DetectedFeatures detected;
-  if (!(s = DetectPhotoFeatures(head, normalized, &detected, options.features)).ok()) return s;
-  p->calibration_ = CalibrateDetection(head, normalized, detected);
-  // The generic head photographed square on: what the yaw measure reads there is its bias.
-  p->yaw_bias_degrees_ = MeasureYawDegrees(normalized, 1.0, p->silhouette_lever_);
+  if (!p->calibration_loaded_ && !(s = p->Calibrate(photos)).ok()) return s;
+  p->normalizer_->SetCalibration(p->calibration_.normalize);
   p->normalizer_->SetCameras(options.cameras);  // from now on: the user's photos
   lap("calibration");
   *out = std::move(p);
+  return Status::Ok();
+}
+
+std::string PhotoPipeline::calibration_key() const {
+  return CalibrationKey(renderer_->RendererName(), options_.normalize, options_.features);
+}
+
+bool PhotoPipeline::LoadCalibration() {
+  const std::string& path = options_.calibration_file;
+  if (path.empty()) return false;
+  bool found = false;
+  const Status s = ReadCalibrationFile(path, *head_, calibration_key(), &calibration_, &found);
+  if (!s.ok()) {
+    spdlog::warn(
+        "{}; calibrating on the generic head's own photos instead (a few seconds; the "
+        "build writes the file)",
+        s.message());
+  } else if (!found) {
+    spdlog::debug(
+        "{} holds no calibration for these options; calibrating on the generic head's "
+        "own photos",
+        path);
+  }
+  return found;
+}
+
+Status PhotoPipeline::Calibrate(const SubjectPhotos& photos) {
+  const GenericHead& head = *head_;
+  NormalizedPhotos normalized;
+  Status s = normalizer_->Normalize(head, photos.front, photos.side, &normalized);
+  if (!s.ok())
+    return Status::ProcessingError("calibration on the generic head failed: " + s.message());
+  // The heights of the profile marks against the front landmarks: what the generic head's own
+  // photos show is the definitions' difference, taken off every later side frame.
+  calibration_.normalize.side_height_bias_mm = normalized.side_m.height_residual_mm;
+  normalizer_->SetCalibration(calibration_.normalize);
+  // The same photos again: the face is where the detector found it the first time.
+  const Eigen::Vector4i face = normalized.front_m.face_box;
+  const bool upright = !normalized.front_m.roll_corrected;
+  s = normalizer_->Normalize(head, photos.front, photos.side, &normalized,
+                             upright ? &face : nullptr);
+  if (!s.ok())
+    return Status::ProcessingError("calibration on the generic head failed: " + s.message());
+  DetectedFeatures detected;
+  if (!(s = DetectPhotoFeatures(head, normalized, &detected, options_.features)).ok()) return s;
+  calibration_.detection = CalibrateDetection(head, normalized, detected);
+  // The generic head photographed square on: what the yaw measure reads there is its bias.
+  calibration_.yaw_bias_degrees = MeasureYawDegrees(normalized, 1.0, silhouette_lever_);
   return Status::Ok();
 }
 
@@ -134,8 +179,8 @@ Status PhotoPipeline::Clone(std::unique_ptr<PhotoPipeline>* out, int render_disp
   p->fitter_ = fitter_;
   p->texturer_ = texturer_;
   p->calibration_ = calibration_;
+  p->calibration_loaded_ = calibration_loaded_;
   p->silhouette_lever_ = silhouette_lever_;
-  p->yaw_bias_degrees_ = yaw_bias_degrees_;
   Status s = normalizer_->Clone(&p->normalizer_);
   if (s.ok()) s = OffscreenRenderer::Create(&p->renderer_, render_display);
   if (!s.ok()) return s;
@@ -170,7 +215,7 @@ Status PhotoPipeline::DetectFeatures(PhotoHead* r) const {
 }
 
 std::vector<FeatureObservation> PhotoPipeline::Observations(const PhotoHead& r) const {
-  std::vector<FeatureObservation> obs = r.features.Observations(r.photos, &calibration_);
+  std::vector<FeatureObservation> obs = r.features.Observations(r.photos, &calibration_.detection);
   UndoPerspective(*head_, r.photos, &obs);
   return obs;
 }
@@ -178,12 +223,13 @@ std::vector<FeatureObservation> PhotoPipeline::Observations(const PhotoHead& r) 
 Eigen::Vector2d PhotoPipeline::CalibratedPixel(const NormalizedPhotos& photos,
                                                const DetectedPoint& d, int index, View view) const {
   const ViewPoint& v = d.view(view);
-  if (calibration_.empty() || OperatorSource(v.source) || v.source == PointSource::kWireframe)
+  if (calibration_.detection.empty() || OperatorSource(v.source) ||
+      v.source == PointSource::kWireframe)
     return v.px;
   const bool side = view == View::kSide;
   const ViewFrame& frame = side ? photos.side_frame : photos.front_frame;
   return frame.ToPixel(frame.ToModel(v.px) -
-                       (side ? calibration_.side : calibration_.front)[index]);
+                       (side ? calibration_.detection.side : calibration_.detection.front)[index]);
 }
 
 void PhotoPipeline::Deform(PhotoHead* r) const {
@@ -246,8 +292,8 @@ Status PhotoPipeline::Rebuild(PhotoHead* result, const PhotoTexturer* texturer) 
   // A head turned about the vertical axis (paper 2.3: the views are never quite orthogonal):
   // the front photo saw x' = m + (x - m) cos(psi) + (z - z_nose) sin(psi); its x values are
   // turned back with the depths of the first build, and the points built again.
-  r.yaw_degrees =
-      MeasureYawDegrees(r.photos, r.points3d.depth_scale, silhouette_lever_) - yaw_bias_degrees_;
+  r.yaw_degrees = MeasureYawDegrees(r.photos, r.points3d.depth_scale, silhouette_lever_) -
+                  calibration_.yaw_bias_degrees;
   if (r.photos.has_side && std::abs(r.yaw_degrees) > options_.yaw_correction_degrees) {
     const double psi = r.yaw_degrees * M_PI / 180, m = r.points3d.midline_x;
     const double z_nose = r.points3d.points(head_->FindPoint("nose_tip"), 2);
@@ -276,7 +322,9 @@ Status PhotoPipeline::Rebuild(PhotoHead* result, const PhotoTexturer* texturer) 
   const bool right = r.features.eyes[0].closed, left = r.features.eyes[1].closed;
   if (right || left)
     r.warnings.push_back(std::string("front photo: the ") +
-                         (right && left ? "eyes are" : right ? "right eye is" : "left eye is") +
+                         (right && left ? "eyes are"
+                          : right       ? "right eye is"
+                                        : "left eye is") +
                          " closed, so the clone's lids are closed; its eyeballs and their iris "
                          "colour are the generic head's");
   return Status::Ok();

@@ -15,12 +15,15 @@
 #include "deform/head_fitter.h"
 #include "features/photo_features.h"
 #include "normalize/photo_normalize.h"
+#include "pipeline/calibration_file.h"
 #include "pipeline/head_proportions.h"
 #include "points/feature_points_3d.h"
 #include "render/offscreen_renderer.h"
 #include "texture/photo_texture.h"
 
 namespace headclone {
+
+struct SubjectPhotos;
 
 struct PhotoPipelineOptions {
   /// Heads turned about the vertical axis by more than this (degrees) have their front x values
@@ -35,6 +38,11 @@ struct PhotoPipelineOptions {
   DirichletFfdOptions dffd;
   PhotoTextureOptions texture;
   HeadProportionOptions proportions;
+  /// The calibration on the generic head's own photos, as the build wrote it
+  /// (calibration_file.h): loaded when it holds one for this head, renderer and these options.
+  /// Otherwise, and when empty, Create calibrates in the process (a few seconds); a file that
+  /// is missing, unreadable or made for another generic head is said in a warning first.
+  std::string calibration_file = DefaultCalibrationFile();
   Status Check() const;
 };
 
@@ -56,8 +64,9 @@ struct PhotoHead {
   HeadProportions proportions;
 };
 
-/// Creation also photographs the generic head (offscreen) and runs the detection on it, to
-/// calibrate the detectors against the generic head's own point definitions.
+/// Creation also calibrates the detectors against the generic head's own point definitions: it
+/// loads the calibration from PhotoPipelineOptions::calibration_file, or else photographs the
+/// generic head (offscreen) and runs the detection on it.
 class PhotoPipeline {
  public:
   static Status Create(const GenericHead& head, const PhotoPipelineOptions& options,
@@ -119,10 +128,17 @@ class PhotoPipeline {
   /// instead of creating another EGL context.
   OffscreenRenderer* renderer() const { return renderer_.get(); }
   /// Seconds Create spent per part: dffd (Sibson weights), renderer (EGL context),
-  /// calibration_render and calibration (the generic head's own photos detected) one after the
-  /// other; models (the detectors, loaded on a second thread meanwhile) and waiting_for_models
-  /// (how long the first thread then still waited for them).
+  /// calibration_file (reading it), calibration_render and calibration (the generic head's own
+  /// photos detected; 0 when the file had the calibration) one after the other; models (the
+  /// detectors, loaded on a second thread meanwhile) and waiting_for_models (how long the first
+  /// thread then still waited for them).
   const std::map<std::string, double>& create_seconds() const { return create_seconds_; }
+  /// The calibration on the generic head's own photos, and whether it came from the file.
+  const PhotoCalibration& calibration() const { return calibration_; }
+  bool calibration_loaded() const { return calibration_loaded_; }
+  /// What the calibration depends on besides the generic head (CalibrationKey of the
+  /// pipeline's renderer and options): the calibration file's key for it.
+  std::string calibration_key() const;
 
  private:
   const GenericHead* head_ = nullptr;
@@ -133,11 +149,16 @@ class PhotoPipeline {
   /// the head's widest points lie (mm): the lever by which a turn moves the nose against the
   /// middle of the front silhouette.
   std::vector<std::pair<double, double>> silhouette_lever_;
-  double yaw_bias_degrees_ = 0;  ///< what the yaw measure reads on the generic head's photos
   PhotoTexturer texturer_;
-  DetectionCalibration calibration_;
+  PhotoCalibration calibration_;
+  bool calibration_loaded_ = false;
   std::unique_ptr<OffscreenRenderer> renderer_;
   std::map<std::string, double> create_seconds_;
+  /// Create's two ways to calibration_: from options_.calibration_file (false when it does not
+  /// hold it; a broken or stale file is warned about), or on `photos` of the generic head, with
+  /// the normalizer still set to orthographic cameras.
+  bool LoadCalibration();
+  Status Calibrate(const SubjectPhotos& photos);
 };
 
 /// The head's turn about the vertical axis in the front photo (degrees, sign as

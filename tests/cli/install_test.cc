@@ -77,6 +77,8 @@ TEST(Install, PutsTheBinaryItsDataTheCompletionAndTheDocsUnderThePrefix) {
         << e.path();
   EXPECT_TRUE(Bytes(data / "models/frontal_face_detector.dat") ==
               Bytes(kBuild + "/models/frontal_face_detector.dat"));
+  EXPECT_TRUE(Bytes(data / "models/detection_calibration.json") ==
+              Bytes(kBuild + "/models/detection_calibration.json"));
   EXPECT_TRUE(fs::is_regular_file(data / "examples/expressions.txt"));
   for (const auto& [source, dest] : kWebPageFiles) {
     if (source.starts_with("node_modules/") && !ThreeInstalled()) continue;
@@ -108,10 +110,22 @@ TEST(Install, MovedPrefixRunsTheDemoOnItsOwnDataAsTheBuildTreeDoes) {
   }
   EXPECT_GT(compared, 3);
 
+  // Without its installed calibration file the binary says so and measures the calibration
+  // itself: the same head.
+  const fs::path data = dir.dir() / "moved/share/headclone";
+  fs::remove(data / "models/detection_calibration.json");
+  r = RunClean(exe, "demo --size 256 --out '" + dir.path("measured") + "'");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("/models/detection_calibration.json: cannot open; calibrating on the "
+                       "generic head's own photos instead"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find(kBuild), std::string::npos) << r.out;
+  EXPECT_TRUE(Bytes(dir.dir() / "measured/head.glb") == Bytes(dir.dir() / "built/head.glb"));
+
   // Without its installed generic head, then its face detector, the binary finds none: the
   // source and build trees are out of its reach (the compiler may have split a path into pieces,
   // so that a message may show a mix of the two).
-  const fs::path data = dir.dir() / "moved/share/headclone";
   fs::remove_all(data / "generic_models");
   r = RunClean(exe, "demo --size 256 --out '" + dir.path("none") + "'");
   EXPECT_EQ(r.code, 3) << r.out;
