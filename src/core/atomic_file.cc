@@ -22,8 +22,15 @@ std::string ErrnoText() { return errno ? std::strerror(errno) : "unknown error (
 std::string TempPathFor(const fs::path& path) {
   static std::atomic<int> counter{0};
   // Keep the extension last: some writers (OpenImageIO) pick the format from it.
-  const std::string name = "." + path.stem().string() + ".tmp" + std::to_string(::getpid()) + "_" +
-                           std::to_string(counter++) + path.extension().string();
+  // Appended piece by piece: "." + a temporary string trips GCC 12's -Wrestrict false positive
+  // (GCC bug 105329, the insert at 0 of operator+(const char*, string&&)).
+  std::string name = ".";
+  name += path.stem().string();
+  name += ".tmp";
+  name += std::to_string(::getpid());
+  name += '_';
+  name += std::to_string(counter++);
+  name += path.extension().string();
   return (path.parent_path() / name).string();
 }
 }  // namespace

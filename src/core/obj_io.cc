@@ -280,9 +280,15 @@ std::vector<std::string> MtlNames(const Mesh& mesh) {
   std::vector<std::string> mat_names(mesh.materials.size());
   std::set<std::string> used;
   for (size_t i = 0; i < mesh.materials.size(); ++i) {
-    std::string name = WithoutBlanks(mesh.materials[i].name.empty() ? "material" + std::to_string(i)
-                                                                    : mesh.materials[i].name);
-    while (used.count(name)) name += "_" + std::to_string(i);
+    // Appended, not "literal" + std::to_string: that trips GCC 12's -Wrestrict false positive
+    // (GCC bug 105329).
+    std::string name = "material";
+    if (mesh.materials[i].name.empty())
+      name += std::to_string(i);
+    else
+      name = mesh.materials[i].name;
+    name = WithoutBlanks(name);
+    while (used.count(name)) (name += '_') += std::to_string(i);
     used.insert(name);
     mat_names[i] = name;
   }

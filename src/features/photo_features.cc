@@ -199,7 +199,6 @@ bool OntoFrontSilhouette(const GenericHead& head, const NormalizedPhotos& photos
 // the jaw contour or the silhouette where the point lies on them.
 void PlaceFrontOutline(const GenericHead& head, const NormalizedPhotos& photos,
                        const Similarity& front_fit, DetectedFeatures* r) {
-  const ViewFrame& ff = photos.front_frame;
   for (int i = 0; i < static_cast<int>(head.points.size()); ++i) {
     const FeaturePoint& p = head.points[i];
     ViewPoint& d = r->points[i].front;

@@ -107,7 +107,7 @@ std::string FapFrames(int n) {
   std::string out;
   for (int f = 0; f < n; ++f) {
     for (int b = 0; b < 68; ++b) out += "0 ";
-    out += "\n" + std::to_string(f) + "\n";
+    (out += '\n') += std::to_string(f) + "\n";  // not "\n" + ...: GCC 12 -Wrestrict bug 105329
   }
   return out;
 }
@@ -120,8 +120,12 @@ std::function<void(const testing::TempDir&)> Features(const std::string& odd_px,
     ASSERT_TRUE(LoadGenericHead(DefaultGenericModelsFolder(), &head).ok());
     std::string text = "{\"points\": [";
     for (size_t i = 0; i < head.points.size(); ++i) {
-      text += (i ? "," : "") + std::string("{\"name\": \"") + head.points[i].name +
-              "\", \"front\": {\"px\": " + (i == 0 ? odd_px + odd_fields : "[100, 100]") + "}}";
+      // Appended piece by piece: "literal" + std::string&& trips GCC 12's -Wrestrict false
+      // positive (GCC bug 105329).
+      text += i ? "," : "";
+      text += "{\"name\": \"" + head.points[i].name + "\", \"front\": {\"px\": ";
+      text += i == 0 ? odd_px + odd_fields : "[100, 100]";
+      text += "}}";
     }
     testing::WriteText(d.path("features.json"), text + "]}");
   };

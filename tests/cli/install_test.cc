@@ -33,7 +33,8 @@ void InstallAndMove(const fs::path& prefix, const fs::path& moved) {
 
 // A path of `length` characters that does not exist: "/" and z's.
 std::string Nowhere(size_t length) {
-  std::string path = "/" + std::string(length - 1, 'z');
+  std::string path(length, 'z');  // not "/" + ...: GCC 12 -Wrestrict bug 105329
+  path[0] = '/';
   EXPECT_FALSE(fs::exists(path)) << path;
   return path;
 }

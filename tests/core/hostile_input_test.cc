@@ -315,7 +315,8 @@ TEST(HostileObj, APolygonOfAHundredThousandCornersReadsQuickly) {
     text += "v " + std::to_string(std::cos(a)) + " " + std::to_string(std::sin(a)) + " 0\n";
   }
   text += "f";
-  for (int i = 1; i <= n; ++i) text += " " + std::to_string(i);
+  for (int i = 1; i <= n; ++i)
+    (text += ' ') += std::to_string(i);  // not " " + ...: GCC 12 -Wrestrict bug 105329
   text += "\n";
   const auto t0 = std::chrono::steady_clock::now();
   Mesh m;
