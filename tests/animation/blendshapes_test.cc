@@ -167,8 +167,12 @@ TEST_F(Blendshapes, LeftAndRightOfASplitActionSumToTheSymmetricAction) {
     EXPECT_LT((sum - whole.cast<float>()).cwiseAbs().maxCoeff(), 1e-5f) << l;
     // Each half stays on its side: nothing right of the falloff moves in the left half.
     for (int v = 0; v < left.size(); ++v) {
-      if (left[v] == 0) EXPECT_EQ(Target(l).dV.row(v).norm(), 0.0) << l;
-      if (left[v] == 1) EXPECT_EQ(Target(r).dV.row(v).norm(), 0.0) << r;
+      if (left[v] == 0) {
+        EXPECT_EQ(Target(l).dV.row(v).norm(), 0.0) << l;
+      }
+      if (left[v] == 1) {
+        EXPECT_EQ(Target(r).dV.row(v).norm(), 0.0) << r;
+      }
     }
   }
   // The falloff is smooth across the midline and complete beyond it.

@@ -226,7 +226,9 @@ TEST_F(Eyes, AClosedEyeIsToldFromAnOpenOneInAPhoto) {
       const EyeAperture a = MeasureEyeAperture(photo.color, px);
       EXPECT_EQ(a.closed, closed) << names[0] << " opening " << a.opening_px << " of "
                                   << a.width_px;
-      if (!closed) EXPECT_GT(a.opening_px, 0.2 * a.width_px) << names[0];
+      if (!closed) {
+        EXPECT_GT(a.opening_px, 0.2 * a.width_px) << names[0];
+      }
       if (!closed) continue;
       // Where the closed lids meet: the closed upper lid's centre.
       const int centre =
