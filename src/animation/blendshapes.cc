@@ -160,7 +160,7 @@ std::vector<MorphTarget> BlendshapeTargets(const GenericHead& g, const MpaRig& r
     const std::string& oculus = viseme.first;
     const auto pose = std::find_if(Visemes().begin(), Visemes().end(),
                                    [&](const NamedPose& p) { return p.name == viseme.second; });
-    if (pose->intensities.empty()) continue;  // viseme_sil: the neutral face, a target of zeros
+    // viseme_sil, the neutral face, is a target of zeros (written as an accessor of zeros).
     out.push_back(
         BlendshapeTarget(g, rig, {oculus, pose->intensities, BlendshapeSide::kBoth}, left));
   }

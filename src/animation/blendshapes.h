@@ -54,7 +54,7 @@ MorphTarget BlendshapeTarget(const GenericHead& generic, const MpaRig& rig,
 
 /// The morph targets of `set`: the rig's MPA targets first, then for kArkit the ARKit
 /// blendshapes (ArkitRecipes) and the visemes (OculusVisemes, each the script viseme's pose)
-/// but viseme_sil, the neutral face (a target that moves nothing is not written).
+/// viseme_sil among them, the neutral face (a target that moves nothing).
 std::vector<MorphTarget> BlendshapeTargets(const GenericHead& generic, const MpaRig& rig,
                                            BlendshapeSet set);
 

@@ -51,6 +51,7 @@ struct AccessorReader {
         out[i * comps + c] = v;
       }
     });
+    if (out.empty()) out.assign(acc.count * comps, 0.f);  // all zeros (count checked)
     return out;
   }
 
@@ -62,6 +63,7 @@ struct AccessorReader {
       if (out.empty()) out.assign(acc.count, 0);
       out[i] = Integer(p, acc.componentType, "index accessor");
     });
+    if (out.empty()) out.assign(acc.count, 0);  // all zeros (count checked)
     return out;
   }
 
@@ -78,8 +80,9 @@ struct AccessorReader {
 
  private:
   // f(element, its bytes) for every element the accessor stores: those of its buffer view (none
-  // without one: the elements are zero), then the sparse substitutes, which replace theirs. The
-  // accessor's count (without a buffer view) or its buffer view's bounds are checked before the
+  // without one: the elements are zero, and an accessor with neither a buffer view nor sparse
+  // substitutes is all zeros, as glTF allows), then the sparse substitutes, which replace theirs.
+  // The accessor's count (without a buffer view) or its buffer view's bounds are checked before the
   // first call.
   template <class F>
   void ForEachElement(const tinygltf::Accessor& acc, int index, F&& f) const {
@@ -92,8 +95,8 @@ struct AccessorReader {
     const int ncomp = tinygltf::GetNumComponentsInType(acc.type);
     if (csize <= 0 || ncomp <= 0) Fail(what + " has an unknown component or element type");
     const size_t elem = static_cast<size_t>(csize) * static_cast<size_t>(ncomp);
-    if (acc.bufferView >= 0 || !acc.sparse.isSparse) {
-      if (acc.bufferView < 0 || acc.bufferView >= static_cast<int>(model.bufferViews.size()))
+    if (acc.bufferView >= 0) {
+      if (acc.bufferView >= static_cast<int>(model.bufferViews.size()))
         Fail(what + " has no buffer view");
       const int s = acc.ByteStride(model.bufferViews[acc.bufferView]);
       if (s <= 0) Fail(what + " has an invalid stride");

@@ -78,12 +78,12 @@ TEST_F(Blendshapes, ArkitNamesAreApplesEachOnceAndTheOnesNotBuiltAreListed) {
   all.insert(missing.begin(), missing.end());
   EXPECT_EQ(all, apple);
   EXPECT_EQ(built.size(), 38u);
-  // The set written: 25 MPAs, the built ARKit names and the visemes but viseme_sil (the
-  // neutral face), every name once.
-  ASSERT_EQ(targets_.size(), head_->mpas.size() + built.size() + 14);
+  // The set written: 25 MPAs, the built ARKit names and the 15 visemes, every name once.
+  ASSERT_EQ(targets_.size(), head_->mpas.size() + built.size() + 15);
   std::set<std::string> names;
   for (const MorphTarget& t : targets_) EXPECT_TRUE(names.insert(t.name).second) << t.name;
-  EXPECT_EQ(names.count("viseme_sil"), 0u);
+  EXPECT_EQ(names.count("viseme_sil"), 1u);
+  EXPECT_EQ(Target("viseme_sil").dV.cwiseAbs().maxCoeff(), 0.0);  // the neutral face
   ASSERT_EQ(OculusVisemes().size(), 15u);
   for (const char* v :
        {"viseme_PP", "viseme_FF", "viseme_TH", "viseme_DD", "viseme_kk", "viseme_CH", "viseme_SS",
@@ -93,8 +93,12 @@ TEST_F(Blendshapes, ArkitNamesAreApplesEachOnceAndTheOnesNotBuiltAreListed) {
   EXPECT_EQ(BlendshapeTargets(*head_, rig_, BlendshapeSet::kMpa).size(), head_->mpas.size());
 }
 
-TEST_F(Blendshapes, EveryTargetMovesSomething) {
-  for (const MorphTarget& t : targets_) EXPECT_GT(t.dV.rowwise().norm().maxCoeff(), 0.5) << t.name;
+TEST_F(Blendshapes, EveryTargetButTheNeutralVisemeMovesSomething) {
+  for (const MorphTarget& t : targets_) {
+    if (t.name != "viseme_sil") {
+      EXPECT_GT(t.dV.rowwise().norm().maxCoeff(), 0.5) << t.name;
+    }
+  }
 }
 
 TEST_F(Blendshapes, EyeBlinkLeftLowersTheSubjectsLeftUpperLidAndNotTheRight) {
@@ -199,7 +203,7 @@ TEST_F(Blendshapes, TwoSidedActionsSplitBySignIntoTargetsWhoseOneIsTheActionsEnd
 
 TEST_F(Blendshapes, AVisemeTargetIsTheScriptVisemesPose) {
   for (const auto& [oculus, script] : OculusVisemes()) {
-    if (oculus == "viseme_sil") continue;  // not written
+    if (oculus == "viseme_sil") continue;  // the neutral face: checked above
     Eigen::VectorXd w;
     ASSERT_TRUE(PoseIntensities(*head_, script, &w)) << script;
     Eigen::MatrixXd V;

@@ -153,7 +153,7 @@ TEST(Cli, ConvertWithArkitBlendshapesWritesTheArkitAndVisemeTargets) {
   RunResult r =
       Headclone("--json convert " + generic + " " + dir.path("a.glb") + " --blendshapes arkit");
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_EQ(nlohmann::json::parse(r.out)["morph_targets"], 25 + 38 + 14);
+  EXPECT_EQ(nlohmann::json::parse(r.out)["morph_targets"], 25 + 38 + 15);
   Mesh back;
   ASSERT_TRUE(ReadMesh(dir.path("a.glb"), &back).ok());
   std::map<std::string, int> names;

@@ -204,12 +204,18 @@ TEST(HostileGlb, SparseAccessorsAreReadAndTheirBoundsChecked) {
   ExpectRefused(ReadBytes(dir, "index.glb", doc_with(7, 12)), "index.glb",
                 "sparse index 7 out of range");
   ExpectRefused(ReadBytes(dir, "short.glb", doc_with(2, 8)), "short.glb", "reaches past the end");
-  // Without a buffer view an accessor is zeros; without one and without sparse values it is
-  // not there at all.
+  // Without a buffer view an accessor is zeros, with or without sparse values (glTF 2.0 3.6.2):
+  // the triangle's corners all at the origin. A view that does not exist is refused.
   nlohmann::json doc = TriangleDoc({{{"mesh", 0}}}, {0});
   doc["accessors"][0].erase("bufferView");
-  ExpectRefused(ReadBytes(dir, "none.glb", testing::MakeGlb(doc, TriangleBytes())), "none.glb",
-                "has no buffer view");
+  Mesh zeros;
+  const Status read = ReadBytes(dir, "none.glb", testing::MakeGlb(doc, TriangleBytes()), &zeros);
+  ASSERT_TRUE(read.ok()) << read.message();
+  ASSERT_GE(zeros.V.rows(), 1);  // (the reader welds coincident corners)
+  EXPECT_EQ(zeros.V.cwiseAbs().maxCoeff(), 0.0);
+  doc["accessors"][0]["bufferView"] = 9;
+  ExpectRefused(ReadBytes(dir, "missing.glb", testing::MakeGlb(doc, TriangleBytes())),
+                "missing.glb", "has no buffer view");
 }
 
 TEST(HostileGlb, RequiredExtensionsThatAreNotReadAreNamed) {
