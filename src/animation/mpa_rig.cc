@@ -109,17 +109,9 @@ std::vector<MpaRig::EyeFrame> MpaRig::EyeFrames(const GenericHead& g, const Mesh
   for (const char* part : {"eye_l", "eye_r"}) {
     const std::vector<int> ball = PartVertices(g.mesh, {part});
     if (ball.size() < 4) continue;
-    auto mean_spread = [&](const Eigen::MatrixXd& V, Eigen::Vector3d* mean) {
-      *mean = Eigen::Vector3d::Zero();
-      for (int v : ball) *mean += V.row(v).transpose();
-      *mean /= ball.size();
-      double ss = 0;
-      for (int v : ball) ss += (V.row(v).transpose() - *mean).squaredNorm();
-      return std::sqrt(ss / ball.size());
-    };
     EyeFrame e;
-    e.generic_spread = mean_spread(g.mesh.V, &e.generic_mean);
-    const double spread = mean_spread(head.V, &e.head_mean);
+    e.generic_spread = MeanAndSpread(g.mesh.V, ball, &e.generic_mean);
+    const double spread = MeanAndSpread(head.V, ball, &e.head_mean);
     e.scale = e.generic_spread > 0 ? spread / e.generic_spread : 1.0;
     eyes.push_back(e);
   }
@@ -134,7 +126,7 @@ MpaRig::Rotation MpaRig::CarryRotation(const GenericHead& g, const MpaRotation& 
   q.angle_radians = rot.angle_degrees * M_PI / 180;
   q.vertices = rot.vertices;
   q.weights = rot.weights;
-  // The eyeball's vertices lie on a sphere, so their RMS distance from their mean is its radius.
+  // A pivot nearer the eyeball's vertex mean than their RMS spread lies inside the eyeball.
   for (const EyeFrame& e : eyes) {
     if ((rot.pivot - e.generic_mean).norm() >= e.generic_spread) continue;
     q.pivot = e.head_mean + e.scale * (rot.pivot - e.generic_mean);

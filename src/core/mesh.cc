@@ -106,6 +106,17 @@ Status ValidateMesh(const Mesh& m, const std::string& what) {
   return Status::Ok();
 }
 
+double MeanAndSpread(const Eigen::MatrixXd& V, const std::vector<int>& rows,
+                     Eigen::Vector3d* mean) {
+  *mean = Eigen::Vector3d::Zero();
+  if (rows.empty()) return 0;
+  for (int v : rows) *mean += V.row(v).transpose();
+  *mean /= rows.size();
+  double ss = 0;
+  for (int v : rows) ss += (V.row(v).transpose() - *mean).squaredNorm();
+  return std::sqrt(ss / rows.size());
+}
+
 std::vector<int> PartVertices(const Mesh& mesh, const std::vector<std::string>& part_names) {
   std::vector<char> wanted(mesh.parts.size(), 0);
   for (const auto& n : part_names) {

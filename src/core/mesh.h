@@ -94,6 +94,9 @@ void MergeParts(Mesh* mesh);
 
 /// Vertices used by the faces of the named parts, ascending and unique (unknown names add none).
 std::vector<int> PartVertices(const Mesh& mesh, const std::vector<std::string>& part_names);
+/// The mean of rows `rows` of `V` (#V by 3) into `mean`; returns their RMS distance from it (0
+/// for no rows). A rigid part placed by a scale and a translation keeps the ratio of the two.
+double MeanAndSpread(const Eigen::MatrixXd& V, const std::vector<int>& rows, Eigen::Vector3d* mean);
 
 /// Makes sure every face belongs to a part: adds a part "default" when there are none.
 void EnsureParts(Mesh* mesh);

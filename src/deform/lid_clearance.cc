@@ -33,10 +33,7 @@ LidClearance LidClearance::Create(const Mesh& generic, double clearance_mm) {
     Eye e;
     e.ball = PartVertices(generic, {part});
     if (e.ball.size() < 4) continue;
-    for (int v : e.ball) e.mean += generic.V.row(v).transpose();
-    e.mean /= e.ball.size();
-    for (int v : e.ball) e.spread += (generic.V.row(v).transpose() - e.mean).squaredNorm();
-    e.spread = std::sqrt(e.spread / e.ball.size());
+    e.spread = MeanAndSpread(generic.V, e.ball, &e.mean);
     FitSphere(generic.V, e.ball, &e.centre, &e.radius);
     for (int v : skin) {
       const double outside = (generic.V.row(v).transpose() - e.centre).norm() - e.radius;
@@ -53,12 +50,9 @@ int LidClearance::Apply(Eigen::MatrixXd* V) const {
   int moved = 0;
   for (const Eye& e : eyes_) {
     // The eyeball was placed by a scale and a translation: its mean and spread give both.
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (int v : e.ball) mean += V->row(v).transpose();
-    mean /= e.ball.size();
-    double spread = 0;
-    for (int v : e.ball) spread += (V->row(v).transpose() - mean).squaredNorm();
-    const double s = e.spread > 0 ? std::sqrt(spread / e.ball.size()) / e.spread : 1.0;
+    Eigen::Vector3d mean;
+    const double spread = MeanAndSpread(*V, e.ball, &mean);
+    const double s = e.spread > 0 ? spread / e.spread : 1.0;
     const Eigen::Vector3d centre = mean + s * (e.centre - e.mean);
     for (size_t k = 0; k < e.skin.size(); ++k) {
       const Eigen::Vector3d d = V->row(e.skin[k]).transpose() - centre;
