@@ -39,7 +39,7 @@ target_link_libraries(install_test PRIVATE headclone_jobs)
 target_compile_definitions(install_test PRIVATE CMAKE_COMMAND="${CMAKE_COMMAND}"
                            HEADCLONE_BUILD_DIR="${PROJECT_BINARY_DIR}")
 
-headclone_test(deform_test deform/dirichlet_ffd_test.cc)
+headclone_test(deform_test deform/dirichlet_ffd_test.cc deform/silhouette_fit_test.cc)
 target_link_libraries(deform_test PRIVATE headclone_deform)
 
 headclone_test(points_test points/feature_points_3d_test.cc synth/random_subject_test.cc

@@ -20,6 +20,8 @@ class HeadFitter {
                        HeadFitter* fitter);
   /// `targets`: #points by 3 feature positions in the generic head's space. Returns the head.
   Mesh Fit(const Eigen::MatrixXd& targets) const;
+  /// Pushes skin that a later stage moved into an eyeball back out (LidClearance::Apply).
+  void KeepLidsClear(Eigen::MatrixXd* V) const { lids_.Apply(V); }
   /// #points by 3: the generic head's feature positions (the controls).
   const Eigen::MatrixXd& controls() const { return controls_; }
 

@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include "core/stopwatch.h"
+#include "pipeline/photo_silhouettes.h"
 #include "render/studio_photos.h"
 #include "texture/iris_tint.h"
 
@@ -65,6 +66,7 @@ Status PhotoPipelineOptions::Check() const {
   if (s.ok()) s = dffd.Check();
   if (s.ok()) s = texture.Check();
   if (s.ok()) s = proportions.Check();
+  if (s.ok()) s = silhouettes.Check();
   return s;
 }
 
@@ -113,6 +115,7 @@ Status PhotoPipeline::Create(const GenericHead& head, const PhotoPipelineOptions
     t = std::chrono::steady_clock::now();
   };
   s = HeadFitter::Create(head, options.dffd, &p->fitter_);
+  if (s.ok()) s = SilhouetteFit::Create(head.mesh, options.silhouettes, &p->silhouette_fit_);
   lap("dffd");
   if (s.ok()) {
     p->silhouette_lever_ = SilhouetteLever(head);
@@ -195,6 +198,7 @@ Status PhotoPipeline::Clone(std::unique_ptr<PhotoPipeline>* out, int render_disp
   p->head_ = head_;
   p->options_ = options_;
   p->fitter_ = fitter_;
+  p->silhouette_fit_ = silhouette_fit_;
   p->texturer_ = texturer_;
   p->calibration_ = calibration_;
   p->calibration_loaded_ = calibration_loaded_;
@@ -254,6 +258,28 @@ void PhotoPipeline::Deform(PhotoHead* r) const {
   const auto t = std::chrono::steady_clock::now();
   r->mesh = fitter_.Fit(r->fitted_points);
   r->seconds["deform"] = Since(t);
+}
+
+void PhotoPipeline::FitSilhouettes(PhotoHead* r) const {
+  r->silhouettes = SilhouetteFitSummary();
+  if (!options_.fit_silhouettes) return;
+  const auto t = std::chrono::steady_clock::now();
+  const std::vector<SilhouetteView> views =
+      PhotoSilhouetteViews(*head_, r->photos, r->to_generic, r->fitted_points, r->proportions);
+  // The points measured inside the outlines (landmarks, snakes), placed by an operator or
+  // predicted keep their place; those the silhouettes gave are the fit's own to place (their
+  // calibrated positions need not lie on the outline where it curves).
+  std::vector<int> anchors;
+  for (size_t i = 0; i < r->features.points.size() && i < head_->points.size(); ++i) {
+    const DetectedPoint& d = r->features.points[i];
+    auto outline = [](const ViewPoint& v) {
+      return v.source == PointSource::kSilhouette || v.source == PointSource::kProfile;
+    };
+    if (!outline(d.front) && !outline(d.side)) anchors.push_back(head_->points[i].vertex);
+  }
+  silhouette_fit_.Apply(views, anchors, &r->mesh.V, &r->silhouettes);
+  fitter_.KeepLidsClear(&r->mesh.V);
+  r->seconds["silhouettes"] = Since(t);
 }
 
 Status PhotoPipeline::Run(const Image& front, const Image& side, PhotoHead* out,
@@ -335,6 +361,7 @@ Status PhotoPipeline::Rebuild(PhotoHead* result, const PhotoTexturer* texturer) 
   }
   r.seconds["points"] = Since(t);
   Deform(&r);
+  FitSilhouettes(&r);
   if (!(s = Texture(&r, texturer)).ok()) return s;
   TintEyes(r.features.eyes, &r.mesh);
   r.warnings = r.photos.warnings;

@@ -17,6 +17,7 @@
 #include "normalize/photo_normalize.h"
 #include "pipeline/calibration_file.h"
 #include "pipeline/head_proportions.h"
+#include "deform/silhouette_fit.h"
 #include "points/feature_points_3d.h"
 #include "render/offscreen_renderer.h"
 #include "texture/photo_texture.h"
@@ -38,6 +39,10 @@ struct PhotoPipelineOptions {
   DirichletFfdOptions dffd;
   PhotoTextureOptions texture;
   HeadProportionOptions proportions;
+  /// After the DFFD, the head's outlines fitted densely onto the photos' silhouettes
+  /// (deform/silhouette_fit.h); false: the outline follows the photos at the feature points only.
+  bool fit_silhouettes = true;
+  SilhouetteFitOptions silhouettes;
   /// The calibration on the generic head's own photos, as the build wrote it
   /// (calibration_file.h): loaded when it holds one for this head, renderer and these options.
   /// Otherwise, and when empty, Create calibrates in the process (a few seconds); a file that
@@ -62,6 +67,9 @@ struct PhotoHead {
   bool yaw_corrected = false;
   /// The head's measured proportions, and the parts predicted instead of measured.
   HeadProportions proportions;
+  /// The outline distances to the photos' silhouettes before and after the silhouette fit (empty
+  /// views when it did not run).
+  SilhouetteFitSummary silhouettes;
 };
 
 /// Creation also calibrates the detectors against the generic head's own point definitions: it
@@ -118,9 +126,12 @@ class PhotoPipeline {
   /// .to_generic set), replacing the mesh by the textured one; by `texturer` when given (another
   /// texture size, say) instead of the pipeline's own.
   Status Texture(PhotoHead* result, const PhotoTexturer* texturer = nullptr) const;
+  /// The silhouette fit of Run, after Deform: result->mesh's outlines onto the photos'
+  /// silhouettes (result->silhouettes), the lids kept clear of the eyeballs again.
+  void FitSilhouettes(PhotoHead* result) const;
   /// The stages after detection, on result->photos and result->features as they are (an editor
-  /// changed the features): 3D points, the turn about the vertical axis, similarity, DFFD and
-  /// the texture (by `texturer` when given).
+  /// changed the features): 3D points, the turn about the vertical axis, similarity, DFFD, the
+  /// silhouette fit and the texture (by `texturer` when given).
   Status Rebuild(PhotoHead* result, const PhotoTexturer* texturer = nullptr) const;
   const GenericHead& head() const { return *head_; }
   const PhotoPipelineOptions& options() const { return options_; }
@@ -145,6 +156,7 @@ class PhotoPipeline {
   PhotoPipelineOptions options_;
   std::unique_ptr<PhotoNormalizer> normalizer_;
   HeadFitter fitter_;
+  SilhouetteFit silhouette_fit_;
   /// Per generic height (mm, from the eyes to the mouth, 2 mm apart): how far behind the nose tip
   /// the head's widest points lie (mm): the lever by which a turn moves the nose against the
   /// middle of the front silhouette.
