@@ -195,12 +195,51 @@ Eigen::Matrix<double, 2, 3> Jacobian(const SilhouetteView& view, const Eigen::Ve
   return J;
 }
 
+// The view with its projection shifted by the translation that best lays the head's outline on
+// the photo's: the frames place the head by its calibrated feature points, whose common offset
+// from the photo's pixels (a few pixels) is not the head's shape. Least squares over the outline
+// pixels within `reach` of the photo's outline, along the photo's distance gradient; 8 rounds.
+SilhouetteView Aligned(const Mesh& mesh, const std::vector<char>& outer,
+                       const std::vector<std::pair<int, int>>& cut, const Eigen::MatrixXd& V,
+                       const SilhouetteView& view, const cv::Mat1f& photo, double reach,
+                       Eigen::Vector2d* offset) {
+  Eigen::Vector2d o = Eigen::Vector2d::Zero();
+  SilhouetteView shifted = view;
+  auto shift = [&](const Eigen::Vector2d& by) {
+    const auto project = view.project;
+    shifted.project = [project, by](const Eigen::Vector3d& X) { return (project(X) + by).eval(); };
+  };
+  for (int round = 0; round < 8; ++round) {
+    shift(o);
+    const Projection p = Project(mesh, outer, cut, V, shifted, 1);
+    Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d b = Eigen::Vector2d::Zero();
+    ForOutlinePixels(p, shifted, [&](int x, int y) {
+      const Eigen::Vector2d q(x + 0.5, y + 0.5);
+      const double d = Sample(photo, q);
+      Eigen::Vector2d g = Gradient(photo, q);
+      if (!(std::abs(d) < reach) || !(g.norm() > 0.3)) return;
+      g.normalize();
+      A += g * g.transpose();
+      b -= d * g;
+    });
+    if (!(A.determinant() > 1e-6 * A.trace() * A.trace())) break;
+    const Eigen::Vector2d step = A.ldlt().solve(b);
+    o += step;
+    if (step.norm() < 0.05) break;
+  }
+  shift(o);
+  *offset = o;
+  return shifted;
+}
+
 }  // namespace
 
 Status SilhouetteFitOptions::Check() const {
   if (iterations < 1 || iterations > 20) return Status::InvalidArgument("iterations must be 1..20");
-  if (!(smoothness > 0) || !(anchor_weight >= 0) || !(max_offset_mm > 0))
-    return Status::InvalidArgument("smoothness and max_offset_mm must be > 0, anchor_weight >= 0");
+  if (!(smoothness > 0) || !(stay_weight > 0) || !(anchor_weight >= 0) || !(max_offset_mm > 0))
+    return Status::InvalidArgument(
+        "smoothness, stay_weight and max_offset_mm must be > 0, anchor_weight >= 0");
   if (!(rim_cosine > 0 && rim_cosine < 1) || !(rim_band_px > 0))
     return Status::InvalidArgument("rim_cosine must be in (0, 1) and rim_band_px > 0");
   return Status::Ok();
@@ -254,7 +293,8 @@ Status SilhouetteFit::Create(const Mesh& generic, const SilhouetteFitOptions& op
     near = std::move(next);
   }
   for (int v : near) fit->rim_allowed_[v] = 0;
-  // smoothness * L^T L, L the uniform graph Laplacian; a little of |D|^2 keeps it definite.
+  // smoothness * L^T L + stay_weight * I, L the uniform graph Laplacian (Apply adds the rims'
+  // and anchors' weights on the diagonal).
   const int m = static_cast<int>(fit->movable_.size());
   std::vector<Eigen::Triplet<double>> lt;
   for (int i = 0; i < m; ++i) {
@@ -266,12 +306,43 @@ Status SilhouetteFit::Create(const Mesh& generic, const SilhouetteFitOptions& op
   L.setFromTriplets(lt.begin(), lt.end());
   Eigen::SparseMatrix<double> I(m, m);
   I.setIdentity();
-  fit->smooth_ = options.smoothness * Eigen::SparseMatrix<double>(L.transpose() * L) + 1e-6 * I;
+  fit->smooth_ =
+      options.smoothness * Eigen::SparseMatrix<double>(L.transpose() * L) + options.stay_weight * I;
   return Status::Ok();
 }
 
-void SilhouetteFit::Apply(const std::vector<SilhouetteView>& views, const std::vector<int>& anchors,
-                          Eigen::MatrixXd* V, SilhouetteFitSummary* summary) const {
+void SilhouetteFit::Prepare(const std::vector<SilhouetteView>& given, const Eigen::MatrixXd& V,
+                            std::vector<SilhouetteView>* views, std::vector<cv::Mat1f>* photo,
+                            SilhouetteFitSummary* sum) const {
+  const Mesh& mesh = *generic_;
+  const std::vector<char> outer = OuterFaces(mesh);
+  const auto cut = NeckCut(mesh, V, BoundaryEdges(mesh, outer));
+  for (const SilhouetteView& view : given) {
+    const Projection p0 = Project(mesh, outer, cut, V, view, options_.rim_band_px);
+    const int margin = Margin(view, V, options_.max_offset_mm);
+    photo->push_back(PhotoDistance(view, cv::boundingRect(p0.mask), 2 * margin));
+    SilhouetteFitSummary::ViewSummary vs;
+    vs.name = view.name;
+    views->push_back(Aligned(mesh, outer, cut, V, view, photo->back(), margin, &vs.offset_px));
+    vs.before = Distance(Project(mesh, outer, cut, V, views->back(), options_.rim_band_px),
+                         photo->back(), views->back());
+    vs.after = vs.before;
+    sum->views.push_back(vs);
+  }
+}
+
+SilhouetteFitSummary SilhouetteFit::Measure(const std::vector<SilhouetteView>& views,
+                                            const Eigen::MatrixXd& V) const {
+  std::vector<SilhouetteView> aligned;
+  std::vector<cv::Mat1f> photo;
+  SilhouetteFitSummary sum;
+  Prepare(views, V, &aligned, &photo, &sum);
+  return sum;
+}
+
+void SilhouetteFit::Apply(const std::vector<SilhouetteView>& given_views,
+                          const std::vector<int>& anchors, Eigen::MatrixXd* V,
+                          SilhouetteFitSummary* summary) const {
   const Mesh& mesh = *generic_;
   const std::vector<char> outer = OuterFaces(mesh);
   const auto cut = NeckCut(mesh, *V, BoundaryEdges(mesh, outer));
@@ -281,16 +352,9 @@ void SilhouetteFit::Apply(const std::vector<SilhouetteView>& views, const std::v
   for (int a : anchors)
     if (a >= 0 && a < V->rows()) anchored[a] = 1;
   std::vector<cv::Mat1f> photo;
+  std::vector<SilhouetteView> views;
   SilhouetteFitSummary sum;
-  for (const SilhouetteView& view : views) {
-    const Projection p = Project(mesh, outer, cut, *V, view, options_.rim_band_px);
-    photo.push_back(
-        PhotoDistance(view, cv::boundingRect(p.mask), Margin(view, *V, options_.max_offset_mm)));
-    SilhouetteFitSummary::ViewSummary vs;
-    vs.name = view.name;
-    vs.before = Distance(p, photo.back(), view);
-    sum.views.push_back(vs);
-  }
+  Prepare(given_views, *V, &views, &photo, &sum);
   // Every rim vertex weighs the same in all three coordinates (its target across the view: on the
   // photo's outline; along it: where it is), so that one factorization per round serves all
   // three; the pattern is smooth_'s, whose diagonal is full, analysed once.

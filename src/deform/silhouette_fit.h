@@ -5,16 +5,19 @@
 // contour in each photo onto the photo's silhouette, densely, and spreads the motion smoothly
 // over the surface:
 //
-//   min_D  sum_views sum_rim w_v |P (D_v - T_v)|^2 + smoothness |L D|^2 + anchor |D_anchors|^2
+//   min_D  sum_views sum_rim |P (D_v - T_v)|^2 + smoothness |L D|^2 + stay |D|^2
+//          + anchor |D_anchors|^2
 //
 // over the displacement D of the skin and hair vertices from the DFFD's head (L: the surface's
 // uniform graph Laplacian, so |L D|^2 is a thin-plate energy of the displacement; P: the view's
 // image plane). The rim vertices of a view are those on the outline of the head's projection
 // whose normal is nearly perpendicular to the view; each one's target T_v moves its projection
 // along the photo silhouette's signed distance field onto the photo's outline (ICP against the
-// distance field, iterated with the rims found again). The anchors (the caller's: the feature
-// points measured inside the outlines, or placed by an operator) keep where the DFFD put them.
-// The eyes and the teeth do not move.
+// distance field, iterated with the rims found again). First each view's projection is shifted
+// by the translation that best lays the head's outline on the photo's (the frames' common offset:
+// they place the head by calibrated feature points, not by its outline). The anchors (the caller's:
+// the feature points measured inside the outlines, or placed by an operator) keep where the DFFD
+// put them. The eyes and the teeth do not move.
 //
 // The photo side (masks, cameras, which rows a photo can tell) is the caller's
 // (pipeline/photo_silhouettes.cc); here a view is a mask and a projection.
@@ -29,6 +32,11 @@
 #include "core/image.h"
 #include "core/mesh.h"
 #include "core/status.h"
+
+namespace cv {
+template <typename T>
+class Mat_;
+}
 
 namespace headclone {
 
@@ -58,8 +66,12 @@ struct ContourDistance {
 };
 
 struct SilhouetteFitOptions {
-  int iterations = 3;            ///< rims found again and the fit solved again
-  double smoothness = 4.0;       ///< weight of |L D|^2 against one rim vertex's data term
+  int iterations = 3;       ///< rims found again and the fit solved again
+  double smoothness = 4.0;  ///< weight of |L D|^2 against one rim vertex's data term
+  /// Weight of |D|^2 per vertex: away from the rims the displacement fades back to the DFFD's
+  /// head over about (smoothness / stay_weight)^(1/4) rings instead of carrying on (it also
+  /// holds the rims a little short of the outline).
+  double stay_weight = 0.01;
   double anchor_weight = 100.0;  ///< weight keeping each anchor in place
   double max_offset_mm = 6.0;    ///< a rim vertex further from the photo's outline is not used
   double rim_cosine = 0.4;       ///< rim vertices: |normal . toward_camera| below this
@@ -70,8 +82,11 @@ struct SilhouetteFitOptions {
 struct SilhouetteFitSummary {
   struct ViewSummary {
     std::string name;
-    ContourDistance before, after;
-    int rim_vertices = 0;  ///< rim vertices with a target, last iteration
+    /// The shift (pixels) that lays the head's outline on the photo's before the fit: the
+    /// frames' common offset from the photo (they place the head by calibrated points).
+    Eigen::Vector2d offset_px = Eigen::Vector2d::Zero();
+    ContourDistance before, after;  ///< with the shift
+    int rim_vertices = 0;           ///< rim vertices with a target, last iteration
   };
   std::vector<ViewSummary> views;
 };
@@ -91,8 +106,16 @@ class SilhouetteFit {
   /// (optional) gets the outline distances.
   void Apply(const std::vector<SilhouetteView>& views, const std::vector<int>& anchors,
              Eigen::MatrixXd* V, SilhouetteFitSummary* summary = nullptr) const;
+  /// The outline distances of `V` in the views (after the shift), without fitting: `before` and
+  /// `after` are the same, `rim_vertices` 0.
+  SilhouetteFitSummary Measure(const std::vector<SilhouetteView>& views,
+                               const Eigen::MatrixXd& V) const;
 
  private:
+  /// Per view: the photo's signed distance, the view shifted onto it, the distances before.
+  void Prepare(const std::vector<SilhouetteView>& given, const Eigen::MatrixXd& V,
+               std::vector<SilhouetteView>* views, std::vector<cv::Mat_<float>>* photo,
+               SilhouetteFitSummary* summary) const;
   const Mesh* generic_ = nullptr;
   SilhouetteFitOptions options_;
   std::vector<int> movable_;  ///< skin and hair vertices, in order

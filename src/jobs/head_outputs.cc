@@ -180,13 +180,15 @@ nlohmann::json ReportJson(const GenericHead& head, const PhotoHead& r,
                       {"side_scale", r.photos.side_m.photo_scale},
                       {"front_person_segmented", r.photos.front_m.person_segmented},
                       {"side_person_segmented", r.photos.side_m.person_segmented}};
-  // The outlines against the photos' silhouettes (pixels of each normalized photo).
+  // The outlines against the photos' silhouettes (pixels of each normalized photo; the same
+  // before and after when the silhouette fit is off).
   nlohmann::json outlines = nlohmann::json::object();
   for (const auto& v : r.silhouettes.views) {
     auto distance = [](const ContourDistance& d) {
       return nlohmann::json{{"mean_px", d.mean_px}, {"p90_px", d.p90_px}, {"pixels", d.pixels}};
     };
-    outlines[v.name] = {{"before_fit", distance(v.before)},
+    outlines[v.name] = {{"offset_px", {v.offset_px.x(), v.offset_px.y()}},
+                        {"before_fit", distance(v.before)},
                         {"after_fit", distance(v.after)},
                         {"rim_vertices", v.rim_vertices}};
   }

@@ -261,11 +261,14 @@ void PhotoPipeline::Deform(PhotoHead* r) const {
 }
 
 void PhotoPipeline::FitSilhouettes(PhotoHead* r) const {
-  r->silhouettes = SilhouetteFitSummary();
-  if (!options_.fit_silhouettes) return;
   const auto t = std::chrono::steady_clock::now();
   const std::vector<SilhouetteView> views =
       PhotoSilhouetteViews(*head_, r->photos, r->to_generic, r->fitted_points, r->proportions);
+  if (!options_.fit_silhouettes) {
+    r->silhouettes = silhouette_fit_.Measure(views, r->mesh.V);
+    r->seconds["silhouettes"] = Since(t);
+    return;
+  }
   // The points measured inside the outlines (landmarks, snakes), placed by an operator or
   // predicted keep their place; those the silhouettes gave are the fit's own to place (their
   // calibrated positions need not lie on the outline where it curves).

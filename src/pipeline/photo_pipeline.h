@@ -13,11 +13,11 @@
 #include "core/generic_head.h"
 #include "deform/dirichlet_ffd.h"
 #include "deform/head_fitter.h"
+#include "deform/silhouette_fit.h"
 #include "features/photo_features.h"
 #include "normalize/photo_normalize.h"
 #include "pipeline/calibration_file.h"
 #include "pipeline/head_proportions.h"
-#include "deform/silhouette_fit.h"
 #include "points/feature_points_3d.h"
 #include "render/offscreen_renderer.h"
 #include "texture/photo_texture.h"
@@ -40,8 +40,12 @@ struct PhotoPipelineOptions {
   PhotoTextureOptions texture;
   HeadProportionOptions proportions;
   /// After the DFFD, the head's outlines fitted densely onto the photos' silhouettes
-  /// (deform/silhouette_fit.h); false: the outline follows the photos at the feature points only.
-  bool fit_silhouettes = true;
+  /// (deform/silhouette_fit.h). Off by default: it lays the outlines on the photos (3-5 times
+  /// closer on synthetic subjects) but moves the vertices near them 0.1-0.2 mm further from the
+  /// subject's own, on median, and leaves the LPS scan's surface error unchanged
+  /// (docs/photo_path.md, "Dense silhouettes"). Either way the distances are measured
+  /// (PhotoHead::silhouettes).
+  bool fit_silhouettes = false;
   SilhouetteFitOptions silhouettes;
   /// The calibration on the generic head's own photos, as the build wrote it
   /// (calibration_file.h): loaded when it holds one for this head, renderer and these options.
@@ -67,8 +71,8 @@ struct PhotoHead {
   bool yaw_corrected = false;
   /// The head's measured proportions, and the parts predicted instead of measured.
   HeadProportions proportions;
-  /// The outline distances to the photos' silhouettes before and after the silhouette fit (empty
-  /// views when it did not run).
+  /// The outline distances to the photos' silhouettes, before and after the silhouette fit (the
+  /// same when it is off).
   SilhouetteFitSummary silhouettes;
 };
 
@@ -126,8 +130,9 @@ class PhotoPipeline {
   /// .to_generic set), replacing the mesh by the textured one; by `texturer` when given (another
   /// texture size, say) instead of the pipeline's own.
   Status Texture(PhotoHead* result, const PhotoTexturer* texturer = nullptr) const;
-  /// The silhouette fit of Run, after Deform: result->mesh's outlines onto the photos'
-  /// silhouettes (result->silhouettes), the lids kept clear of the eyeballs again.
+  /// After Deform: result->silhouettes, the outline distances to the photos' silhouettes, and
+  /// with PhotoPipelineOptions::fit_silhouettes the fit of result->mesh's outlines onto them
+  /// (the lids kept clear of the eyeballs again).
   void FitSilhouettes(PhotoHead* result) const;
   /// The stages after detection, on result->photos and result->features as they are (an editor
   /// changed the features): 3D points, the turn about the vertical axis, similarity, DFFD, the

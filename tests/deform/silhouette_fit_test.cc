@@ -11,6 +11,13 @@ namespace {
 
 constexpr double kPxPerMm = 4, kCentre = 256;
 
+// The fit's options for a global change of shape (a sphere into an ellipsoid): no fading.
+SilhouetteFitOptions Global() {
+  SilhouetteFitOptions o;
+  o.stay_weight = 1e-6;
+  return o;
+}
+
 // A sphere of radius 50 mm as one "skin" part (no openings).
 Mesh SkinSphere() {
   Mesh m = testing::MakeUvSphere(50, 48, 64);
@@ -58,7 +65,7 @@ TEST(SilhouetteFit, ContourDistanceOfAKnownOffsetIsThatOffset) {
 TEST(SilhouetteFit, TheOutlineMovesOntoAnEllipseInTheImagePlaneOnly) {
   const Mesh sphere = SkinSphere();
   SilhouetteFit fit;
-  ASSERT_TRUE(SilhouetteFit::Create(sphere, SilhouetteFitOptions(), &fit).ok());
+  ASSERT_TRUE(SilhouetteFit::Create(sphere, Global(), &fit).ok());
   Eigen::MatrixXd V = sphere.V;
   SilhouetteFitSummary summary;
   fit.Apply({EllipseView(2, 54, 47)}, {}, &V, &summary);
@@ -82,7 +89,7 @@ TEST(SilhouetteFit, TwoViewsShapeAnEllipsoidAndAnchorsStay) {
   for (int v = 0; v < sphere.num_vertices(); ++v)
     if (sphere.V(v, 2) > sphere.V(pole, 2)) pole = v;
   SilhouetteFit fit;
-  ASSERT_TRUE(SilhouetteFit::Create(sphere, SilhouetteFitOptions(), &fit).ok());
+  ASSERT_TRUE(SilhouetteFit::Create(sphere, Global(), &fit).ok());
   Eigen::MatrixXd V = sphere.V;
   SilhouetteFitSummary summary;
   fit.Apply({EllipseView(2, 54, 48), EllipseView(0, 46, 48)}, {pole}, &V, &summary);
@@ -97,7 +104,7 @@ TEST(SilhouetteFit, TwoViewsShapeAnEllipsoidAndAnchorsStay) {
 TEST(SilhouetteFit, AnOutlineFurtherThanTheLimitIsLeftAlone) {
   const Mesh sphere = SkinSphere();
   SilhouetteFit fit;
-  SilhouetteFitOptions o;
+  SilhouetteFitOptions o = Global();
   o.max_offset_mm = 6;
   ASSERT_TRUE(SilhouetteFit::Create(sphere, o, &fit).ok());
   Eigen::MatrixXd V = sphere.V;

@@ -509,3 +509,42 @@ TEST_F(PhotoPath, RunsOnTheLpsRenders) {
 
 }  // namespace
 }  // namespace headclone
+
+namespace headclone {
+namespace {
+
+// The outline distances are measured on every clone; the fit (opt-in) lays the outlines on the
+// photos: a known subject's outlines come 3 times closer in both views, and the frames' common
+// offset is found on the generic head's own photos (the head placed by calibrated points).
+TEST_F(PhotoPath, SilhouetteDistancesAreMeasuredAndTheFitLaysOutlinesOnThePhotos) {
+  RandomSubject subject;
+  SubjectPhotos photos;
+  PhotoHead measured;
+  CloneUpright(5, &subject, &photos, &measured);
+  ASSERT_EQ(measured.silhouettes.views.size(), 2u);
+  for (const auto& v : measured.silhouettes.views) {
+    EXPECT_GT(v.before.pixels, 1000) << v.name;
+    EXPECT_EQ(v.before.mean_px, v.after.mean_px) << v.name;  // the fit is off by default
+    EXPECT_EQ(v.rim_vertices, 0);
+  }
+  PhotoPipelineOptions on;
+  on.fit_silhouettes = true;
+  std::unique_ptr<PhotoPipeline> fitting;
+  ASSERT_TRUE(PhotoPipeline::Create(*head_, on, &fitting).ok());
+  PhotoHead fitted;
+  ASSERT_TRUE(fitting->Run(photos.front, photos.side, &fitted).ok());
+  ASSERT_EQ(fitted.silhouettes.views.size(), 2u);
+  for (size_t k = 0; k < 2; ++k) {
+    const auto& v = fitted.silhouettes.views[k];
+    EXPECT_NEAR(v.before.mean_px, measured.silhouettes.views[k].before.mean_px, 1e-9);
+    EXPECT_LT(v.after.mean_px, v.before.mean_px / 2.5) << v.name;
+    EXPECT_LT(v.after.p90_px, v.before.p90_px / 2) << v.name;
+    EXPECT_GT(v.rim_vertices, 100) << v.name;
+  }
+  // Still a clone: within 0.3 mm of the unfitted one's error.
+  EXPECT_LT(MedianError(fitted.mesh.V, subject.mesh.V),
+            MedianError(measured.mesh.V, subject.mesh.V) + 0.3);
+}
+
+}  // namespace
+}  // namespace headclone
