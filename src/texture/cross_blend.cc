@@ -87,10 +87,13 @@ SurfaceMaps RasterizeSurface(const Eigen::MatrixXd& P, const Eigen::MatrixXi& F,
     surface[k].assign(static_cast<size_t>(M) * M, kNone);
     weight[k].assign(surface[k].size(), 0.f);
   }
+  std::array<std::vector<std::vector<int>>, 3> band_faces;
+  for (int k = 0; k < 3; ++k)
+    band_faces[k] = TrianglesPerBand(nf, M, [&](size_t i) { return faces[3 * i + k].q; });
   tbb::parallel_for(0, 3 * Bands(M), [&](int task) {
     const int k = task % 3, band = task / 3;
     std::vector<float>& d = surface[k];
-    for (size_t i = 0; i < nf; ++i) {
+    for (const int i : band_faces[k][band]) {
       const PieceFace& pf = faces[3 * i + k];
       RasterizeTriangle(
           pf.q, M,
@@ -119,9 +122,15 @@ void CrossBlend(const Eigen::MatrixXd& P, const Eigen::MatrixXi& F,
   const double s0 = layout.s0, s1 = layout.s1;
   const auto& line_x = layout.line_x;
   const auto& line_z = layout.line_z;
-  const std::array<Image, 3>& src = sources->colour;
+  const std::array<Image, 3>& src = sources->colour;  // read only until the blends are written
   const std::array<Image, 3>& valid = sources->valid;
-  std::array<Image, 3> blended = src;
+  // The blended texels are few (near the boundary) and every blend reads the unblended
+  // sources: each row's blends are listed, then written.
+  struct Blend {
+    int k, i;
+    float rgb[3];
+  };
+  std::vector<std::vector<Blend>> blends(N);
   tbb::parallel_for(0, N, [&](int j) {
     const double t = layout.TexelT(j);
     for (int i = 0; i < N; ++i) {
@@ -149,12 +158,17 @@ void CrossBlend(const Eigen::MatrixXd& P, const Eigen::MatrixXi& F,
         float there[3];
         SampleRgb(src[other], x, j + 0.5, there);
         const float w_here = static_cast<float>(k == kFrontPiece ? 1 - w_side : w_side);
+        Blend b{k, i, {}};
         for (int c = 0; c < 3; ++c)
-          blended[k].at(i, j, c) = w_here * src[k].at(i, j, c) + (1 - w_here) * there[c];
+          b.rgb[c] = w_here * src[k].at(i, j, c) + (1 - w_here) * there[c];
+        blends[j].push_back(b);
       }
     }
   });
-  sources->colour = std::move(blended);
+  tbb::parallel_for(0, N, [&](int j) {
+    for (const Blend& b : blends[j])
+      for (int c = 0; c < 3; ++c) sources->colour[b.k].at(b.i, j, c) = b.rgb[c];
+  });
 }
 
 }  // namespace headclone::mosaic

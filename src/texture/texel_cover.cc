@@ -32,8 +32,10 @@ TexelCover CoverTexels(const Eigen::MatrixXd& P, const Eigen::MatrixXi& F,
     face_cos[k] =
         len > 0 ? static_cast<float>(e1.cross(e2).dot(view_dir[layout.piece[k]]) / len) : 0.f;
   });
+  const std::vector<std::vector<int>> band_faces =
+      TrianglesPerBand(texel_q.size(), N, [&](size_t k) { return texel_q[k]; });
   tbb::parallel_for(0, Bands(N), [&](int band) {
-    for (size_t k = 0; k < textured_faces.size(); ++k) {
+    for (const int k : band_faces[band]) {
       RasterizeTriangle(
           texel_q[k], N,
           [&](int x, int y, const Eigen::Vector3d&) {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <vector>
 
 #include "core/image.h"
 
@@ -32,8 +33,18 @@ inline void SampleRgb(const Image& im, double x, double y, float* out) {
   }
 }
 
+/// The rows a triangle q (texel units) can reach in a raster of n rows: [*row0, *row1] (empty
+/// when *row0 > *row1).
+inline void TriangleRows(const std::array<Eigen::Vector2d, 3>& q, int n, int* row0, int* row1) {
+  *row0 = std::max(0, static_cast<int>(std::floor(std::min({q[0].y(), q[1].y(), q[2].y()}))));
+  *row1 = std::min(n - 1, static_cast<int>(std::ceil(std::max({q[0].y(), q[1].y(), q[2].y()}))));
+}
+
 /// Calls fn(x, y, b) for every texel of rows [row_begin, row_end) whose centre lies inside the
-/// triangle q (texel units), b the centre's barycentric weights of q[0], q[1], q[2].
+/// triangle q (texel units), b the centre's barycentric weights of q[0], q[1], q[2]. A centre is
+/// inside when no weight is negative; the weights' signs are their edge functions' against the
+/// area's (the edge functions of texel centres are never so small that the division would
+/// round them to zero), so the divisions are made for the texels inside only.
 template <class Fn>
 void RasterizeTriangle(const std::array<Eigen::Vector2d, 3>& q, int n, Fn&& fn, int row_begin = 0,
                        int row_end = std::numeric_limits<int>::max()) {
@@ -47,15 +58,26 @@ void RasterizeTriangle(const std::array<Eigen::Vector2d, 3>& q, int n, Fn&& fn, 
       std::max(row_begin, static_cast<int>(std::floor(std::min({q[0].y(), q[1].y(), q[2].y()}))));
   const int y1 = std::min(std::min(n, row_end) - 1,
                           static_cast<int>(std::ceil(std::max({q[0].y(), q[1].y(), q[2].y()}))));
+  // Edge m runs from a = q[(m + 1) % 3] to b = q[(m + 2) % 3]: (b - a) x (c - a).
+  double ax[3], ay[3], dx[3], dy[3];
+  for (int m = 0; m < 3; ++m) {
+    const Eigen::Vector2d& a = q[(m + 1) % 3];
+    const Eigen::Vector2d& b = q[(m + 2) % 3];
+    ax[m] = a.x(), ay[m] = a.y(), dx[m] = b.x() - a.x(), dy[m] = b.y() - a.y();
+  }
+  const bool positive = area > 0;
   for (int y = y0; y <= y1; ++y) {
+    const double cy = y + 0.5;
     for (int x = x0; x <= x1; ++x) {
-      const Eigen::Vector2d c(x + 0.5, y + 0.5);
-      auto edge = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-        return ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x()) / area;
-      };
-      const Eigen::Vector3d b(edge(q[1], q[2]), edge(q[2], q[0]), edge(q[0], q[1]));
-      if (b.minCoeff() < 0) continue;
-      fn(x, y, b);
+      const double cx = x + 0.5;
+      double e[3];
+      bool inside = true;
+      for (int m = 0; m < 3; ++m) {
+        e[m] = dx[m] * (cy - ay[m]) - dy[m] * (cx - ax[m]);
+        inside = inside && (positive ? !(e[m] < 0) : !(e[m] > 0));
+      }
+      if (!inside) continue;
+      fn(x, y, Eigen::Vector3d(e[0] / area, e[1] / area, e[2] / area));
     }
   }
 }
@@ -64,6 +86,20 @@ void RasterizeTriangle(const std::array<Eigen::Vector2d, 3>& q, int n, Fn&& fn, 
 /// order, so a texel two triangles cover gets what one pass in that order would give it.
 constexpr int kBandRows = 32;
 inline int Bands(int n) { return (n + kBandRows - 1) / kBandRows; }
+
+/// Per band of an n-row raster, the triangles that reach its rows (indices 0..count-1, in
+/// order); q(i) gives triangle i in texel units.
+template <class Q>
+std::vector<std::vector<int>> TrianglesPerBand(size_t count, int n, Q&& q) {
+  std::vector<std::vector<int>> bands(Bands(n));
+  for (size_t i = 0; i < count; ++i) {
+    int row0, row1;
+    TriangleRows(q(i), n, &row0, &row1);
+    for (int b = row0 / kBandRows; row0 <= row1 && b <= row1 / kBandRows; ++b)
+      bands[b].push_back(static_cast<int>(i));
+  }
+  return bands;
+}
 
 inline float Luma(const Image& im, int x, int y) {
   return 0.299f * im.at(x, y, 0) + 0.587f * im.at(x, y, 1) + 0.114f * im.at(x, y, 2);
