@@ -116,8 +116,8 @@ void CrossBlend(const Eigen::MatrixXd& P, const Eigen::MatrixXi& F,
                 MosaicSources* sources);
 
 /// The sources merged along the seams by the multiresolution spline (`levels`; 0: the number
-/// that reaches about 16 texels), clamped to [0, 1].
-Image MergeMosaic(const std::array<Image, 3>& colour, const MosaicLayout& layout, int levels);
+/// that reaches about 16 texels), clamped to [0, 1]. The sources are consumed.
+Image MergeMosaic(std::array<Image, 3> colour, const MosaicLayout& layout, int levels);
 
 /// `mesh` with skin and hair (`textured_faces`) taking their coordinates from the layout and
 /// the "skin" material with `image`; eyes and teeth keep the generic coordinates and materials.

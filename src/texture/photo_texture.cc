@@ -80,7 +80,7 @@ Status PhotoTexturer::Apply(const NormalizedPhotos& photos, const Eigen::MatrixX
     mosaic::CrossBlend(P, mesh.F, textured_faces_, layout, options_.cross_blend_rings, &sources);
 
   // The multiresolution spline along the feature lines, the textured mesh, the measures.
-  r.image = mosaic::MergeMosaic(sources.colour, layout, options_.levels);
+  r.image = mosaic::MergeMosaic(std::move(sources.colour), layout, options_.levels);
   r.mesh = mosaic::TexturedMesh(mesh, textured_faces_, layout, r.image);
   mosaic::MeasureMosaic(mesh.F, textured_faces_, layout, cover, sources, &r);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();

@@ -6,28 +6,9 @@
 
 #include "core/pyramid.h"
 #include "texture/mosaic.h"
+#include "texture/texel_raster.h"
 
 namespace headclone::mosaic {
-namespace {
-
-// One axis of a bilinear sample of an image n_in pixels long at (i + 0.5) / f, i = 0..n_out-1
-// (Image::Sample: pixel centres at + 0.5, clamped to the border): the two pixels and the
-// weight of the second.
-struct BilinearTap {
-  int i0, i1;
-  float a;
-};
-std::vector<BilinearTap> BilinearTaps(int n_out, int f, int n_in) {
-  std::vector<BilinearTap> taps(n_out);
-  for (int i = 0; i < n_out; ++i) {
-    const double x = std::clamp((i + 0.5) / f - 0.5, 0.0, static_cast<double>(n_in - 1));
-    const int i0 = static_cast<int>(x);
-    taps[i] = {i0, std::min(i0 + 1, n_in - 1), static_cast<float>(x - i0)};
-  }
-  return taps;
-}
-
-}  // namespace
 
 // Pull-push: pixels with weight 0 get the colour of their neighbourhood from a masked Gaussian
 // pyramid (normalized convolution), finer levels winning where they have data. The filled
@@ -89,17 +70,18 @@ void FillFromNeighbours(Image* image, const Image& weight) {
   }
   // The unknown pixels, bilinearly from C (Image::Sample's arithmetic at ((x + 0.5) / f,
   // (y + 0.5) / f)); the taps depend on the column and on the row alone.
-  const std::vector<BilinearTap> cols = BilinearTaps(image->width, f, C.width);
-  const std::vector<BilinearTap> rows = BilinearTaps(image->height, f, C.height);
+  std::vector<SampleTap> cols(image->width), rows(image->height);
+  for (int x = 0; x < image->width; ++x) cols[x] = SampleAxis((x + 0.5) / f, C.width);
+  for (int y = 0; y < image->height; ++y) rows[y] = SampleAxis((y + 0.5) / f, C.height);
   tbb::parallel_for(0, image->height, [&](int y) {
-    const BilinearTap& r = rows[y];
+    const SampleTap& r = rows[y];
     const float* c0 = &C.pixels[static_cast<size_t>(r.i0) * C.width * ch];
     const float* c1 = &C.pixels[static_cast<size_t>(r.i1) * C.width * ch];
     const float* w = &weight.pixels[static_cast<size_t>(y) * image->width];
     float* o = &image->pixels[static_cast<size_t>(y) * image->width * ch];
     for (int x = 0; x < image->width; ++x) {
       if (w[x] > 0.5f) continue;
-      const BilinearTap& t = cols[x];
+      const SampleTap& t = cols[x];
       const size_t a = static_cast<size_t>(t.i0) * ch, b = static_cast<size_t>(t.i1) * ch;
       for (int c = 0; c < ch; ++c) {
         const float top = c0[a + c] * (1 - t.a) + c0[b + c] * t.a;

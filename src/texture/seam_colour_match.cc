@@ -71,7 +71,9 @@ void MatchColourAtSeam(const Image& front_valid, const Image& front, const Image
   tbb::parallel_for(0, N, [&](int j) {
     for (int i = 0; i < N; ++i) {
       const double d = (s0 + (i + 0.5) * texel_s - seam_s[j]) / falloff_mm;
-      const double f = std::exp(-d * d);
+      // Beyond d^2 = 18.1 the fall-off is below 1.4e-8 and, |smooth - 1| being at most 1, the
+      // gain rounds to 1.f exactly: the exponential is not needed there.
+      const double f = d * d > 18.1 ? 0.0 : std::exp(-d * d);
       for (int ch = 0; ch < 3; ++ch) {
         const double g = 1 + f * (smooth[j][ch] - 1);
         side->at(i, j, ch) = std::min(1.f, side->at(i, j, ch) * static_cast<float>(g));

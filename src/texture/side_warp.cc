@@ -30,31 +30,49 @@ MosaicSources ResampleSources(const NormalizedPhotos& photos, const MosaicLayout
   }
   const auto& line_x = layout.line_x;
   const auto& line_z = layout.line_z;
+  // ViewFrame::ToPixel, one axis at a time: the front photo's column depends on the texel's
+  // column alone, both photos' rows on the texel's row alone.
+  const ViewFrame& ff = photos.front_frame;
+  const ViewFrame& sf = photos.side_frame;
+  auto pixel_x = [](const ViewFrame& v, double h) {
+    return v.origin.x() + v.h_sign * h / v.mm_per_pixel;
+  };
+  auto pixel_y = [](const ViewFrame& v, double t) {
+    return v.origin.y() + (v.y0 - t) / v.mm_per_pixel;
+  };
+  std::vector<double> front_x(N);
+  std::vector<SampleTap> front_tap(N);
+  for (int i = 0; i < N; ++i) {
+    front_x[i] = pixel_x(ff, layout.TexelS(i));
+    front_tap[i] = SampleAxis(front_x[i], photos.front.width);
+  }
+  // One photo's sample at (x, y) (y: the texel row's), where its mask shows the subject.
+  auto sample = [&](const Image& photo, const Image& mask, double x, double y, const SampleTap* tx,
+                    const SampleTap& ty, int k, size_t texel) {
+    if (!(x >= 0 && y >= 0 && x < photo.width && y < photo.height)) return;
+    if (mask.at(static_cast<int>(x), static_cast<int>(y), 0) < 0.5f) return;
+    valid[k].pixels[texel] = 1.f;
+    SampleRgb(photo, tx ? *tx : SampleAxis(x, photo.width), ty, &src[k].pixels[3 * texel]);
+  };
   tbb::parallel_for(0, N, [&](int j) {
     const double t = layout.TexelT(j);
+    const double front_y = pixel_y(ff, t);
+    const SampleTap front_ty = SampleAxis(front_y, photos.front.height);
+    const double side_y = photos.has_side ? pixel_y(sf, t) : 0;
+    const SampleTap side_ty =
+        photos.has_side ? SampleAxis(side_y, photos.side.height) : SampleTap{};
     for (int i = 0; i < N; ++i) {
+      const size_t texel = static_cast<size_t>(j) * N + i;
+      if (cover.cosine[texel] < options.min_view_cosine) continue;
+      sample(photos.front, front_mask, front_x[i], front_y, &front_tap[i], front_ty, kFrontPiece,
+             texel);
+      if (!photos.has_side) continue;
       const double s = layout.TexelS(i);
-      if (cover.cosine[static_cast<size_t>(j) * N + i] < options.min_view_cosine) continue;
-      for (int k = 0; k < 3; ++k) {
-        const Image* photo;
-        const Image* mask;
-        Eigen::Vector2d px;
-        if (k == kFrontPiece) {
-          photo = &photos.front, mask = &front_mask;
-          px = photos.front_frame.ToPixel({s, t});
-        } else {
-          if (!photos.has_side) continue;
-          photo = &photos.side, mask = &side_mask;
-          const int l = k - 1;
-          const double z = k == kLeftPiece ? line_z[l][j] - (s - line_x[l][j])
-                                           : line_z[l][j] + (s + line_x[l][j]);
-          px = photos.side_frame.ToPixel({z, t});
-        }
-        if (!(px.x() >= 0 && px.y() >= 0 && px.x() < photo->width && px.y() < photo->height))
-          continue;
-        if (mask->at(static_cast<int>(px.x()), static_cast<int>(px.y()), 0) < 0.5f) continue;
-        valid[k].at(i, j, 0) = 1.f;
-        SampleRgb(*photo, px.x(), px.y(), &src[k].at(i, j, 0));
+      for (int k : {kLeftPiece, kRightPiece}) {
+        const int l = k - 1;
+        const double z =
+            k == kLeftPiece ? line_z[l][j] - (s - line_x[l][j]) : line_z[l][j] + (s + line_x[l][j]);
+        sample(photos.side, side_mask, pixel_x(sf, z), side_y, nullptr, side_ty, k, texel);
       }
     }
   });

@@ -14,23 +14,37 @@
 
 namespace headclone::mosaic {
 
-/// Bilinear RGB sample (pixel centres at integer + 0.5, clamped at the borders).
-inline void SampleRgb(const Image& im, double x, double y, float* out) {
-  const double fx = std::clamp(x - 0.5, 0.0, static_cast<double>(im.width - 1));
-  const double fy = std::clamp(y - 0.5, 0.0, static_cast<double>(im.height - 1));
-  const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
-  const int x1 = std::min(x0 + 1, im.width - 1), y1 = std::min(y0 + 1, im.height - 1);
-  const float ax = static_cast<float>(fx - x0), ay = static_cast<float>(fy - y0);
+/// One axis of a bilinear sample at x of an image n pixels long (pixel centres at integer + 0.5,
+/// clamped at the borders): the two pixels and the second one's weight.
+struct SampleTap {
+  int i0, i1;
+  float a;
+};
+inline SampleTap SampleAxis(double x, int n) {
+  const double f = std::clamp(x - 0.5, 0.0, static_cast<double>(n - 1));
+  const int i0 = static_cast<int>(f);
+  return {i0, std::min(i0 + 1, n - 1), static_cast<float>(f - i0)};
+}
+
+/// Bilinear RGB sample from the taps of its column and row.
+inline void SampleRgb(const Image& im, const SampleTap& tx, const SampleTap& ty, float* out) {
   const int ch = im.channels;
-  const float* p00 = &im.pixels[(static_cast<size_t>(y0) * im.width + x0) * ch];
-  const float* p01 = &im.pixels[(static_cast<size_t>(y0) * im.width + x1) * ch];
-  const float* p10 = &im.pixels[(static_cast<size_t>(y1) * im.width + x0) * ch];
-  const float* p11 = &im.pixels[(static_cast<size_t>(y1) * im.width + x1) * ch];
+  const float* r0 = &im.pixels[static_cast<size_t>(ty.i0) * im.width * ch];
+  const float* r1 = &im.pixels[static_cast<size_t>(ty.i1) * im.width * ch];
+  const float* p00 = r0 + static_cast<size_t>(tx.i0) * ch;
+  const float* p01 = r0 + static_cast<size_t>(tx.i1) * ch;
+  const float* p10 = r1 + static_cast<size_t>(tx.i0) * ch;
+  const float* p11 = r1 + static_cast<size_t>(tx.i1) * ch;
   for (int c = 0; c < 3; ++c) {
-    const float top = p00[c] + ax * (p01[c] - p00[c]);
-    const float bot = p10[c] + ax * (p11[c] - p10[c]);
-    out[c] = top + ay * (bot - top);
+    const float top = p00[c] + tx.a * (p01[c] - p00[c]);
+    const float bot = p10[c] + tx.a * (p11[c] - p10[c]);
+    out[c] = top + ty.a * (bot - top);
   }
+}
+
+/// Bilinear RGB sample at (x, y).
+inline void SampleRgb(const Image& im, double x, double y, float* out) {
+  SampleRgb(im, SampleAxis(x, im.width), SampleAxis(y, im.height), out);
 }
 
 /// The rows a triangle q (texel units) can reach in a raster of n rows: [*row0, *row1] (empty
