@@ -53,7 +53,7 @@ headclone_test(pipeline_test pipeline/photo_pipeline_test.cc pipeline/calibratio
 target_link_libraries(pipeline_test PRIVATE headclone_pipeline headclone_synth headclone_eval)
 add_dependencies(pipeline_test detection_calibration)
 
-headclone_test(texture_test texture/photo_texture_test.cc)
+headclone_test(texture_test texture/photo_texture_test.cc texture/column_pyramid_test.cc)
 target_link_libraries(texture_test PRIVATE headclone_pipeline headclone_texture headclone_synth
                       headclone_eval)
 
