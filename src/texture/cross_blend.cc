@@ -133,35 +133,37 @@ void CrossBlend(const Eigen::MatrixXd& P, const Eigen::MatrixXi& F,
   std::vector<std::vector<Blend>> blends(N);
   tbb::parallel_for(0, N, [&](int j) {
     const double t = layout.TexelT(j);
-    for (int i = 0; i < N; ++i) {
-      const size_t idx = static_cast<size_t>(j / 2) * M + i / 2;
-      const double s = layout.TexelS(i);
+    // The maps' cells (2 by 2 texels) where both photos share the surface, then their texels.
+    for (int m = 0; m < M; ++m) {
+      const size_t idx = static_cast<size_t>(j / 2) * M + m;
       for (int k = 0; k < 3; ++k) {
         const double w_side = std::clamp(static_cast<double>(maps.weight[k][idx]), 0.0, 1.0);
-        if (maps.surface[k][idx] == kNone || valid[k].at(i, j, 0) < 0.5f || w_side <= 1e-3 ||
-            w_side >= 1 - 1e-3)
-          continue;
-        Eigen::Vector3d p;
-        if (k == kFrontPiece) {
-          p = {s, t, maps.surface[k][idx]};
-        } else {
-          const int l = k - 1;
-          const double z = k == kLeftPiece ? line_z[l][j] - (s - line_x[l][j])
-                                           : line_z[l][j] + (s + line_x[l][j]);
-          p = {k == kLeftPiece ? maps.surface[k][idx] : -maps.surface[k][idx], t, z};
-          if ((k == kLeftPiece) != (p.x() >= 0)) continue;
+        if (maps.surface[k][idx] == kNone || w_side <= 1e-3 || w_side >= 1 - 1e-3) continue;
+        for (int i = 2 * m; i < std::min(N, 2 * m + 2); ++i) {
+          const double s = layout.TexelS(i);
+          if (valid[k].at(i, j, 0) < 0.5f) continue;
+          Eigen::Vector3d p;
+          if (k == kFrontPiece) {
+            p = {s, t, maps.surface[k][idx]};
+          } else {
+            const int l = k - 1;
+            const double z = k == kLeftPiece ? line_z[l][j] - (s - line_x[l][j])
+                                             : line_z[l][j] + (s + line_x[l][j]);
+            p = {k == kLeftPiece ? maps.surface[k][idx] : -maps.surface[k][idx], t, z};
+            if ((k == kLeftPiece) != (p.x() >= 0)) continue;
+          }
+          // The same point in the other piece's source.
+          const int other = k != kFrontPiece ? kFrontPiece : p.x() >= 0 ? kLeftPiece : kRightPiece;
+          const double x = (PieceS(other, p, layout.seams) - s0) / (s1 - s0) * N;
+          if (!(x >= 0 && x < N) || valid[other].at(static_cast<int>(x), j, 0) < 0.5f) continue;
+          float there[3];
+          SampleRgb(src[other], x, j + 0.5, there);
+          const float w_here = static_cast<float>(k == kFrontPiece ? 1 - w_side : w_side);
+          Blend b{k, i, {}};
+          for (int c = 0; c < 3; ++c)
+            b.rgb[c] = w_here * src[k].at(i, j, c) + (1 - w_here) * there[c];
+          blends[j].push_back(b);
         }
-        // The same point in the other piece's source.
-        const int other = k != kFrontPiece ? kFrontPiece : p.x() >= 0 ? kLeftPiece : kRightPiece;
-        const double x = (PieceS(other, p, layout.seams) - s0) / (s1 - s0) * N;
-        if (!(x >= 0 && x < N) || valid[other].at(static_cast<int>(x), j, 0) < 0.5f) continue;
-        float there[3];
-        SampleRgb(src[other], x, j + 0.5, there);
-        const float w_here = static_cast<float>(k == kFrontPiece ? 1 - w_side : w_side);
-        Blend b{k, i, {}};
-        for (int c = 0; c < 3; ++c)
-          b.rgb[c] = w_here * src[k].at(i, j, c) + (1 - w_here) * there[c];
-        blends[j].push_back(b);
       }
     }
   });

@@ -25,23 +25,37 @@ namespace {
 std::vector<ColumnWindow> RegionPyramid(int k, const MosaicLayout& layout,
                                         const std::vector<int>& sizes) {
   const int N = layout.n;
-  auto inside = [&](int i, int j) {
-    const double s = layout.TexelS(i);
-    const int piece = s > layout.line_x[0][j]    ? kLeftPiece
-                      : s < -layout.line_x[1][j] ? kRightPiece
-                                                 : kFrontPiece;
-    return piece == k;
+  // Per row, the region's columns [lo, hi]: the left piece's beyond s = line_x, the right's before
+  // s = -line_x (and not the left's). TexelS grows with the column, so each is a suffix or a
+  // prefix, found by bisection on the same comparisons.
+  auto first = [&](auto beyond) {  // the first column where beyond(s) holds, for a suffix
+    int lo = 0, hi = N;
+    while (lo < hi) {
+      const int mid = (lo + hi) / 2;
+      if (beyond(layout.TexelS(mid)))
+        hi = mid;
+      else
+        lo = mid + 1;
+    }
+    return lo;
   };
+  std::vector<Columns> rows(N);
   Columns columns;
-  for (int j = 0; j < N; ++j)
-    for (int i = 0; i < N; ++i)
-      if (inside(i, j)) columns = columns.Hull({i, i});
+  for (int j = 0; j < N; ++j) {
+    const double left = layout.line_x[0][j], right = -layout.line_x[1][j];
+    const int left_from = first([&](double s) { return s > left; });
+    if (k == kLeftPiece) {
+      rows[j] = {left_from, N - 1};
+    } else {
+      rows[j] = {0, std::min(left_from, first([&](double s) { return !(s < right); })) - 1};
+    }
+    columns = columns.Hull(rows[j]);
+  }
   std::vector<ColumnWindow> G;
   if (columns.empty()) return G;
   G.push_back({N, columns, Image(columns.size(), N, 1, 0.f)});
   tbb::parallel_for(0, N, [&](int j) {
-    for (int i = columns.lo; i <= columns.hi; ++i)
-      if (inside(i, j)) G[0].image.at(i - columns.lo, j, 0) = 1.f;
+    for (int i = rows[j].lo; i <= rows[j].hi; ++i) G[0].image.at(i - columns.lo, j, 0) = 1.f;
   });
   for (size_t l = 1; l < sizes.size(); ++l) {
     const Columns reached = ReachedColumns(G.back().window, true, sizes[l - 1], sizes[l]);

@@ -69,25 +69,35 @@ void FillFromNeighbours(Image* image, const Image& weight) {
     C = std::move(up);
   }
   // The unknown pixels, bilinearly from C (Image::Sample's arithmetic at ((x + 0.5) / f,
-  // (y + 0.5) / f)); the taps depend on the column and on the row alone.
-  std::vector<SampleTap> cols(image->width), rows(image->height);
-  for (int x = 0; x < image->width; ++x) cols[x] = SampleAxis((x + 0.5) / f, C.width);
+  // (y + 0.5) / f)). The taps depend on the column and on the row alone, so every row of C is
+  // interpolated along x once (H), and each pixel then between two rows of H.
+  const int w_out = image->width;
+  std::vector<SampleTap> rows(image->height);
   for (int y = 0; y < image->height; ++y) rows[y] = SampleAxis((y + 0.5) / f, C.height);
+  std::vector<SampleTap> cols(w_out);
+  for (int x = 0; x < w_out; ++x) cols[x] = SampleAxis((x + 0.5) / f, C.width);
+  Image H(w_out, C.height, ch);
+  tbb::parallel_for(0, C.height, [&](int y) {
+    const float* c = &C.pixels[static_cast<size_t>(y) * C.width * ch];
+    float* h = &H.pixels[static_cast<size_t>(y) * w_out * ch];
+    for (int x = 0; x < w_out; ++x) {
+      const SampleTap& t = cols[x];
+      const float* a = c + static_cast<size_t>(t.i0) * ch;
+      const float* b = c + static_cast<size_t>(t.i1) * ch;
+      for (int k = 0; k < ch; ++k)
+        h[static_cast<size_t>(x) * ch + k] = a[k] * (1 - t.a) + b[k] * t.a;
+    }
+  });
   tbb::parallel_for(0, image->height, [&](int y) {
     const SampleTap& r = rows[y];
-    const float* c0 = &C.pixels[static_cast<size_t>(r.i0) * C.width * ch];
-    const float* c1 = &C.pixels[static_cast<size_t>(r.i1) * C.width * ch];
-    const float* w = &weight.pixels[static_cast<size_t>(y) * image->width];
-    float* o = &image->pixels[static_cast<size_t>(y) * image->width * ch];
-    for (int x = 0; x < image->width; ++x) {
+    const float* top = &H.pixels[static_cast<size_t>(r.i0) * w_out * ch];
+    const float* bot = &H.pixels[static_cast<size_t>(r.i1) * w_out * ch];
+    const float* w = &weight.pixels[static_cast<size_t>(y) * w_out];
+    float* o = &image->pixels[static_cast<size_t>(y) * w_out * ch];
+    for (int x = 0; x < w_out; ++x) {
       if (w[x] > 0.5f) continue;
-      const SampleTap& t = cols[x];
-      const size_t a = static_cast<size_t>(t.i0) * ch, b = static_cast<size_t>(t.i1) * ch;
-      for (int c = 0; c < ch; ++c) {
-        const float top = c0[a + c] * (1 - t.a) + c0[b + c] * t.a;
-        const float bot = c1[a + c] * (1 - t.a) + c1[b + c] * t.a;
-        o[static_cast<size_t>(x) * ch + c] = top * (1 - r.a) + bot * r.a;
-      }
+      for (size_t q = static_cast<size_t>(x) * ch; q < static_cast<size_t>(x + 1) * ch; ++q)
+        o[q] = top[q] * (1 - r.a) + bot[q] * r.a;
     }
   });
 }
