@@ -123,7 +123,7 @@ void CrossBlend(const Eigen::MatrixXd& P, const Eigen::MatrixXi& F,
   const auto& line_x = layout.line_x;
   const auto& line_z = layout.line_z;
   const std::array<Image, 3>& src = sources->colour;  // read only until the blends are written
-  const std::array<Image, 3>& valid = sources->valid;
+  const std::array<Mask, 3>& valid = sources->valid;
   // The blended texels are few (near the boundary) and every blend reads the unblended
   // sources: each row's blends are listed, then written.
   struct Blend {
@@ -141,7 +141,7 @@ void CrossBlend(const Eigen::MatrixXd& P, const Eigen::MatrixXi& F,
         if (maps.surface[k][idx] == kNone || w_side <= 1e-3 || w_side >= 1 - 1e-3) continue;
         for (int i = 2 * m; i < std::min(N, 2 * m + 2); ++i) {
           const double s = layout.TexelS(i);
-          if (valid[k].at(i, j, 0) < 0.5f) continue;
+          if (!valid[k].at(i, j)) continue;
           Eigen::Vector3d p;
           if (k == kFrontPiece) {
             p = {s, t, maps.surface[k][idx]};
@@ -155,7 +155,7 @@ void CrossBlend(const Eigen::MatrixXd& P, const Eigen::MatrixXi& F,
           // The same point in the other piece's source.
           const int other = k != kFrontPiece ? kFrontPiece : p.x() >= 0 ? kLeftPiece : kRightPiece;
           const double x = (PieceS(other, p, layout.seams) - s0) / (s1 - s0) * N;
-          if (!(x >= 0 && x < N) || valid[other].at(static_cast<int>(x), j, 0) < 0.5f) continue;
+          if (!(x >= 0 && x < N) || !valid[other].at(static_cast<int>(x), j)) continue;
           float there[3];
           SampleRgb(src[other], x, j + 0.5, there);
           const float w_here = static_cast<float>(k == kFrontPiece ? 1 - w_side : w_side);

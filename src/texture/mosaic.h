@@ -79,17 +79,28 @@ struct TexelCover {
 TexelCover CoverTexels(const Eigen::MatrixXd& P, const Eigen::MatrixXi& F,
                        const std::vector<int>& textured_faces, const MosaicLayout& layout);
 
-/// The three pieces' sources on the whole mosaic (RGB, n by n) and where each shows photo
-/// pixels (one channel, 1 or 0).
-struct MosaicSources {
-  std::array<Image, 3> colour, valid;
+/// One byte a pixel, row-major: 1 where something holds, else 0.
+struct Mask {
+  int width = 0, height = 0;
+  std::vector<uint8_t> on;
+  Mask() = default;
+  Mask(int w, int h) : width(w), height(h), on(static_cast<size_t>(w) * h, 0) {}
+  bool at(int x, int y) const { return on[static_cast<size_t>(y) * width + x] != 0; }
+  uint8_t& at(int x, int y) { return on[static_cast<size_t>(y) * width + x]; }
 };
 
-/// Where `photo` shows the subject (one channel, 1 or 0): inside its silhouette's per-row
+/// The three pieces' sources on the whole mosaic (RGB, n by n) and where each shows photo
+/// pixels.
+struct MosaicSources {
+  std::array<Image, 3> colour;
+  std::array<Mask, 3> valid;
+};
+
+/// Where `photo` shows the subject: inside its silhouette's per-row
 /// extents [lo, hi] and, when `coverage` is given (photo-sized, one channel), where it shows the
 /// subject, both eroded by `erosion` pixels.
-Image SilhouetteMask(const Image& photo, const std::vector<int>& lo, const std::vector<int>& hi,
-                     const Image& coverage, double erosion);
+Mask SilhouetteMask(const Image& photo, const std::vector<int>& lo, const std::vector<int>& hi,
+                    const Image& coverage, double erosion);
 
 /// Every texel sampled from the photo its piece uses: front s = x, side warped row by row along
 /// the seams (z = z_seam - (s - x_seam) on the left, mirrored on the right), where the photo's
@@ -97,9 +108,9 @@ Image SilhouetteMask(const Image& photo, const std::vector<int>& lo, const std::
 MosaicSources ResampleSources(const NormalizedPhotos& photos, const MosaicLayout& layout,
                               const TexelCover& cover, const PhotoTextureOptions& options);
 
-/// Pull-push: pixels with weight 0 get the colour of their neighbourhood from a masked Gaussian
+/// Pull-push: pixels not `known` get the colour of their neighbourhood from a masked Gaussian
 /// pyramid (normalized convolution).
-void FillFromNeighbours(Image* image, const Image& weight);
+void FillFromNeighbours(Image* image, const Mask& known);
 /// Fills what each source does not show. Without a side photo the side pieces show what the
 /// front photo knows between the seams, carried outward by the fill.
 void FillSources(bool has_side, const MosaicLayout& layout, MosaicSources* sources);

@@ -16,7 +16,7 @@ void MeasureCoverage(const TexelCover& cover, const MosaicSources& sources, Phot
   for (size_t i = 0; i < cover.piece.size(); ++i) {
     if (cover.piece[i] < 0) continue;
     ++sampled;
-    photo += sources.valid[cover.piece[i]].pixels[i] > 0.5f;
+    photo += sources.valid[cover.piece[i]].on[i];
   }
   r->sampled_texels = static_cast<int>(sampled);
   r->photo_coverage = sampled > 0 ? static_cast<double>(photo) / sampled : 0;

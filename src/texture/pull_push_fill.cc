@@ -10,21 +10,24 @@
 
 namespace headclone::mosaic {
 
-// Pull-push: pixels with weight 0 get the colour of their neighbourhood from a masked Gaussian
+// Pull-push: pixels not known get the colour of their neighbourhood from a masked Gaussian
 // pyramid (normalized convolution), finer levels winning where they have data. The filled
 // colours are smooth, so the pyramid starts at a quarter of the resolution (4x4 box averages)
 // and only the unknown full-resolution pixels are written, bilinearly from it.
-void FillFromNeighbours(Image* image, const Image& weight) {
+void FillFromNeighbours(Image* image, const Mask& known) {
   const int ch = image->channels, f = 4;
   const int lw = (image->width + f - 1) / f, lh = (image->height + f - 1) / f;
   Image P0(lw, lh, ch, 0.f), W0(lw, lh, 1, 0.f);
-  tbb::parallel_for(0, lh, [&](int by) {  // one row of blocks
+  tbb::parallel_for(0, lh, [&](int by) {  // one row of blocks; each known pixel weighs 1
+    float* w0 = &W0.pixels[static_cast<size_t>(by) * lw];
+    float* p0 = &P0.pixels[static_cast<size_t>(by) * lw * ch];
     for (int y = by * f; y < std::min(image->height, (by + 1) * f); ++y) {
+      const uint8_t* k = &known.on[static_cast<size_t>(y) * image->width];
+      const float* v = &image->pixels[static_cast<size_t>(y) * image->width * ch];
       for (int x = 0; x < image->width; ++x) {
-        const float w = weight.at(x, y, 0);
-        if (w <= 0) continue;
-        W0.at(x / f, by, 0) += w;
-        for (int c = 0; c < ch; ++c) P0.at(x / f, by, c) += w * image->at(x, y, c);
+        if (!k[x]) continue;
+        w0[x / f] += 1.f;
+        for (int c = 0; c < ch; ++c) p0[(x / f) * ch + c] += v[static_cast<size_t>(x) * ch + c];
       }
     }
   });
@@ -92,10 +95,10 @@ void FillFromNeighbours(Image* image, const Image& weight) {
     const SampleTap& r = rows[y];
     const float* top = &H.pixels[static_cast<size_t>(r.i0) * w_out * ch];
     const float* bot = &H.pixels[static_cast<size_t>(r.i1) * w_out * ch];
-    const float* w = &weight.pixels[static_cast<size_t>(y) * w_out];
+    const uint8_t* k = &known.on[static_cast<size_t>(y) * w_out];
     float* o = &image->pixels[static_cast<size_t>(y) * w_out * ch];
     for (int x = 0; x < w_out; ++x) {
-      if (w[x] > 0.5f) continue;
+      if (k[x]) continue;
       for (size_t q = static_cast<size_t>(x) * ch; q < static_cast<size_t>(x + 1) * ch; ++q)
         o[q] = top[q] * (1 - r.a) + bot[q] * r.a;
     }
@@ -105,16 +108,17 @@ void FillFromNeighbours(Image* image, const Image& weight) {
 void FillSources(bool has_side, const MosaicLayout& layout, MosaicSources* sources) {
   const int N = layout.n;
   std::array<Image, 3>& src = sources->colour;
-  const std::array<Image, 3>& valid = sources->valid;
+  const std::array<Mask, 3>& valid = sources->valid;
   if (!has_side) {
     // Front photo only: the sides show what the front photo knows between the seams, carried
     // outward by the fill (the front photo's own view of the sides would land on the wrong
     // surface points there).
-    Image inside = src[kFrontPiece], inside_valid = valid[kFrontPiece];
+    Image inside = src[kFrontPiece];
+    Mask inside_valid = valid[kFrontPiece];
     for (int j = 0; j < N; ++j)
       for (int i = 0; i < N; ++i) {
         const double s = layout.TexelS(i);
-        if (s > layout.line_x[0][j] || s < -layout.line_x[1][j]) inside_valid.at(i, j, 0) = 0;
+        if (s > layout.line_x[0][j] || s < -layout.line_x[1][j]) inside_valid.at(i, j) = 0;
       }
     FillFromNeighbours(&inside, inside_valid);
     src[kLeftPiece] = src[kRightPiece] = inside;

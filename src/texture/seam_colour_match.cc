@@ -20,7 +20,7 @@ constexpr double kGainFalloffMm = 30.0;
 // the gains smoothed over +-15 mm of height, clamped to 0.5..2 and fading with the distance from
 // the seam (falloff_mm). The spline then only has to
 // hide what is left, and the pieces meet at one brightness on the head.
-void MatchColourAtSeam(const Image& front_valid, const Image& front, const Image& side_valid,
+void MatchColourAtSeam(const Mask& front_valid, const Image& front, const Mask& side_valid,
                        const std::vector<double>& seam_s, double s0, double s1, double t_extent,
                        double falloff_mm, Image* side) {
   const int N = side->width;
@@ -32,7 +32,7 @@ void MatchColourAtSeam(const Image& front_valid, const Image& front, const Image
     Eigen::Vector3d sf = Eigen::Vector3d::Zero(), ss = Eigen::Vector3d::Zero();
     int n = 0;
     for (int i = std::max(0, c - w); i <= std::min(N - 1, c + w); ++i) {
-      if (front_valid.at(i, j, 0) < 0.5f || side_valid.at(i, j, 0) < 0.5f) continue;
+      if (!front_valid.at(i, j) || !side_valid.at(i, j)) continue;
       for (int ch = 0; ch < 3; ++ch) sf[ch] += front.at(i, j, ch), ss[ch] += side->at(i, j, ch);
       ++n;
     }
@@ -87,7 +87,7 @@ void MatchColourAtSeam(const Image& front_valid, const Image& front, const Image
 void MatchSideColours(const MosaicLayout& layout, MosaicSources* sources) {
   const int N = layout.n;
   std::array<Image, 3>& src = sources->colour;
-  const std::array<Image, 3>& valid = sources->valid;
+  const std::array<Mask, 3>& valid = sources->valid;
   for (int k : {kLeftPiece, kRightPiece}) {
     const int l = k - 1;
     std::vector<double> seam_s(N);

@@ -13,20 +13,19 @@ MosaicSources ResampleSources(const NormalizedPhotos& photos, const MosaicLayout
                               const TexelCover& cover, const PhotoTextureOptions& options) {
   const int N = layout.n;
   const double erosion = options.silhouette_erosion_px;
-  const Image front_mask =
-      SilhouetteMask(photos.front, photos.front_m.left_edge, photos.front_m.right_edge,
-                     photos.front_coverage, erosion);
-  Image side_mask;
+  const Mask front_mask = SilhouetteMask(photos.front, photos.front_m.left_edge,
+                                         photos.front_m.right_edge, photos.front_coverage, erosion);
+  Mask side_mask;
   if (photos.has_side) {
     side_mask = SilhouetteMask(photos.side, photos.side_m.front_edge, photos.side_m.back_edge,
                                photos.side_coverage, erosion);
   }
   MosaicSources sources;
   std::array<Image, 3>& src = sources.colour;
-  std::array<Image, 3>& valid = sources.valid;
+  std::array<Mask, 3>& valid = sources.valid;
   for (int k = 0; k < 3; ++k) {
     src[k] = Image(N, N, 3, 0.f);
-    valid[k] = Image(N, N, 1, 0.f);
+    valid[k] = Mask(N, N);
   }
   const auto& line_x = layout.line_x;
   const auto& line_z = layout.line_z;
@@ -47,11 +46,11 @@ MosaicSources ResampleSources(const NormalizedPhotos& photos, const MosaicLayout
     front_tap[i] = SampleAxis(front_x[i], photos.front.width);
   }
   // One photo's sample at (x, y) (y: the texel row's), where its mask shows the subject.
-  auto sample = [&](const Image& photo, const Image& mask, double x, double y, const SampleTap* tx,
+  auto sample = [&](const Image& photo, const Mask& mask, double x, double y, const SampleTap* tx,
                     const SampleTap& ty, int k, size_t texel) {
     if (!(x >= 0 && y >= 0 && x < photo.width && y < photo.height)) return;
-    if (mask.at(static_cast<int>(x), static_cast<int>(y), 0) < 0.5f) return;
-    valid[k].pixels[texel] = 1.f;
+    if (!mask.at(static_cast<int>(x), static_cast<int>(y))) return;
+    valid[k].on[texel] = 1;
     SampleRgb(photo, tx ? *tx : SampleAxis(x, photo.width), ty, &src[k].pixels[3 * texel]);
   };
   tbb::parallel_for(0, N, [&](int j) {

@@ -12,9 +12,8 @@ namespace headclone::mosaic {
 namespace {
 
 // Silhouette mask of a photo from per-row extents, eroded by `erosion` pixels.
-Image RowMask(int w, int h, const std::vector<int>& lo, const std::vector<int>& hi,
-              double erosion) {
-  Image m(w, h, 1, 0.f);
+Mask RowMask(int w, int h, const std::vector<int>& lo, const std::vector<int>& hi, double erosion) {
+  Mask m(w, h);
   const int e = static_cast<int>(std::ceil(erosion));
   const int rows = std::min({h, static_cast<int>(lo.size()), static_cast<int>(hi.size())});
   for (int v = e; v + e < rows; ++v) {
@@ -28,14 +27,14 @@ Image RowMask(int w, int h, const std::vector<int>& lo, const std::vector<int>& 
       b = b < 0 ? hi[v + k] : std::min(b, hi[v + k]);
     }
     if (a < 0) continue;
-    for (int u = std::max(0, a + e); u <= std::min(w - 1, b - e); ++u) m.at(u, v, 0) = 1.f;
+    for (int u = std::max(0, a + e); u <= std::min(w - 1, b - e); ++u) m.at(u, v) = 1;
   }
   return m;
 }
 
 // Clears the mask where `coverage` (when given) does not show the subject within `erosion`
 // pixels.
-void IntersectCoverage(const Image& coverage, double erosion, Image* mask) {
+void IntersectCoverage(const Image& coverage, double erosion, Mask* mask) {
   if (coverage.empty() || coverage.width != mask->width || coverage.height != mask->height) return;
   const int e = static_cast<int>(std::ceil(erosion));
   const int w = mask->width, h = mask->height;
@@ -59,15 +58,15 @@ void IntersectCoverage(const Image& coverage, double erosion, Image* mask) {
     const size_t below = static_cast<size_t>(std::min(h, v + e + 1)) * w;
     const size_t above = static_cast<size_t>(std::max(0, v - e)) * w;
     for (int u = 0; u < w; ++u)
-      if (missing[below + u] != missing[above + u]) mask->at(u, v, 0) = 0.f;
+      if (missing[below + u] != missing[above + u]) mask->at(u, v) = 0;
   });
 }
 
 }  // namespace
 
-Image SilhouetteMask(const Image& photo, const std::vector<int>& lo, const std::vector<int>& hi,
-                     const Image& coverage, double erosion) {
-  Image mask = RowMask(photo.width, photo.height, lo, hi, erosion);
+Mask SilhouetteMask(const Image& photo, const std::vector<int>& lo, const std::vector<int>& hi,
+                    const Image& coverage, double erosion) {
+  Mask mask = RowMask(photo.width, photo.height, lo, hi, erosion);
   IntersectCoverage(coverage, erosion, &mask);
   return mask;
 }
