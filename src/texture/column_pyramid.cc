@@ -73,11 +73,28 @@ ColumnWindow PassX(const ColumnWindow& in, bool reduce, int n_out, const Columns
       float* p = o.image.pixels.data() + static_cast<size_t>(y) * w * kC;
       for (int i = 0; i < w; ++i, p += kC) {
         const Taps& t = taps[i];
-        for (int j = 0; j < t.n; ++j) {
-          const float* s = row + static_cast<size_t>(t.src[j]) * kC;
-          const float wt = t.weight[j];
-          for (int c = 0; c < kC; ++c) p[c] += wt * s[c];
-        }
+        // The tap count a constant where it is one of REDUCE's (5) or EXPAND's (2, 3): the
+        // compiler unrolls the taps.
+        auto add = [&](auto count) {
+          constexpr int kN = decltype(count)::value;
+          for (int j = 0; j < kN; ++j) {
+            const float* s = row + static_cast<size_t>(t.src[j]) * kC;
+            const float wt = t.weight[j];
+            for (int c = 0; c < kC; ++c) p[c] += wt * s[c];
+          }
+        };
+        if (t.n == 5)
+          add(std::integral_constant<int, 5>());
+        else if (t.n == 3)
+          add(std::integral_constant<int, 3>());
+        else if (t.n == 2)
+          add(std::integral_constant<int, 2>());
+        else
+          for (int j = 0; j < t.n; ++j) {
+            const float* s = row + static_cast<size_t>(t.src[j]) * kC;
+            const float wt = t.weight[j];
+            for (int c = 0; c < kC; ++c) p[c] += wt * s[c];
+          }
       }
     });
   };

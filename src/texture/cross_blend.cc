@@ -154,7 +154,11 @@ void CrossBlend(const Eigen::MatrixXd& P, const Eigen::MatrixXi& F,
           }
           // The same point in the other piece's source.
           const int other = k != kFrontPiece ? kFrontPiece : p.x() >= 0 ? kLeftPiece : kRightPiece;
-          const double x = (PieceS(other, p, layout.seams) - s0) / (s1 - s0) * N;
+          // PieceS at the row's height, where the seams are at line_x and line_z.
+          const double other_s = other == kFrontPiece  ? p.x()
+                                 : other == kLeftPiece ? line_x[0][j] + (line_z[0][j] - p.z())
+                                                       : -line_x[1][j] - (line_z[1][j] - p.z());
+          const double x = (other_s - s0) / (s1 - s0) * N;
           if (!(x >= 0 && x < N) || !valid[other].at(static_cast<int>(x), j)) continue;
           float there[3];
           SampleRgb(src[other], x, j + 0.5, there);

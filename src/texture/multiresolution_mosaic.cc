@@ -111,20 +111,24 @@ std::vector<ColumnWindow> WeightedLaplacian(Image source, const Image& front,
   return weighted;
 }
 
-// s += the side pieces' weighted level (both where both cover a texel: their sum first).
+// s += the side pieces' weighted level (where both cover a texel: their sum first).
 void AddLevel(const std::vector<const ColumnWindow*>& weighted, Image* s) {
   tbb::parallel_for(0, s->height, [&](int j) {
-    for (int i = 0; i < s->width; ++i) {
-      float sum[3];
-      int n = 0;
-      for (const ColumnWindow* w : weighted) {
-        if (!w->window.contains(i)) continue;
-        const float* v = w->at(i, j);
-        for (int c = 0; c < 3; ++c) sum[c] = n == 0 ? v[c] : sum[c] + v[c];
-        ++n;
+    for (size_t q = 0; q < weighted.size(); ++q) {
+      const ColumnWindow& w = *weighted[q];
+      const ColumnWindow* other = q + 1 < weighted.size() ? weighted[q + 1] : nullptr;
+      const ColumnWindow* before = q > 0 ? weighted[q - 1] : nullptr;
+      float* o = &s->at(0, j, 0);
+      for (int i = w.window.lo; i <= w.window.hi; ++i) {
+        if (before && before->window.contains(i)) continue;  // added with `before`
+        const float* v = w.at(i, j);
+        if (other && other->window.contains(i)) {
+          const float* u = other->at(i, j);
+          for (int c = 0; c < 3; ++c) o[3 * i + c] += v[c] + u[c];
+        } else {
+          for (int c = 0; c < 3; ++c) o[3 * i + c] += v[c];
+        }
       }
-      if (n == 0) continue;
-      for (int c = 0; c < 3; ++c) s->at(i, j, c) += sum[c];
     }
   });
 }
@@ -147,8 +151,12 @@ Image MergeMosaic(std::array<Image, 3> src, const MosaicLayout& layout, int leve
   // Collapse: S_top = W_top, S_l = EXPAND(S_{l+1}) + W_l, then the front added and clamped.
   Image s;
   for (int l = static_cast<int>(sizes.size()) - 1; l >= 0; --l) {
-    s = l + 1 == static_cast<int>(sizes.size()) ? Image(sizes[l], sizes[l], 3)
-                                                : Expand(s, sizes[l], sizes[l]);
+    if (l + 1 == static_cast<int>(sizes.size())) {
+      s = Image(sizes[l], sizes[l], 3);
+    } else {
+      const ColumnWindow coarse{s.width, {0, s.width - 1}, std::move(s)};
+      s = ExpandColumns(coarse, sizes[l], sizes[l], {0, sizes[l] - 1}).image;
+    }
     std::vector<const ColumnWindow*> level;
     for (const auto& w : weighted) level.push_back(&w[l]);
     AddLevel(level, &s);
