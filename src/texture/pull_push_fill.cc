@@ -10,6 +10,47 @@
 
 namespace headclone::mosaic {
 
+namespace {
+
+// The pixels of `image` not `known`, bilinearly from C, the filled colours at 1/f of the
+// resolution (Image::Sample's arithmetic at ((x + 0.5) / f, (y + 0.5) / f)). The taps depend on
+// the column and on the row alone, so every row of C is interpolated along x once (H), and each
+// pixel then between two rows of H.
+void WriteUnknown(const Image& C, int f, const Mask& known, Image* image) {
+  const int ch = image->channels;
+  const int w_out = image->width;
+  std::vector<SampleTap> rows(image->height);
+  for (int y = 0; y < image->height; ++y) rows[y] = SampleAxis((y + 0.5) / f, C.height);
+  std::vector<SampleTap> cols(w_out);
+  for (int x = 0; x < w_out; ++x) cols[x] = SampleAxis((x + 0.5) / f, C.width);
+  Image H(w_out, C.height, ch);
+  tbb::parallel_for(0, C.height, [&](int y) {
+    const float* c = &C.pixels[static_cast<size_t>(y) * C.width * ch];
+    float* h = &H.pixels[static_cast<size_t>(y) * w_out * ch];
+    for (int x = 0; x < w_out; ++x) {
+      const SampleTap& t = cols[x];
+      const float* a = c + static_cast<size_t>(t.i0) * ch;
+      const float* b = c + static_cast<size_t>(t.i1) * ch;
+      for (int k = 0; k < ch; ++k)
+        h[static_cast<size_t>(x) * ch + k] = a[k] * (1 - t.a) + b[k] * t.a;
+    }
+  });
+  tbb::parallel_for(0, image->height, [&](int y) {
+    const SampleTap& r = rows[y];
+    const float* top = &H.pixels[static_cast<size_t>(r.i0) * w_out * ch];
+    const float* bot = &H.pixels[static_cast<size_t>(r.i1) * w_out * ch];
+    const uint8_t* k = &known.on[static_cast<size_t>(y) * w_out];
+    float* o = &image->pixels[static_cast<size_t>(y) * w_out * ch];
+    for (int x = 0; x < w_out; ++x) {
+      if (k[x]) continue;
+      for (size_t q = static_cast<size_t>(x) * ch; q < static_cast<size_t>(x + 1) * ch; ++q)
+        o[q] = top[q] * (1 - r.a) + bot[q] * r.a;
+    }
+  });
+}
+
+}  // namespace
+
 // Pull-push: pixels not known get the colour of their neighbourhood from a masked Gaussian
 // pyramid (normalized convolution), finer levels winning where they have data. The filled
 // colours are smooth, so the pyramid starts at a quarter of the resolution (4x4 box averages)
@@ -71,38 +112,7 @@ void FillFromNeighbours(Image* image, const Mask& known) {
     }
     C = std::move(up);
   }
-  // The unknown pixels, bilinearly from C (Image::Sample's arithmetic at ((x + 0.5) / f,
-  // (y + 0.5) / f)). The taps depend on the column and on the row alone, so every row of C is
-  // interpolated along x once (H), and each pixel then between two rows of H.
-  const int w_out = image->width;
-  std::vector<SampleTap> rows(image->height);
-  for (int y = 0; y < image->height; ++y) rows[y] = SampleAxis((y + 0.5) / f, C.height);
-  std::vector<SampleTap> cols(w_out);
-  for (int x = 0; x < w_out; ++x) cols[x] = SampleAxis((x + 0.5) / f, C.width);
-  Image H(w_out, C.height, ch);
-  tbb::parallel_for(0, C.height, [&](int y) {
-    const float* c = &C.pixels[static_cast<size_t>(y) * C.width * ch];
-    float* h = &H.pixels[static_cast<size_t>(y) * w_out * ch];
-    for (int x = 0; x < w_out; ++x) {
-      const SampleTap& t = cols[x];
-      const float* a = c + static_cast<size_t>(t.i0) * ch;
-      const float* b = c + static_cast<size_t>(t.i1) * ch;
-      for (int k = 0; k < ch; ++k)
-        h[static_cast<size_t>(x) * ch + k] = a[k] * (1 - t.a) + b[k] * t.a;
-    }
-  });
-  tbb::parallel_for(0, image->height, [&](int y) {
-    const SampleTap& r = rows[y];
-    const float* top = &H.pixels[static_cast<size_t>(r.i0) * w_out * ch];
-    const float* bot = &H.pixels[static_cast<size_t>(r.i1) * w_out * ch];
-    const uint8_t* k = &known.on[static_cast<size_t>(y) * w_out];
-    float* o = &image->pixels[static_cast<size_t>(y) * w_out * ch];
-    for (int x = 0; x < w_out; ++x) {
-      if (k[x]) continue;
-      for (size_t q = static_cast<size_t>(x) * ch; q < static_cast<size_t>(x + 1) * ch; ++q)
-        o[q] = top[q] * (1 - r.a) + bot[q] * r.a;
-    }
-  });
+  WriteUnknown(C, f, known, image);
 }
 
 void FillSources(bool has_side, const MosaicLayout& layout, MosaicSources* sources) {
