@@ -87,10 +87,13 @@ SurfaceMaps RasterizeSurface(const Eigen::MatrixXd& P, const Eigen::MatrixXi& F,
     surface[k].assign(static_cast<size_t>(M) * M, kNone);
     weight[k].assign(surface[k].size(), 0.f);
   }
+  std::array<std::vector<std::vector<int>>, 3> band_faces;
+  for (int k = 0; k < 3; ++k)
+    band_faces[k] = TrianglesPerBand(nf, M, [&](size_t i) { return faces[3 * i + k].q; });
   tbb::parallel_for(0, 3 * Bands(M), [&](int task) {
     const int k = task % 3, band = task / 3;
     std::vector<float>& d = surface[k];
-    for (size_t i = 0; i < nf; ++i) {
+    for (const int i : band_faces[k][band]) {
       const PieceFace& pf = faces[3 * i + k];
       RasterizeTriangle(
           pf.q, M,
@@ -119,42 +122,59 @@ void CrossBlend(const Eigen::MatrixXd& P, const Eigen::MatrixXi& F,
   const double s0 = layout.s0, s1 = layout.s1;
   const auto& line_x = layout.line_x;
   const auto& line_z = layout.line_z;
-  const std::array<Image, 3>& src = sources->colour;
-  const std::array<Image, 3>& valid = sources->valid;
-  std::array<Image, 3> blended = src;
+  const std::array<Image, 3>& src = sources->colour;  // read only until the blends are written
+  const std::array<Mask, 3>& valid = sources->valid;
+  // The blended texels are few (near the boundary) and every blend reads the unblended
+  // sources: each row's blends are listed, then written.
+  struct Blend {
+    int k, i;
+    float rgb[3];
+  };
+  std::vector<std::vector<Blend>> blends(N);
   tbb::parallel_for(0, N, [&](int j) {
     const double t = layout.TexelT(j);
-    for (int i = 0; i < N; ++i) {
-      const size_t idx = static_cast<size_t>(j / 2) * M + i / 2;
-      const double s = layout.TexelS(i);
+    // The maps' cells (2 by 2 texels) where both photos share the surface, then their texels.
+    for (int m = 0; m < M; ++m) {
+      const size_t idx = static_cast<size_t>(j / 2) * M + m;
       for (int k = 0; k < 3; ++k) {
         const double w_side = std::clamp(static_cast<double>(maps.weight[k][idx]), 0.0, 1.0);
-        if (maps.surface[k][idx] == kNone || valid[k].at(i, j, 0) < 0.5f || w_side <= 1e-3 ||
-            w_side >= 1 - 1e-3)
-          continue;
-        Eigen::Vector3d p;
-        if (k == kFrontPiece) {
-          p = {s, t, maps.surface[k][idx]};
-        } else {
-          const int l = k - 1;
-          const double z = k == kLeftPiece ? line_z[l][j] - (s - line_x[l][j])
-                                           : line_z[l][j] + (s + line_x[l][j]);
-          p = {k == kLeftPiece ? maps.surface[k][idx] : -maps.surface[k][idx], t, z};
-          if ((k == kLeftPiece) != (p.x() >= 0)) continue;
+        if (maps.surface[k][idx] == kNone || w_side <= 1e-3 || w_side >= 1 - 1e-3) continue;
+        for (int i = 2 * m; i < std::min(N, 2 * m + 2); ++i) {
+          const double s = layout.TexelS(i);
+          if (!valid[k].at(i, j)) continue;
+          Eigen::Vector3d p;
+          if (k == kFrontPiece) {
+            p = {s, t, maps.surface[k][idx]};
+          } else {
+            const int l = k - 1;
+            const double z = k == kLeftPiece ? line_z[l][j] - (s - line_x[l][j])
+                                             : line_z[l][j] + (s + line_x[l][j]);
+            p = {k == kLeftPiece ? maps.surface[k][idx] : -maps.surface[k][idx], t, z};
+            if ((k == kLeftPiece) != (p.x() >= 0)) continue;
+          }
+          // The same point in the other piece's source.
+          const int other = k != kFrontPiece ? kFrontPiece : p.x() >= 0 ? kLeftPiece : kRightPiece;
+          // PieceS at the row's height, where the seams are at line_x and line_z.
+          const double other_s = other == kFrontPiece  ? p.x()
+                                 : other == kLeftPiece ? line_x[0][j] + (line_z[0][j] - p.z())
+                                                       : -line_x[1][j] - (line_z[1][j] - p.z());
+          const double x = (other_s - s0) / (s1 - s0) * N;
+          if (!(x >= 0 && x < N) || !valid[other].at(static_cast<int>(x), j)) continue;
+          float there[3];
+          SampleRgb(src[other], x, j + 0.5, there);
+          const float w_here = static_cast<float>(k == kFrontPiece ? 1 - w_side : w_side);
+          Blend b{k, i, {}};
+          for (int c = 0; c < 3; ++c)
+            b.rgb[c] = w_here * src[k].at(i, j, c) + (1 - w_here) * there[c];
+          blends[j].push_back(b);
         }
-        // The same point in the other piece's source.
-        const int other = k != kFrontPiece ? kFrontPiece : p.x() >= 0 ? kLeftPiece : kRightPiece;
-        const double x = (PieceS(other, p, layout.seams) - s0) / (s1 - s0) * N;
-        if (!(x >= 0 && x < N) || valid[other].at(static_cast<int>(x), j, 0) < 0.5f) continue;
-        float there[3];
-        SampleRgb(src[other], x, j + 0.5, there);
-        const float w_here = static_cast<float>(k == kFrontPiece ? 1 - w_side : w_side);
-        for (int c = 0; c < 3; ++c)
-          blended[k].at(i, j, c) = w_here * src[k].at(i, j, c) + (1 - w_here) * there[c];
       }
     }
   });
-  sources->colour = std::move(blended);
+  tbb::parallel_for(0, N, [&](int j) {
+    for (const Blend& b : blends[j])
+      for (int c = 0; c < 3; ++c) sources->colour[b.k].at(b.i, j, c) = b.rgb[c];
+  });
 }
 
 }  // namespace headclone::mosaic
