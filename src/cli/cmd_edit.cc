@@ -38,8 +38,8 @@ int RunEdit(const Context& ctx, const std::shared_ptr<const EditArgs>& args) {
   DetectedFeatures given;
   if (!args->features.empty() && !(s = ReadFeaturesJson(args->features, head, &given)).ok())
     return Fail(ctx, s);
-  std::vector<ReliefEdit> reliefs;
-  if (!args->edits.empty() && !(s = ReadEditsJson(args->edits, &reliefs)).ok()) return Fail(ctx, s);
+  SurfaceEdits edits;
+  if (!args->edits.empty() && !(s = ReadEditsJson(args->edits, &edits)).ok()) return Fail(ctx, s);
   // Before the models load (two seconds): a missing display is said at once.
   if (!EditorDisplayAvailable())
     return Fail(ctx, Status::ProcessingError(
@@ -49,7 +49,7 @@ int RunEdit(const Context& ctx, const std::shared_ptr<const EditArgs>& args) {
   std::unique_ptr<EditSession> session;
   PhotoInput failed = PhotoInput::kFront;
   s = EditSession::Create(*pipeline, front, side, args->features.empty() ? nullptr : &given,
-                          EditorOptions(), &session, &failed, &reliefs);
+                          EditorOptions(), &session, &failed, &edits);
   if (!s.ok()) {
     const std::string& which = failed == PhotoInput::kSide ? args->side : args->front;
     return Fail(ctx, Status(s.code(), which + ": " + s.message()));
@@ -67,8 +67,8 @@ int RunEdit(const Context& ctx, const std::shared_ptr<const EditArgs>& args) {
     st =
         WriteHeadOutputs(args->out, head, result, renderer.get(), args->output,
                          {{"front", args->front}, {"side", args->side}, {"edited", true}}, &report);
-    // The reliefs beside features.json, for `photos --edits` and `edit --edits`.
-    if (st.ok()) st = WriteEditsJson(args->out + "/edits.json", state.reliefs);
+    // The surface edits beside features.json, for `photos --edits` and `edit --edits`.
+    if (st.ok()) st = WriteEditsJson(args->out + "/edits.json", state.edits);
     if (st.ok())
       *message = "saved " + args->out + " (" +
                  fmt::format("{}", fmt::join(kHeadOutputFiles, ", ")) + ", edits.json)";

@@ -64,8 +64,8 @@ void RegisterPhotos(CLI::App& app, Context& ctx) {
       Image front, side;
       if (!(s = ReadImage(args->front, &front)).ok()) return Fail(ctx, s);
       if (!args->side.empty() && !(s = ReadImage(args->side, &side)).ok()) return Fail(ctx, s);
-      std::vector<ReliefEdit> reliefs;
-      if (!args->edits.empty() && !(s = ReadEditsJson(args->edits, &reliefs)).ok())
+      SurfaceEdits edits;
+      if (!args->edits.empty() && !(s = ReadEditsJson(args->edits, &edits)).ok())
         return Fail(ctx, s);
       PhotoCameraChoice cameras;
       s = ChoosePhotoCameras(args->front, args->side, args->focal_mm, &cameras);
@@ -82,9 +82,9 @@ void RegisterPhotos(CLI::App& app, Context& ctx) {
       } else {
         s = pipeline->Run(front, side, &result, &failed);
       }
-      // The operator's reliefs, on the head as the editor's save makes it.
-      if (s.ok() && !reliefs.empty() &&
-          !(s = ApplyReliefs(head, reliefs, ReliefOptions(), &result)).ok())
+      // The operator's surface edits, on the head as the editor's save makes it.
+      if (s.ok() && !edits.empty() &&
+          !(s = ApplySurfaceEdits(head, edits, InflationOptions(), ReliefOptions(), &result)).ok())
         return Fail(ctx, Status(s.code(), args->edits + ": " + s.message()));
       if (!s.ok()) {
         const std::string& which = failed == PhotoInput::kSide       ? args->side
@@ -98,7 +98,7 @@ void RegisterPhotos(CLI::App& app, Context& ctx) {
       extra["cameras"] = cameras.report;
       s = WriteHeadOutputs(args->out, head, result, pipeline->renderer(), args->output, extra,
                            &report);
-      if (s.ok() && !args->edits.empty()) s = WriteEditsJson(args->out + "/edits.json", reliefs);
+      if (s.ok() && !args->edits.empty()) s = WriteEditsJson(args->out + "/edits.json", edits);
       if (!s.ok()) return Fail(ctx, s);
       spdlog::info("wrote {} ({}{})", args->out, fmt::join(kHeadOutputFiles, ", "),
                    args->edits.empty() ? "" : ", edits.json");

@@ -1,7 +1,6 @@
 #include "editor/edit_session.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 namespace headclone {
@@ -13,7 +12,8 @@ Status EditorOptions::Check() const {
         "negative");
   if (preview_texture_size < 256 || preview_texture_size > 8192)
     return Status::InvalidArgument("editor: the preview texture size must be in 256..8192");
-  return relief.Check();
+  if (Status s = relief.Check(); !s.ok()) return s;
+  return inflation.Check();
 }
 
 namespace {
@@ -155,7 +155,7 @@ std::vector<Eigen::Vector2d> SmoothStroke(const std::vector<Eigen::Vector2d>& st
 Status EditSession::Create(const PhotoPipeline& pipeline, const Image& front, const Image& side,
                            const DetectedFeatures* given, const EditorOptions& options,
                            std::unique_ptr<EditSession>* out, PhotoInput* failed,
-                           const std::vector<ReliefEdit>* reliefs) {
+                           const SurfaceEdits* edits) {
   if (failed) *failed = PhotoInput::kFront;
   Status s = options.Check();
   if (!s.ok()) return s;
@@ -177,9 +177,10 @@ Status EditSession::Create(const PhotoPipeline& pipeline, const Image& front, co
   if (!s.ok()) return s;
   e->photos_ = r.photos;
   e->state_.features = r.features;
-  if (reliefs) e->state_.reliefs = *reliefs;
+  if (edits) e->state_.edits = *edits;
   if (!(s = pipeline.Rebuild(&r, &e->preview_texturer_)).ok()) return s;
-  if (!(s = ApplyReliefs(pipeline.head(), e->state_.reliefs, options.relief, &r)).ok()) return s;
+  s = ApplySurfaceEdits(pipeline.head(), e->state_.edits, options.inflation, options.relief, &r);
+  if (!s.ok()) return s;
   e->head_ = std::move(r);
   *out = std::move(e);
   return Status::Ok();
@@ -237,8 +238,9 @@ void EditSession::Changed(EditState before) {
 void EditSession::PointerDown(View view, const Eigen::Vector2d& px, bool stroke) {
   pressed_ = true;
   pointer_view_ = view;
+  stroke_flag_ = stroke;
   stroke_.clear();
-  const PointRef hit = stroke || tool_ == EditorTool::kRelief ? PointRef() : Pick(view, px);
+  const PointRef hit = stroke || tool_ != EditorTool::kPoints ? PointRef() : Pick(view, px);
   dragging_ = hit.valid();
   if (dragging_) {
     selected_ = hit;
@@ -268,7 +270,7 @@ Status EditSession::PointerUp(const Eigen::Vector2d& px) {
   if (dragging_) {
     dragging_ = false;
     if (state_.features.points[selected_.point] != drag_before_.points[selected_.point]) {
-      undo_.push_back({std::move(drag_before_), state_.reliefs});
+      undo_.push_back({std::move(drag_before_), state_.edits});
       redo_.clear();
     }
     drag_before_ = DetectedFeatures();
@@ -277,6 +279,7 @@ Status EditSession::PointerUp(const Eigen::Vector2d& px) {
   std::vector<Eigen::Vector2d> stroke = std::move(stroke_);
   stroke_.clear();
   if (tool_ == EditorTool::kRelief) return ReliefPointerUp(std::move(stroke));
+  if (tool_ == EditorTool::kInflation) return InflationPointerUp(std::move(stroke), stroke_flag_);
   double length = 0;
   for (size_t i = 1; i < stroke.size(); ++i) length += (stroke[i] - stroke[i - 1]).norm();
   if (length < options_.pick_radius_px * tolerance_scale_) {  // a click beside the points
@@ -398,17 +401,10 @@ std::vector<Eigen::Vector2d> RoundPixels(std::vector<Eigen::Vector2d> p) {
   return p;
 }
 
-double PolygonArea(const std::vector<Eigen::Vector2d>& p) {
-  double a = 0;
-  for (size_t i = 0, j = p.size() - 1; i < p.size(); j = i++)
-    a += p[j].x() * p[i].y() - p[i].x() * p[j].y();
-  return std::abs(a) / 2;
-}
-
 }  // namespace
 
 void EditSession::SetTool(EditorTool tool) {
-  if (tool != tool_) EndReliefRegion();
+  if (tool != tool_) EndReliefRegion(), SetInflationLocal(false);
   tool_ = tool;
 }
 
@@ -416,15 +412,25 @@ void EditSession::SetReliefMm(double mm) {
   relief_mm_ = std::clamp(mm, -options_.relief.max_height_mm, options_.relief.max_height_mm);
 }
 
-Status EditSession::SetReliefRegion(View view, const std::vector<Eigen::Vector2d>& outline) {
+Status EditSession::DrawnOutline(View view, const std::vector<Eigen::Vector2d>& outline,
+                                 const char* what, std::vector<Eigen::Vector2d>* out) const {
   if (view != View::kFront && view != View::kSide)
-    return Status::InvalidArgument("a relief region is drawn on the front or the side photo");
+    return Status::InvalidArgument(std::string("a ") + what +
+                                   " is drawn on the front or the side photo");
   if (IsSide(view) && !photos_.has_side) return Status::InvalidArgument("there is no side photo");
   std::vector<Eigen::Vector2d> region =
       RoundPixels(SmoothStroke(outline, options_.sketch_min_spacing_px));
   if (region.size() > 1 && region.back() == region.front()) region.pop_back();
   if (region.size() < 3 || PolygonArea(region) < 20)
-    return Status::InvalidArgument("the relief region encloses too little (draw round an area)");
+    return Status::InvalidArgument(std::string("the ") + what +
+                                   " encloses too little (draw round an area)");
+  *out = std::move(region);
+  return Status::Ok();
+}
+
+Status EditSession::SetReliefRegion(View view, const std::vector<Eigen::Vector2d>& outline) {
+  std::vector<Eigen::Vector2d> region;
+  if (Status s = DrawnOutline(view, outline, "relief region", &region); !s.ok()) return s;
   region_ = std::move(region);
   region_view_ = view;
   return Status::Ok();
@@ -442,7 +448,7 @@ Status EditSession::AddReliefStroke(const std::vector<Eigen::Vector2d>& stroke, 
   for (const auto& p : s.points) enters |= InsidePolygon(region_, p);
   if (!enters) return Status::InvalidArgument("the relief stroke does not enter its region");
   EditState before = state_;
-  std::vector<ReliefEdit>& r = state_.reliefs;
+  std::vector<ReliefEdit>& r = state_.edits.reliefs;
   // Undo may have taken the region's relief away: then this stroke starts it again.
   if (r.empty() || r.back().view != region_view_ || r.back().region != region_)
     r.push_back({region_view_, region_, {}});
@@ -461,7 +467,7 @@ Status EditSession::AddRelief(const ReliefEdit& relief) {
     if (s.points.empty() || !(std::abs(s.mm) <= options_.relief.max_height_mm))
       return Status::InvalidArgument("a relief stroke is empty or higher than the largest");
   EditState before = state_;
-  state_.reliefs.push_back(relief);
+  state_.edits.reliefs.push_back(relief);
   Changed(std::move(before));
   return Status::Ok();
 }
@@ -470,6 +476,59 @@ Status EditSession::ReliefPointerUp(std::vector<Eigen::Vector2d> stroke) {
   if (region_.empty() || region_view_ != pointer_view_)
     return SetReliefRegion(pointer_view_, stroke);
   return AddReliefStroke(stroke, relief_mm_);
+}
+
+Status EditSession::AddInflation(View view, const std::vector<Eigen::Vector2d>& outline) {
+  InflationEdit e;
+  e.view = view;
+  if (Status s = DrawnOutline(view, outline, "silhouette", &e.shape.silhouette); !s.ok()) return s;
+  EditState before = state_;
+  state_.edits.inflations.push_back(std::move(e));
+  local_region_.clear();
+  Changed(std::move(before));
+  return Status::Ok();
+}
+
+void EditSession::SetInflationLocal(bool on) {
+  local_mode_ = on;
+  if (!on) local_region_.clear();
+}
+
+Status EditSession::SetInflationLocalRegion(View view,
+                                            const std::vector<Eigen::Vector2d>& outline) {
+  if (state_.edits.inflations.empty())
+    return Status::InvalidArgument("draw a silhouette first: a local profile edits it");
+  if (state_.edits.inflations.back().view != view)
+    return Status::InvalidArgument("the local profile's region is drawn in the silhouette's view");
+  std::vector<Eigen::Vector2d> region;
+  if (Status s = DrawnOutline(view, outline, "local profile's region", &region); !s.ok()) return s;
+  local_region_ = std::move(region);
+  return Status::Ok();
+}
+
+Status EditSession::SetInflationProfile(const std::vector<Eigen::Vector2d>& stroke) {
+  if (state_.edits.inflations.empty())
+    return Status::InvalidArgument("draw a silhouette first: the profile shapes its inflation");
+  InflationProfile profile;
+  Status s = ProfileFromSketch(SmoothStroke(stroke, options_.sketch_min_spacing_px),
+                               options_.inflation, &profile);
+  if (!s.ok()) return s;
+  EditState before = state_;
+  InflationShape& shape = state_.edits.inflations.back().shape;
+  if (local_region_.empty())
+    shape.profile = std::move(profile);
+  else
+    shape.local.push_back({std::move(local_region_), std::move(profile)});
+  local_region_.clear();
+  local_mode_ = false;
+  Changed(std::move(before));
+  return Status::Ok();
+}
+
+Status EditSession::InflationPointerUp(std::vector<Eigen::Vector2d> stroke, bool profile) {
+  if (profile) return SetInflationProfile(stroke);
+  if (local_mode_) return SetInflationLocalRegion(pointer_view_, stroke);
+  return AddInflation(pointer_view_, stroke);
 }
 
 bool EditSession::Step(std::vector<EditState>* from, std::vector<EditState>* to) {
@@ -491,12 +550,8 @@ Status EditSession::BuildHead(const EditState& state, PhotoHead* head) const {
   r.features = state.features;
   Status s = pipeline_->Rebuild(&r, &preview_texturer_);
   if (!s.ok()) return s;
-  if (!state.reliefs.empty()) {
-    const auto start = std::chrono::steady_clock::now();
-    if (!(s = ApplyReliefs(generic(), state.reliefs, options_.relief, &r)).ok()) return s;
-    r.seconds["relief"] =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  }
+  s = ApplySurfaceEdits(generic(), state.edits, options_.inflation, options_.relief, &r);
+  if (!s.ok()) return s;
   *head = std::move(r);
   return Status::Ok();
 }
@@ -519,7 +574,8 @@ Status EditSession::Finalize(const EditState& state, PhotoHead* result) const {
   RoundFeaturePixels(&as_saved);
   PhotoHead r;
   Status s = pipeline_->RunWithFeatures(front_, side_, as_saved, &r);
-  if (s.ok()) s = ApplyReliefs(generic(), state.reliefs, options_.relief, &r);
+  if (s.ok())
+    s = ApplySurfaceEdits(generic(), state.edits, options_.inflation, options_.relief, &r);
   if (!s.ok()) return s;
   *result = std::move(r);
   return Status::Ok();

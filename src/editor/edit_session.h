@@ -2,9 +2,11 @@
 // The operator editor's logic (`headclone edit`; paper 2.3.1: feedback between the feature
 // detection and the resulting head). On the two normalized photos the operator picks, drags and
 // anchors feature points, oversketches a stretch of a contour (FaceSketch's oversketching, seed
-// 000, sections 3.2 and 4), reruns the snakes of one contour, pushes and pulls the surface by
-// drawing (Relief, seed 002: editor/relief.h), undoes and redoes; the head is rebuilt from the
-// features, then the reliefs replayed on it, after each change. Plain calls on plain data, no
+// 000, sections 3.2 and 4), reruns the snakes of one contour, inflates the head to a drawn
+// silhouette with a drawn profile (FaceSketch's inflation, seed 000, and profile curves, seed 003:
+// editor/inflation.h), pushes and pulls the surface by drawing (Relief, seed 002:
+// editor/relief.h), undoes and redoes; the head is rebuilt from the features, then the surface
+// edits replayed on it (editor/surface_edits.h), after each change. Plain calls on plain data, no
 // window: the tests drive it with synthetic pointer events, the window (editor_window.h) with the
 // mouse.
 
@@ -12,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "editor/relief.h"
+#include "editor/surface_edits.h"
 #include "pipeline/photo_pipeline.h"
 #include "render/camera.h"
 
@@ -30,6 +32,7 @@ struct EditorOptions {
   /// The relief's construction (live and saved heads); `headclone photos --edits` replays with
   /// the defaults.
   ReliefOptions relief;
+  InflationOptions inflation;  ///< likewise, the inflation's
   Status Check() const;
 };
 
@@ -49,31 +52,33 @@ struct OversketchSummary {
   int anchored = 0;          ///< anchored nodes in the stretch (not moved)
 };
 
-/// Everything the operator changed, what one undo step restores: the features, and the reliefs
-/// applied in order to the head built from them.
+/// Everything the operator changed, what one undo step restores: the features, and the surface
+/// edits applied to the head built from them.
 struct EditState {
   DetectedFeatures features;
-  std::vector<ReliefEdit> reliefs;
+  SurfaceEdits edits;
 };
 
-/// What the pointer draws: points and oversketch strokes, or the relief's region and strokes.
-enum class EditorTool { kPoints, kRelief };
+/// What the pointer draws: points and oversketch strokes, the relief's region and strokes, or
+/// the inflation's silhouettes and profile curves.
+enum class EditorTool { kPoints, kRelief, kInflation };
 
 class EditSession {
  public:
   /// Detects the features on the photos (or takes `given`, an edited features.json) and builds
   /// the first head. `pipeline` must outlive the session. On an error, `failed` (when given) is
-  /// set to the photo it is about as PhotoPipeline::Run does. `reliefs`, when given, are the
-  /// reliefs to start from (an edits.json).
+  /// set to the photo it is about as PhotoPipeline::Run does. `edits`, when given, are the
+  /// surface edits to start from (an edits.json).
   static Status Create(const PhotoPipeline& pipeline, const Image& front, const Image& side,
                        const DetectedFeatures* given, const EditorOptions& options,
                        std::unique_ptr<EditSession>* session, PhotoInput* failed = nullptr,
-                       const std::vector<ReliefEdit>* reliefs = nullptr);
+                       const SurfaceEdits* edits = nullptr);
 
   const GenericHead& generic() const { return pipeline_->head(); }
   const EditorOptions& options() const { return options_; }
   const DetectedFeatures& features() const { return state_.features; }
-  const std::vector<ReliefEdit>& reliefs() const { return state_.reliefs; }
+  const std::vector<ReliefEdit>& reliefs() const { return state_.edits.reliefs; }
+  const std::vector<InflationEdit>& inflations() const { return state_.edits.inflations; }
   const EditState& state() const { return state_; }
   /// The last head built (normalized photos, 3D points, the mesh with the preview texture).
   const PhotoHead& head() const { return head_; }
@@ -107,7 +112,10 @@ class EditSession {
   // operator's, anchored); a press elsewhere, or with `stroke` (Shift in the window), starts a
   // stroke, and the release oversketches with it. With the relief tool every press starts a
   // stroke: the first one released is the region (SetReliefRegion), each later one inside it
-  // pushes or pulls by relief_mm() (AddReliefStroke), until EndReliefRegion.
+  // pushes or pulls by relief_mm() (AddReliefStroke), until EndReliefRegion. With the inflation
+  // tool a stroke is a silhouette (AddInflation), or with `stroke` (Shift) a profile curve
+  // (SetInflationProfile); after SetInflationLocal(true) the next silhouette stroke is the region
+  // of a local profile instead (SetInflationLocalRegion).
   void PointerDown(View view, const Eigen::Vector2d& px, bool stroke = false);
   void PointerMove(const Eigen::Vector2d& px);
   /// Ends the drag or the stroke; a stroke that is not near a contour (a relief stroke outside
@@ -121,7 +129,7 @@ class EditSession {
   void SetToleranceScale(double scale) { tolerance_scale_ = scale > 0 ? scale : 1; }
   const std::vector<Eigen::Vector2d>& stroke() const { return stroke_; }
   View pointer_view() const { return pointer_view_; }
-  /// The tool; changing it ends the relief region being drawn on.
+  /// The tool; changing it ends the relief region being drawn on and the local profile's region.
   void SetTool(EditorTool tool);
   EditorTool tool() const { return tool_; }
   /// The relief brush's height (mm, + pulls out, - pushes in), clamped to the relief's largest.
@@ -161,6 +169,22 @@ class EditSession {
   void EndReliefRegion() { region_.clear(); }
   /// A whole relief at once (pixels as given): one undo step.
   Status AddRelief(const ReliefEdit& relief);
+  /// Inflates the head to a silhouette drawn in `view` (kFront or kSide; filtered and resampled
+  /// as a stroke and closed, at least 20 square pixels) with the round profile: one undo step.
+  /// It becomes the inflation that profile curves edit.
+  Status AddInflation(View view, const std::vector<Eigen::Vector2d>& outline);
+  /// A profile curve drawn for the last inflation (ProfileFromSketch): its global profile, or,
+  /// when a local region was drawn (SetInflationLocalRegion), the profile inside that region
+  /// (seed 003's global and local edits). One undo step; refused with no inflation.
+  Status SetInflationProfile(const std::vector<Eigen::Vector2d>& stroke);
+  /// Whether the next silhouette stroke draws the region of a local profile.
+  void SetInflationLocal(bool on);
+  bool inflation_local() const { return local_mode_; }
+  /// The region the next profile curve applies to (in the last inflation's view; filtered,
+  /// resampled and closed as a silhouette). Not an edit; refused with no inflation, or in the
+  /// other view.
+  Status SetInflationLocalRegion(View view, const std::vector<Eigen::Vector2d>& outline);
+  const std::vector<Eigen::Vector2d>& local_region() const { return local_region_; }
   bool Undo();
   bool Redo();
   bool can_undo() const { return !undo_.empty(); }
@@ -168,8 +192,8 @@ class EditSession {
 
   // The head.
   /// Builds the head from `state`'s features on this session's normalized photos, with the
-  /// preview texture, then applies its reliefs. Const and self-contained: the window runs it on a
-  /// second thread.
+  /// preview texture, then applies its surface edits. Const and self-contained: the window runs it
+  /// on a second thread.
   Status BuildHead(const EditState& state, PhotoHead* head) const;
   /// Takes a head BuildHead made from the state of `revision`.
   void SetHead(PhotoHead head, int revision);
@@ -177,7 +201,7 @@ class EditSession {
   Status Rebuild();
   /// The full result as `headclone photos --features --edits` makes it from `state`, its
   /// features' pixels as features.json keeps them (RoundFeaturePixels; the photos normalized
-  /// again, the full-size texture), its reliefs replayed: what saving writes. Const and
+  /// again, the full-size texture), its surface edits replayed: what saving writes. Const and
   /// self-contained, as BuildHead (the window saves on a second thread, from a copy).
   Status Finalize(const EditState& state, PhotoHead* result) const;
 
@@ -192,6 +216,11 @@ class EditSession {
   bool Step(std::vector<EditState>* from, std::vector<EditState>* to);
   // The relief tool's release: the region, or a stroke in it.
   Status ReliefPointerUp(std::vector<Eigen::Vector2d> stroke);
+  // The inflation tool's release: a silhouette, a local region or a profile curve.
+  Status InflationPointerUp(std::vector<Eigen::Vector2d> stroke, bool profile);
+  // A drawn outline as a region or silhouette is kept: filtered, resampled, rounded, closed.
+  Status DrawnOutline(View view, const std::vector<Eigen::Vector2d>& outline, const char* what,
+                      std::vector<Eigen::Vector2d>* region) const;
   const PhotoPipeline* pipeline_ = nullptr;
   EditorOptions options_;
   Image front_, side_;
@@ -202,7 +231,7 @@ class EditSession {
   int revision_ = 0, head_revision_ = 0;
   std::vector<EditState> undo_, redo_;
   PointRef selected_;
-  bool pressed_ = false, dragging_ = false;
+  bool pressed_ = false, dragging_ = false, stroke_flag_ = false;
   View pointer_view_ = View::kFront;
   DetectedFeatures drag_before_;
   Eigen::Vector2d drag_offset_ = Eigen::Vector2d::Zero();
@@ -212,6 +241,8 @@ class EditSession {
   double relief_mm_ = 2;
   std::vector<Eigen::Vector2d> region_;  // the relief region being drawn on
   View region_view_ = View::kFront;
+  bool local_mode_ = false;
+  std::vector<Eigen::Vector2d> local_region_;  // the next profile curve's region
 };
 
 /// The stroke's samples with those closer than `min_spacing` to the last kept one dropped (the

@@ -28,57 +28,118 @@ Status ReadPoints(const nlohmann::json& j, const std::string& what,
   return Status::Ok();
 }
 
+// The view of entry `what`: front or side.
+Status ReadView(const nlohmann::json& j, const std::string& what, View* view) {
+  const std::string name = j.at("view");
+  if (!ParseView(name, view) || (*view != View::kFront && *view != View::kSide))
+    return Status::InputError(what + ": the view must be front or side, not '" + name + "'");
+  return Status::Ok();
+}
+
+// An outline of entry `what` (3 points at least).
+Status ReadOutline(const nlohmann::json& j, const std::string& what,
+                   std::vector<Eigen::Vector2d>* out) {
+  if (Status s = ReadPoints(j, what, out); !s.ok()) return s;
+  if (out->size() < 3) return Status::InputError(what + ": an outline needs 3 points");
+  return Status::Ok();
+}
+
+// A profile of entry `what`, checked as the inflation checks it.
+Status ReadProfile(const nlohmann::json& j, const std::string& what, InflationProfile* profile) {
+  if (Status s = ReadPoints(j, what, &profile->points); !s.ok()) return s;
+  if (Status s = CheckProfile(*profile, InflationOptions()); !s.ok())
+    return Status::InputError(what + ": " + s.message());
+  return Status::Ok();
+}
+
+Status ReadInflation(const nlohmann::json& j, const std::string& what, InflationEdit* e) {
+  Status s = ReadView(j, what, &e->view);
+  if (s.ok()) s = ReadOutline(j.at("silhouette"), what, &e->shape.silhouette);
+  if (s.ok()) s = ReadProfile(j.at("profile"), what, &e->shape.profile);
+  for (const auto& l : j.at("local")) {
+    if (!s.ok()) break;
+    LocalProfile p;
+    s = ReadOutline(l.at("region"), what, &p.region);
+    if (s.ok()) s = ReadProfile(l.at("profile"), what, &p.profile);
+    e->shape.local.push_back(std::move(p));
+  }
+  return s;
+}
+
+Status ReadRelief(const nlohmann::json& r, const std::string& what, ReliefEdit* e) {
+  Status s = ReadView(r, what, &e->view);
+  if (s.ok()) s = ReadOutline(r.at("region"), what, &e->region);
+  if (!s.ok()) return s;
+  for (const auto& st : r.at("strokes")) {
+    ReliefStroke k;
+    k.mm = st.at("mm");
+    if (!std::isfinite(k.mm)) return Status::InputError(what + ": a height is not finite");
+    if (!(s = ReadPoints(st.at("px"), what, &k.points)).ok()) return s;
+    if (k.points.empty()) return Status::InputError(what + ": a stroke has no points");
+    e->strokes.push_back(std::move(k));
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
-std::string EditsJson(const std::vector<ReliefEdit>& reliefs) {
-  nlohmann::json list = nlohmann::json::array();
-  for (const ReliefEdit& r : reliefs) {
+std::string EditsJson(const SurfaceEdits& edits) {
+  nlohmann::json inflations = nlohmann::json::array();
+  for (const InflationEdit& e : edits.inflations) {
+    nlohmann::json local = nlohmann::json::array();
+    for (const LocalProfile& l : e.shape.local)
+      local.push_back({{"region", Points(l.region)}, {"profile", Points(l.profile.points)}});
+    inflations.push_back({{"view", ViewName(e.view)},
+                          {"silhouette", Points(e.shape.silhouette)},
+                          {"profile", Points(e.shape.profile.points)},
+                          {"local", local}});
+  }
+  nlohmann::json reliefs = nlohmann::json::array();
+  for (const ReliefEdit& r : edits.reliefs) {
     nlohmann::json strokes = nlohmann::json::array();
     for (const ReliefStroke& s : r.strokes)
       strokes.push_back({{"mm", s.mm}, {"px", Points(s.points)}});
-    list.push_back(
+    reliefs.push_back(
         {{"view", ViewName(r.view)}, {"region", Points(r.region)}, {"strokes", strokes}});
   }
   const nlohmann::json j{
       {"description",
-       "Surface edits of the operator editor, replayed in order on the head after the photo "
-       "path (pixels of the normalized photos; mm: + pulls out, - pushes in)."},
-      {"reliefs", list}};
+       "Surface edits of the operator editor, replayed on the head after the photo path: the "
+       "inflations, then the reliefs, each in order (pixels of the normalized photos; profiles: "
+       "[s, height], s from a chord's middle 0 to its end 1, [] the round one; relief mm: + pulls "
+       "out, - pushes in)."},
+      {"inflations", inflations},
+      {"reliefs", reliefs}};
   return j.dump(1) + "\n";
 }
 
-Status WriteEditsJson(const std::string& path, const std::vector<ReliefEdit>& reliefs) {
-  return WriteTextFileAtomically(path, EditsJson(reliefs));
+Status WriteEditsJson(const std::string& path, const SurfaceEdits& edits) {
+  return WriteTextFileAtomically(path, EditsJson(edits));
 }
 
-Status ReadEditsJson(const std::string& path, std::vector<ReliefEdit>* reliefs) {
+Status ReadEditsJson(const std::string& path, SurfaceEdits* edits) {
   nlohmann::json j;
   if (Status s = ReadJsonFile(path, &j); !s.ok()) return s;
-  std::vector<ReliefEdit> out;
+  SurfaceEdits out;
   try {
-    for (const auto& r : j.at("reliefs")) {
-      const std::string what = path + ": relief " + std::to_string(out.size() + 1);
-      ReliefEdit e;
-      const std::string view = r.at("view");
-      if (!ParseView(view, &e.view) || (e.view != View::kFront && e.view != View::kSide))
-        return Status::InputError(what + ": the view must be front or side, not '" + view + "'");
-      Status s = ReadPoints(r.at("region"), what, &e.region);
-      if (!s.ok()) return s;
-      if (e.region.size() < 3) return Status::InputError(what + ": the region needs 3 points");
-      for (const auto& st : r.at("strokes")) {
-        ReliefStroke k;
-        k.mm = st.at("mm");
-        if (!std::isfinite(k.mm)) return Status::InputError(what + ": a height is not finite");
-        if (!(s = ReadPoints(st.at("px"), what, &k.points)).ok()) return s;
-        if (k.points.empty()) return Status::InputError(what + ": a stroke has no points");
-        e.strokes.push_back(std::move(k));
+    if (j.contains("inflations")) {
+      for (const auto& e : j.at("inflations")) {
+        InflationEdit f;
+        const std::string what = path + ": inflation " + std::to_string(out.inflations.size() + 1);
+        if (Status s = ReadInflation(e, what, &f); !s.ok()) return s;
+        out.inflations.push_back(std::move(f));
       }
-      out.push_back(std::move(e));
+    }
+    for (const auto& r : j.at("reliefs")) {
+      ReliefEdit e;
+      const std::string what = path + ": relief " + std::to_string(out.reliefs.size() + 1);
+      if (Status s = ReadRelief(r, what, &e); !s.ok()) return s;
+      out.reliefs.push_back(std::move(e));
     }
   } catch (const nlohmann::json::exception& e) {
     return Status::InputError(path + ": not a headclone edits file: " + e.what());
   }
-  *reliefs = std::move(out);
+  *edits = std::move(out);
   return Status::Ok();
 }
 

@@ -1,5 +1,7 @@
 #include "editor/relief.h"
 
+#include "editor/depth_window.h"
+
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
@@ -17,90 +19,7 @@ Status ReliefOptions::Check() const {
   return Status::Ok();
 }
 
-bool InsidePolygon(const std::vector<Eigen::Vector2d>& outline, const Eigen::Vector2d& px) {
-  bool inside = false;
-  const size_t n = outline.size();
-  for (size_t i = 0, j = n - 1; i < n; j = i++) {
-    const Eigen::Vector2d &a = outline[i], &b = outline[j];
-    if ((a.y() > px.y()) != (b.y() > px.y()) &&
-        px.x() < (b.x() - a.x()) * (px.y() - a.y()) / (b.y() - a.y()) + a.x())
-      inside = !inside;
-  }
-  return inside;
-}
-
 namespace {
-
-double DistanceToOutline(const std::vector<Eigen::Vector2d>& outline, const Eigen::Vector2d& q) {
-  double best = std::numeric_limits<double>::infinity();
-  for (size_t i = 0, j = outline.size() - 1; i < outline.size(); j = i++) {
-    const Eigen::Vector2d d = outline[i] - outline[j];
-    const double len2 = d.squaredNorm();
-    const double t = len2 > 0 ? std::clamp((q - outline[j]).dot(d) / len2, 0.0, 1.0) : 0.0;
-    best = std::min(best, (outline[j] + t * d - q).squaredNorm());
-  }
-  return std::sqrt(best);
-}
-
-/// The nearest surface in front of each pixel of a window of a view (a depth buffer, as the
-/// paper's image queries): the triangles of `P` (projected by `cam`) rasterized at pixel centres.
-class DepthWindow {
- public:
-  DepthWindow(const Eigen::MatrixXd& P, const Eigen::MatrixXi& F, const Camera& cam, int x0, int y0,
-              int x1, int y1)
-      : x0_(x0), y0_(y0), w_(x1 - x0 + 1), h_(y1 - y0 + 1) {
-    depth_.assign(static_cast<size_t>(w_) * h_, std::numeric_limits<double>::infinity());
-    std::vector<Eigen::Vector3d> q(P.rows());  // pixel x, y and depth
-    for (int v = 0; v < P.rows(); ++v) {
-      const Eigen::Vector3d p = P.row(v).transpose();
-      const Eigen::Vector2d px = cam.Project(p);
-      q[v] = {px.x(), px.y(), cam.Depth(p)};
-    }
-    for (int f = 0; f < F.rows(); ++f) Raster(q[F(f, 0)], q[F(f, 1)], q[F(f, 2)]);
-  }
-  /// The farthest of the nearest surfaces at the four pixel centres around `px` (infinity outside
-  /// the window): a vertex nearer than that (plus a tolerance) is seen.
-  double Around(const Eigen::Vector2d& px) const {
-    const int x = static_cast<int>(std::floor(px.x() - 0.5)),
-              y = static_cast<int>(std::floor(px.y() - 0.5));
-    double d = -std::numeric_limits<double>::infinity();
-    for (int dy = 0; dy <= 1; ++dy)
-      for (int dx = 0; dx <= 1; ++dx) d = std::max(d, At(x + dx, y + dy));
-    return d;
-  }
-
- private:
-  double At(int x, int y) const {
-    x -= x0_, y -= y0_;
-    if (x < 0 || y < 0 || x >= w_ || y >= h_) return std::numeric_limits<double>::infinity();
-    return depth_[static_cast<size_t>(y) * w_ + x];
-  }
-  void Raster(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-    const double area = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
-    if (area == 0) return;
-    const int xa =
-                  std::max(x0_, static_cast<int>(std::ceil(std::min({a.x(), b.x(), c.x()}) - 0.5))),
-              xb = std::min(x0_ + w_ - 1,
-                            static_cast<int>(std::floor(std::max({a.x(), b.x(), c.x()}) - 0.5))),
-              ya =
-                  std::max(y0_, static_cast<int>(std::ceil(std::min({a.y(), b.y(), c.y()}) - 0.5))),
-              yb = std::min(y0_ + h_ - 1,
-                            static_cast<int>(std::floor(std::max({a.y(), b.y(), c.y()}) - 0.5)));
-    for (int y = ya; y <= yb; ++y) {
-      for (int x = xa; x <= xb; ++x) {
-        const double px = x + 0.5, py = y + 0.5;
-        const double wa = ((b.x() - px) * (c.y() - py) - (c.x() - px) * (b.y() - py)) / area,
-                     wb = ((c.x() - px) * (a.y() - py) - (a.x() - px) * (c.y() - py)) / area,
-                     wc = 1 - wa - wb;
-        if (wa < 0 || wb < 0 || wc < 0) continue;
-        double& d = depth_[static_cast<size_t>(y - y0_) * w_ + (x - x0_)];
-        d = std::min(d, wa * a.z() + wb * b.z() + wc * c.z());
-      }
-    }
-  }
-  int x0_, y0_, w_, h_;
-  std::vector<double> depth_;
-};
 
 /// The membrane on an nx by ny grid: 4 u - (sum of the four neighbours) = 0 at every cell whose
 /// `index` is 0 (unknown), the cells marked -2 fixed at their `value`, those marked -1 (and
@@ -212,6 +131,30 @@ double ReliefField::At(const Eigen::Vector2d& px) const {
   return u * t * t * (3 - 2 * t);
 }
 
+std::vector<int> OperatorPinnedVertices(const GenericHead& generic,
+                                        const DetectedFeatures& features, int num_vertices) {
+  std::vector<int> out;
+  for (size_t i = 0; i < generic.points.size() && i < features.points.size(); ++i) {
+    bool pin = false;
+    for (View v : {View::kFront, View::kSide}) {
+      const ViewPoint& vp = features.points[i].view(v);
+      pin |= vp.anchored && vp.source == PointSource::kOperator;
+    }
+    const int vertex = generic.points[i].vertex;
+    if (pin && vertex >= 0 && vertex < num_vertices) out.push_back(vertex);
+  }
+  return out;
+}
+
+std::vector<char> SkinAndHairVertices(const Mesh& mesh) {
+  const int skin = mesh.FindPart("skin"), hair = mesh.FindPart("hair");
+  std::vector<char> movable(mesh.num_vertices(), 0);
+  for (int f = 0; f < mesh.num_faces(); ++f)
+    if (mesh.face_part(f) == skin || mesh.face_part(f) == hair)
+      for (int k = 0; k < 3; ++k) movable[mesh.F(f, k)] = 1;
+  return movable;
+}
+
 Status ApplyRelief(const GenericHead& generic, const ReliefEdit& edit, const ReliefOptions& options,
                    PhotoHead* head, ReliefSummary* summary) {
   if (edit.view != View::kFront && edit.view != View::kSide)
@@ -226,14 +169,7 @@ Status ApplyRelief(const GenericHead& generic, const ReliefEdit& edit, const Rel
   std::vector<char> pinned(mesh.num_vertices(), 0);
   std::vector<Eigen::Vector2d> held;
   ReliefSummary sum;
-  for (size_t i = 0; i < generic.points.size() && i < head->features.points.size(); ++i) {
-    bool pin = false;
-    for (View v : {View::kFront, View::kSide}) {
-      const ViewPoint& vp = head->features.points[i].view(v);
-      pin |= vp.anchored && vp.source == PointSource::kOperator;
-    }
-    const int vertex = generic.points[i].vertex;
-    if (!pin || vertex < 0 || vertex >= mesh.num_vertices()) continue;
+  for (const int vertex : OperatorPinnedVertices(generic, head->features, mesh.num_vertices())) {
     pinned[vertex] = 1;
     const Eigen::Vector2d px = cam.Project(P.row(vertex).transpose());
     held.push_back(px);
@@ -243,17 +179,14 @@ Status ApplyRelief(const GenericHead& generic, const ReliefEdit& edit, const Rel
   Status s = ReliefField::Create(edit, held, mm_per_px, options, &field);
   if (!s.ok()) return s;
   // What moves: skin and hair, seen by the view (facing it, nothing in front) inside the region.
-  const int skin = mesh.FindPart("skin"), hair = mesh.FindPart("hair");
-  std::vector<char> movable(mesh.num_vertices(), 0);
-  for (int f = 0; f < mesh.num_faces(); ++f)
-    if (mesh.face_part(f) == skin || mesh.face_part(f) == hair)
-      for (int k = 0; k < 3; ++k) movable[mesh.F(f, k)] = 1;
+  const std::vector<char> movable = SkinAndHairVertices(mesh);
   Eigen::Vector2d lo = edit.region[0], hi = edit.region[0];
   for (const auto& p : edit.region) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  const DepthWindow depth(P, mesh.F, cam, static_cast<int>(std::floor(lo.x())) - 1,
-                          static_cast<int>(std::floor(lo.y())) - 1,
-                          static_cast<int>(std::ceil(hi.x())) + 1,
-                          static_cast<int>(std::ceil(hi.y())) + 1);
+  const int x0 = static_cast<int>(std::floor(lo.x())) - 1,
+            y0 = static_cast<int>(std::floor(lo.y())) - 1,
+            x1 = static_cast<int>(std::ceil(hi.x())) + 1,
+            y1 = static_cast<int>(std::ceil(hi.y())) + 1;
+  const DepthWindow depth(P, mesh.F, cam, Eigen::Vector2d(x0, y0), 1, x1 - x0 + 1, y1 - y0 + 1);
   const Eigen::MatrixXd N = ComputeVertexNormals(mesh.V, mesh.F);
   const Eigen::Vector3d toward = cam.rotation.row(2).transpose();           // toward the camera
   const double tolerance = options.visibility_mm / head->to_generic.scale;  // photo frame units
@@ -275,15 +208,6 @@ Status ApplyRelief(const GenericHead& generic, const ReliefEdit& edit, const Rel
   if (mesh.N.rows() == mesh.num_vertices() && !moves.empty())
     mesh.N = ComputeVertexNormals(mesh.V, mesh.F);
   if (summary) *summary = sum;
-  return Status::Ok();
-}
-
-Status ApplyReliefs(const GenericHead& generic, const std::vector<ReliefEdit>& reliefs,
-                    const ReliefOptions& options, PhotoHead* head) {
-  for (const ReliefEdit& r : reliefs) {
-    const Status s = ApplyRelief(generic, r, options, head);
-    if (!s.ok()) return s;
-  }
   return Status::Ok();
 }
 

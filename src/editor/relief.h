@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/generic_head.h"
+#include "editor/outline.h"
 #include "pipeline/photo_pipeline.h"
 #include "render/camera.h"
 
@@ -78,8 +79,12 @@ struct ReliefSummary {
   double max_mm = 0;  ///< largest displacement (signed: the one of largest magnitude)
 };
 
-/// Whether `px` lies inside the closed outline (even-odd rule).
-bool InsidePolygon(const std::vector<Eigen::Vector2d>& outline, const Eigen::Vector2d& px);
+/// The vertices of the feature points the operator pinned (anchored, source "operator", in either
+/// view): surface edits hold them.
+std::vector<int> OperatorPinnedVertices(const GenericHead& generic,
+                                        const DetectedFeatures& features, int num_vertices);
+/// Whether each vertex belongs to a skin or hair face: what surface edits move.
+std::vector<char> SkinAndHairVertices(const Mesh& mesh);
 
 /// Moves the vertices of `head`'s skin and hair that its view's photo camera (PhotoCamera) sees
 /// inside the region along their normals by the field's value there. Feature points pinned by the
@@ -88,8 +93,5 @@ bool InsidePolygon(const std::vector<Eigen::Vector2d>& outline, const Eigen::Vec
 /// for bit. mesh.N, when set, is recomputed.
 Status ApplyRelief(const GenericHead& generic, const ReliefEdit& edit, const ReliefOptions& options,
                    PhotoHead* head, ReliefSummary* summary = nullptr);
-/// ApplyRelief for each relief in order.
-Status ApplyReliefs(const GenericHead& generic, const std::vector<ReliefEdit>& reliefs,
-                    const ReliefOptions& options, PhotoHead* head);
 
 }  // namespace headclone

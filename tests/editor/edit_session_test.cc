@@ -468,16 +468,16 @@ TEST_F(Editor, TheSavedReliefsReplayToTheSavedHeadBitForBit) {
   // What `headclone photos --features --edits` does: the features as features.json keeps them,
   // the photo path, the reliefs read back from edits.json.
   testing::TempDir dir;
-  ASSERT_TRUE(WriteEditsJson(dir.path("edits.json"), session_->reliefs()).ok());
-  std::vector<ReliefEdit> read;
+  ASSERT_TRUE(WriteEditsJson(dir.path("edits.json"), session_->state().edits).ok());
+  SurfaceEdits read;
   ASSERT_TRUE(ReadEditsJson(dir.path("edits.json"), &read).ok());
-  EXPECT_TRUE(read == session_->reliefs());
+  EXPECT_TRUE(read == session_->state().edits);
   DetectedFeatures rounded = session_->features();
   RoundFeaturePixels(&rounded);
   PhotoHead replayed;
   ASSERT_TRUE(pipeline_->RunWithFeatures(photos_->front, photos_->side, rounded, &replayed).ok());
   const Eigen::MatrixXd plain = replayed.mesh.V;
-  ASSERT_TRUE(ApplyReliefs(*head_, read, ReliefOptions(), &replayed).ok());
+  ASSERT_TRUE(ApplySurfaceEdits(*head_, read, InflationOptions(), ReliefOptions(), &replayed).ok());
   EXPECT_TRUE(replayed.mesh.V == saved.mesh.V);
   EXPECT_FALSE(plain == saved.mesh.V);
   // A bad file is refused with its name.
@@ -594,8 +594,9 @@ void EditInTheWindowAndSave(const GenericHead& head, const PhotoPipeline& pipeli
   EXPECT_TRUE(saved.points[jaw].front.anchored);
   EXPECT_EQ(saved.points[head.FindPoint(outline->nodes[9])].front.source, PointSource::kSketch);
   // The relief: one region, one stroke pulling out 2 mm (the brush's start).
-  std::vector<ReliefEdit> reliefs;
-  ASSERT_TRUE(ReadEditsJson(dir.path("edited/edits.json"), &reliefs).ok());
+  SurfaceEdits edits;
+  ASSERT_TRUE(ReadEditsJson(dir.path("edited/edits.json"), &edits).ok());
+  const std::vector<ReliefEdit>& reliefs = edits.reliefs;
   ASSERT_EQ(reliefs.size(), 1u);
   ASSERT_EQ(reliefs[0].strokes.size(), 1u);
   EXPECT_EQ(reliefs[0].strokes[0].mm, 2.0);
