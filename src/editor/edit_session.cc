@@ -404,7 +404,7 @@ std::vector<Eigen::Vector2d> RoundPixels(std::vector<Eigen::Vector2d> p) {
 }  // namespace
 
 void EditSession::SetTool(EditorTool tool) {
-  if (tool != tool_) EndReliefRegion(), SetInflationLocal(false);
+  if (tool != tool_) EndReliefRegion(), SetInflationNext(InflationStroke::kSilhouette);
   tool_ = tool;
 }
 
@@ -489,9 +489,9 @@ Status EditSession::AddInflation(View view, const std::vector<Eigen::Vector2d>& 
   return Status::Ok();
 }
 
-void EditSession::SetInflationLocal(bool on) {
-  local_mode_ = on;
-  if (!on) local_region_.clear();
+void EditSession::SetInflationNext(InflationStroke next) {
+  if (next != InflationStroke::kProfile) local_region_.clear();
+  inflation_next_ = next;
 }
 
 Status EditSession::SetInflationLocalRegion(View view,
@@ -503,6 +503,7 @@ Status EditSession::SetInflationLocalRegion(View view,
   std::vector<Eigen::Vector2d> region;
   if (Status s = DrawnOutline(view, outline, "local profile's region", &region); !s.ok()) return s;
   local_region_ = std::move(region);
+  inflation_next_ = InflationStroke::kProfile;
   return Status::Ok();
 }
 
@@ -520,14 +521,15 @@ Status EditSession::SetInflationProfile(const std::vector<Eigen::Vector2d>& stro
   else
     shape.local.push_back({std::move(local_region_), std::move(profile)});
   local_region_.clear();
-  local_mode_ = false;
+  inflation_next_ = InflationStroke::kSilhouette;
   Changed(std::move(before));
   return Status::Ok();
 }
 
 Status EditSession::InflationPointerUp(std::vector<Eigen::Vector2d> stroke, bool profile) {
-  if (profile) return SetInflationProfile(stroke);
-  if (local_mode_) return SetInflationLocalRegion(pointer_view_, stroke);
+  if (profile || inflation_next_ == InflationStroke::kProfile) return SetInflationProfile(stroke);
+  if (inflation_next_ == InflationStroke::kLocalRegion)
+    return SetInflationLocalRegion(pointer_view_, stroke);
   return AddInflation(pointer_view_, stroke);
 }
 

@@ -63,6 +63,13 @@ struct EditState {
 /// the inflation's silhouettes and profile curves.
 enum class EditorTool { kPoints, kRelief, kInflation };
 
+/// What the inflation tool's next stroke draws.
+enum class InflationStroke {
+  kSilhouette,   ///< a new inflation
+  kProfile,      ///< the profile curve of the last one (global, or in the local region)
+  kLocalRegion,  ///< the region of a local profile (the profile curve comes next)
+};
+
 class EditSession {
  public:
   /// Detects the features on the photos (or takes `given`, an edited features.json) and builds
@@ -113,9 +120,9 @@ class EditSession {
   // stroke, and the release oversketches with it. With the relief tool every press starts a
   // stroke: the first one released is the region (SetReliefRegion), each later one inside it
   // pushes or pulls by relief_mm() (AddReliefStroke), until EndReliefRegion. With the inflation
-  // tool a stroke is a silhouette (AddInflation), or with `stroke` (Shift) a profile curve
-  // (SetInflationProfile); after SetInflationLocal(true) the next silhouette stroke is the region
-  // of a local profile instead (SetInflationLocalRegion).
+  // tool a stroke draws what inflation_next() says: a silhouette (AddInflation), a profile curve
+  // (SetInflationProfile; also any stroke with `stroke`, Shift) or a local profile's region
+  // (SetInflationLocalRegion, after which the profile curve comes next).
   void PointerDown(View view, const Eigen::Vector2d& px, bool stroke = false);
   void PointerMove(const Eigen::Vector2d& px);
   /// Ends the drag or the stroke; a stroke that is not near a contour (a relief stroke outside
@@ -129,7 +136,8 @@ class EditSession {
   void SetToleranceScale(double scale) { tolerance_scale_ = scale > 0 ? scale : 1; }
   const std::vector<Eigen::Vector2d>& stroke() const { return stroke_; }
   View pointer_view() const { return pointer_view_; }
-  /// The tool; changing it ends the relief region being drawn on and the local profile's region.
+  /// The tool; changing it ends the relief region being drawn on, and the inflation tool's next
+  /// stroke is a silhouette.
   void SetTool(EditorTool tool);
   EditorTool tool() const { return tool_; }
   /// The relief brush's height (mm, + pulls out, - pushes in), clamped to the relief's largest.
@@ -177,9 +185,10 @@ class EditSession {
   /// when a local region was drawn (SetInflationLocalRegion), the profile inside that region
   /// (seed 003's global and local edits). One undo step; refused with no inflation.
   Status SetInflationProfile(const std::vector<Eigen::Vector2d>& stroke);
-  /// Whether the next silhouette stroke draws the region of a local profile.
-  void SetInflationLocal(bool on);
-  bool inflation_local() const { return local_mode_; }
+  /// What the inflation tool's next stroke draws; anything but kProfile after kLocalRegion drops
+  /// the local region drawn.
+  void SetInflationNext(InflationStroke next);
+  InflationStroke inflation_next() const { return inflation_next_; }
   /// The region the next profile curve applies to (in the last inflation's view; filtered,
   /// resampled and closed as a silhouette). Not an edit; refused with no inflation, or in the
   /// other view.
@@ -241,7 +250,7 @@ class EditSession {
   double relief_mm_ = 2;
   std::vector<Eigen::Vector2d> region_;  // the relief region being drawn on
   View region_view_ = View::kFront;
-  bool local_mode_ = false;
+  InflationStroke inflation_next_ = InflationStroke::kSilhouette;
   std::vector<Eigen::Vector2d> local_region_;  // the next profile curve's region
 };
 

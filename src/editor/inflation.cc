@@ -28,6 +28,38 @@ std::vector<double> VerticalCrossings(const std::vector<Eigen::Vector2d>& outlin
   return y;
 }
 
+/// The middle surface: halfway between the nearest and the farthest surface at each cell where
+/// there is one, carried along the columns to the cells with none (above and below the surface,
+/// from the nearest cell of the column that has it), then along the rows to the columns with
+/// none. False when no cell has a surface.
+bool MiddleSurface(const DepthWindow& depth, int nx, int ny, std::vector<double>* middle) {
+  middle->assign(static_cast<size_t>(nx) * ny, std::numeric_limits<double>::quiet_NaN());
+  auto at = [&](int x, int y) -> double& { return (*middle)[static_cast<size_t>(y) * nx + x]; };
+  std::vector<int> have;  // the columns with a surface
+  for (int x = 0; x < nx; ++x) {
+    int last = -1;
+    for (int y = 0; y < ny; ++y) {
+      if (!std::isfinite(depth.Near(x, y))) continue;
+      at(x, y) = 0.5 * (depth.Near(x, y) + depth.Far(x, y));
+      for (int k = last < 0 ? 0 : (last + y + 1) / 2; k < y; ++k) at(x, k) = at(x, y);
+      for (int k = last + 1; last >= 0 && k < (last + y + 1) / 2; ++k) at(x, k) = at(x, last);
+      last = y;
+    }
+    if (last < 0) continue;
+    for (int k = last + 1; k < ny; ++k) at(x, k) = at(x, last);
+    have.push_back(x);
+  }
+  if (have.empty()) return false;
+  for (int x = 0, i = 0; x < nx; ++x) {
+    while (i + 1 < static_cast<int>(have.size()) &&
+           std::abs(have[i + 1] - x) <= std::abs(have[i] - x))
+      ++i;
+    if (have[i] != x)
+      for (int y = 0; y < ny; ++y) at(x, y) = at(have[i], y);
+  }
+  return true;
+}
+
 /// The solid's height on a chord at t (0 at its first end, 1 at its second), the chord `length`
 /// mm long with its ends `ha`, `hb` mm over the surface (0: off it): the larger of the round
 /// cross-section about the middle and the quarter from each end over the surface.
@@ -111,9 +143,8 @@ Status ProfileFromSketch(const std::vector<Eigen::Vector2d>& stroke,
 }
 
 Status InflationField::Create(const InflationShape& shape, const Eigen::MatrixXd& V,
-                              const Eigen::MatrixXi& F, const std::vector<char>& mask,
-                              const Camera& camera, const InflationOptions& options,
-                              InflationField* field) {
+                              const Eigen::MatrixXi& F, const Camera& camera,
+                              const InflationOptions& options, InflationField* field) {
   Status s = options.Check();
   if (!s.ok()) return s;
   if (shape.silhouette.size() < 3)
@@ -131,34 +162,25 @@ Status InflationField::Create(const InflationShape& shape, const Eigen::MatrixXd
   f.mm_per_px_ = 1 / camera.pixels_per_unit;
   Eigen::Vector2d lo = shape.silhouette[0], hi = lo;
   for (const auto& p : shape.silhouette) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  // The silhouette plane: the middle of the depth range of the surface over the silhouette.
-  double zmin = std::numeric_limits<double>::infinity(), zmax = -zmin;
-  for (int v = 0; v < V.rows(); ++v) {
-    if (!mask.empty() && !mask[v]) continue;
-    const Eigen::Vector3d p = V.row(v).transpose();
-    const Eigen::Vector2d px = camera.Project(p);
-    if ((px.array() < lo.array()).any() || (px.array() > hi.array()).any()) continue;
-    zmin = std::min(zmin, camera.Depth(p)), zmax = std::max(zmax, camera.Depth(p));
-  }
-  if (!(zmin <= zmax))
-    return Status::InvalidArgument("inflation: the silhouette is over none of the surface");
-  f.plane_ = 0.5 * (zmin + zmax);
   f.cell_px_ = std::max(0.25, (hi - lo).maxCoeff() / options.max_grid_cells);
   f.origin_ = lo - Eigen::Vector2d::Constant(f.cell_px_);  // one cell of margin all round
   f.nx_ = static_cast<int>(std::ceil((hi.x() - f.origin_.x()) / f.cell_px_)) + 1;
   f.ny_ = static_cast<int>(std::ceil((hi.y() - f.origin_.y()) / f.cell_px_)) + 1;
-  const double outside = -f.cell_px_ * f.mm_per_px_;  // just below the silhouette plane's level
-  f.front_.assign(static_cast<size_t>(f.nx_) * f.ny_, outside);
+  f.outside_ = -f.cell_px_ * f.mm_per_px_;  // just below the middle surface
+  f.front_.assign(static_cast<size_t>(f.nx_) * f.ny_, f.outside_);
   f.back_ = f.front_;
   const DepthWindow depth(V, F, camera, f.origin_, f.cell_px_, f.nx_, f.ny_);
+  if (!MiddleSurface(depth, f.nx_, f.ny_, &f.middle_))
+    return Status::InvalidArgument("inflation: the silhouette is over none of the surface");
+  for (const double m : f.middle_) f.middle_outside_ += m / f.middle_.size();
   const double blend_px = options.blend_mm / f.mm_per_px_;
   // How far over the surface (front, back) the chord's end at row y of column i lies, looked up
   // half a cell inside the chord (`inward`: +1 down, -1 up).
   auto end_heights = [&](int i, double y, int inward) {
     const int j = static_cast<int>(std::floor((y - f.origin_.y()) / f.cell_px_ + 0.5 * inward));
     const double n = depth.Near(i, j), r = depth.Far(i, j);
-    const double front = std::isfinite(n) ? f.plane_ - n : 0,
-                 back = std::isfinite(r) ? r - f.plane_ : 0;
+    const double mid = f.middle_[static_cast<size_t>(std::clamp(j, 0, f.ny_ - 1)) * f.nx_ + i];
+    const double front = std::isfinite(n) ? mid - n : 0, back = std::isfinite(r) ? r - mid : 0;
     return Eigen::Vector2d(front >= options.surface_mm ? front : 0,
                            back >= options.surface_mm ? back : 0);
   };
@@ -195,8 +217,8 @@ Status InflationField::Create(const InflationShape& shape, const Eigen::MatrixXd
   return Status::Ok();
 }
 
-double InflationField::Lookup(const std::vector<double>& h, const Eigen::Vector2d& px) const {
-  const double outside = -cell_px_ * mm_per_px_;
+double InflationField::Lookup(const std::vector<double>& h, const Eigen::Vector2d& px,
+                              double outside) const {
   const Eigen::Vector2d g = (px - origin_) / cell_px_ - Eigen::Vector2d::Constant(0.5);
   if (!(g.x() >= 0 && g.y() >= 0 && g.x() < nx_ - 1 && g.y() < ny_ - 1)) return outside;
   const int x = static_cast<int>(g.x()), y = static_cast<int>(g.y());
@@ -208,7 +230,7 @@ double InflationField::Lookup(const std::vector<double>& h, const Eigen::Vector2
 
 double InflationField::Inside(const Eigen::Vector3d& p) const {
   const Eigen::Vector2d px = camera_.Project(p);
-  const double e = plane_ - camera_.Depth(p);  // toward the camera from the silhouette plane
+  const double e = Lookup(middle_, px, middle_outside_) - camera_.Depth(p);  // toward the camera
   return std::min(Front(px) - e, e + Back(px));
 }
 

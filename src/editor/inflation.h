@@ -92,37 +92,38 @@ Status ProfileFromSketch(const std::vector<Eigen::Vector2d>& stroke,
                          const InflationOptions& options, InflationProfile* profile);
 
 /// The inflated solid of a silhouette in a camera's view: heights in front of and behind the
-/// silhouette plane on a grid of the image plane. The silhouette plane is the middle of the depth
-/// range of the masked vertices that project into the silhouette's bounding box.
+/// middle surface on a grid of the image plane. The middle surface (the seed's silhouette plane,
+/// z = 0, made to pass through the surface's own outline) lies halfway between the nearest and
+/// the farthest surface where there is one, and carries that depth on beyond the surface's
+/// outline (along the view's columns, then its rows).
 class InflationField {
  public:
-  /// `V` (millimetres) and `F`: the mesh the chords' ends are looked up on (a depth buffer of
-  /// its nearest and farthest surface); `mask`: the vertices that set the silhouette plane (all
-  /// when empty). The camera must be orthographic.
+  /// `V` (millimetres) and `F`: the mesh the middle surface and the chords' ends are looked up
+  /// on (a depth buffer of its nearest and farthest surface). The camera must be orthographic.
   static Status Create(const InflationShape& shape, const Eigen::MatrixXd& V,
-                       const Eigen::MatrixXi& F, const std::vector<char>& mask,
-                       const Camera& camera, const InflationOptions& options,
-                       InflationField* field);
+                       const Eigen::MatrixXi& F, const Camera& camera,
+                       const InflationOptions& options, InflationField* field);
   /// How far (mm) the model point lies inside the solid along the view direction (the smaller of
   /// its distances to the front and the back boundary); negative outside.
   double Inside(const Eigen::Vector3d& p) const;
-  /// The solid's heights (mm) in front of (toward the camera) and behind the silhouette plane at
-  /// a pixel: bilinear between cell centres, negative outside the silhouette.
-  double Front(const Eigen::Vector2d& px) const { return Lookup(front_, px); }
-  double Back(const Eigen::Vector2d& px) const { return Lookup(back_, px); }
-  /// The silhouette plane's depth (Camera::Depth).
-  double plane_depth() const { return plane_; }
+  /// The solid's heights (mm) in front of (toward the camera) and behind the middle surface at a
+  /// pixel: bilinear between cell centres, negative outside the silhouette.
+  double Front(const Eigen::Vector2d& px) const { return Lookup(front_, px, outside_); }
+  double Back(const Eigen::Vector2d& px) const { return Lookup(back_, px, outside_); }
+  /// The middle surface's depth (Camera::Depth) at a pixel.
+  double Middle(const Eigen::Vector2d& px) const { return Lookup(middle_, px, middle_outside_); }
   const Camera& camera() const { return camera_; }
 
  private:
-  double Lookup(const std::vector<double>& h, const Eigen::Vector2d& px) const;
+  double Lookup(const std::vector<double>& h, const Eigen::Vector2d& px, double outside) const;
   Camera camera_;
-  double plane_ = 0;
+  double outside_ = 0;         // the heights off the silhouette: minus a cell
+  double middle_outside_ = 0;  // the middle surface beyond the grid: its mean
   double mm_per_px_ = 1;
   Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();  // pixel of cell (0, 0)'s corner
   double cell_px_ = 1;
   int nx_ = 0, ny_ = 0;
-  std::vector<double> front_, back_;  // nx_ * ny_, row-major, mm
+  std::vector<double> front_, back_, middle_;  // nx_ * ny_, row-major, mm
 };
 
 /// What one inflation did.

@@ -24,8 +24,8 @@ Status ApplyInflation(const GenericHead& generic, const InflationEdit& edit,
   Mesh& mesh = head->mesh;
   const std::vector<char> movable = SkinAndHairVertices(mesh);
   InflationField field;
-  Status s = InflationField::Create(edit.shape, mesh.V, mesh.F, movable,
-                                    MeshFrameCamera(*head, edit.view), options, &field);
+  Status s = InflationField::Create(edit.shape, mesh.V, mesh.F, MeshFrameCamera(*head, edit.view),
+                                    options, &field);
   if (!s.ok()) return s;
   Eigen::MatrixXd D;
   InflationSummary sum;

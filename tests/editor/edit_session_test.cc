@@ -11,6 +11,7 @@
 #include "animation/mpa_rig.h"
 #include "editor/editor_window.h"
 #include "editor/edits_file.h"
+#include "editor_fixture.h"
 #include "features/structured_snake.h"
 #include "render/studio_photos.h"
 #include "support/fixtures.h"
@@ -18,107 +19,6 @@
 
 namespace headclone {
 namespace {
-
-class Editor : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    head_ = new GenericHead;
-    ASSERT_TRUE(LoadGenericHead(DefaultGenericModelsFolder(), head_).ok());
-    ASSERT_TRUE(PhotoPipeline::Create(*head_, PhotoPipelineOptions(), &pipeline_).ok());
-    SubjectGenerator generator;
-    ASSERT_TRUE(SubjectGenerator::Create(*head_, &generator).ok());
-    RandomSubject subject;
-    ASSERT_TRUE(generator.Make(4, {}, &subject).ok());
-    photos_ = new SubjectPhotos;
-    ASSERT_TRUE(RenderSubjectPhotos(pipeline_->renderer(), subject.mesh, 1024, photos_).ok());
-  }
-  static void TearDownTestSuite() {
-    pipeline_.reset();
-    delete photos_;
-    delete head_;
-  }
-  void SetUp() override {
-    const Status s = EditSession::Create(*pipeline_, photos_->front, photos_->side, nullptr,
-                                         EditorOptions(), &session_);
-    ASSERT_TRUE(s.ok()) << s.message();
-  }
-  static int Id(const std::string& name) { return head_->FindPoint(name); }
-  const Contour& FrontContour(const std::string& name) const {
-    for (const Contour& c : head_->front.contours)
-      if (c.name == name) return c;
-    ADD_FAILURE() << name;
-    return head_->front.contours[0];
-  }
-  Eigen::Vector2d Front(const std::string& name) const {
-    return session_->Position({Id(name), View::kFront});
-  }
-  /// A stroke through the given points, one sample a pixel, with a deterministic half-pixel
-  /// jitter (a hand is not a ruler).
-  static std::vector<Eigen::Vector2d> Stroke(const std::vector<Eigen::Vector2d>& through) {
-    std::vector<Eigen::Vector2d> s;
-    for (size_t i = 0; i + 1 < through.size(); ++i) {
-      const int n = std::max(1, static_cast<int>((through[i + 1] - through[i]).norm()));
-      for (int k = 0; k < n; ++k) {
-        const Eigen::Vector2d j(0.5 * std::sin(1.7 * s.size()), 0.5 * std::cos(2.3 * s.size()));
-        s.push_back(through[i] + (through[i + 1] - through[i]) * k / n + j);
-      }
-    }
-    s.push_back(through.back());
-    return s;
-  }
-  static double DistanceToPolyline(const Eigen::Vector2d& q,
-                                   const std::vector<Eigen::Vector2d>& p) {
-    double best = 1e300;
-    for (size_t i = 0; i + 1 < p.size(); ++i) {
-      const Eigen::Vector2d d = p[i + 1] - p[i];
-      const double t = std::clamp((q - p[i]).dot(d) / d.squaredNorm(), 0.0, 1.0);
-      best = std::min(best, (p[i] + t * d - q).norm());
-    }
-    return best;
-  }
-  static void ExpectSame(const DetectedFeatures& a, const DetectedFeatures& b) {
-    ASSERT_EQ(a.points.size(), b.points.size());
-    for (size_t i = 0; i < a.points.size(); ++i) {
-      EXPECT_TRUE(a.points[i] == b.points[i]) << head_->points[i].name;
-    }
-  }
-  /// A relief through the pointer, as the window does: the relief tool, a circle of `radius`
-  /// photo pixels round the left cheek (the region), then a horizontal stroke `mm` high through
-  /// its middle, or through `through` when given. Returns the stroke as drawn.
-  std::vector<Eigen::Vector2d> DrawRelief(double radius, double mm,
-                                          Eigen::Vector2d through = {-1, -1}) {
-    session_->SetTool(EditorTool::kRelief);
-    const int revision = session_->revision();
-    const Eigen::Vector2d c = Front("cheek_center_l");
-    session_->PointerDown(View::kFront, c + Eigen::Vector2d(radius, 0));
-    for (int i = 1; i <= 72; ++i)
-      session_->PointerMove(
-          c + radius * Eigen::Vector2d(std::cos(i * M_PI / 36), std::sin(i * M_PI / 36)));
-    EXPECT_TRUE(session_->PointerUp(c + Eigen::Vector2d(radius, 0)).ok());
-    EXPECT_FALSE(session_->relief_region().empty());
-    EXPECT_EQ(session_->revision(), revision) << "a region alone changes nothing";
-    session_->SetReliefMm(mm);
-    if (through.x() < 0) through = c;
-    const std::vector<Eigen::Vector2d> stroke = Stroke(
-        {through - Eigen::Vector2d(radius / 3, 0), through + Eigen::Vector2d(radius / 3, 0)});
-    session_->PointerDown(View::kFront, stroke.front());
-    for (size_t i = 1; i < stroke.size(); ++i) session_->PointerMove(stroke[i]);
-    const Status s = session_->PointerUp(stroke.back());
-    EXPECT_TRUE(s.ok()) << s.message();
-    return stroke;
-  }
-  /// The radius of the cheek's region: a third of the distance between the cheeks' centres.
-  double CheekRadius() const {
-    return (Front("cheek_center_l") - Front("cheek_center_r")).norm() / 3;
-  }
-  static GenericHead* head_;
-  static std::unique_ptr<PhotoPipeline> pipeline_;
-  static SubjectPhotos* photos_;
-  std::unique_ptr<EditSession> session_;
-};
-GenericHead* Editor::head_ = nullptr;
-std::unique_ptr<PhotoPipeline> Editor::pipeline_;
-SubjectPhotos* Editor::photos_ = nullptr;
 
 TEST_F(Editor, OptionDefaultsPassTheirCheckAndBadOnesDoNot) {
   EXPECT_TRUE(EditorOptions().Check().ok());
@@ -492,16 +392,6 @@ TEST_F(Editor, TheSavedReliefsReplayToTheSavedHeadBitForBit) {
 // oversketch of the chin line and a save; the saved outputs are those `headclone photos
 // --features` makes from the saved features.json, and the screenshot shows the edited contours
 // where the features are.
-struct WindowRun {
-  int code = -1;
-  nlohmann::json summary;
-};
-
-WindowRun RunJson(const std::string& args, bool display = false) {
-  const testing::CommandResult r = testing::RunHeadclone(args, display);
-  return {r.code, nlohmann::json::parse(r.out, nullptr, false)};
-}
-
 void EditInTheWindowAndSave(const GenericHead& head, const PhotoPipeline& pipeline,
                             const std::string& front_path, const std::string& side_path,
                             const std::string& shot_copy) {
@@ -637,8 +527,6 @@ void EditInTheWindowAndSave(const GenericHead& head, const PhotoPipeline& pipeli
     std::filesystem::copy_file(dir.path("shot.png"), shot_copy,
                                std::filesystem::copy_options::overwrite_existing);
 }
-
-bool HaveXvfb() { return std::system("command -v xvfb-run > /dev/null 2>&1") == 0; }
 
 TEST_F(Editor, TheWindowEditsAndSavesWhatThePhotoPathMakesFromTheSavedFeatures) {
   if (!HaveXvfb()) GTEST_SKIP() << "no xvfb-run";

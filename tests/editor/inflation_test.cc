@@ -74,7 +74,7 @@ Inflated Inflate(Mesh mesh, const InflationShape& shape, const std::vector<int>&
   r.mesh = std::move(mesh);
   InflationField field;
   const Status s =
-      InflationField::Create(shape, r.mesh.V, r.mesh.F, {}, FrontCamera(), TestOptions(), &field);
+      InflationField::Create(shape, r.mesh.V, r.mesh.F, FrontCamera(), TestOptions(), &field);
   EXPECT_TRUE(s.ok()) << s.message();
   const Status t =
       ComputeInflation(field, r.mesh.V, r.mesh.F, {}, held, TestOptions(), &r.D, &r.summary);
