@@ -136,6 +136,8 @@ class EditSession {
   void SetToleranceScale(double scale) { tolerance_scale_ = scale > 0 ? scale : 1; }
   const std::vector<Eigen::Vector2d>& stroke() const { return stroke_; }
   View pointer_view() const { return pointer_view_; }
+  /// Whether the stroke being drawn was started with `stroke` (Shift).
+  bool pointer_stroke() const { return stroke_flag_; }
   /// The tool; changing it ends the relief region being drawn on, and the inflation tool's next
   /// stroke is a silhouette.
   void SetTool(EditorTool tool);

@@ -88,10 +88,12 @@ Status InflationOptions::Check() const {
   if (max_grid_cells < 8 || max_grid_cells > 4096)
     return Status::InvalidArgument("inflation: the grid must have 8..4096 cells along its side");
   if (!(blend_mm >= 0) || !(reach_mm > 0) || !(step_mm > 0) || step_mm > reach_mm ||
-      !(pin_blend_mm >= 0) || !(surface_mm >= 0) || !(max_profile_height > 0))
+      !(pin_blend_mm >= 0) || !(seam_mm >= 0) || !(rim_mm > 0) || !(surface_mm >= 0) ||
+      !(max_profile_height > 0))
     return Status::InvalidArgument(
-        "inflation: the reach, the step (at most the reach) and the largest profile height must "
-        "be positive, the blend bands and the surface tolerance not negative");
+        "inflation: the reach, the step (at most the reach), the rim and the largest profile "
+        "height must be positive, the blend bands, the seam and the surface tolerance not "
+        "negative");
   if (!(grazing_from >= 0 && grazing_from < 1))
     return Status::InvalidArgument("inflation: grazing_from must be in [0, 1)");
   return Status::Ok();
@@ -169,6 +171,8 @@ Status InflationField::Create(const InflationShape& shape, const Eigen::MatrixXd
   f.outside_ = -f.cell_px_ * f.mm_per_px_;  // just below the middle surface
   f.front_.assign(static_cast<size_t>(f.nx_) * f.ny_, f.outside_);
   f.back_ = f.front_;
+  f.seam_.assign(f.front_.size(), 1.0);
+  const double seam_px = options.seam_mm / f.mm_per_px_;
   const DepthWindow depth(V, F, camera, f.origin_, f.cell_px_, f.nx_, f.ny_);
   if (!MiddleSurface(depth, f.nx_, f.ny_, &f.middle_))
     return Status::InvalidArgument("inflation: the silhouette is over none of the surface");
@@ -208,6 +212,12 @@ Status InflationField::Create(const InflationShape& shape, const Eigen::MatrixXd
           front += w * (ChordHeight(l.profile, t, length, ha.x(), hb.x()) - front);
           back += w * (ChordHeight(l.profile, t, length, ha.y(), hb.y()) - back);
         }
+        // The fade toward an end over the surface (along the chord).
+        const double from_a = ha.sum() > 0 ? c.y() - ya : 1e300,
+                     from_b = hb.sum() > 0 ? yb - c.y() : 1e300;
+        if (seam_px > 0)
+          f.seam_[static_cast<size_t>(j) * f.nx_ + i] =
+              SmoothStep(std::min(from_a, from_b) / seam_px);
         f.front_[static_cast<size_t>(j) * f.nx_ + i] = front;
         f.back_[static_cast<size_t>(j) * f.nx_ + i] = back;
       }
@@ -288,9 +298,12 @@ Status ComputeInflation(const InflationField& field, const Eigen::MatrixXd& V,
     // whose normal lies in the image plane (the outline), faded out toward the reach.
     const double u = t >= b ? t : t <= -b ? 0 : (t + b) * (t + b) / (4 * b);
     const double in_plane = std::sqrt(std::max(0.0, 1 - std::pow(n.dot(toward), 2)));
-    const double w = SmoothStep((in_plane - options.grazing_from) / (1 - options.grazing_from));
+    const Eigen::Vector2d px = field.camera().Project(p);
+    const double e = field.Middle(px) - field.camera().Depth(p);
+    const double w = SmoothStep((in_plane - options.grazing_from) / (1 - options.grazing_from)) *
+                     SmoothStep(1 - std::abs(e) / options.rim_mm);
     const double fade = t < 0 ? 1 - SmoothStep(2 * (-t / options.reach_mm) - 1) : 1.0;
-    double d = (1 - w) * u + w * t * fade;
+    double d = ((1 - w) * u + w * t * fade) * field.Seam(px);
     if (!held.empty() && options.pin_blend_mm > 0) {
       double nearest = std::numeric_limits<double>::infinity();
       for (const int h : held)

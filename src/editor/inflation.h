@@ -70,6 +70,12 @@ struct InflationOptions {
   /// A vertex deflates fully when its normal's part in the image plane is 1, not at all below
   /// this part (a smooth step between).
   double grazing_from = 0.5;
+  /// ... and only near the middle surface, where the view's outline is: fully on it, not at all
+  /// this far (mm) in front of or behind it (a brow under a silhouette's border is left).
+  double rim_mm = 20;
+  /// The move fades to 0 over this distance (mm, along the chord) toward a stretch of the
+  /// silhouette that lies over the surface (the hair's border on the head: no crease there).
+  double seam_mm = 12;
   /// The move fades to 0 over this distance (mm) from a held vertex.
   double pin_blend_mm = 10;
   /// A chord's end counts as over the surface when the surface there lies this far (mm) or more
@@ -110,6 +116,9 @@ class InflationField {
   /// pixel: bilinear between cell centres, negative outside the silhouette.
   double Front(const Eigen::Vector2d& px) const { return Lookup(front_, px, outside_); }
   double Back(const Eigen::Vector2d& px) const { return Lookup(back_, px, outside_); }
+  /// The fade of the move toward the silhouette's border where it lies over the surface (the
+  /// smooth step of the distance to it along the chord over seam_mm; 1 elsewhere).
+  double Seam(const Eigen::Vector2d& px) const { return Lookup(seam_, px, 1.0); }
   /// The middle surface's depth (Camera::Depth) at a pixel.
   double Middle(const Eigen::Vector2d& px) const { return Lookup(middle_, px, middle_outside_); }
   const Camera& camera() const { return camera_; }
@@ -123,7 +132,7 @@ class InflationField {
   Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();  // pixel of cell (0, 0)'s corner
   double cell_px_ = 1;
   int nx_ = 0, ny_ = 0;
-  std::vector<double> front_, back_, middle_;  // nx_ * ny_, row-major, mm
+  std::vector<double> front_, back_, middle_, seam_;  // nx_ * ny_, row-major, mm
 };
 
 /// What one inflation did.

@@ -1,5 +1,6 @@
 # viewer: the GUI module, every window of headclone: the interactive expression viewer
-# (`headclone view`, viewer) and the operator editor's window (`headclone edit`, editor_gui), both
+# (`headclone view`, viewer) and the operator editor's window (`headclone edit`, editor_gui, its
+# photo panels in editor_photo_panel), both
 # on the one window class (imgui_window: GLFW, an OpenGL 3.3 context, Dear ImGui, the mesh
 # drawer). GLFW, ImGui and OpenGL are PRIVATE here: the public headers (viewer.h, editor_gui.h)
 # name none of them, and no other module includes them. The editor's window lives here, not in
@@ -18,6 +19,6 @@ target_link_libraries(headclone_imgui_backends PUBLIC PkgConfig::IMGUI glfw Open
                       ${CMAKE_DL_LIBS})
 target_compile_options(headclone_imgui_backends PRIVATE -w)  # third-party sources
 
-add_library(headclone_viewer imgui_window.cc viewer.cc editor_gui.cc)
+add_library(headclone_viewer imgui_window.cc viewer.cc editor_gui.cc editor_photo_panel.cc)
 target_link_libraries(headclone_viewer PUBLIC headclone_animation headclone_editor
                       PRIVATE headclone_render headclone_imgui_backends)

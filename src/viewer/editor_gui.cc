@@ -10,79 +10,12 @@
 #include <future>
 
 #include "render/offscreen_renderer.h"
+#include "viewer/editor_photo_panel.h"
 #include "viewer/imgui_window.h"
 
 namespace headclone {
 
 namespace {
-
-ImVec2 Im(const Eigen::Vector2d& p) {
-  return ImVec2(static_cast<float>(p.x()), static_cast<float>(p.y()));
-}
-
-/// Point colours: the operator's blue; detections from red (unsure) to green (sure); the
-/// wireframe's predictions grey.
-ImU32 PointColour(PointSource source, double confidence) {
-  if (OperatorSource(source)) return IM_COL32(40, 120, 255, 255);
-  if (source == PointSource::kWireframe) return IM_COL32(150, 150, 150, 255);
-  const double c = std::clamp(confidence, 0.0, 1.0);
-  return IM_COL32(static_cast<int>(255 * std::min(1.0, 2 * (1 - c))),
-                  static_cast<int>(255 * std::min(1.0, 2 * c)), 40, 255);
-}
-
-/// One photo in its panel with the view's contours, points and the stroke being drawn.
-void DrawPhotoPanel(ImDrawList* dl, const EditorLayout& layout, const EditSession& session, View v,
-                    ImTextureID texture, const Image& img) {
-  const EditorLayout::Panel& p = v == View::kSide ? layout.side : layout.front;
-  dl->PushClipRect(ImVec2(p.x, p.y), ImVec2(p.x + p.w, p.y + p.h), false);
-  dl->AddImage(texture, Im(layout.ToScreen(v, {0, 0})),
-               Im(layout.ToScreen(v, {double(img.width), double(img.height)})));
-  for (const Contour* c : session.Contours(v)) {
-    std::vector<ImVec2> line;
-    for (const std::string& n : c->nodes)
-      line.push_back(Im(layout.ToScreen(v, session.Position({session.generic().FindPoint(n), v}))));
-    dl->AddPolyline(line.data(), static_cast<int>(line.size()), IM_COL32(255, 230, 90, 200),
-                    c->closed ? ImDrawFlags_Closed : 0, 1.5f);
-  }
-  for (int i = 0; i < static_cast<int>(session.features().points.size()); ++i) {
-    const PointRef r{i, v};
-    if (!session.Placed(r)) continue;
-    const ViewPoint& d = session.features().points[i].view(v);
-    const Eigen::Vector2d q = layout.ToScreen(v, session.Position(r));
-    const ImU32 col = PointColour(d.source, d.confidence);
-    if (session.Pinned(r))
-      dl->AddRectFilled(Im(q - Eigen::Vector2d(4, 4)), Im(q + Eigen::Vector2d(4, 4)), col);
-    else
-      dl->AddCircleFilled(Im(q), 3.5f, col);
-    if (session.selected() == r) dl->AddCircle(Im(q), 8.f, IM_COL32(255, 255, 255, 255), 0, 2.f);
-  }
-  // The relief region being drawn on (dashed orange), and its strokes: red pushes, green pulls.
-  if (!session.relief_region().empty() && session.relief_view() == v) {
-    std::vector<ImVec2> line;
-    for (const auto& s : session.relief_region()) line.push_back(Im(layout.ToScreen(v, s)));
-    dl->AddPolyline(line.data(), static_cast<int>(line.size()), IM_COL32(255, 150, 40, 230),
-                    ImDrawFlags_Closed, 2.f);
-    const std::vector<ReliefEdit>& r = session.reliefs();
-    if (!r.empty() && r.back().view == v && r.back().region == session.relief_region()) {
-      for (const ReliefStroke& st : r.back().strokes) {
-        line.clear();
-        for (const auto& s : st.points) line.push_back(Im(layout.ToScreen(v, s)));
-        const ImU32 col = st.mm < 0 ? IM_COL32(230, 60, 60, 230) : IM_COL32(60, 210, 90, 230);
-        if (line.size() == 1)
-          dl->AddCircleFilled(line[0], 3.f, col);
-        else
-          dl->AddPolyline(line.data(), static_cast<int>(line.size()), col, 0, 2.5f);
-      }
-    }
-  }
-  if (session.stroke().size() > 1 && session.pointer_view() == v) {
-    std::vector<ImVec2> line;
-    for (const auto& s : session.stroke()) line.push_back(Im(layout.ToScreen(v, s)));
-    dl->AddPolyline(line.data(), static_cast<int>(line.size()), IM_COL32(40, 120, 255, 255), 0,
-                    2.5f);
-  }
-  dl->PopClipRect();
-}
 
 constexpr const char* kHelp =
     "Photos\n"
@@ -97,6 +30,12 @@ constexpr const char* kHelp =
     "  drag round an area  the region (Space: a new one)\n"
     "  drag in it          push in (I) or pull out (O)\n"
     "  J, K                the brush 0.5 mm lower, higher\n"
+    "Inflation (G: on / off)\n"
+    "  drag round the hair the silhouette: the head's outline\n"
+    "                      follows it, round in section\n"
+    "  P, then drag        the profile curve: from the border\n"
+    "   (or Shift+drag)    sideways to the middle, up = higher\n"
+    "  L, drag round, drag a local region, then its profile\n"
     "Keys\n"
     "  A  pin / unpin the selected point\n"
     "  R  rerun the snakes of its contour\n"
@@ -190,6 +129,8 @@ class EditorWindow {
   void TogglePin(PointRef p);
   void Rerun();
   void ReliefKey(int key);
+  void InflationKey(int key);
+  void SayReleased(EditorTool tool, bool had_region, InflationStroke drew);
   std::string BrushName() const {
     char s[48];
     const double mm = session_->relief_mm();
@@ -218,7 +159,7 @@ class EditorWindow {
   PhotoZoom zoom_[2];
   double yaw_ = kYaw, pitch_ = 0, head_zoom_ = kZoom;
   bool help_ = false;
-  std::string message_ = "Drag a point, or draw over a contour; E: relief. H: help.";
+  std::string message_ = "Drag a point, or draw over a contour; E: relief, G: inflation. H: help.";
   int view_in_drag_ = -1;  // the panel a left drag started in: 0 front, 1 side, 2 head
   // The head's rebuild and the save run on second threads.
   std::future<Built> building_;
@@ -349,6 +290,39 @@ void EditorWindow::ReliefKey(int key) {
   Say(key == GLFW_KEY_SPACE ? "relief: draw the next region" : "relief: " + BrushName());
 }
 
+// The inflation tool's keys: G toggles it, P makes the next stroke a profile curve, L a local
+// profile's region (then its curve).
+void EditorWindow::InflationKey(int key) {
+  const bool on = session_->tool() == EditorTool::kInflation;
+  if (key == GLFW_KEY_G) {
+    session_->SetTool(on ? EditorTool::kPoints : EditorTool::kInflation);
+    Say(on ? "points and contours"
+           : "inflation: drag round the hair (a closed silhouette); P: its profile, L: a local "
+             "one");
+    return;
+  }
+  if (!on) return;
+  session_->SetInflationNext(key == GLFW_KEY_P ? InflationStroke::kProfile
+                                               : InflationStroke::kLocalRegion);
+  Say(key == GLFW_KEY_P
+          ? "inflation: draw the profile curve from the border sideways to the middle"
+          : "inflation: drag round the part of the silhouette the next profile curve shapes");
+}
+
+// The status line after a stroke of the relief or the inflation tool was taken.
+void EditorWindow::SayReleased(EditorTool tool, bool had_region, InflationStroke drew) {
+  if (tool == EditorTool::kRelief) {
+    Say(had_region && session_->relief_view() == ViewOf(view_in_drag_)
+            ? "relief: " + BrushName()
+            : "relief: region drawn; draw in it to push in (I) or pull out (O)");
+  } else if (tool == EditorTool::kInflation) {
+    Say(drew == InflationStroke::kLocalRegion ? "inflation: local region drawn; draw its profile"
+        : drew == InflationStroke::kProfile   ? "inflation: profile curve applied"
+                                              : "inflation: the head follows the silhouette; P: "
+                                                "its profile, L: a local one");
+  }
+}
+
 EditorLayout EditorWindow::Layout() const {
   return MakeEditorLayout(window_->width(), window_->height(), photos_.front.width,
                           photos_.front.height, photos_.has_side ? photos_.side.width : 0,
@@ -395,15 +369,14 @@ void EditorWindow::HandlePointer(const EditorLayout& layout) {
   }
   if (ImGui::IsMouseReleased(ImGuiMouseButton_Left) && view_in_drag_ >= 0) {
     if (view_in_drag_ < 2) {
-      const bool relief = session_->tool() == EditorTool::kRelief,
-                 had_region = !session_->relief_region().empty();
+      const bool had_region = !session_->relief_region().empty();
+      const InflationStroke drew =
+          session_->pointer_stroke() ? InflationStroke::kProfile : session_->inflation_next();
       const Status s = session_->PointerUp(layout.ToPhoto(ViewOf(view_in_drag_), mouse));
       if (!s.ok())
         Say(s.message());
-      else if (relief)
-        Say(had_region && session_->relief_view() == ViewOf(view_in_drag_)
-                ? "relief: " + BrushName()
-                : "relief: region drawn; draw in it to push in (I) or pull out (O)");
+      else
+        SayReleased(session_->tool(), had_region, drew);
     }
     view_in_drag_ = -1;
   }
@@ -453,6 +426,10 @@ void EditorWindow::HandleKeys() {
                        ImGui::IsKeyPressed(GLFW_KEY_K) || ImGui::IsKeyPressed(GLFW_KEY_SPACE))) {
     for (int k : {GLFW_KEY_E, GLFW_KEY_I, GLFW_KEY_O, GLFW_KEY_J, GLFW_KEY_K, GLFW_KEY_SPACE})
       if (ImGui::IsKeyPressed(k)) ReliefKey(k);
+  } else if (!ctrl && (ImGui::IsKeyPressed(GLFW_KEY_G) || ImGui::IsKeyPressed(GLFW_KEY_P) ||
+                       ImGui::IsKeyPressed(GLFW_KEY_L))) {
+    for (int k : {GLFW_KEY_G, GLFW_KEY_P, GLFW_KEY_L})
+      if (ImGui::IsKeyPressed(k)) InflationKey(k);
   } else if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_A)) {
     TogglePin(session_->selected());
   } else if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_R)) {
@@ -465,6 +442,7 @@ void EditorWindow::HandleKeys() {
   } else if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) {
     session_->Select(PointRef());
     session_->EndReliefRegion();
+    session_->SetInflationNext(InflationStroke::kSilhouette);
   }
 }
 
@@ -536,8 +514,9 @@ void EditorWindow::DrawSelection(const EditorLayout& layout) {
 void EditorWindow::DrawFrame(const EditorLayout& layout) {
   const int w = window_->width(), h = window_->height();
   ImDrawList* dl = ImGui::GetBackgroundDrawList();
-  DrawPhotoPanel(dl, layout, *session_, View::kFront, front_tex_, photos_.front);
-  if (photos_.has_side) DrawPhotoPanel(dl, layout, *session_, View::kSide, side_tex_, photos_.side);
+  DrawEditorPhotoPanel(dl, layout, *session_, View::kFront, front_tex_, photos_.front);
+  if (photos_.has_side)
+    DrawEditorPhotoPanel(dl, layout, *session_, View::kSide, side_tex_, photos_.side);
   DrawToolbar(layout);
   dl->AddRectFilled(ImVec2(0, h - kEditorStatusHeight), ImVec2(w, h), IM_COL32(30, 30, 34, 255));
   dl->AddText(ImVec2(8, h - kEditorStatusHeight + 5), IM_COL32(230, 230, 230, 255),
