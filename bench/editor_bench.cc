@@ -2,7 +2,8 @@
 // ../shared/data/bench/lps (renders of a real textured scan), as JSON on stdout.
 //
 // Each edit the issues name (a jaw point dragged, the chin line oversketched, a relief stroke on
-// the cheek), a rerun of one contour's snakes and an undo is timed on its own, then the head
+// the cheek, a hair silhouette inflated over the top of the head), a rerun of one contour's snakes
+// and an undo is timed on its own, then the head
 // rebuilt from the features (EditSession::BuildHead: 3D points, DFFD, the 512-pixel preview
 // texture) is timed; each
 // --repeat times (undone in between), medians reported, with the rebuild's stages. The window
@@ -28,6 +29,29 @@ namespace {
 using bench::Median;
 using bench::Percentile;
 using bench::TimeRun;
+
+// The hair silhouette of the head the session built: an ellipse through the top of the head's
+// front outline and its widest above the brows, 8 mm beyond, closed along the brows' row.
+std::vector<Eigen::Vector2d> HairOutline(const EditSession& session, const GenericHead& head) {
+  const PhotoHead& h = session.head();
+  const Camera cam = PhotoCamera(h, View::kFront);
+  const Eigen::MatrixXd P = HeadInPhotoFrame(h).V;
+  const double brows = session.Position({head.FindPoint("brow_top_l"), View::kFront}).y();
+  const std::vector<char> movable = SkinAndHairVertices(h.mesh);
+  double top = 1e300, left = 1e300, right = -1e300;
+  for (int v = 0; v < P.rows(); ++v) {
+    const Eigen::Vector2d px = cam.Project(P.row(v).transpose());
+    if (!movable[v] || px.y() > brows) continue;
+    top = std::min(top, px.y()), left = std::min(left, px.x()), right = std::max(right, px.x());
+  }
+  const double grow = 8 * cam.pixels_per_unit / h.to_generic.scale;
+  const double xc = 0.5 * (left + right), a = 0.5 * (right - left) + grow, b = brows - top + grow;
+  std::vector<Eigen::Vector2d> s;
+  for (int i = 0; i <= 200; ++i)
+    s.emplace_back(xc + a * std::cos(M_PI * i / 200), brows - b * std::sin(M_PI * i / 200));
+  for (int i = 1; i < 100; ++i) s.emplace_back(xc - a + 2 * a * i / 100, brows);
+  return s;
+}
 
 int Run(const std::string& data, int repeat) {
   GenericHead head;
@@ -67,19 +91,24 @@ int Run(const std::string& data, int repeat) {
   if (!(st = session->SetReliefRegion(View::kFront, circle)).ok()) return bench::Fail(st, 3);
   const std::vector<Eigen::Vector2d> pull = {cheek - Eigen::Vector2d(radius / 3, 0), cheek,
                                              cheek + Eigen::Vector2d(radius / 3, 0)};
+  // A hair silhouette: the upper half of an ellipse 8 mm beyond the head's top and sides above
+  // the brows, closed along the brows' row (as the operator draws round the hair).
+  const std::vector<Eigen::Vector2d> hair = HairOutline(*session, head);
   const std::vector<std::pair<std::string, std::function<Status()>>> edits = {
       {"drag_jaw_point",
        [&] { return session->MovePoint(jaw, session->Position(jaw) + Eigen::Vector2d(12, -5)); }},
       {"oversketch_chin", [&] { return session->Oversketch(View::kFront, chin); }},
       {"rerun_snakes_nose", [&] { return session->RerunSnakes(View::kFront, "nose"); }},
       {"relief_stroke_cheek", [&] { return session->AddReliefStroke(pull, 2.0); }},
+      {"inflate_hair", [&] { return session->AddInflation(View::kFront, hair); }},
   };
   nlohmann::json out;
   std::vector<double> all;
   for (const auto& named : edits) {
     const std::string& name = named.first;
     const std::function<Status()>& edit = named.second;  // captured below: no binding (clang 14)
-    std::vector<double> edit_s, build_s, points_s, deform_s, texture_s, relief_s, update_s;
+    std::vector<double> edit_s, build_s, points_s, deform_s, texture_s, relief_s, inflation_s,
+        update_s;
     for (int r = 0; r < repeat; ++r) {
       edit_s.push_back(TimeRun([&] { st = edit(); }));
       if (!st.ok()) return bench::Fail(st, 4, name);
@@ -90,6 +119,7 @@ int Run(const std::string& data, int repeat) {
       deform_s.push_back(built.seconds["deform"]);
       texture_s.push_back(built.seconds["texture"]);
       relief_s.push_back(built.seconds.count("relief") ? built.seconds["relief"] : 0.0);
+      inflation_s.push_back(built.seconds.count("inflation") ? built.seconds["inflation"] : 0.0);
       all.push_back(edit_s.back() + build_s.back());
       update_s.push_back(all.back());
       session->SetHead(std::move(built), session->revision());
@@ -101,7 +131,8 @@ int Run(const std::string& data, int repeat) {
                            {{"points", Median(points_s)},
                             {"deform", Median(deform_s)},
                             {"texture", Median(texture_s)},
-                            {"relief", Median(relief_s)}}},
+                            {"relief", Median(relief_s)},
+                            {"inflation", Median(inflation_s)}}},
                           {"update_seconds_median", Median(edit_s) + Median(build_s)},
                           {"update_seconds_p90", Percentile(update_s, 0.9)}};
   }

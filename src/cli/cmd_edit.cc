@@ -108,10 +108,12 @@ void RegisterEdit(CLI::App& app, Context& ctx) {
       "it (it becomes yours, pinned); draw over a contour to replace the stretch between the\n"
       "stroke's ends; right click or A pins and unpins; R reruns the selected contour's snakes;\n"
       "E switches to the relief tool: drag round an area, then draw in it to push it in (I) or\n"
-      "pull it out (O; J and K change the height); Space starts a new region.\n"
+      "pull it out (O; J and K change the height); Space starts a new region. G switches to the\n"
+      "inflation tool: drag round the hair and the head's outline follows the silhouette; P then\n"
+      "a stroke draws its profile curve, L a region of it that the next curve shapes.\n"
       "Ctrl+Z / Ctrl+Y undo and redo; Ctrl+S saves into --out the files `headclone photos`\n"
-      "writes (features.json included, for `photos --features`) and edits.json (the reliefs,\n"
-      "for `photos --edits`). H shows every shortcut.\n"
+      "writes (features.json included, for `photos --features`) and edits.json (the inflations\n"
+      "and reliefs, for `photos --edits`). H shows every shortcut.\n"
       "--script F.json plays recorded input events (docs/editor.md); with --frames N the run\n"
       "stops after N frames and --screenshot saves the last one.");
   cmd->add_option("--front", args->front, "Front photo (JPEG, PNG, TIFF)")->required();
@@ -120,7 +122,7 @@ void RegisterEdit(CLI::App& app, Context& ctx) {
   cmd->add_option("--features", args->features,
                   "Start from a features.json (a previous save, or `photos` output)");
   cmd->add_option("--edits", args->edits,
-                  "Start from the reliefs of an edits.json (a previous save)");
+                  "Start from the surface edits of an edits.json (a previous save)");
   cmd->add_option("--texture-size", args->pipeline.texture.size,
                   "Width and height of the saved texture.jpg in pixels")
       ->check(CLI::Range(256, 8192))

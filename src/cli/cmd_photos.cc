@@ -37,7 +37,8 @@ void RegisterPhotos(CLI::App& app, Context& ctx) {
                   "Reuse a features.json (edited: set a moved point's \"source\" to \"operator\"); "
                   "detection is skipped");
   cmd->add_option("--edits", args->edits,
-                  "Replay the reliefs of an edits.json (`headclone edit` saves one beside "
+                  "Replay the surface edits (inflations, reliefs) of an edits.json (`headclone "
+                  "edit` saves one beside "
                   "features.json) on the head; written into the folder too");
   cmd->add_option("--focal-mm", args->focal_mm,
                   "Undo a pinhole camera's perspective (first order): its 35 mm-equivalent "
