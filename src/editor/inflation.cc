@@ -192,7 +192,7 @@ Status InflationField::Create(const InflationShape& shape, const Eigen::MatrixXd
     const double x = f.origin_.x() + f.cell_px_ * (i + 0.5);
     const std::vector<double> cross = VerticalCrossings(shape.silhouette, x);
     for (size_t k = 0; k + 1 < cross.size(); k += 2) {
-      const double ya = cross[k], yb = cross[k + 1], length = (yb - ya) * f.mm_per_px_;
+      const double ya = cross[k], yb = cross[k + 1];
       if (!(yb > ya)) continue;
       const Eigen::Vector2d ha = end_heights(i, ya, 1), hb = end_heights(i, yb, -1);
       const int ja = std::max(0,
@@ -200,31 +200,33 @@ Status InflationField::Create(const InflationShape& shape, const Eigen::MatrixXd
                 jb =
                     std::min(f.ny_ - 1,
                              static_cast<int>(std::floor((yb - f.origin_.y()) / f.cell_px_ - 0.5)));
-      for (int j = ja; j <= jb; ++j) {
-        const Eigen::Vector2d c(x, f.origin_.y() + f.cell_px_ * (j + 0.5));
-        const double t = (c.y() - ya) / (yb - ya);
-        double front = ChordHeight(shape.profile, t, length, ha.x(), hb.x()),
-               back = ChordHeight(shape.profile, t, length, ha.y(), hb.y());
-        for (const LocalProfile& l : shape.local) {
-          if (!InsidePolygon(l.region, c)) continue;
-          const double w =
-              blend_px > 0 ? SmoothStep(DistanceToOutline(l.region, c) / blend_px) : 1.0;
-          front += w * (ChordHeight(l.profile, t, length, ha.x(), hb.x()) - front);
-          back += w * (ChordHeight(l.profile, t, length, ha.y(), hb.y()) - back);
-        }
-        // The fade toward an end over the surface (along the chord).
-        const double from_a = ha.sum() > 0 ? c.y() - ya : 1e300,
-                     from_b = hb.sum() > 0 ? yb - c.y() : 1e300;
-        if (seam_px > 0)
-          f.seam_[static_cast<size_t>(j) * f.nx_ + i] =
-              SmoothStep(std::min(from_a, from_b) / seam_px);
-        f.front_[static_cast<size_t>(j) * f.nx_ + i] = front;
-        f.back_[static_cast<size_t>(j) * f.nx_ + i] = back;
-      }
+      for (int j = ja; j <= jb; ++j) f.FillCell(shape, i, j, ya, yb, ha, hb, blend_px, seam_px);
     }
   }
   *field = std::move(f);
   return Status::Ok();
+}
+
+void InflationField::FillCell(const InflationShape& shape, int i, int j, double ya, double yb,
+                              const Eigen::Vector2d& ha, const Eigen::Vector2d& hb, double blend_px,
+                              double seam_px) {
+  const Eigen::Vector2d c = origin_ + cell_px_ * Eigen::Vector2d(i + 0.5, j + 0.5);
+  const double t = (c.y() - ya) / (yb - ya), length = (yb - ya) * mm_per_px_;
+  double front = ChordHeight(shape.profile, t, length, ha.x(), hb.x()),
+         back = ChordHeight(shape.profile, t, length, ha.y(), hb.y());
+  for (const LocalProfile& l : shape.local) {
+    if (!InsidePolygon(l.region, c)) continue;
+    const double w = blend_px > 0 ? SmoothStep(DistanceToOutline(l.region, c) / blend_px) : 1.0;
+    front += w * (ChordHeight(l.profile, t, length, ha.x(), hb.x()) - front);
+    back += w * (ChordHeight(l.profile, t, length, ha.y(), hb.y()) - back);
+  }
+  const size_t k = static_cast<size_t>(j) * nx_ + i;
+  // The fade toward an end over the surface (along the chord).
+  const double from_a = ha.sum() > 0 ? c.y() - ya : 1e300,
+               from_b = hb.sum() > 0 ? yb - c.y() : 1e300;
+  if (seam_px > 0) seam_[k] = SmoothStep(std::min(from_a, from_b) / seam_px);
+  front_[k] = front;
+  back_[k] = back;
 }
 
 double InflationField::Lookup(const std::vector<double>& h, const Eigen::Vector2d& px,

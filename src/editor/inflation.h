@@ -125,6 +125,11 @@ class InflationField {
 
  private:
   double Lookup(const std::vector<double>& h, const Eigen::Vector2d& px, double outside) const;
+  // The heights and the seam's fade at cell (i, j) of the chord from row ya to row yb, its ends
+  // (front, back) ha and hb mm over the surface.
+  void FillCell(const InflationShape& shape, int i, int j, double ya, double yb,
+                const Eigen::Vector2d& ha, const Eigen::Vector2d& hb, double blend_px,
+                double seam_px);
   Camera camera_;
   double outside_ = 0;         // the heights off the silhouette: minus a cell
   double middle_outside_ = 0;  // the middle surface beyond the grid: its mean

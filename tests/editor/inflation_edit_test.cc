@@ -60,6 +60,37 @@ class InflationEditor : public Editor {
     for (size_t i = 1; i < stroke.size(); ++i) session_->PointerMove(stroke[i]);
     return session_->PointerUp(stroke.back());
   }
+  /// The outline in `view` follows the last silhouette over the cap (above row `yc`): no vertex
+  /// beyond it, the vertices that made the outline before (their normals in the image plane, on
+  /// the middle surface) on the drawn border, within 2.5 mm (most within 1 mm), the top reached.
+  void ExpectOutlineOnSilhouette(const PhotoHead& before, View view, double yc) {
+    const Projected p = Project(before, view), q = Project(session_->head(), view);
+    const InflationShape& shape = session_->inflations().back().shape;
+    const std::vector<Eigen::Vector2d>& drawn = shape.silhouette;
+    InflationField field;
+    const Camera cam = MeshFrameCamera(before, view);
+    ASSERT_TRUE(
+        InflationField::Create(shape, before.mesh.V, before.mesh.F, cam, InflationOptions(), &field)
+            .ok());
+    const Eigen::MatrixXd N = ComputeVertexNormals(before.mesh.V, before.mesh.F);
+    const Eigen::Vector3d toward = cam.rotation.row(2).transpose();
+    int rim = 0;
+    for (size_t v = 0; v < q.px.size(); ++v) {
+      if (!q.movable[v] || p.px[v].y() > yc - 20) continue;
+      const double d = DistanceToOutline(drawn, q.px[v]);
+      if (!InsidePolygon(drawn, q.px[v])) EXPECT_LT(d, 2.0) << v;
+      const Eigen::Vector3d x = before.mesh.V.row(v).transpose();
+      if (std::abs(N.row(v).dot(toward)) < 0.1 &&
+          std::abs(field.Middle(p.px[v]) - cam.Depth(x)) < 2) {
+        EXPECT_LT(d, 2.5 * cam.pixels_per_unit) << v;
+        ++rim;
+      }
+    }
+    EXPECT_GT(rim, 10);
+    Eigen::Vector2d dlo = drawn[0];
+    for (const auto& d : drawn) dlo = dlo.cwiseMin(d);
+    EXPECT_NEAR(q.lo.y(), dlo.y(), 3.0) << "the top";
+  }
   /// A quarter of the profile 1 - s^4 (flat on top), from the border to the middle, 100 pixels.
   static std::vector<Eigen::Vector2d> FlatProfileSketch() {
     std::vector<Eigen::Vector2d> s;
@@ -86,33 +117,7 @@ TEST_F(InflationEditor, AHairSilhouetteMovesTheHeadsOutlineOntoItAndUndoRestores
   ASSERT_TRUE(session_->Rebuild().ok());
   const PhotoHead& after = session_->head();
   const Projected q = Project(after, View::kFront);
-  // The outline in the front view follows the silhouette over the cap: no vertex beyond it, and
-  // the vertices that made the outline (their normals in the image plane, on the middle surface)
-  // on the drawn border, within 2.5 mm (most within 1 mm); the top reached.
-  const std::vector<Eigen::Vector2d>& drawn = session_->inflations()[0].shape.silhouette;
-  InflationField field;
-  const Camera cam = MeshFrameCamera(before, View::kFront);
-  ASSERT_TRUE(InflationField::Create(session_->inflations()[0].shape, before.mesh.V, before.mesh.F,
-                                     cam, InflationOptions(), &field)
-                  .ok());
-  const Eigen::MatrixXd N = ComputeVertexNormals(before.mesh.V, before.mesh.F);
-  const Eigen::Vector3d toward = cam.rotation.row(2).transpose();
-  int rim = 0;
-  for (size_t v = 0; v < q.px.size(); ++v) {
-    if (!q.movable[v] || p.px[v].y() > yc - 20) continue;
-    const double d = DistanceToOutline(drawn, q.px[v]);
-    if (!InsidePolygon(drawn, q.px[v])) EXPECT_LT(d, 2.0) << v;
-    const Eigen::Vector3d x = before.mesh.V.row(v).transpose();
-    if (std::abs(N.row(v).dot(toward)) < 0.1 &&
-        std::abs(field.Middle(p.px[v]) - cam.Depth(x)) < 2) {
-      EXPECT_LT(d, 2.5 * cam.pixels_per_unit) << v;
-      ++rim;
-    }
-  }
-  EXPECT_GT(rim, 10);
-  Eigen::Vector2d dlo = drawn[0];
-  for (const auto& d : drawn) dlo = dlo.cwiseMin(d);
-  EXPECT_NEAR(q.lo.y(), dlo.y(), 3.0) << "the top";
+  ExpectOutlineOnSilhouette(before, View::kFront, yc);
   // The face, well below the cap, does not move.
   const double mm_per_px =
       before.to_generic.scale / PhotoCamera(before, View::kFront).pixels_per_unit;
@@ -132,6 +137,18 @@ TEST_F(InflationEditor, AHairSilhouetteMovesTheHeadsOutlineOntoItAndUndoRestores
   ASSERT_TRUE(session_->Redo());
   ASSERT_TRUE(session_->Rebuild().ok());
   EXPECT_TRUE(session_->head().mesh.V == inflated);
+}
+
+TEST_F(InflationEditor, InTheSidePhotoTheProfilesOutlineFollowsTheSilhouette) {
+  // The hair's volume behind and above the head, drawn on the profile photo.
+  const PhotoHead before = session_->head();
+  const Projected p = Project(before, View::kSide);
+  double yc = 0;
+  session_->SetTool(EditorTool::kInflation);
+  ASSERT_TRUE(Draw(View::kSide, HairSilhouette(p, 10, &yc)).ok());
+  EXPECT_EQ(session_->inflations()[0].view, View::kSide);
+  ASSERT_TRUE(session_->Rebuild().ok());
+  ExpectOutlineOnSilhouette(before, View::kSide, yc);
 }
 
 TEST_F(InflationEditor, AProfileCurveReshapesTheLastInflationGloballyOrLocally) {
