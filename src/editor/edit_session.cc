@@ -538,6 +538,8 @@ bool EditSession::Step(std::vector<EditState>* from, std::vector<EditState>* to)
   to->push_back(std::move(state_));
   state_ = std::move(from->back());
   from->pop_back();
+  // A local region or a pending profile curve was for the inflations as they were.
+  SetInflationNext(InflationStroke::kSilhouette);
   ++revision_;
   return true;
 }

@@ -196,6 +196,8 @@ class EditSession {
   /// other view.
   Status SetInflationLocalRegion(View view, const std::vector<Eigen::Vector2d>& outline);
   const std::vector<Eigen::Vector2d>& local_region() const { return local_region_; }
+  /// Undo and redo (refused during a drag); the inflation tool's next stroke is a silhouette
+  /// again.
   bool Undo();
   bool Redo();
   bool can_undo() const { return !undo_.empty(); }
