@@ -44,7 +44,7 @@ std::vector<std::pair<int, int>> BoundaryEdges(const Mesh& mesh, const std::vect
 }
 
 // The boundary loop through the lowest boundary vertex (the neck's cut): its edges.
-std::vector<std::pair<int, int>> NeckCut(const Mesh& mesh, const Eigen::MatrixXd& V,
+std::vector<std::pair<int, int>> NeckCut(const Eigen::MatrixXd& V,
                                          const std::vector<std::pair<int, int>>& boundary) {
   if (boundary.empty()) return {};
   std::vector<int> parent(V.rows());
@@ -62,7 +62,6 @@ std::vector<std::pair<int, int>> NeckCut(const Mesh& mesh, const Eigen::MatrixXd
   std::vector<std::pair<int, int>> cut;
   for (const auto& e : boundary)
     if (find(e.first) == find(lowest)) cut.push_back(e);
-  (void)mesh;
   return cut;
 }
 
@@ -248,7 +247,7 @@ Status SilhouetteFitOptions::Check() const {
 ContourDistance MeasureContourDistance(const Mesh& mesh, const Eigen::MatrixXd& V,
                                        const SilhouetteView& view) {
   const std::vector<char> outer = OuterFaces(mesh);
-  const auto cut = NeckCut(mesh, V, BoundaryEdges(mesh, outer));
+  const auto cut = NeckCut(V, BoundaryEdges(mesh, outer));
   const Projection p = Project(mesh, outer, cut, V, view, 1);
   return Distance(p, PhotoDistance(view, cv::boundingRect(p.mask), 8), view);
 }
@@ -260,7 +259,8 @@ Status SilhouetteFit::Create(const Mesh& generic, const SilhouetteFitOptions& op
   const int n = generic.num_vertices();
   fit->generic_ = &generic;
   fit->options_ = options;
-  const std::vector<char> outer = OuterFaces(generic);
+  fit->outer_ = OuterFaces(generic);
+  const std::vector<char>& outer = fit->outer_;
   fit->slot_.assign(n, -1);
   fit->movable_.clear();
   std::vector<std::vector<int>> ring(n);
@@ -283,8 +283,10 @@ Status SilhouetteFit::Create(const Mesh& generic, const SilhouetteFitOptions& op
   // Rim vertices must keep two rings away from the surface's openings (the neck's cut, the eyes,
   // the mouth): the outline there is the opening's, not the head's.
   fit->rim_allowed_.assign(n, 1);
+  const std::vector<std::pair<int, int>> boundary = BoundaryEdges(generic, outer);
+  fit->neck_cut_ = NeckCut(generic.V, boundary);
   std::vector<int> near;
-  for (const auto& [a, b] : BoundaryEdges(generic, outer)) near.push_back(a), near.push_back(b);
+  for (const auto& [a, b] : boundary) near.push_back(a), near.push_back(b);
   for (int r = 0; r < 2; ++r) {
     std::vector<int> next;
     for (int v : near)
@@ -315,8 +317,8 @@ void SilhouetteFit::Prepare(const std::vector<SilhouetteView>& given, const Eige
                             std::vector<SilhouetteView>* views, std::vector<cv::Mat1f>* photo,
                             SilhouetteFitSummary* sum) const {
   const Mesh& mesh = *generic_;
-  const std::vector<char> outer = OuterFaces(mesh);
-  const auto cut = NeckCut(mesh, V, BoundaryEdges(mesh, outer));
+  const std::vector<char>& outer = outer_;
+  const auto& cut = neck_cut_;
   for (const SilhouetteView& view : given) {
     const Projection p0 = Project(mesh, outer, cut, V, view, options_.rim_band_px);
     const int margin = Margin(view, V, options_.max_offset_mm);
@@ -344,8 +346,8 @@ void SilhouetteFit::Apply(const std::vector<SilhouetteView>& given_views,
                           const std::vector<int>& anchors, Eigen::MatrixXd* V,
                           SilhouetteFitSummary* summary) const {
   const Mesh& mesh = *generic_;
-  const std::vector<char> outer = OuterFaces(mesh);
-  const auto cut = NeckCut(mesh, *V, BoundaryEdges(mesh, outer));
+  const std::vector<char>& outer = outer_;
+  const auto& cut = neck_cut_;
   const int m = static_cast<int>(movable_.size());
   const Eigen::MatrixXd start = *V;
   std::vector<char> anchored(V->rows(), 0);

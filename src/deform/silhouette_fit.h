@@ -24,6 +24,7 @@
 
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -118,8 +119,10 @@ class SilhouetteFit {
                SilhouetteFitSummary* summary) const;
   const Mesh* generic_ = nullptr;
   SilhouetteFitOptions options_;
-  std::vector<int> movable_;  ///< skin and hair vertices, in order
-  std::vector<int> slot_;     ///< per vertex: its index in movable_, -1 when it stays
+  std::vector<char> outer_;  ///< per face: skin or hair (the outline's and the movable ones)
+  std::vector<std::pair<int, int>> neck_cut_;  ///< the neck's boundary loop, its edges
+  std::vector<int> movable_;                   ///< skin and hair vertices, in order
+  std::vector<int> slot_;  ///< per vertex: its index in movable_, -1 when it stays
   std::vector<char>
       rim_allowed_;  ///< per vertex: may be a rim vertex (not on the surface's openings)
   Eigen::SparseMatrix<double> smooth_;  ///< smoothness * L^T L, over movable_
