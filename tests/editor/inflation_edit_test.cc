@@ -78,7 +78,9 @@ class InflationEditor : public Editor {
     for (size_t v = 0; v < q.px.size(); ++v) {
       if (!q.movable[v] || p.px[v].y() > yc - 20) continue;
       const double d = DistanceToOutline(drawn, q.px[v]);
-      if (!InsidePolygon(drawn, q.px[v])) EXPECT_LT(d, 2.0) << v;
+      if (!InsidePolygon(drawn, q.px[v])) {
+        EXPECT_LT(d, 2.0) << v;
+      }
       const Eigen::Vector3d x = before.mesh.V.row(v).transpose();
       if (std::abs(N.row(v).dot(toward)) < 0.1 &&
           std::abs(field.Middle(p.px[v]) - cam.Depth(x)) < 2) {
@@ -123,8 +125,9 @@ TEST_F(InflationEditor, AHairSilhouetteMovesTheHeadsOutlineOntoItAndUndoRestores
       before.to_generic.scale / PhotoCamera(before, View::kFront).pixels_per_unit;
   int moved = 0;
   for (int v = 0; v < before.mesh.V.rows(); ++v) {
-    if (p.px[v].y() > yc + 70 / mm_per_px)
+    if (p.px[v].y() > yc + 70 / mm_per_px) {
       EXPECT_TRUE(after.mesh.V.row(v) == before.mesh.V.row(v)) << v;
+    }
     moved += after.mesh.V.row(v) != before.mesh.V.row(v);
   }
   EXPECT_GT(moved, 100);
@@ -201,7 +204,9 @@ TEST_F(InflationEditor, AProfileCurveReshapesTheLastInflationGloballyOrLocally) 
   // Only the left of the cap changed: the right of the head is as with the global edit.
   int changed = 0;
   for (int v = 0; v < local.rows(); ++v) {
-    if (p.px[v].x() > xl + 60) EXPECT_TRUE(local.row(v) == flat.row(v)) << v;
+    if (p.px[v].x() > xl + 60) {
+      EXPECT_TRUE(local.row(v) == flat.row(v)) << v;
+    }
     changed += local.row(v) != flat.row(v);
   }
   EXPECT_GT(changed, 10);
