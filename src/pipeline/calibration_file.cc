@@ -17,7 +17,7 @@ using nlohmann::json;
 namespace {
 
 constexpr const char* kFormat = "headclone detection calibration";
-constexpr int kVersion = 1;
+constexpr int kVersion = 2;  // 2: the frames' corrections (pixel_frame.h)
 
 // FNV-1a, 64 bits: over the bytes of the values added, each array preceded by its sizes.
 class Fnv1a {
@@ -60,8 +60,21 @@ json ModelFile(const std::string& path) {
 
 json Pair(const Eigen::Vector2d& v) { return json::array({v.x(), v.y()}); }
 
+json Correction(const FrameCorrection& c) {
+  return json::array({c.scale, c.offset_mm.x(), c.offset_mm.y()});
+}
+
+FrameCorrection ReadCorrection(const json& j) {
+  FrameCorrection c;
+  c.scale = j.at(0).get<double>();
+  c.offset_mm = {j.at(1).get<double>(), j.at(2).get<double>()};
+  return c;
+}
+
 bool Finite(const PhotoCalibration& c) {
   if (!std::isfinite(c.yaw_bias_degrees)) return false;
+  for (const FrameCorrection* f : {&c.front_frame, &c.side_frame})
+    if (!std::isfinite(f->scale) || !f->offset_mm.allFinite() || !(f->scale > -0.5)) return false;
   for (const auto& [mark, bias] : c.normalize.side_height_bias_mm)
     if (!std::isfinite(bias)) return false;
   for (const auto* points : {&c.detection.front, &c.detection.side})
@@ -76,6 +89,8 @@ bool ReadEntry(const json& e, const GenericHead& head, PhotoCalibration* c) {
   if (points.size() != head.points.size()) return false;
   PhotoCalibration r;
   r.yaw_bias_degrees = e.at("yaw_bias_degrees").get<double>();
+  r.front_frame = ReadCorrection(e.at("front_frame"));
+  r.side_frame = ReadCorrection(e.at("side_frame"));
   for (const auto& [mark, bias] : e.at("side_height_bias_mm").items())
     r.normalize.side_height_bias_mm[mark] = bias.get<double>();
   for (size_t i = 0; i < points.size(); ++i) {
@@ -191,6 +206,8 @@ Status WriteCalibrationFile(const std::string& path, const GenericHead& head,
     }
     calibrations.push_back({{"key", json::parse(e.key)},
                             {"yaw_bias_degrees", c.yaw_bias_degrees},
+                            {"front_frame", Correction(c.front_frame)},
+                            {"side_frame", Correction(c.side_frame)},
                             {"side_height_bias_mm", c.normalize.side_height_bias_mm},
                             {"points", std::move(points)}});
   }

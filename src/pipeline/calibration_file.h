@@ -21,6 +21,7 @@
 #include "core/generic_head.h"
 #include "features/photo_features.h"
 #include "normalize/photo_normalize.h"
+#include "pipeline/pixel_frame.h"
 
 namespace headclone {
 
@@ -30,10 +31,13 @@ struct PhotoCalibration {
   NormalizeCalibration normalize;
   DetectionCalibration detection;
   double yaw_bias_degrees = 0;
+  /// Where the frames' millimetres truly are in the generic head's own photos (pixel_frame.h).
+  FrameCorrection front_frame, side_frame;
   bool operator==(const PhotoCalibration& o) const {
     return normalize.side_height_bias_mm == o.normalize.side_height_bias_mm &&
            detection.front == o.detection.front && detection.side == o.detection.side &&
-           yaw_bias_degrees == o.yaw_bias_degrees;
+           yaw_bias_degrees == o.yaw_bias_degrees && front_frame == o.front_frame &&
+           side_frame == o.side_frame;
   }
 };
 

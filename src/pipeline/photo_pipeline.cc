@@ -188,6 +188,28 @@ Status PhotoPipeline::Calibrate(const SubjectPhotos& photos) {
   DetectedFeatures detected;
   if (!(s = DetectPhotoFeatures(head, normalized, &detected, options_.features)).ok()) return s;
   calibration_.detection = CalibrateDetection(head, normalized, detected);
+  // Where the cameras truly saw the feature points, in the frames' millimetres, against where
+  // the 3D stage puts them there (pixel_frame.h): the generic head's points brought back from
+  // its own space into the frames.
+  std::vector<FeatureObservation> obs = detected.Observations(normalized, &calibration_.detection);
+  UndoPerspective(head, normalized, &obs);
+  PhotoHead built;
+  if (!(s = Points(obs, &built)).ok()) return s;
+  std::vector<Eigen::Vector2d> front_model, front_seen, side_model, side_seen;
+  for (size_t i = 0; i < head.points.size(); ++i) {
+    const Eigen::Vector3d g = head.PointPosition(static_cast<int>(i));
+    const Eigen::Vector3d m = built.to_generic.Invert(g.transpose()).row(0).transpose();
+    front_model.emplace_back(m.x(), m.y());
+    front_seen.push_back(normalized.front_frame.ToModel(photos.front_camera.Project(g)));
+    if (!normalized.has_side || normalized.side_m.pitch_corrected) continue;
+    Eigen::Vector2d t = photos.side_camera.Project(g);
+    if (normalized.side_frame.mirrored) t.x() = normalized.side.width - t.x();
+    side_model.emplace_back(m.z(), m.y());
+    side_seen.push_back(normalized.side_frame.ToModel(t));
+  }
+  if (!normalized.front_m.roll_corrected)
+    calibration_.front_frame = FitFrameCorrection(front_model, front_seen);
+  calibration_.side_frame = FitFrameCorrection(side_model, side_seen);
   // The generic head photographed square on: what the yaw measure reads there is its bias.
   calibration_.yaw_bias_degrees = MeasureYawDegrees(normalized, 1.0, silhouette_lever_);
   return Status::Ok();
@@ -262,8 +284,10 @@ void PhotoPipeline::Deform(PhotoHead* r) const {
 
 void PhotoPipeline::FitSilhouettes(PhotoHead* r) const {
   const auto t = std::chrono::steady_clock::now();
-  const std::vector<SilhouetteView> views =
-      PhotoSilhouetteViews(*head_, r->photos, r->to_generic, r->fitted_points, r->proportions);
+  const std::vector<SilhouetteView> views = PhotoSilhouetteViews(
+      *head_, r->photos, PixelFrame(r->photos.front_frame, calibration_.front_frame),
+      PixelFrame(r->photos.side_frame, calibration_.side_frame), r->to_generic, r->fitted_points,
+      r->proportions);
   if (!options_.fit_silhouettes) {
     r->silhouettes = silhouette_fit_.Measure(views, r->mesh.V);
     r->seconds["silhouettes"] = Since(t);
@@ -397,8 +421,15 @@ Status PhotoPipeline::Points(const std::vector<FeatureObservation>& observations
 Status PhotoPipeline::Texture(PhotoHead* result, const PhotoTexturer* texturer) const {
   PhotoHead& r = *result;
   const auto t = std::chrono::steady_clock::now();
+  // The texture reads the photos through the frames as their pixels see the head; the frames
+  // the detections were measured in are put back afterwards.
+  r.front_pixels = PixelFrame(r.photos.front_frame, calibration_.front_frame);
+  r.side_pixels = PixelFrame(r.photos.side_frame, calibration_.side_frame);
+  const ViewFrame measured_front = r.photos.front_frame, measured_side = r.photos.side_frame;
+  r.photos.front_frame = r.front_pixels, r.photos.side_frame = r.side_pixels;
   Status s = (texturer ? *texturer : texturer_)
                  .Apply(r.photos, r.points3d.points, r.mesh, r.to_generic, &r.texture);
+  r.photos.front_frame = measured_front, r.photos.side_frame = measured_side;
   if (!s.ok()) return s;
   r.mesh = std::move(r.texture.mesh);
   r.texture.mesh = Mesh();
@@ -413,7 +444,11 @@ Mesh HeadInPhotoFrame(const PhotoHead& r) {
 }
 
 Camera PhotoCamera(const PhotoHead& r, View view) {
-  const ViewFrame& fr = view == View::kFront ? r.photos.front_frame : r.photos.side_frame;
+  // The frames as the photos' pixels see the head (those of the measurements before the texture
+  // stage set them).
+  const bool set = r.front_pixels.width > 0;
+  const ViewFrame& fr = view == View::kFront ? (set ? r.front_pixels : r.photos.front_frame)
+                                             : (set ? r.side_pixels : r.photos.side_frame);
   Camera cam;
   cam.width = fr.width, cam.height = fr.height;
   cam.rotation = ViewRotation(view);

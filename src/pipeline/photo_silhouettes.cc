@@ -38,6 +38,7 @@ bool Predicted(const HeadProportions& p, const char* part) {
 
 std::vector<SilhouetteView> PhotoSilhouetteViews(const GenericHead& head,
                                                  const NormalizedPhotos& photos,
+                                                 const ViewFrame& front, const ViewFrame& side,
                                                  const Similarity& to_generic,
                                                  const Eigen::MatrixXd& fitted_points,
                                                  const HeadProportions& proportions) {
@@ -55,7 +56,7 @@ std::vector<SilhouetteView> PhotoSilhouetteViews(const GenericHead& head,
   };
   std::vector<SilhouetteView> views;
   {
-    const ViewFrame ff = photos.front_frame;
+    const ViewFrame ff = front;
     SilhouetteView v;
     v.name = "front";
     const FrontMeasurements& m = photos.front_m;
@@ -73,7 +74,7 @@ std::vector<SilhouetteView> PhotoSilhouetteViews(const GenericHead& head,
     views.push_back(std::move(v));
   }
   if (photos.has_side) {
-    const ViewFrame sf = photos.side_frame;
+    const ViewFrame sf = side;
     SilhouetteView v;
     v.name = "side";
     const SideMeasurements& m = photos.side_m;

@@ -13,11 +13,13 @@
 
 namespace headclone {
 
-/// The front view, and the side view when there is a side photo. `to_generic` maps the photos'
-/// frames into the head's space; `fitted_points` (#points by 3, the head's space) place the
-/// limit of a predicted top of the head.
+/// The front view, and the side view when there is a side photo. `front` and `side` map the
+/// frames' millimetres to the photos' pixels (PixelFrame of the photos' frames); `to_generic`
+/// maps the frames into the head's space; `fitted_points` (#points by 3, the head's space) place
+/// the limit of a predicted top of the head.
 std::vector<SilhouetteView> PhotoSilhouetteViews(const GenericHead& head,
                                                  const NormalizedPhotos& photos,
+                                                 const ViewFrame& front, const ViewFrame& side,
                                                  const Similarity& to_generic,
                                                  const Eigen::MatrixXd& fitted_points,
                                                  const HeadProportions& proportions);

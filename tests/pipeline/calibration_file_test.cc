@@ -120,10 +120,10 @@ TEST_F(CalibrationFile, MissingAndBrokenFilesAreNamed) {
   s = ReadCalibrationFile(dir.path("broken.json"), *head_, key, &c, &found);
   EXPECT_NE(s.message().find(dir.path("broken.json") + ": malformed"), std::string::npos)
       << s.message();
-  std::ofstream(dir.path("v2.json"))
-      << R"({"format": "headclone detection calibration", "version": 2})";
-  s = ReadCalibrationFile(dir.path("v2.json"), *head_, key, &c, &found);
-  EXPECT_NE(s.message().find(": not a version 1 headclone detection calibration file"),
+  std::ofstream(dir.path("v1.json"))
+      << R"({"format": "headclone detection calibration", "version": 1})";
+  s = ReadCalibrationFile(dir.path("v1.json"), *head_, key, &c, &found);
+  EXPECT_NE(s.message().find(": not a version 2 headclone detection calibration file"),
             std::string::npos)
       << s.message();
   EXPECT_FALSE(found);

@@ -514,8 +514,7 @@ namespace headclone {
 namespace {
 
 // The outline distances are measured on every clone; the fit (opt-in) lays the outlines on the
-// photos: a known subject's outlines come 3 times closer in both views, and the frames' common
-// offset is found on the generic head's own photos (the head placed by calibrated points).
+// photos closer still.
 TEST_F(PhotoPath, SilhouetteDistancesAreMeasuredAndTheFitLaysOutlinesOnThePhotos) {
   RandomSubject subject;
   SubjectPhotos photos;
@@ -537,8 +536,12 @@ TEST_F(PhotoPath, SilhouetteDistancesAreMeasuredAndTheFitLaysOutlinesOnThePhotos
   for (size_t k = 0; k < 2; ++k) {
     const auto& v = fitted.silhouettes.views[k];
     EXPECT_NEAR(v.before.mean_px, measured.silhouettes.views[k].before.mean_px, 1e-9);
-    EXPECT_LT(v.after.mean_px, v.before.mean_px / 2.5) << v.name;
-    EXPECT_LT(v.after.p90_px, v.before.p90_px / 2) << v.name;
+    // Through the frames as the pixels see the head, the DFFD's outline is within a few pixels
+    // (it was 7 px off through the measurement frames) and the fit brings it closer still.
+    EXPECT_LT(v.before.mean_px, 3.0) << v.name;
+    EXPECT_LT(v.offset_px.norm(), 3.0) << v.name;
+    EXPECT_LT(v.after.mean_px, 0.8 * v.before.mean_px) << v.name;
+    EXPECT_LE(v.after.p90_px, v.before.p90_px) << v.name;
     EXPECT_GT(v.rim_vertices, 100) << v.name;
   }
   // Still a clone: within 0.3 mm of the unfitted one's error.
@@ -546,5 +549,49 @@ TEST_F(PhotoPath, SilhouetteDistancesAreMeasuredAndTheFitLaysOutlinesOnThePhotos
             MedianError(measured.mesh.V, subject.mesh.V) + 0.3);
 }
 
+}  // namespace
+}  // namespace headclone
+
+namespace headclone {
+namespace {
+// The texture reads each vertex where the photo shows it: through the frames as the photos'
+// pixels see the head (PixelFrame, the calibration's common offset taken back), a feature
+// point's vertex maps to within 2 pixels of where the studio camera saw it, on the generic head's
+// own photos and on known subjects. The frames the detections are measured in are 5-9 pixels off.
+TEST_F(PhotoPath, TheTextureReadsTheHeadWhereThePhotosShowIt) {
+  for (unsigned seed : {0u, 1u, 5u}) {
+    Mesh truth = head_->mesh;
+    if (seed > 0) {
+      RandomSubject subject;
+      ASSERT_TRUE(generator_.Make(seed, {}, &subject).ok());
+      truth = subject.mesh;
+    }
+    SubjectPhotos photos;
+    ASSERT_TRUE(RenderSubjectPhotos(renderer_.get(), truth, 1024, &photos).ok());
+    PhotoHead r;
+    ASSERT_TRUE(pipeline_->Run(photos.front, photos.side, &r).ok());
+    ASSERT_FALSE(r.photos.side_frame.mirrored);
+    // Median over the feature points' vertices: look-up pixel minus true pixel, per coordinate.
+    std::array<std::vector<double>, 4> pixels, measured;
+    for (const FeaturePoint& f : head_->points) {
+      const Eigen::Vector3d P = r.to_generic.Invert(r.mesh.V.row(f.vertex)).row(0).transpose();
+      const Eigen::Vector2d tf = photos.front_camera.Project(truth.V.row(f.vertex).transpose());
+      const Eigen::Vector2d ts = photos.side_camera.Project(truth.V.row(f.vertex).transpose());
+      const Eigen::Vector2d lf = r.front_pixels.ToPixel({P.x(), P.y()}) - tf;
+      const Eigen::Vector2d ls = r.side_pixels.ToPixel({P.z(), P.y()}) - ts;
+      const Eigen::Vector2d mf = r.photos.front_frame.ToPixel({P.x(), P.y()}) - tf;
+      for (int c = 0; c < 2; ++c) {
+        pixels[c].push_back(lf[c]), pixels[2 + c].push_back(ls[c]);
+        measured[c].push_back(mf[c]);
+      }
+    }
+    auto median = [](std::vector<double> a) {
+      std::nth_element(a.begin(), a.begin() + a.size() / 2, a.end());
+      return a[a.size() / 2];
+    };
+    for (int k = 0; k < 4; ++k) EXPECT_LT(std::abs(median(pixels[k])), 2.0) << seed << " " << k;
+    EXPECT_GT(std::hypot(median(measured[0]), median(measured[1])), 5.0) << seed;
+  }
+}
 }  // namespace
 }  // namespace headclone
