@@ -284,10 +284,9 @@ void PhotoPipeline::Deform(PhotoHead* r) const {
 
 void PhotoPipeline::FitSilhouettes(PhotoHead* r) const {
   const auto t = std::chrono::steady_clock::now();
-  const std::vector<SilhouetteView> views = PhotoSilhouetteViews(
-      *head_, r->photos, PixelFrame(r->photos.front_frame, calibration_.front_frame),
-      PixelFrame(r->photos.side_frame, calibration_.side_frame), r->to_generic, r->fitted_points,
-      r->proportions);
+  const std::vector<SilhouetteView> views =
+      PhotoSilhouetteViews(*head_, r->photos, r->front_pixels, r->side_pixels, r->to_generic,
+                           r->fitted_points, r->proportions);
   if (!options_.fit_silhouettes) {
     r->silhouettes = silhouette_fit_.Measure(views, r->mesh.V);
     r->seconds["silhouettes"] = Since(t);
@@ -387,6 +386,9 @@ Status PhotoPipeline::Rebuild(PhotoHead* result, const PhotoTexturer* texturer) 
     for (const auto& w : r.proportions.warnings) r.points3d.warnings.push_back(w);
   }
   r.seconds["points"] = Since(t);
+  // What maps the head back into the photos from here on (pixel_frame.h).
+  r.front_pixels = PixelFrame(r.photos.front_frame, calibration_.front_frame);
+  r.side_pixels = PixelFrame(r.photos.side_frame, calibration_.side_frame);
   Deform(&r);
   FitSilhouettes(&r);
   if (!(s = Texture(&r, texturer)).ok()) return s;
@@ -421,15 +423,9 @@ Status PhotoPipeline::Points(const std::vector<FeatureObservation>& observations
 Status PhotoPipeline::Texture(PhotoHead* result, const PhotoTexturer* texturer) const {
   PhotoHead& r = *result;
   const auto t = std::chrono::steady_clock::now();
-  // The texture reads the photos through the frames as their pixels see the head; the frames
-  // the detections were measured in are put back afterwards.
-  r.front_pixels = PixelFrame(r.photos.front_frame, calibration_.front_frame);
-  r.side_pixels = PixelFrame(r.photos.side_frame, calibration_.side_frame);
-  const ViewFrame measured_front = r.photos.front_frame, measured_side = r.photos.side_frame;
-  r.photos.front_frame = r.front_pixels, r.photos.side_frame = r.side_pixels;
   Status s = (texturer ? *texturer : texturer_)
-                 .Apply(r.photos, r.points3d.points, r.mesh, r.to_generic, &r.texture);
-  r.photos.front_frame = measured_front, r.photos.side_frame = measured_side;
+                 .Apply(r.photos, r.front_pixels, r.side_pixels, r.points3d.points, r.mesh,
+                        r.to_generic, &r.texture);
   if (!s.ok()) return s;
   r.mesh = std::move(r.texture.mesh);
   r.texture.mesh = Mesh();
@@ -444,8 +440,8 @@ Mesh HeadInPhotoFrame(const PhotoHead& r) {
 }
 
 Camera PhotoCamera(const PhotoHead& r, View view) {
-  // The frames as the photos' pixels see the head (those of the measurements before the texture
-  // stage set them).
+  // The frames as the photos' pixels see the head (those of the measurements before the
+  // pipeline sets them).
   const bool set = r.front_pixels.width > 0;
   const ViewFrame& fr = view == View::kFront ? (set ? r.front_pixels : r.photos.front_frame)
                                              : (set ? r.side_pixels : r.photos.side_frame);

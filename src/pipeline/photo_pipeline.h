@@ -64,9 +64,9 @@ struct PhotoHead {
   Similarity to_generic;
   PhotoTextureResult texture;  ///< the mosaic and its figures (texture.mesh is moved to mesh)
   /// The photos' frames as their pixels see the head (pixel_frame.h: PixelFrame with the
-  /// calibration's corrections), set by the texture stage: what maps the head back into the photos
-  /// (the texture's look-ups, PhotoCamera, the silhouettes). The frames in `photos` stay those the
-  /// detections are measured in.
+  /// calibration's corrections), set once the points are built: what maps the head back into the
+  /// photos (the texture's look-ups, PhotoCamera, the silhouettes). The frames in `photos` stay
+  /// those the detections are measured in.
   ViewFrame front_pixels, side_pixels;
   std::map<std::string, double> seconds;  ///< per stage
   std::vector<std::string> warnings;

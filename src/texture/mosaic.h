@@ -104,8 +104,10 @@ Mask SilhouetteMask(const Image& photo, const std::vector<int>& lo, const std::v
 
 /// Every texel sampled from the photo its piece uses: front s = x, side warped row by row along
 /// the seams (z = z_seam - (s - x_seam) on the left, mirrored on the right), where the photo's
-/// eroded silhouette shows the subject and the surface faces the camera (min_view_cosine).
-MosaicSources ResampleSources(const NormalizedPhotos& photos, const MosaicLayout& layout,
+/// eroded silhouette shows the subject and the surface faces the camera (min_view_cosine). The
+/// photos' pixels are read through `front_pixels` and `side_pixels` (PhotoTexturer::Apply).
+MosaicSources ResampleSources(const NormalizedPhotos& photos, const ViewFrame& front_pixels,
+                              const ViewFrame& side_pixels, const MosaicLayout& layout,
                               const TexelCover& cover, const PhotoTextureOptions& options);
 
 /// Pull-push: pixels not `known` get the colour of their neighbourhood from a masked Gaussian

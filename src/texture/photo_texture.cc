@@ -49,7 +49,8 @@ Status PhotoTexturer::Create(const GenericHead& head, const PhotoTextureOptions&
   return Status::Ok();
 }
 
-Status PhotoTexturer::Apply(const NormalizedPhotos& photos, const Eigen::MatrixXd& points,
+Status PhotoTexturer::Apply(const NormalizedPhotos& photos, const ViewFrame& front_pixels,
+                            const ViewFrame& side_pixels, const Eigen::MatrixXd& points,
                             const Mesh& mesh, const Similarity& to_generic,
                             PhotoTextureResult* result) const {
   const auto t_start = std::chrono::steady_clock::now();
@@ -73,7 +74,8 @@ Status PhotoTexturer::Apply(const NormalizedPhotos& photos, const Eigen::MatrixX
 
   // The three sources on the whole mosaic, filled where the photos do not show the head, the
   // side's colour matched to the front's and both photos blended across the piece boundary.
-  mosaic::MosaicSources sources = mosaic::ResampleSources(photos, layout, cover, options_);
+  mosaic::MosaicSources sources =
+      mosaic::ResampleSources(photos, front_pixels, side_pixels, layout, cover, options_);
   mosaic::FillSources(photos.has_side, layout, &sources);
   if (photos.has_side && options_.match_side_colour) mosaic::MatchSideColours(layout, &sources);
   if (photos.has_side && options_.cross_blend_rings > 0)

@@ -84,8 +84,12 @@ class PhotoTexturer {
   static Status Create(const GenericHead& head, const PhotoTextureOptions& options,
                        PhotoTexturer* texturer);
   /// `points`: the 3D feature points in the photos' frame (#points by 3); `mesh`: the deformed
-  /// head in the generic head's space, with to_generic taking the photo frame there.
-  Status Apply(const NormalizedPhotos& photos, const Eigen::MatrixXd& points, const Mesh& mesh,
+  /// head in the generic head's space, with to_generic taking the photo frame there;
+  /// `front_pixels`, `side_pixels`: the frames through which the photos' pixels are read (the
+  /// photos' frames as their pixels see the head, pipeline/pixel_frame.h; photos.front_frame and
+  /// side_frame themselves when they need no correction).
+  Status Apply(const NormalizedPhotos& photos, const ViewFrame& front_pixels,
+               const ViewFrame& side_pixels, const Eigen::MatrixXd& points, const Mesh& mesh,
                const Similarity& to_generic, PhotoTextureResult* result) const;
   const PhotoTextureOptions& options() const { return options_; }
 

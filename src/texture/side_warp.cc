@@ -9,7 +9,8 @@
 
 namespace headclone::mosaic {
 
-MosaicSources ResampleSources(const NormalizedPhotos& photos, const MosaicLayout& layout,
+MosaicSources ResampleSources(const NormalizedPhotos& photos, const ViewFrame& front_pixels,
+                              const ViewFrame& side_pixels, const MosaicLayout& layout,
                               const TexelCover& cover, const PhotoTextureOptions& options) {
   const int N = layout.n;
   const double erosion = options.silhouette_erosion_px;
@@ -31,8 +32,8 @@ MosaicSources ResampleSources(const NormalizedPhotos& photos, const MosaicLayout
   const auto& line_z = layout.line_z;
   // ViewFrame::ToPixel, one axis at a time: the front photo's column depends on the texel's
   // column alone, both photos' rows on the texel's row alone.
-  const ViewFrame& ff = photos.front_frame;
-  const ViewFrame& sf = photos.side_frame;
+  const ViewFrame& ff = front_pixels;
+  const ViewFrame& sf = side_pixels;
   auto pixel_x = [](const ViewFrame& v, double h) {
     return v.origin.x() + v.h_sign * h / v.mm_per_pixel;
   };

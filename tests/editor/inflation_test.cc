@@ -155,7 +155,9 @@ TEST(Inflation, ADrawnProfileCurveGivesItsCrossSection) {
   for (int v = 0; v < r.mesh.V.rows(); ++v) {
     const double x = r.mesh.V(v, 0), y = r.mesh.V(v, 1);
     const double c = b * std::sqrt(std::max(0.0, 1 - x * x / (a * a)));
-    if (x == 0 && std::abs(y) < c) EXPECT_NEAR(r.D(v, 2), c * (1 - y * y / (c * c)), 0.02 * b) << y;
+    if (x == 0 && std::abs(y) < c) {
+      EXPECT_NEAR(r.D(v, 2), c * (1 - y * y / (c * c)), 0.02 * b) << y;
+    }
   }
   // A local profile (seed 003's local edit): flat, twice as high, on the left of the ellipse;
   // the right keeps the global one.
@@ -168,8 +170,12 @@ TEST(Inflation, ADrawnProfileCurveGivesItsCrossSection) {
     const double x = l.mesh.V(v, 0), y = l.mesh.V(v, 1);
     const double c = b * std::sqrt(std::max(0.0, 1 - x * x / (a * a)));
     if (y != 0 || c <= 0) continue;
-    if (x <= -36 && x > -a + 5) EXPECT_NEAR(l.D(v, 2), 2 * c, 0.02 * b) << x;  // inside
-    if (x >= -24) EXPECT_EQ(l.D(v, 2), r.D(v, 2)) << x;  // beyond its blend band
+    if (x <= -36 && x > -a + 5) {  // inside
+      EXPECT_NEAR(l.D(v, 2), 2 * c, 0.02 * b) << x;
+    }
+    if (x >= -24) {  // beyond its blend band
+      EXPECT_EQ(l.D(v, 2), r.D(v, 2)) << x;
+    }
   }
 }
 
@@ -191,7 +197,9 @@ TEST(Inflation, OverASphereTheOutlineFollowsTheSilhouetteOutAndIn) {
         ++outline;
       }
       if (N(v, 2) > 0.999) {  // facing the view, where the solid lies behind the surface
-        if (radius < r0) EXPECT_EQ(r.D.row(v).norm(), 0) << "the front kept its place";
+        if (radius < r0) {
+          EXPECT_EQ(r.D.row(v).norm(), 0) << "the front kept its place";
+        }
       }
     }
     EXPECT_GT(outline, 8);
