@@ -178,7 +178,7 @@ Status EditSession::Create(const PhotoPipeline& pipeline, const Image& front, co
   e->photos_ = r.photos;
   e->state_.features = r.features;
   if (edits) e->state_.edits = *edits;
-  if (!(s = pipeline.Rebuild(&r, &e->preview_texturer_)).ok()) return s;
+  if (!(s = pipeline.Rebuild(&r, &e->preview_texturer_, /*preview=*/true)).ok()) return s;
   s = ApplySurfaceEdits(pipeline.head(), e->state_.edits, options.inflation, options.relief, &r);
   if (!s.ok()) return s;
   e->head_ = std::move(r);
@@ -552,7 +552,7 @@ Status EditSession::BuildHead(const EditState& state, PhotoHead* head) const {
   PhotoHead r;
   r.photos = photos_;
   r.features = state.features;
-  Status s = pipeline_->Rebuild(&r, &preview_texturer_);
+  Status s = pipeline_->Rebuild(&r, &preview_texturer_, /*preview=*/true);
   if (!s.ok()) return s;
   s = ApplySurfaceEdits(generic(), state.edits, options_.inflation, options_.relief, &r);
   if (!s.ok()) return s;

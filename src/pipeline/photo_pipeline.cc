@@ -351,7 +351,8 @@ Status PhotoPipeline::RunWithFeatures(const Image& front, const Image& side,
   return Status::Ok();
 }
 
-Status PhotoPipeline::Rebuild(PhotoHead* result, const PhotoTexturer* texturer) const {
+Status PhotoPipeline::Rebuild(PhotoHead* result, const PhotoTexturer* texturer,
+                             bool preview) const {
   PhotoHead& r = *result;
   auto t = std::chrono::steady_clock::now();
   // Head roll and the side photo's pitch were undone in the normalization (the photos turned);
@@ -390,7 +391,7 @@ Status PhotoPipeline::Rebuild(PhotoHead* result, const PhotoTexturer* texturer) 
   r.front_pixels = PixelFrame(r.photos.front_frame, calibration_.front_frame);
   r.side_pixels = PixelFrame(r.photos.side_frame, calibration_.side_frame);
   Deform(&r);
-  FitSilhouettes(&r);
+  if (!preview) FitSilhouettes(&r);
   if (!(s = Texture(&r, texturer)).ok()) return s;
   TintEyes(r.features.eyes, &r.mesh);
   r.warnings = r.photos.warnings;

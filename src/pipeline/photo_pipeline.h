@@ -40,12 +40,11 @@ struct PhotoPipelineOptions {
   PhotoTextureOptions texture;
   HeadProportionOptions proportions;
   /// After the DFFD, the head's outlines fitted densely onto the photos' silhouettes
-  /// (deform/silhouette_fit.h). Off by default: it lays the outlines on the photos (3-5 times
-  /// closer on synthetic subjects) but moves the vertices near them 0.1-0.2 mm further from the
-  /// subject's own, on median, and leaves the LPS scan's surface error unchanged
-  /// (docs/photo_path.md, "Dense silhouettes"). Either way the distances are measured
+  /// (deform/silhouette_fit.h): the outline distance halves, the vertex error of synthetic
+  /// subjects is about unchanged and the LPS scan's surface error falls a little
+  /// (docs/photo_path.md, "Dense silhouettes"). Off, the distances are still measured
   /// (PhotoHead::silhouettes).
-  bool fit_silhouettes = false;
+  bool fit_silhouettes = true;
   SilhouetteFitOptions silhouettes;
   /// The calibration on the generic head's own photos, as the build wrote it
   /// (calibration_file.h): loaded when it holds one for this head, renderer and these options.
@@ -141,8 +140,11 @@ class PhotoPipeline {
   void FitSilhouettes(PhotoHead* result) const;
   /// The stages after detection, on result->photos and result->features as they are (an editor
   /// changed the features): 3D points, the turn about the vertical axis, similarity, DFFD, the
-  /// silhouette fit and the texture (by `texturer` when given).
-  Status Rebuild(PhotoHead* result, const PhotoTexturer* texturer = nullptr) const;
+  /// silhouette fit and the texture (by `texturer` when given). `preview`: a head to look at
+  /// while editing, which leaves the silhouette stage out (its measure and fit take 0.3-0.8 s,
+  /// more than a stroke may; result->silhouettes stays empty).
+  Status Rebuild(PhotoHead* result, const PhotoTexturer* texturer = nullptr,
+                 bool preview = false) const;
   const GenericHead& head() const { return *head_; }
   const PhotoPipelineOptions& options() const { return options_; }
   /// The offscreen renderer the pipeline made for its calibration; callers reuse it for previews

@@ -513,25 +513,25 @@ TEST_F(PhotoPath, RunsOnTheLpsRenders) {
 namespace headclone {
 namespace {
 
-// The outline distances are measured on every clone; the fit (opt-in) lays the outlines on the
-// photos closer still.
+// The outline distances are measured on every clone; the fit (on by default) lays the outlines
+// on the photos closer still.
 TEST_F(PhotoPath, SilhouetteDistancesAreMeasuredAndTheFitLaysOutlinesOnThePhotos) {
   RandomSubject subject;
   SubjectPhotos photos;
+  PhotoHead fitted;
+  CloneUpright(5, &subject, &photos, &fitted);
+  PhotoPipelineOptions off;
+  off.fit_silhouettes = false;
+  std::unique_ptr<PhotoPipeline> measuring;
+  ASSERT_TRUE(PhotoPipeline::Create(*head_, off, &measuring).ok());
   PhotoHead measured;
-  CloneUpright(5, &subject, &photos, &measured);
+  ASSERT_TRUE(measuring->Run(photos.front, photos.side, &measured).ok());
   ASSERT_EQ(measured.silhouettes.views.size(), 2u);
   for (const auto& v : measured.silhouettes.views) {
     EXPECT_GT(v.before.pixels, 1000) << v.name;
-    EXPECT_EQ(v.before.mean_px, v.after.mean_px) << v.name;  // the fit is off by default
+    EXPECT_EQ(v.before.mean_px, v.after.mean_px) << v.name;  // measured only
     EXPECT_EQ(v.rim_vertices, 0);
   }
-  PhotoPipelineOptions on;
-  on.fit_silhouettes = true;
-  std::unique_ptr<PhotoPipeline> fitting;
-  ASSERT_TRUE(PhotoPipeline::Create(*head_, on, &fitting).ok());
-  PhotoHead fitted;
-  ASSERT_TRUE(fitting->Run(photos.front, photos.side, &fitted).ok());
   ASSERT_EQ(fitted.silhouettes.views.size(), 2u);
   for (size_t k = 0; k < 2; ++k) {
     const auto& v = fitted.silhouettes.views[k];
