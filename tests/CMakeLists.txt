@@ -71,7 +71,8 @@ headclone_test(jobs_test jobs/scan_batch_test.cc jobs/batch_shard_test.cc jobs/b
 target_link_libraries(jobs_test PRIVATE headclone_jobs headclone_synth PkgConfig::OIIO)  # EXIF inputs
 
 headclone_test(editor_test editor/edit_session_test.cc editor/inflation_test.cc
-               editor/inflation_edit_test.cc)
+               editor/inflation_edit_test.cc editor/cross_sketch_test.cc
+               editor/cross_sketch_edit_test.cc)
 add_dependencies(editor_test headclone)
 target_link_libraries(editor_test PRIVATE headclone_editor headclone_synth headclone_animation
                       nlohmann_json::nlohmann_json)

@@ -36,10 +36,11 @@ void RegisterPhotos(CLI::App& app, Context& ctx) {
   cmd->add_option("--features", args->features,
                   "Reuse a features.json (edited: set a moved point's \"source\" to \"operator\"); "
                   "detection is skipped");
-  cmd->add_option("--edits", args->edits,
-                  "Replay the surface edits (inflations, reliefs) of an edits.json (`headclone "
-                  "edit` saves one beside "
-                  "features.json) on the head; written into the folder too");
+  cmd->add_option(
+      "--edits", args->edits,
+      "Replay the surface edits (inflations, cross sketches, reliefs) of an edits.json (`headclone "
+      "edit` saves one beside "
+      "features.json) on the head; written into the folder too");
   cmd->add_option("--focal-mm", args->focal_mm,
                   "Undo a pinhole camera's perspective (first order): its 35 mm-equivalent "
                   "focal length for both photos, in mm; 0: orthographic. Default: each photo's "
@@ -85,7 +86,9 @@ void RegisterPhotos(CLI::App& app, Context& ctx) {
       }
       // The operator's surface edits, on the head as the editor's save makes it.
       if (s.ok() && !edits.empty() &&
-          !(s = ApplySurfaceEdits(head, edits, InflationOptions(), ReliefOptions(), &result)).ok())
+          !(s = ApplySurfaceEdits(head, edits, InflationOptions(), ReliefOptions(),
+                                  CrossSketchOptions(), &result))
+               .ok())
         return Fail(ctx, Status(s.code(), args->edits + ": " + s.message()));
       if (!s.ok()) {
         const std::string& which = failed == PhotoInput::kSide       ? args->side

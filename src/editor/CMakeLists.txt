@@ -8,6 +8,7 @@
 # editor_window describes the window (its layout, scripted input events, options and summary).
 # The window itself, GLFW + Dear ImGui, is in the GUI module (viewer/editor_gui), which links this.
 add_library(headclone_editor edit_session.cc outline.cc depth_window.cc relief.cc inflation.cc
+                            membrane.cc hatching.cc cross_sketch.cc cross_sketch_session.cc
                             surface_edits.cc edits_file.cc editor_window.cc)
 target_link_libraries(headclone_editor PUBLIC headclone_pipeline
                       PRIVATE nlohmann_json::nlohmann_json)

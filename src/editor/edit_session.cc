@@ -13,6 +13,7 @@ Status EditorOptions::Check() const {
   if (preview_texture_size < 256 || preview_texture_size > 8192)
     return Status::InvalidArgument("editor: the preview texture size must be in 256..8192");
   if (Status s = relief.Check(); !s.ok()) return s;
+  if (Status s = cross_sketch.Check(); !s.ok()) return s;
   return inflation.Check();
 }
 
@@ -179,7 +180,8 @@ Status EditSession::Create(const PhotoPipeline& pipeline, const Image& front, co
   e->state_.features = r.features;
   if (edits) e->state_.edits = *edits;
   if (!(s = pipeline.Rebuild(&r, &e->preview_texturer_)).ok()) return s;
-  s = ApplySurfaceEdits(pipeline.head(), e->state_.edits, options.inflation, options.relief, &r);
+  s = ApplySurfaceEdits(pipeline.head(), e->state_.edits, options.inflation, options.relief,
+                        options.cross_sketch, &r);
   if (!s.ok()) return s;
   e->head_ = std::move(r);
   *out = std::move(e);
@@ -280,6 +282,7 @@ Status EditSession::PointerUp(const Eigen::Vector2d& px) {
   stroke_.clear();
   if (tool_ == EditorTool::kRelief) return ReliefPointerUp(std::move(stroke));
   if (tool_ == EditorTool::kInflation) return InflationPointerUp(std::move(stroke), stroke_flag_);
+  if (tool_ == EditorTool::kCrossSketch) return AddCrossStroke(pointer_view_, stroke);
   double length = 0;
   for (size_t i = 1; i < stroke.size(); ++i) length += (stroke[i] - stroke[i - 1]).norm();
   if (length < options_.pick_radius_px * tolerance_scale_) {  // a click beside the points
@@ -392,19 +395,14 @@ Status EditSession::RerunSnakes(View view, const std::string& contour, int* move
   return Status::Ok();
 }
 
-namespace {
-
-/// Photo pixels as edits.json keeps them (1/100, as features.json), so that the live head, the
-/// saved one and the replay's are the same.
 std::vector<Eigen::Vector2d> RoundPixels(std::vector<Eigen::Vector2d> p) {
   for (auto& q : p) q = (q * 100).array().round() / 100;
   return p;
 }
 
-}  // namespace
-
 void EditSession::SetTool(EditorTool tool) {
-  if (tool != tool_) EndReliefRegion(), SetInflationNext(InflationStroke::kSilhouette);
+  if (tool != tool_)
+    EndReliefRegion(), EndCrossSketch(), SetInflationNext(InflationStroke::kSilhouette);
   tool_ = tool;
 }
 
@@ -540,6 +538,7 @@ bool EditSession::Step(std::vector<EditState>* from, std::vector<EditState>* to)
   from->pop_back();
   // A local region or a pending profile curve was for the inflations as they were.
   SetInflationNext(InflationStroke::kSilhouette);
+  if (cross_open_ >= static_cast<int>(state_.edits.cross_sketches.size())) EndCrossSketch();
   ++revision_;
   return true;
 }
@@ -554,7 +553,8 @@ Status EditSession::BuildHead(const EditState& state, PhotoHead* head) const {
   r.features = state.features;
   Status s = pipeline_->Rebuild(&r, &preview_texturer_);
   if (!s.ok()) return s;
-  s = ApplySurfaceEdits(generic(), state.edits, options_.inflation, options_.relief, &r);
+  s = ApplySurfaceEdits(generic(), state.edits, options_.inflation, options_.relief,
+                        options_.cross_sketch, &r);
   if (!s.ok()) return s;
   *head = std::move(r);
   return Status::Ok();
@@ -579,7 +579,8 @@ Status EditSession::Finalize(const EditState& state, PhotoHead* result) const {
   PhotoHead r;
   Status s = pipeline_->RunWithFeatures(front_, side_, as_saved, &r);
   if (s.ok())
-    s = ApplySurfaceEdits(generic(), state.edits, options_.inflation, options_.relief, &r);
+    s = ApplySurfaceEdits(generic(), state.edits, options_.inflation, options_.relief,
+                          options_.cross_sketch, &r);
   if (!s.ok()) return s;
   *result = std::move(r);
   return Status::Ok();

@@ -5,10 +5,11 @@
 // 000, sections 3.2 and 4), reruns the snakes of one contour, inflates the head to a drawn
 // silhouette with a drawn profile (FaceSketch's inflation, seed 000, and profile curves, seed 003:
 // editor/inflation.h), pushes and pulls the surface by drawing (Relief, seed 002:
-// editor/relief.h), undoes and redoes; the head is rebuilt from the features, then the surface
-// edits replayed on it (editor/surface_edits.h), after each change. Plain calls on plain data, no
-// window: the tests drive it with synthetic pointer events, the window (editor_window.h) with the
-// mouse.
+// editor/relief.h), reshapes a patch by crossing strokes (CrossSketch, seed 001:
+// editor/cross_sketch.h; this part in cross_sketch_session.cc), undoes and redoes; the head is
+// rebuilt from the features, then the surface edits replayed on it (editor/surface_edits.h), after
+// each change. Plain calls on plain data, no window: the tests drive it with synthetic pointer
+// events, the window (editor_window.h) with the mouse.
 
 #include <memory>
 #include <string>
@@ -32,7 +33,8 @@ struct EditorOptions {
   /// The relief's construction (live and saved heads); `headclone photos --edits` replays with
   /// the defaults.
   ReliefOptions relief;
-  InflationOptions inflation;  ///< likewise, the inflation's
+  InflationOptions inflation;       ///< likewise, the inflation's
+  CrossSketchOptions cross_sketch;  ///< and the cross sketch's
   Status Check() const;
 };
 
@@ -59,9 +61,9 @@ struct EditState {
   SurfaceEdits edits;
 };
 
-/// What the pointer draws: points and oversketch strokes, the relief's region and strokes, or
-/// the inflation's silhouettes and profile curves.
-enum class EditorTool { kPoints, kRelief, kInflation };
+/// What the pointer draws: points and oversketch strokes, the relief's region and strokes, the
+/// inflation's silhouettes and profile curves, or the cross sketch's hatching strokes.
+enum class EditorTool { kPoints, kRelief, kInflation, kCrossSketch };
 
 /// What the inflation tool's next stroke draws.
 enum class InflationStroke {
@@ -86,6 +88,7 @@ class EditSession {
   const DetectedFeatures& features() const { return state_.features; }
   const std::vector<ReliefEdit>& reliefs() const { return state_.edits.reliefs; }
   const std::vector<InflationEdit>& inflations() const { return state_.edits.inflations; }
+  const std::vector<CrossSketchEdit>& cross_sketches() const { return state_.edits.cross_sketches; }
   const EditState& state() const { return state_; }
   /// The last head built (normalized photos, 3D points, the mesh with the preview texture).
   const PhotoHead& head() const { return head_; }
@@ -122,7 +125,8 @@ class EditSession {
   // pushes or pulls by relief_mm() (AddReliefStroke), until EndReliefRegion. With the inflation
   // tool a stroke draws what inflation_next() says: a silhouette (AddInflation), a profile curve
   // (SetInflationProfile; also any stroke with `stroke`, Shift) or a local profile's region
-  // (SetInflationLocalRegion, after which the profile curve comes next).
+  // (SetInflationLocalRegion, after which the profile curve comes next). With the cross sketch
+  // tool every stroke is a hatching stroke of the open sketch (AddCrossStroke).
   void PointerDown(View view, const Eigen::Vector2d& px, bool stroke = false);
   void PointerMove(const Eigen::Vector2d& px);
   /// Ends the drag or the stroke; a stroke that is not near a contour (a relief stroke outside
@@ -138,8 +142,8 @@ class EditSession {
   View pointer_view() const { return pointer_view_; }
   /// Whether the stroke being drawn was started with `stroke` (Shift).
   bool pointer_stroke() const { return stroke_flag_; }
-  /// The tool; changing it ends the relief region being drawn on, and the inflation tool's next
-  /// stroke is a silhouette.
+  /// The tool; changing it ends the relief region being drawn on and the open cross sketch, and
+  /// the inflation tool's next stroke is a silhouette.
   void SetTool(EditorTool tool);
   EditorTool tool() const { return tool_; }
   /// The relief brush's height (mm, + pulls out, - pushes in), clamped to the relief's largest.
@@ -196,8 +200,17 @@ class EditSession {
   /// other view.
   Status SetInflationLocalRegion(View view, const std::vector<Eigen::Vector2d>& outline);
   const std::vector<Eigen::Vector2d>& local_region() const { return local_region_; }
+  /// A hatching stroke (filtered, resampled and rounded as a relief stroke) of the open cross
+  /// sketch, or of a new one in `view` (kFront or kSide) when none is open there: one undo step.
+  /// The sketch's patch is rebuilt from all its strokes (it changes the head once two of them
+  /// cross). Refused when shorter than 3 pixels.
+  Status AddCrossStroke(View view, const std::vector<Eigen::Vector2d>& stroke);
+  /// Closes the open cross sketch: the next hatching stroke starts a new one.
+  void EndCrossSketch() { cross_open_ = -1; }
+  /// The open cross sketch's index in cross_sketches(), -1 when none.
+  int open_cross_sketch() const { return cross_open_; }
   /// Undo and redo (refused during a drag); the inflation tool's next stroke is a silhouette
-  /// again.
+  /// again, and the open cross sketch stays open if it is still there.
   bool Undo();
   bool Redo();
   bool can_undo() const { return !undo_.empty(); }
@@ -256,6 +269,7 @@ class EditSession {
   View region_view_ = View::kFront;
   InflationStroke inflation_next_ = InflationStroke::kSilhouette;
   std::vector<Eigen::Vector2d> local_region_;  // the next profile curve's region
+  int cross_open_ = -1;  // the open cross sketch (index in state_.edits.cross_sketches)
 };
 
 /// The stroke's samples with those closer than `min_spacing` to the last kept one dropped (the
@@ -263,5 +277,8 @@ class EditSession {
 /// one point per pixel.
 std::vector<Eigen::Vector2d> SmoothStroke(const std::vector<Eigen::Vector2d>& stroke,
                                           double min_spacing);
+/// Photo pixels as edits.json keeps them (1/100, as features.json), so that the live head, the
+/// saved one and the replay's are the same.
+std::vector<Eigen::Vector2d> RoundPixels(std::vector<Eigen::Vector2d> p);
 
 }  // namespace headclone

@@ -81,6 +81,17 @@ Status ReadRelief(const nlohmann::json& r, const std::string& what, ReliefEdit* 
   return Status::Ok();
 }
 
+Status ReadCrossSketch(const nlohmann::json& j, const std::string& what, CrossSketchEdit* e) {
+  if (Status s = ReadView(j, what, &e->view); !s.ok()) return s;
+  for (const auto& st : j.at("strokes")) {
+    std::vector<Eigen::Vector2d> p;
+    if (Status s = ReadPoints(st, what, &p); !s.ok()) return s;
+    if (p.size() < 2) return Status::InputError(what + ": a stroke needs 2 points");
+    e->strokes.push_back(std::move(p));
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 std::string EditsJson(const SurfaceEdits& edits) {
@@ -102,13 +113,21 @@ std::string EditsJson(const SurfaceEdits& edits) {
     reliefs.push_back(
         {{"view", ViewName(r.view)}, {"region", Points(r.region)}, {"strokes", strokes}});
   }
+  nlohmann::json cross = nlohmann::json::array();
+  for (const CrossSketchEdit& c : edits.cross_sketches) {
+    nlohmann::json strokes = nlohmann::json::array();
+    for (const auto& st : c.strokes) strokes.push_back(Points(st));
+    cross.push_back({{"view", ViewName(c.view)}, {"strokes", strokes}});
+  }
   const nlohmann::json j{
       {"description",
        "Surface edits of the operator editor, replayed on the head after the photo path: the "
-       "inflations, then the reliefs, each in order (pixels of the normalized photos; profiles: "
+       "inflations, then the cross sketches, then the reliefs, each in order (pixels of the "
+       "normalized photos; cross sketches: hatching strokes in drawing order; profiles: "
        "[s, height], s from a chord's middle 0 to its end 1, [] the round one; relief mm: + pulls "
        "out, - pushes in)."},
       {"inflations", inflations},
+      {"cross_sketches", cross},
       {"reliefs", reliefs}};
   return j.dump(1) + "\n";
 }
@@ -128,6 +147,15 @@ Status ReadEditsJson(const std::string& path, SurfaceEdits* edits) {
         const std::string what = path + ": inflation " + std::to_string(out.inflations.size() + 1);
         if (Status s = ReadInflation(e, what, &f); !s.ok()) return s;
         out.inflations.push_back(std::move(f));
+      }
+    }
+    if (j.contains("cross_sketches")) {
+      for (const auto& c : j.at("cross_sketches")) {
+        CrossSketchEdit e;
+        const std::string what =
+            path + ": cross sketch " + std::to_string(out.cross_sketches.size() + 1);
+        if (Status s = ReadCrossSketch(c, what, &e); !s.ok()) return s;
+        out.cross_sketches.push_back(std::move(e));
       }
     }
     for (const auto& r : j.at("reliefs")) {

@@ -250,7 +250,9 @@ TEST_F(InflationEditor, AnInflationHoldsPinsReplaysBitForBitAndTheExpressionsMov
   PhotoHead replayed;
   ASSERT_TRUE(pipeline_->RunWithFeatures(photos_->front, photos_->side, rounded, &replayed).ok());
   const Eigen::MatrixXd plain = replayed.mesh.V;
-  ASSERT_TRUE(ApplySurfaceEdits(*head_, read, InflationOptions(), ReliefOptions(), &replayed).ok());
+  ASSERT_TRUE(ApplySurfaceEdits(*head_, read, InflationOptions(), ReliefOptions(),
+                                CrossSketchOptions(), &replayed)
+                  .ok());
   EXPECT_TRUE(replayed.mesh.V == saved.mesh.V);
   EXPECT_FALSE(plain == saved.mesh.V);
   // A bad profile is refused with the file's name.

@@ -1,0 +1,292 @@
+#include "editor/cross_sketch.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "editor/membrane.h"
+
+namespace headclone {
+
+Status CrossSketchOptions::Check() const {
+  if (max_grid_cells < 8 || max_grid_cells > 2048)
+    return Status::InvalidArgument("cross sketch: the grid must have 8..2048 cells along its side");
+  if (!(blend_mm >= 0) || !(min_plane_deg > 0 && min_plane_deg < 90) || !(max_depth_mm > 0) ||
+      !(visibility_mm > 0))
+    return Status::InvalidArgument(
+        "cross sketch: the blend band must not be negative, the planes' least tilt in (0, 90) "
+        "degrees, the largest depth and the visibility tolerance positive");
+  if (!(correction_ratio >= 0 && correction_ratio < 1) || !(similarity_ratio > 0) ||
+      !(extend_mm >= 0))
+    return Status::InvalidArgument(
+        "cross sketch: the correction ratio must be in [0, 1), the similarity ratio positive, "
+        "the extension not negative");
+  return Status::Ok();
+}
+
+bool CubicCorner(const Eigen::Vector2d& d1, const Eigen::Vector2d& d2,
+                 const Eigen::Vector3d& prefer, Eigen::Vector3d* t1, Eigen::Vector3d* t2,
+                 Eigen::Vector3d* n) {
+  if (std::abs(d1.x() * d2.y() - d1.y() * d2.x()) < 1e-9) return false;
+  // The normal's projection lies in the domain Perkins' consistency leaves it (every angle of a
+  // Y junction obtuse): we take its bisector, the bisector of the obtuse angle between the lines
+  // (Stevens' choice, section 4.2), one way or the other (the Necker reversal).
+  const Eigen::Vector2d a = d1.normalized(),
+                        b = a.dot(d2) > 0 ? Eigen::Vector2d(-d2.normalized()) : d2.normalized();
+  const Eigen::Vector2d bisector = (a + b).normalized();
+  double best = -2;
+  for (const double sign : {1.0, -1.0}) {
+    const Eigen::Vector2d c = sign * bisector;
+    // An orthonormal frame's projections p_i satisfy sum p_i p_i^T = I: linear in |p_i|^2.
+    Eigen::Matrix3d M;
+    M << a.x() * a.x(), b.x() * b.x(), c.x() * c.x(), a.x() * a.y(), b.x() * b.y(), c.x() * c.y(),
+        a.y() * a.y(), b.y() * b.y(), c.y() * c.y();
+    const Eigen::Vector3d w = M.colPivHouseholderQr().solve(Eigen::Vector3d(1, 0, 1));
+    const Eigen::Vector2d p1 = std::sqrt(std::clamp(w[0], 0.0, 1.0)) * d1.normalized(),
+                          p2 = std::sqrt(std::clamp(w[1], 0.0, 1.0)) * d2.normalized(),
+                          p3 = std::sqrt(std::clamp(w[2], 0.0, 1.0)) * c;
+    // Depths: the normal faces the view (away is +), and e_i . e_j = 0 gives the others.
+    const double z3 = -std::max(1e-9, std::sqrt(std::max(0.0, 1 - w[2])));
+    const Eigen::Vector3d e1 = Eigen::Vector3d(p1.x(), p1.y(), -p1.dot(p3) / z3).normalized(),
+                          e2 = Eigen::Vector3d(p2.x(), p2.y(), -p2.dot(p3) / z3).normalized(),
+                          e3 = Eigen::Vector3d(p3.x(), p3.y(), z3).normalized();
+    if (e3.dot(prefer) > best) best = e3.dot(prefer), *t1 = e1, *t2 = e2, *n = e3;
+  }
+  return true;
+}
+
+namespace {
+
+/// A hatching line in 3D: the image's mm (x right, y down) and the depth (mm, away).
+struct Line3 {
+  const Polyline2* line = nullptr;  // its pixels
+  std::vector<double> depth;        // per point
+  Eigen::Vector3d At(double t, double ppmm) const {
+    const std::vector<double>& s = line->s;
+    const size_t i =
+        std::clamp<size_t>(std::upper_bound(s.begin(), s.end(), t) - s.begin(), 1, s.size() - 1);
+    const double seg = s[i] - s[i - 1];
+    const double f = seg > 0 ? std::clamp((t - s[i - 1]) / seg, 0.0, 1.0) : 0;
+    const Eigen::Vector2d q = line->At(t) / ppmm;
+    return {q.x(), q.y(), (1 - f) * depth[i - 1] + f * depth[i]};
+  }
+  Eigen::Vector3d Tangent(double t, double ppmm) const {
+    const double h = std::min(2.0, 0.5 * line->length());
+    const double a = std::clamp(t - h, 0.0, line->length() - 2 * h);
+    return (At(a + 2 * h, ppmm) - At(a, ppmm)).normalized();
+  }
+};
+
+/// The depths of a line's points in the plane through `anchor` with normal `m` (the image's mm
+/// and depth); the plane kept at least `min_z` (the sine of the least tilt) from containing the
+/// view direction.
+std::vector<double> PlaneDepths(const Polyline2& line, Eigen::Vector3d m,
+                                const Eigen::Vector3d& anchor, double ppmm, double min_z) {
+  m.z() = (m.z() < 0 ? -1 : 1) * std::max(std::abs(m.z()), min_z);
+  std::vector<double> out;
+  for (const auto& q : line.p) {
+    const Eigen::Vector2d d = q / ppmm - anchor.head<2>();
+    out.push_back(anchor.z() - (m.x() * d.x() + m.y() * d.y()) / m.z());
+  }
+  return out;
+}
+
+/// The chamfer distance (cells) of every cell to the nearest `seed` cell.
+std::vector<double> ChamferDistance(int nx, int ny, const std::vector<char>& seed) {
+  const double inf = std::numeric_limits<double>::infinity(), r2 = std::sqrt(2.0);
+  std::vector<double> d(seed.size(), inf);
+  for (size_t c = 0; c < seed.size(); ++c)
+    if (seed[c]) d[c] = 0;
+  auto relax = [&](int x, int y, int dx, int dy, double w) {
+    const int u = x + dx, v = y + dy;
+    if (u < 0 || v < 0 || u >= nx || v >= ny) return;
+    d[y * nx + x] = std::min(d[y * nx + x], d[v * nx + u] + w);
+  };
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x)
+      relax(x, y, -1, 0, 1), relax(x, y, 0, -1, 1), relax(x, y, -1, -1, r2), relax(x, y, 1, -1, r2);
+  for (int y = ny - 1; y >= 0; --y)
+    for (int x = nx - 1; x >= 0; --x)
+      relax(x, y, 1, 0, 1), relax(x, y, 0, 1, 1), relax(x, y, 1, 1, r2), relax(x, y, -1, 1, r2);
+  return d;
+}
+
+/// The surface's depth near cell (x, y) (the nearest cell with a surface within 2), and its
+/// normal there from the depths two cells either side (the image's mm and depth, facing the
+/// view; (0, 0, -1) where they are missing).
+bool SurfaceAt(const DepthWindow& depth, int x, int y, double cell_mm, double* z,
+               Eigen::Vector3d* normal) {
+  *z = std::numeric_limits<double>::infinity();
+  for (int r = 0; r <= 2 && !std::isfinite(*z); ++r)
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dx = -r; dx <= r; ++dx)
+        if (!std::isfinite(*z) && std::isfinite(depth.Near(x + dx, y + dy)))
+          *z = depth.Near(x + dx, y + dy);
+  const double zx = depth.Near(x + 2, y) - depth.Near(x - 2, y),
+               zy = depth.Near(x, y + 2) - depth.Near(x, y - 2);
+  *normal = std::isfinite(zx) && std::isfinite(zy)
+                ? Eigen::Vector3d(zx / (4 * cell_mm), zy / (4 * cell_mm), -1).normalized()
+                : Eigen::Vector3d(0, 0, -1);
+  return std::isfinite(*z);
+}
+
+/// From the camera's frame (x right, y down, depth away) to the model's.
+Eigen::Vector3d ToModel(const Camera& cam, const Eigen::Vector3d& v) {
+  return (v.x() * cam.rotation.row(0) - v.y() * cam.rotation.row(1) - v.z() * cam.rotation.row(2))
+      .transpose();
+}
+
+}  // namespace
+
+Status CrossSketchField::Create(const std::vector<std::vector<Eigen::Vector2d>>& strokes,
+                                const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                                const Camera& camera, const std::vector<Eigen::Vector2d>& held,
+                                const CrossSketchOptions& options, CrossSketchField* field) {
+  if (Status s = options.Check(); !s.ok()) return s;
+  if (!camera.orthographic || !(camera.pixels_per_unit > 0))
+    return Status::InvalidArgument("cross sketch: the camera must be orthographic");
+  const double ppmm = camera.pixels_per_unit;
+  CrossSketchField f;
+  f.camera_ = camera;
+  f.hatching_ = BuildHatching(
+      strokes, {options.correction_ratio, options.similarity_ratio, options.extend_mm * ppmm});
+  const Hatching& h = f.hatching_;
+  if (!h.crossed) {
+    *field = std::move(f);
+    return Status::Ok();
+  }
+  // The grid: over the ribs of both groups (a pixel apart), with the blend band round them.
+  std::vector<HatchLine> ribs[2] = {Ribs(h, 0, 1.0), Ribs(h, 1, 1.0)};
+  Eigen::Vector2d lo = h.crossing, hi = h.crossing;
+  for (const auto& group : ribs)
+    for (const HatchLine& r : group)
+      for (const auto& q : r.line.p) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+  const double blend_px = options.blend_mm * ppmm;
+  f.cell_px_ = std::max(1.0, ((hi - lo).maxCoeff() + 2 * blend_px) / options.max_grid_cells);
+  f.origin_ = lo - Eigen::Vector2d::Constant(blend_px + 2 * f.cell_px_);
+  f.nx_ = static_cast<int>(std::ceil((hi.x() - f.origin_.x() + blend_px) / f.cell_px_)) + 2;
+  f.ny_ = static_cast<int>(std::ceil((hi.y() - f.origin_.y() + blend_px) / f.cell_px_)) + 2;
+  const DepthWindow depth(V, F, camera, f.origin_, f.cell_px_, f.nx_, f.ny_);
+  auto cell_of = [&](const Eigen::Vector2d& p, int* x, int* y) {
+    *x = static_cast<int>(std::floor((p.x() - f.origin_.x()) / f.cell_px_));
+    *y = static_cast<int>(std::floor((p.y() - f.origin_.y()) / f.cell_px_));
+    return *x >= 0 && *y >= 0 && *x < f.nx_ && *y < f.ny_;
+  };
+  // The corner at the backbones' crossing, its depth the surface's.
+  int cx = 0, cy = 0;
+  cell_of(h.crossing, &cx, &cy);
+  double zx = 0;
+  Eigen::Vector3d prefer, t1, t2, n;
+  if (!SurfaceAt(depth, cx, cy, f.cell_px_ / ppmm, &zx, &prefer))
+    return Status::InvalidArgument("cross sketch: the strokes cross off the head");
+  const HatchLine &b0 = h.group[0][0], &b1 = h.group[1][0];
+  if (!CubicCorner(b0.line.Tangent(b0.root), b1.line.Tangent(b1.root), prefer, &t1, &t2, &n))
+    return Status::InvalidArgument("cross sketch: the strokes are parallel where they cross");
+  f.normal_ = ToModel(camera, n);
+  f.surface_normal_ = ToModel(camera, prefer);
+  // The backbones: each in the plane orthogonal to the other's tangent, through the crossing.
+  const double min_z = std::sin(options.min_plane_deg * M_PI / 180);
+  const Eigen::Vector3d x3(h.crossing.x() / ppmm, h.crossing.y() / ppmm, zx);
+  const Line3 back[2] = {{&b0.line, PlaneDepths(b0.line, t2, x3, ppmm, min_z)},
+                         {&b1.line, PlaneDepths(b1.line, t1, x3, ppmm, min_z)}};
+  // Every rib of a group in the plane orthogonal to the other backbone's tangent where it
+  // crosses it; the depths of both groups splatted on the grid and averaged.
+  std::vector<double> sum[2], count[2];
+  for (int g = 0; g < 2; ++g) {
+    sum[g].assign(f.nx_ * f.ny_, 0.0), count[g].assign(f.nx_ * f.ny_, 0.0);
+    const Line3& other = back[1 - g];
+    for (const HatchLine& r : ribs[g]) {
+      const std::vector<double> z =
+          PlaneDepths(r.line, other.Tangent(r.at, ppmm), other.At(r.at, ppmm), ppmm, min_z);
+      for (size_t i = 0; i < z.size(); ++i) {
+        int x = 0, y = 0;
+        if (!cell_of(r.line.p[i], &x, &y)) continue;
+        sum[g][y * f.nx_ + x] += z[i], count[g][y * f.nx_ + x] += 1;
+      }
+    }
+  }
+  // Per cell: -1 outside (0), -2 fixed (its value set), 0 unknown (the band, holes).
+  const int cells = f.nx_ * f.ny_;
+  std::vector<int> index(cells, -1);
+  std::vector<char> covered(cells, 0);
+  f.value_.assign(cells, 0.0);
+  for (int c = 0; c < cells; ++c) {
+    const int x = c % f.nx_, y = c / f.nx_;
+    double z = 0, k = 0;
+    for (int g = 0; g < 2; ++g)
+      if (count[g][c] > 0) z += sum[g][c] / count[g][c], k += 1;
+    if (k == 0) continue;
+    covered[c] = 1;
+    index[c] = 0;
+    if (!std::isfinite(depth.Near(x, y))) continue;  // off the head: filled by the membrane
+    index[c] = -2;
+    f.value_[c] = std::clamp(z / k - depth.Near(x, y), -options.max_depth_mm, options.max_depth_mm);
+  }
+  const std::vector<double> dist = ChamferDistance(f.nx_, f.ny_, covered);
+  for (int c = 0; c < cells; ++c)
+    if (!covered[c] && dist[c] * f.cell_px_ < blend_px) index[c] = 0;
+  for (const auto& p : held) {
+    int x = 0, y = 0;
+    if (cell_of(p, &x, &y)) index[y * f.nx_ + x] = -2, f.value_[y * f.nx_ + x] = 0;
+  }
+  if (!SolveMembrane(f.nx_, f.ny_, &index, &f.value_))
+    return Status::ProcessingError("cross sketch: the blend could not be solved");
+  f.depth_.emplace(depth);
+  *field = std::move(f);
+  return Status::Ok();
+}
+
+double CrossSketchField::Cell(int x, int y) const {
+  if (x < 0 || y < 0 || x >= nx_ || y >= ny_) return 0;
+  return value_[static_cast<size_t>(y) * nx_ + x];
+}
+
+double CrossSketchField::At(const Eigen::Vector2d& px) const {
+  if (value_.empty()) return 0;
+  const Eigen::Vector2d g = (px - origin_) / cell_px_ - Eigen::Vector2d::Constant(0.5);
+  const int x = static_cast<int>(std::floor(g.x())), y = static_cast<int>(std::floor(g.y()));
+  const double fx = g.x() - x, fy = g.y() - y;
+  return (1 - fy) * ((1 - fx) * Cell(x, y) + fx * Cell(x + 1, y)) +
+         fy * ((1 - fx) * Cell(x, y + 1) + fx * Cell(x + 1, y + 1));
+}
+
+Status ComputeCrossSketch(const CrossSketchField& field, const Eigen::MatrixXd& V,
+                          const Eigen::MatrixXi& F, const std::vector<char>& mask,
+                          const std::vector<int>& held, const CrossSketchOptions& options,
+                          Eigen::MatrixXd* displacement, CrossSketchSummary* summary) {
+  if (static_cast<int>(mask.size()) != V.rows())
+    return Status::InvalidArgument("cross sketch: the vertex mask does not match the mesh");
+  CrossSketchSummary sum;
+  const Hatching& h = field.hatching();
+  sum.crossed = h.crossed;
+  for (size_t k = 0; k < h.stroke_group.size(); ++k) {
+    if (h.stroke_group[k] >= 0) ++sum.groups[h.stroke_group[k]];
+    sum.corrections += h.correction[k];
+  }
+  sum.normal = field.normal(), sum.surface_normal = field.surface_normal();
+  *displacement = Eigen::MatrixXd::Zero(V.rows(), 3);
+  if (field.depth()) {
+    std::vector<char> fixed(V.rows(), 0);
+    for (const int v : held)
+      if (v >= 0 && v < V.rows()) fixed[v] = 1;
+    const Camera& cam = field.camera();
+    const Eigen::MatrixXd N = ComputeVertexNormals(V, F);
+    const Eigen::Vector3d toward = cam.rotation.row(2).transpose();  // toward the camera
+    for (int v = 0; v < V.rows(); ++v) {
+      if (!mask[v] || fixed[v]) continue;
+      const Eigen::Vector3d p = V.row(v).transpose();
+      const Eigen::Vector2d px = cam.Project(p);
+      const double d = field.At(px);
+      if (d == 0 || N.row(v).dot(toward) <= 0) continue;
+      if (cam.Depth(p) > field.depth()->Around(px) + options.visibility_mm) continue;  // hidden
+      displacement->row(v) = -d * toward.transpose();
+      ++sum.moved;
+      if (std::abs(d) > std::abs(sum.max_mm)) sum.max_mm = d;
+    }
+  }
+  if (summary) *summary = sum;
+  return Status::Ok();
+}
+
+}  // namespace headclone
