@@ -181,7 +181,8 @@ Status CrossSketchField::Create(const std::vector<std::vector<Eigen::Vector2d>>&
   if (!SurfaceAt(depth, cx, cy, f.cell_px_ / ppmm, &zx, &prefer))
     return Status::InvalidArgument("cross sketch: the strokes cross off the head");
   const HatchLine &b0 = h.group[0][0], &b1 = h.group[1][0];
-  if (!CubicCorner(b0.line.Tangent(b0.root), b1.line.Tangent(b1.root), prefer, &t1, &t2, &n))
+  // The drawn directions at the crossing: chords 8 pixels either side (the hand's jitter).
+  if (!CubicCorner(b0.line.Tangent(b0.root, 8), b1.line.Tangent(b1.root, 8), prefer, &t1, &t2, &n))
     return Status::InvalidArgument("cross sketch: the strokes are parallel where they cross");
   f.normal_ = ToModel(camera, n);
   f.surface_normal_ = ToModel(camera, prefer);

@@ -17,11 +17,29 @@ Eigen::Vector2d Polyline2::At(double t) const {
   return seg > 0 ? Eigen::Vector2d(p[i - 1] + (t - s[i - 1]) / seg * (p[i] - p[i - 1])) : p[i];
 }
 
-Eigen::Vector2d Polyline2::Tangent(double t) const {
-  const double h = std::min(2.0, 0.5 * length());
+Eigen::Vector2d Polyline2::Tangent(double t, double half) const {
+  const double h = std::min(half, 0.5 * length());
   const double a = std::clamp(t - h, 0.0, length() - 2 * h), b = a + 2 * h;
   const Eigen::Vector2d d = At(b) - At(a);
   return d.norm() > 0 ? Eigen::Vector2d(d.normalized()) : Eigen::Vector2d(1, 0);
+}
+
+Eigen::Vector2d Polyline2::FittedTangent(double t, double h) const {
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  std::vector<Eigen::Vector2d> q;
+  for (size_t i = 0; i < p.size(); ++i)
+    if (std::abs(s[i] - t) <= h) q.push_back(p[i]), mean += p[i];
+  const Eigen::Vector2d along = Tangent(t, h);
+  if (q.size() < 3) return along;
+  mean /= static_cast<double>(q.size());
+  double xx = 0, xy = 0, yy = 0;
+  for (const auto& x : q) {
+    const Eigen::Vector2d d = x - mean;
+    xx += d.x() * d.x(), xy += d.x() * d.y(), yy += d.y() * d.y();
+  }
+  const double angle = 0.5 * std::atan2(2 * xy, xx - yy);  // the scatter's major axis
+  const Eigen::Vector2d dir(std::cos(angle), std::sin(angle));
+  return dir.dot(along) < 0 ? Eigen::Vector2d(-dir) : dir;
 }
 
 bool FirstCrossing(const Polyline2& a, const Polyline2& b, double* sa, double* sb) {

@@ -21,8 +21,12 @@ struct Polyline2 {
   Polyline2() = default;
   explicit Polyline2(std::vector<Eigen::Vector2d> points);
   double length() const { return s.empty() ? 0 : s.back(); }
-  Eigen::Vector2d At(double t) const;       ///< the point at arc length t (clamped)
-  Eigen::Vector2d Tangent(double t) const;  ///< the unit direction at arc length t
+  Eigen::Vector2d At(double t) const;  ///< the point at arc length t (clamped)
+  /// The unit direction at arc length t: the chord from t - h to t + h (shifted to fit).
+  Eigen::Vector2d Tangent(double t, double h = 2) const;
+  /// The unit direction of the line fitted (least squares) to the points within h of arc length
+  /// of t, oriented along the polyline: a drawn direction, robust to the hand's jitter.
+  Eigen::Vector2d FittedTangent(double t, double h) const;
 };
 
 /// Where two polylines first cross (the arc lengths along each), false when they do not.

@@ -36,6 +36,11 @@ constexpr const char* kHelp =
     "  P, then drag        the profile curve: from the border\n"
     "   (or Shift+drag)    sideways to the middle, up = higher\n"
     "  L, drag round, drag a local region, then its profile\n"
+    "Cross sketch (C: on / off)\n"
+    "  drag two crossing   hatching lines on the surface: the\n"
+    "   strokes            patch under them follows them\n"
+    "  more strokes        long: reshape, short: local detail\n"
+    "  Space               the next stroke starts a new sketch\n"
     "Keys\n"
     "  A  pin / unpin the selected point\n"
     "  R  rerun the snakes of its contour\n"
@@ -130,6 +135,7 @@ class EditorWindow {
   void Rerun();
   void ReliefKey(int key);
   void InflationKey(int key);
+  void CrossKey(int key);
   void SayReleased(EditorTool tool, bool had_region, InflationStroke drew);
   std::string BrushName() const {
     char s[48];
@@ -159,7 +165,8 @@ class EditorWindow {
   PhotoZoom zoom_[2];
   double yaw_ = kYaw, pitch_ = 0, head_zoom_ = kZoom;
   bool help_ = false;
-  std::string message_ = "Drag a point, or draw over a contour; E: relief, G: inflation. H: help.";
+  std::string message_ =
+      "Drag a point, or draw over a contour; E: relief, G: inflation, C: cross sketch. H: help.";
   int view_in_drag_ = -1;  // the panel a left drag started in: 0 front, 1 side, 2 head
   // The head's rebuild and the save run on second threads.
   std::future<Built> building_;
@@ -309,8 +316,30 @@ void EditorWindow::InflationKey(int key) {
           : "inflation: drag round the part of the silhouette the next profile curve shapes");
 }
 
-// The status line after a stroke of the relief or the inflation tool was taken.
+// The cross sketch tool's keys: C toggles it, Space closes the sketch (the next stroke starts a
+// new one).
+void EditorWindow::CrossKey(int key) {
+  const bool on = session_->tool() == EditorTool::kCrossSketch;
+  if (key == GLFW_KEY_C) {
+    session_->SetTool(on ? EditorTool::kPoints : EditorTool::kCrossSketch);
+    Say(on ? "points and contours"
+           : "cross sketch: draw two crossing strokes along the surface (hatching lines)");
+    return;
+  }
+  session_->EndCrossSketch();
+  Say("cross sketch: the next stroke starts a new sketch");
+}
+
+// The status line after a stroke of the relief, the inflation or the cross sketch tool was taken.
 void EditorWindow::SayReleased(EditorTool tool, bool had_region, InflationStroke drew) {
+  if (tool == EditorTool::kCrossSketch) {
+    const int open = session_->open_cross_sketch();
+    const size_t n = open < 0 ? 0 : session_->cross_sketches()[open].strokes.size();
+    Say(n < 2 ? "cross sketch: now a stroke across it"
+              : "cross sketch: the patch follows " + std::to_string(n) +
+                    " strokes; Space: a new sketch");
+    return;
+  }
   if (tool == EditorTool::kRelief) {
     Say(had_region && session_->relief_view() == ViewOf(view_in_drag_)
             ? "relief: " + BrushName()
@@ -421,6 +450,10 @@ void EditorWindow::HandleKeys() {
     if (session_->Redo()) Say("redone");
   } else if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_S)) {
     Save();
+  } else if (!ctrl &&
+             (ImGui::IsKeyPressed(GLFW_KEY_C) || (ImGui::IsKeyPressed(GLFW_KEY_SPACE) &&
+                                                  session_->tool() == EditorTool::kCrossSketch))) {
+    CrossKey(ImGui::IsKeyPressed(GLFW_KEY_C) ? GLFW_KEY_C : GLFW_KEY_SPACE);
   } else if (!ctrl && (ImGui::IsKeyPressed(GLFW_KEY_E) || ImGui::IsKeyPressed(GLFW_KEY_I) ||
                        ImGui::IsKeyPressed(GLFW_KEY_O) || ImGui::IsKeyPressed(GLFW_KEY_J) ||
                        ImGui::IsKeyPressed(GLFW_KEY_K) || ImGui::IsKeyPressed(GLFW_KEY_SPACE))) {
@@ -442,6 +475,7 @@ void EditorWindow::HandleKeys() {
   } else if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) {
     session_->Select(PointRef());
     session_->EndReliefRegion();
+    session_->EndCrossSketch();
     session_->SetInflationNext(InflationStroke::kSilhouette);
   }
 }

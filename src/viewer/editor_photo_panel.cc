@@ -46,6 +46,22 @@ void DrawInflations(ImDrawList* dl, const EditorLayout& layout, const EditSessio
   }
 }
 
+/// The cross sketches' strokes drawn in the view (violet; the open sketch's thicker).
+void DrawCrossSketches(ImDrawList* dl, const EditorLayout& layout, const EditSession& session,
+                       View v) {
+  const std::vector<CrossSketchEdit>& sketches = session.cross_sketches();
+  for (size_t i = 0; i < sketches.size(); ++i) {
+    if (sketches[i].view != v) continue;
+    const bool open = static_cast<int>(i) == session.open_cross_sketch();
+    for (const auto& st : sketches[i].strokes) {
+      std::vector<ImVec2> line;
+      for (const auto& s : st) line.push_back(Im(layout.ToScreen(v, s)));
+      dl->AddPolyline(line.data(), static_cast<int>(line.size()), IM_COL32(160, 100, 255, 240), 0,
+                      open ? 2.5f : 1.5f);
+    }
+  }
+}
+
 }  // namespace
 
 /// One photo in its panel with the view's contours, points and the stroke being drawn.
@@ -94,6 +110,7 @@ void DrawEditorPhotoPanel(ImDrawList* dl, const EditorLayout& layout, const Edit
     }
   }
   DrawInflations(dl, layout, session, v);
+  DrawCrossSketches(dl, layout, session, v);
   if (session.stroke().size() > 1 && session.pointer_view() == v) {
     std::vector<ImVec2> line;
     for (const auto& s : session.stroke()) line.push_back(Im(layout.ToScreen(v, s)));

@@ -1,7 +1,7 @@
 #pragma once
 // The editor window's photo panels (viewer/editor_gui): a normalized photo with the view's
 // contours and feature points, the relief region and its strokes, the inflations' silhouettes
-// and local regions, and the stroke being drawn. ImGui draw-list calls, private to the GUI module.
+// and local regions, the cross sketches' strokes, and the stroke being drawn. ImGui draw-list calls, private to the GUI module.
 
 #include <imgui.h>
 
