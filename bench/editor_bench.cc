@@ -2,7 +2,8 @@
 // ../shared/data/bench/lps (renders of a real textured scan), as JSON on stdout.
 //
 // Each edit the issues name (a jaw point dragged, the chin line oversketched, a relief stroke on
-// the cheek, a hair silhouette inflated over the top of the head), a rerun of one contour's snakes
+// the cheek, a hair silhouette inflated over the top of the head, the stroke that crosses a cross
+// sketch's first one on the cheek), a rerun of one contour's snakes
 // and an undo is timed on its own, then the head
 // rebuilt from the features (EditSession::BuildHead: 3D points, DFFD, the 512-pixel preview
 // texture) is timed; each
@@ -15,6 +16,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -51,6 +53,48 @@ std::vector<Eigen::Vector2d> HairOutline(const EditSession& session, const Gener
     s.emplace_back(xc + a * std::cos(M_PI * i / 200), brows - b * std::sin(M_PI * i / 200));
   for (int i = 1; i < 100; ++i) s.emplace_back(xc - a + 2 * a * i / 100, brows);
   return s;
+}
+
+// Times one edit `repeat` times (each followed by the head's rebuild, then undone): medians of
+// the edit, the rebuild and its stages, the update's median and p90; each update onto `all`.
+nlohmann::json TimeEdit(EditSession* session, const std::function<Status()>& edit, int repeat,
+                        std::vector<double>* all, Status* st) {
+  static const char* const kStages[] = {"points", "deform",    "texture",
+                                        "relief", "inflation", "cross_sketch"};
+  std::vector<double> edit_s, build_s, update_s;
+  std::map<std::string, std::vector<double>> stage_s;
+  for (int r = 0; r < repeat; ++r) {
+    edit_s.push_back(TimeRun([&] { *st = edit(); }));
+    if (!st->ok()) return {};
+    PhotoHead built;
+    build_s.push_back(TimeRun([&] { *st = session->BuildHead(session->state(), &built); }));
+    if (!st->ok()) return {};
+    for (const char* k : kStages)
+      stage_s[k].push_back(built.seconds.count(k) ? built.seconds[k] : 0.0);
+    all->push_back(edit_s.back() + build_s.back());
+    update_s.push_back(all->back());
+    session->SetHead(std::move(built), session->revision());
+    session->Undo();
+  }
+  nlohmann::json stages;
+  for (const char* k : kStages) stages[k] = Median(stage_s[k]);
+  return {{"edit_seconds_median", Median(edit_s)},
+          {"rebuild_seconds_median", Median(build_s)},
+          {"rebuild_stage_seconds_median", stages},
+          {"update_seconds_median", Median(edit_s) + Median(build_s)},
+          {"update_seconds_p90", Percentile(update_s, 0.9)}};
+}
+
+// The two strokes of a cross sketch on the cheek at `c`: straight, `half` pixels either way,
+// crossing at 70 degrees (a normal tilted toward the image's right).
+std::vector<std::vector<Eigen::Vector2d>> CheekCross(const Eigen::Vector2d& c, double half) {
+  std::vector<std::vector<Eigen::Vector2d>> out;
+  for (const double sign : {1.0, -1.0}) {
+    const Eigen::Vector2d d = Eigen::Vector2d(std::cos(0.61), sign * std::sin(0.61));
+    out.emplace_back();
+    for (int i = 0; i <= static_cast<int>(2 * half); ++i) out.back().push_back(c + (i - half) * d);
+  }
+  return out;
 }
 
 int Run(const std::string& data, int repeat) {
@@ -104,38 +148,20 @@ int Run(const std::string& data, int repeat) {
   };
   nlohmann::json out;
   std::vector<double> all;
-  for (const auto& named : edits) {
-    const std::string& name = named.first;
-    const std::function<Status()>& edit = named.second;  // captured below: no binding (clang 14)
-    std::vector<double> edit_s, build_s, points_s, deform_s, texture_s, relief_s, inflation_s,
-        update_s;
-    for (int r = 0; r < repeat; ++r) {
-      edit_s.push_back(TimeRun([&] { st = edit(); }));
-      if (!st.ok()) return bench::Fail(st, 4, name);
-      PhotoHead built;
-      build_s.push_back(TimeRun([&] { st = session->BuildHead(session->state(), &built); }));
-      if (!st.ok()) return 4;
-      points_s.push_back(built.seconds["points"]);
-      deform_s.push_back(built.seconds["deform"]);
-      texture_s.push_back(built.seconds["texture"]);
-      relief_s.push_back(built.seconds.count("relief") ? built.seconds["relief"] : 0.0);
-      inflation_s.push_back(built.seconds.count("inflation") ? built.seconds["inflation"] : 0.0);
-      all.push_back(edit_s.back() + build_s.back());
-      update_s.push_back(all.back());
-      session->SetHead(std::move(built), session->revision());
-      session->Undo();
-    }
-    out["edits"][name] = {{"edit_seconds_median", Median(edit_s)},
-                          {"rebuild_seconds_median", Median(build_s)},
-                          {"rebuild_stage_seconds_median",
-                           {{"points", Median(points_s)},
-                            {"deform", Median(deform_s)},
-                            {"texture", Median(texture_s)},
-                            {"relief", Median(relief_s)},
-                            {"inflation", Median(inflation_s)}}},
-                          {"update_seconds_median", Median(edit_s) + Median(build_s)},
-                          {"update_seconds_p90", Percentile(update_s, 0.9)}};
+  for (const auto& [name, edit] : edits) {
+    out["edits"][name] = TimeEdit(session.get(), edit, repeat, &all, &st);
+    if (!st.ok()) return bench::Fail(st, 4, name);
   }
+  // A cross sketch on the right cheek: its first stroke drawn (the head does not change until a
+  // stroke crosses it), then the crossing stroke timed.
+  const Eigen::Vector2d right = session->Position({head.FindPoint("cheek_center_r"), View::kFront});
+  const auto cross = CheekCross(right, 2 * radius);
+  if (!(st = session->AddCrossStroke(View::kFront, cross[0])).ok()) return bench::Fail(st, 4);
+  out["edits"]["cross_sketch_cheek"] = TimeEdit(
+      session.get(), [&] { return session->AddCrossStroke(View::kFront, cross[1]); }, repeat, &all,
+      &st);
+  if (!st.ok()) return bench::Fail(st, 4, "cross_sketch_cheek");
+  session->Undo();
   std::vector<double> undo_s;
   for (int r = 0; r < repeat; ++r) {
     session->MovePoint(jaw, session->Position(jaw) + Eigen::Vector2d(6, 0));
