@@ -13,10 +13,11 @@ Status CrossSketchOptions::Check() const {
   if (max_grid_cells < 8 || max_grid_cells > 2048)
     return Status::InvalidArgument("cross sketch: the grid must have 8..2048 cells along its side");
   if (!(blend_mm >= 0) || !(min_plane_deg > 0 && min_plane_deg < 90) || !(max_depth_mm > 0) ||
-      !(visibility_mm > 0))
+      !(visibility_mm > 0) || !(rim_facing > 0 && rim_facing < min_facing && min_facing < 1))
     return Status::InvalidArgument(
         "cross sketch: the blend band must not be negative, the planes' least tilt in (0, 90) "
-        "degrees, the largest depth and the visibility tolerance positive");
+        "degrees, the largest depth and the visibility tolerance positive, 0 < rim facing < least "
+        "facing < 1");
   if (!(correction_ratio >= 0 && correction_ratio < 1) || !(similarity_ratio > 0) ||
       !(extend_mm >= 0))
     return Status::InvalidArgument(
@@ -131,6 +132,56 @@ bool SurfaceAt(const DepthWindow& depth, int x, int y, double cell_mm, double* z
   return std::isfinite(*z);
 }
 
+/// The cells of the field's grid.
+struct Grid {
+  Eigen::Vector2d origin;  // pixel of cell (0, 0)'s corner
+  double cell = 1;
+  int nx = 0, ny = 0;
+  bool CellOf(const Eigen::Vector2d& p, int* x, int* y) const {
+    *x = static_cast<int>(std::floor((p.x() - origin.x()) / cell));
+    *y = static_cast<int>(std::floor((p.y() - origin.y()) / cell));
+    return *x >= 0 && *y >= 0 && *x < nx && *y < ny;
+  }
+};
+
+/// The sketch's depth per cell (NaN where no rib passes): every rib of a group in the plane
+/// orthogonal to the other backbone's 3D tangent where it crosses it, through its point there;
+/// the two groups' means averaged.
+std::vector<double> SketchDepths(const std::vector<HatchLine> ribs[2], const Line3 back[2],
+                                 const Grid& grid, double ppmm, double min_z) {
+  const int cells = grid.nx * grid.ny;
+  std::vector<double> sum[2], count[2];
+  for (int g = 0; g < 2; ++g) {
+    sum[g].assign(cells, 0.0), count[g].assign(cells, 0.0);
+    const Line3& other = back[1 - g];
+    for (const HatchLine& r : ribs[g]) {
+      const std::vector<double> z =
+          PlaneDepths(r.line, other.Tangent(r.at, ppmm), other.At(r.at, ppmm), ppmm, min_z);
+      for (size_t i = 0; i < z.size(); ++i) {
+        int x = 0, y = 0;
+        if (!grid.CellOf(r.line.p[i], &x, &y)) continue;
+        sum[g][y * grid.nx + x] += z[i], count[g][y * grid.nx + x] += 1;
+      }
+    }
+  }
+  std::vector<double> out(cells, std::numeric_limits<double>::quiet_NaN());
+  for (int c = 0; c < cells; ++c) {
+    double z = 0, k = 0;
+    for (int g = 0; g < 2; ++g)
+      if (count[g][c] > 0) z += sum[g][c] / count[g][c], k += 1;
+    if (k > 0) out[c] = z / k;
+  }
+  return out;
+}
+
+/// Whether the surface at cell (x, y) faces the view with at least `facing` of its normal along
+/// it (from the depths of the neighbouring cells).
+bool Facing(const DepthWindow& depth, int x, int y, double cell_mm, double facing) {
+  const double zx = (depth.Near(x + 1, y) - depth.Near(x - 1, y)) / (2 * cell_mm),
+               zy = (depth.Near(x, y + 1) - depth.Near(x, y - 1)) / (2 * cell_mm);
+  return std::isfinite(zx) && std::isfinite(zy) && 1 / std::sqrt(1 + zx * zx + zy * zy) >= facing;
+}
+
 /// From the camera's frame (x right, y down, depth away) to the model's.
 Eigen::Vector3d ToModel(const Camera& cam, const Eigen::Vector3d& v) {
   return (v.x() * cam.rotation.row(0) - v.y() * cam.rotation.row(1) - v.z() * cam.rotation.row(2))
@@ -168,14 +219,10 @@ Status CrossSketchField::Create(const std::vector<std::vector<Eigen::Vector2d>>&
   f.nx_ = static_cast<int>(std::ceil((hi.x() - f.origin_.x() + blend_px) / f.cell_px_)) + 2;
   f.ny_ = static_cast<int>(std::ceil((hi.y() - f.origin_.y() + blend_px) / f.cell_px_)) + 2;
   const DepthWindow depth(V, F, camera, f.origin_, f.cell_px_, f.nx_, f.ny_);
-  auto cell_of = [&](const Eigen::Vector2d& p, int* x, int* y) {
-    *x = static_cast<int>(std::floor((p.x() - f.origin_.x()) / f.cell_px_));
-    *y = static_cast<int>(std::floor((p.y() - f.origin_.y()) / f.cell_px_));
-    return *x >= 0 && *y >= 0 && *x < f.nx_ && *y < f.ny_;
-  };
+  const Grid grid{f.origin_, f.cell_px_, f.nx_, f.ny_};
   // The corner at the backbones' crossing, its depth the surface's.
   int cx = 0, cy = 0;
-  cell_of(h.crossing, &cx, &cy);
+  grid.CellOf(h.crossing, &cx, &cy);
   double zx = 0;
   Eigen::Vector3d prefer, t1, t2, n;
   if (!SurfaceAt(depth, cx, cy, f.cell_px_ / ppmm, &zx, &prefer))
@@ -191,45 +238,35 @@ Status CrossSketchField::Create(const std::vector<std::vector<Eigen::Vector2d>>&
   const Eigen::Vector3d x3(h.crossing.x() / ppmm, h.crossing.y() / ppmm, zx);
   const Line3 back[2] = {{&b0.line, PlaneDepths(b0.line, t2, x3, ppmm, min_z)},
                          {&b1.line, PlaneDepths(b1.line, t1, x3, ppmm, min_z)}};
-  // Every rib of a group in the plane orthogonal to the other backbone's tangent where it
-  // crosses it; the depths of both groups splatted on the grid and averaged.
-  std::vector<double> sum[2], count[2];
-  for (int g = 0; g < 2; ++g) {
-    sum[g].assign(f.nx_ * f.ny_, 0.0), count[g].assign(f.nx_ * f.ny_, 0.0);
-    const Line3& other = back[1 - g];
-    for (const HatchLine& r : ribs[g]) {
-      const std::vector<double> z =
-          PlaneDepths(r.line, other.Tangent(r.at, ppmm), other.At(r.at, ppmm), ppmm, min_z);
-      for (size_t i = 0; i < z.size(); ++i) {
-        int x = 0, y = 0;
-        if (!cell_of(r.line.p[i], &x, &y)) continue;
-        sum[g][y * f.nx_ + x] += z[i], count[g][y * f.nx_ + x] += 1;
-      }
-    }
-  }
-  // Per cell: -1 outside (0), -2 fixed (its value set), 0 unknown (the band, holes).
+  // The patch: the cells where the sketch is, the head faces the view and the sketch is near
+  // it; the band within blend_mm of it carried by the membrane, 0 beyond.
+  const std::vector<double> sketch = SketchDepths(ribs, back, grid, ppmm, min_z);
   const int cells = f.nx_ * f.ny_;
-  std::vector<int> index(cells, -1);
-  std::vector<char> covered(cells, 0);
+  std::vector<int> index(cells, -1);  // -1 outside (0), -2 fixed (its value), 0 unknown
+  std::vector<char> patch(cells, 0);
   f.value_.assign(cells, 0.0);
   for (int c = 0; c < cells; ++c) {
     const int x = c % f.nx_, y = c / f.nx_;
-    double z = 0, k = 0;
-    for (int g = 0; g < 2; ++g)
-      if (count[g][c] > 0) z += sum[g][c] / count[g][c], k += 1;
-    if (k == 0) continue;
-    covered[c] = 1;
-    index[c] = 0;
-    if (!std::isfinite(depth.Near(x, y))) continue;  // off the head: filled by the membrane
-    index[c] = -2;
-    f.value_[c] = std::clamp(z / k - depth.Near(x, y), -options.max_depth_mm, options.max_depth_mm);
+    const double d = sketch[c] - depth.Near(x, y);
+    if (!(std::abs(d) <= options.max_depth_mm) ||
+        !Facing(depth, x, y, f.cell_px_ / ppmm, options.min_facing))
+      continue;
+    patch[c] = 1, index[c] = -2, f.value_[c] = d;
   }
-  const std::vector<double> dist = ChamferDistance(f.nx_, f.ny_, covered);
-  for (int c = 0; c < cells; ++c)
-    if (!covered[c] && dist[c] * f.cell_px_ < blend_px) index[c] = 0;
+  const std::vector<double> dist = ChamferDistance(f.nx_, f.ny_, patch);
+  for (int c = 0; c < cells; ++c) {
+    if (patch[c] || !(dist[c] * f.cell_px_ < blend_px)) continue;
+    // The band; where the head turns away (or is not), its outline holds: 0.
+    const int x = c % f.nx_, y = c / f.nx_;
+    if (std::isfinite(depth.Near(x, y)) &&
+        Facing(depth, x, y, f.cell_px_ / ppmm, options.rim_facing))
+      index[c] = 0;
+    else
+      index[c] = -2;
+  }
   for (const auto& p : held) {
     int x = 0, y = 0;
-    if (cell_of(p, &x, &y)) index[y * f.nx_ + x] = -2, f.value_[y * f.nx_ + x] = 0;
+    if (grid.CellOf(p, &x, &y)) index[y * f.nx_ + x] = -2, f.value_[y * f.nx_ + x] = 0;
   }
   if (!SolveMembrane(f.nx_, f.ny_, &index, &f.value_))
     return Status::ProcessingError("cross sketch: the blend could not be solved");
@@ -281,9 +318,10 @@ Status ComputeCrossSketch(const CrossSketchField& field, const Eigen::MatrixXd& 
       const double d = field.At(px);
       if (d == 0 || N.row(v).dot(toward) <= 0) continue;
       if (cam.Depth(p) > field.depth()->Around(px) + options.visibility_mm) continue;  // hidden
-      displacement->row(v) = -d * toward.transpose();
+      const double move = d;
+      displacement->row(v) = -move * toward.transpose();
       ++sum.moved;
-      if (std::abs(d) > std::abs(sum.max_mm)) sum.max_mm = d;
+      if (std::abs(move) > std::abs(sum.max_mm)) sum.max_mm = move;
     }
   }
   if (summary) *summary = sum;

@@ -10,8 +10,10 @@
 // and every hatching line of a group lies in the plane orthogonal to the other backbone's 3D
 // tangent where it crosses it, through that backbone's point (4.3). Where the lines of the two
 // groups meet, their depths are averaged (the paper's shape); the difference from the surface's
-// depth is the patch's displacement along the view direction, carried (a membrane) over the band
-// that blends it into the unchanged surface, and held at 0 at held points (the operator's pins).
+// depth is the patch's displacement along the view direction (where the surface faces the view
+// and the sketch stays near it), carried (a membrane) over the band that blends it into the
+// unchanged surface, and held at 0 at held points (the operator's pins) and where the surface
+// turns away from the view (its outline).
 // Short strokes make a small grid (local detail), long ones a large one (the region reshaped).
 //
 // Plain inputs: strokes in a camera's pixels, the camera (orthographic, millimetres), a mesh, a
@@ -38,7 +40,16 @@ struct CrossSketchOptions {
   /// A hatching line's plane is kept at least this far (degrees) from containing the view
   /// direction (where the drawn crossing is near a right angle), so that its depth stays finite.
   double min_plane_deg = 10;
-  double max_depth_mm = 30;  ///< displacements are clamped to this
+  /// The patch is where the sketched surface lies within this (mm) of the head along the view
+  /// and the head faces the view (below): beyond, the sketch has left the head (a corner drawn
+  /// over its outline), and the displacement blends out there as at the border.
+  double max_depth_mm = 30;
+  /// ... where the head's normal has at least this part along the view (0.3: within 72 degrees).
+  double min_facing = 0.3;
+  /// Where the head's normal has less than this part along the view (or there is no head), the
+  /// displacement is 0: the head's outline in the view holds, and what turns away from the view
+  /// is not sheared along it.
+  double rim_facing = 0.1;
   /// A stroke shorter than this times its group's mean length is a correction (section 6.3).
   double correction_ratio = 0.3;
   /// A stroke that crosses none is in the first group when its translated Hausdorff distance to

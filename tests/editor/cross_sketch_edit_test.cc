@@ -34,9 +34,13 @@ class CrossSketchEditor : public Editor {
   /// pixel. Drawn with a ruler: the fixture's half-pixel jitter, thinned by the stroke filter's
   /// 3 pixels, becomes a wobble of about 30 pixels that turns the drawn direction by up to 3
   /// degrees, the whole tolerance.
-  static std::vector<std::vector<Eigen::Vector2d>> Corner(const Eigen::Vector2d& c, double half) {
-    const Eigen::Vector2d a = Eigen::Vector2d(std::cos(kTilt), 1).normalized(),
-                          b = Eigen::Vector2d(std::cos(kTilt), -1).normalized();
+  /// With `tilt` and `toward` (a unit image direction) the normal is tilted so much toward that.
+  static std::vector<std::vector<Eigen::Vector2d>> Corner(
+      const Eigen::Vector2d& c, double half, double tilt = kTilt,
+      const Eigen::Vector2d& toward = Eigen::Vector2d(1, 0)) {
+    const Eigen::Vector2d side(-toward.y(), toward.x());
+    const Eigen::Vector2d a = (std::cos(tilt) * toward + side).normalized(),
+                          b = (std::cos(tilt) * toward - side).normalized();
     std::vector<std::vector<Eigen::Vector2d>> out;
     for (const Eigen::Vector2d& d : {a, b}) {
       out.emplace_back();
@@ -245,7 +249,8 @@ TEST_F(CrossSketchEditor, ASketchHoldsPinsReplaysBitForBitAndTheExpressionsMoveT
   ADD_FAILURE() << "no action found";
 }
 
-// The real window: C, two crossing strokes over the cheek of the front photo, a save; the saved
+// The real window: C, two crossing strokes over the cheek of the front photo (a corner 45 degrees
+// from the view, turned toward the cheek's side: the cheek a little flatter), a save; the saved
 // head is what `photos --features --edits` makes, and the strokes are drawn on the photo.
 TEST_F(CrossSketchEditor, TheWindowSketchesAndSavesWhatThePhotoPathReplays) {
   if (!HaveXvfb()) GTEST_SKIP() << "no xvfb-run";
@@ -263,7 +268,11 @@ TEST_F(CrossSketchEditor, TheWindowSketchesAndSavesWhatThePhotoPathReplays) {
   auto mouse = [&](const Eigen::Vector2d& q) {
     script.push_back({{"frame", frame++}, {"mouse", {q.x(), q.y()}}});
   };
-  for (const auto& s : Corner(Front("cheek_center_l"), CheekRadius())) {
+  const Eigen::Vector2d c = Front("cheek_center_l");
+  const Eigen::Vector3d cheek =
+      FittedNormal(session_->head().mesh, MeshFrameCamera(session_->head(), View::kFront), c, 30);
+  const Eigen::Vector2d toward = Eigen::Vector2d(cheek.x(), -cheek.y()).normalized();
+  for (const auto& s : Corner(c, 0.6 * CheekRadius(), 45 * M_PI / 180, toward)) {
     mouse(screen(s.front()));
     script.push_back({{"frame", frame++}, {"press", "left"}});
     for (size_t i = 4; i < s.size(); i += 4) mouse(screen(s[i]));
