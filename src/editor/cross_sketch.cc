@@ -182,6 +182,39 @@ bool Facing(const DepthWindow& depth, int x, int y, double cell_mm, double facin
   return std::isfinite(zx) && std::isfinite(zy) && 1 / std::sqrt(1 + zx * zx + zy * zy) >= facing;
 }
 
+/// The field's cells: the patch (the sketch is there, the head faces the view and the sketch is
+/// near it: fixed at their displacement, index -2), the band within blend_mm of it (unknown, 0;
+/// fixed at 0 where the head turns away or is not, and at the held pixels), 0 beyond (-1).
+void Patch(const std::vector<double>& sketch, const DepthWindow& depth, const Grid& grid,
+           const std::vector<Eigen::Vector2d>& held, double ppmm, const CrossSketchOptions& options,
+           std::vector<int>* index, std::vector<double>* value) {
+  const int cells = grid.nx * grid.ny;
+  const double cell_mm = grid.cell / ppmm;
+  index->assign(cells, -1);
+  value->assign(cells, 0.0);
+  std::vector<char> patch(cells, 0);
+  for (int c = 0; c < cells; ++c) {
+    const int x = c % grid.nx, y = c / grid.nx;
+    const double d = sketch[c] - depth.Near(x, y);
+    if (!(std::abs(d) <= options.max_depth_mm) || !Facing(depth, x, y, cell_mm, options.min_facing))
+      continue;
+    patch[c] = 1, (*index)[c] = -2, (*value)[c] = d;
+  }
+  const std::vector<double> dist = ChamferDistance(grid.nx, grid.ny, patch);
+  for (int c = 0; c < cells; ++c) {
+    if (patch[c] || !(dist[c] * cell_mm < options.blend_mm)) continue;
+    // The band; where the head turns away (or is not), its outline holds: 0.
+    const int x = c % grid.nx, y = c / grid.nx;
+    const bool seen =
+        std::isfinite(depth.Near(x, y)) && Facing(depth, x, y, cell_mm, options.rim_facing);
+    (*index)[c] = seen ? 0 : -2;
+  }
+  for (const auto& p : held) {
+    int x = 0, y = 0;
+    if (grid.CellOf(p, &x, &y)) (*index)[y * grid.nx + x] = -2, (*value)[y * grid.nx + x] = 0;
+  }
+}
+
 /// From the camera's frame (x right, y down, depth away) to the model's.
 Eigen::Vector3d ToModel(const Camera& cam, const Eigen::Vector3d& v) {
   return (v.x() * cam.rotation.row(0) - v.y() * cam.rotation.row(1) - v.z() * cam.rotation.row(2))
@@ -228,8 +261,9 @@ Status CrossSketchField::Create(const std::vector<std::vector<Eigen::Vector2d>>&
   if (!SurfaceAt(depth, cx, cy, f.cell_px_ / ppmm, &zx, &prefer))
     return Status::InvalidArgument("cross sketch: the strokes cross off the head");
   const HatchLine &b0 = h.group[0][0], &b1 = h.group[1][0];
-  // The drawn directions at the crossing: chords 8 pixels either side (the hand's jitter).
-  if (!CubicCorner(b0.line.Tangent(b0.root, 8), b1.line.Tangent(b1.root, 8), prefer, &t1, &t2, &n))
+  // The drawn directions at the crossing: lines fitted 12 pixels either side (the hand's jitter).
+  if (!CubicCorner(b0.line.FittedTangent(b0.root, 12), b1.line.FittedTangent(b1.root, 12), prefer,
+                   &t1, &t2, &n))
     return Status::InvalidArgument("cross sketch: the strokes are parallel where they cross");
   f.normal_ = ToModel(camera, n);
   f.surface_normal_ = ToModel(camera, prefer);
@@ -238,36 +272,10 @@ Status CrossSketchField::Create(const std::vector<std::vector<Eigen::Vector2d>>&
   const Eigen::Vector3d x3(h.crossing.x() / ppmm, h.crossing.y() / ppmm, zx);
   const Line3 back[2] = {{&b0.line, PlaneDepths(b0.line, t2, x3, ppmm, min_z)},
                          {&b1.line, PlaneDepths(b1.line, t1, x3, ppmm, min_z)}};
-  // The patch: the cells where the sketch is, the head faces the view and the sketch is near
-  // it; the band within blend_mm of it carried by the membrane, 0 beyond.
-  const std::vector<double> sketch = SketchDepths(ribs, back, grid, ppmm, min_z);
-  const int cells = f.nx_ * f.ny_;
-  std::vector<int> index(cells, -1);  // -1 outside (0), -2 fixed (its value), 0 unknown
-  std::vector<char> patch(cells, 0);
-  f.value_.assign(cells, 0.0);
-  for (int c = 0; c < cells; ++c) {
-    const int x = c % f.nx_, y = c / f.nx_;
-    const double d = sketch[c] - depth.Near(x, y);
-    if (!(std::abs(d) <= options.max_depth_mm) ||
-        !Facing(depth, x, y, f.cell_px_ / ppmm, options.min_facing))
-      continue;
-    patch[c] = 1, index[c] = -2, f.value_[c] = d;
-  }
-  const std::vector<double> dist = ChamferDistance(f.nx_, f.ny_, patch);
-  for (int c = 0; c < cells; ++c) {
-    if (patch[c] || !(dist[c] * f.cell_px_ < blend_px)) continue;
-    // The band; where the head turns away (or is not), its outline holds: 0.
-    const int x = c % f.nx_, y = c / f.nx_;
-    if (std::isfinite(depth.Near(x, y)) &&
-        Facing(depth, x, y, f.cell_px_ / ppmm, options.rim_facing))
-      index[c] = 0;
-    else
-      index[c] = -2;
-  }
-  for (const auto& p : held) {
-    int x = 0, y = 0;
-    if (grid.CellOf(p, &x, &y)) index[y * f.nx_ + x] = -2, f.value_[y * f.nx_ + x] = 0;
-  }
+  // The patch and its band, then the membrane through them.
+  std::vector<int> index;
+  Patch(SketchDepths(ribs, back, grid, ppmm, min_z), depth, grid, held, ppmm, options, &index,
+        &f.value_);
   if (!SolveMembrane(f.nx_, f.ny_, &index, &f.value_))
     return Status::ProcessingError("cross sketch: the blend could not be solved");
   f.depth_.emplace(depth);

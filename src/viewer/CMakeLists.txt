@@ -1,6 +1,6 @@
 # viewer: the GUI module, every window of headclone: the interactive expression viewer
 # (`headclone view`, viewer) and the operator editor's window (`headclone edit`, editor_gui, its
-# photo panels in editor_photo_panel), both
+# photo panels in editor_photo_panel, its help text in editor_help.h), both
 # on the one window class (imgui_window: GLFW, an OpenGL 3.3 context, Dear ImGui, the mesh
 # drawer). GLFW, ImGui and OpenGL are PRIVATE here: the public headers (viewer.h, editor_gui.h)
 # name none of them, and no other module includes them. The editor's window lives here, not in
