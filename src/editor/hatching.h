@@ -52,8 +52,9 @@ struct Hatching {
   /// Each group's hatching strokes (their first, group[g][0], the backbone), sorted by `at` but
   /// for the backbone, which stays first.
   std::vector<HatchLine> group[2];
-  /// Per input stroke: its group (0, 1) and whether it was a correction (-1: dropped, it meets
-  /// nothing).
+  /// Per input stroke: its group (0, 1; -1: too short to use) and whether it was a correction. A
+  /// stroke that does not meet the other backbone even extended keeps its group but is not among
+  /// `group`'s lines.
   std::vector<int> stroke_group;
   std::vector<bool> correction;
   bool crossed = false;  ///< the two backbones cross (else there is no structure yet)
