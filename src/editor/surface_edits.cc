@@ -3,6 +3,18 @@
 #include <chrono>
 
 namespace headclone {
+namespace {
+
+// The vertices moved by their rows of `D` (the rows that are zero left bit for bit as they are),
+// and the normals, when the mesh has them, computed again if any moved.
+void Displace(const Eigen::MatrixXd& D, bool moved, Mesh* mesh) {
+  for (int v = 0; v < mesh->num_vertices(); ++v)
+    if (D.row(v).squaredNorm() > 0) mesh->V.row(v) += D.row(v);
+  if (mesh->N.rows() == mesh->num_vertices() && moved)
+    mesh->N = ComputeVertexNormals(mesh->V, mesh->F);
+}
+
+}  // namespace
 
 Camera MeshFrameCamera(const PhotoHead& head, View view) {
   // The photo frame is the mesh's frame scaled and moved (to_generic: no rotation).
@@ -33,10 +45,7 @@ Status ApplyInflation(const GenericHead& generic, const InflationEdit& edit,
                        OperatorPinnedVertices(generic, head->features, mesh.num_vertices()),
                        options, &D, &sum);
   if (!s.ok()) return s;
-  for (int v = 0; v < mesh.num_vertices(); ++v)
-    if (D.row(v).squaredNorm() > 0) mesh.V.row(v) += D.row(v);
-  if (mesh.N.rows() == mesh.num_vertices() && sum.moved > 0)
-    mesh.N = ComputeVertexNormals(mesh.V, mesh.F);
+  Displace(D, sum.moved > 0, &mesh);
   if (summary) *summary = sum;
   return Status::Ok();
 }
@@ -63,10 +72,7 @@ Status ApplyCrossSketch(const GenericHead& generic, const CrossSketchEdit& edit,
   CrossSketchSummary sum;
   s = ComputeCrossSketch(field, mesh.V, mesh.F, SkinAndHairVertices(mesh), pins, options, &D, &sum);
   if (!s.ok()) return s;
-  for (int v = 0; v < mesh.num_vertices(); ++v)
-    if (D.row(v).squaredNorm() > 0) mesh.V.row(v) += D.row(v);
-  if (mesh.N.rows() == mesh.num_vertices() && sum.moved > 0)
-    mesh.N = ComputeVertexNormals(mesh.V, mesh.F);
+  Displace(D, sum.moved > 0, &mesh);
   if (summary) *summary = sum;
   return Status::Ok();
 }

@@ -24,24 +24,6 @@ Camera FrontCamera() {
   return c;
 }
 
-// A flat grid in z = 0 facing the camera, `h` mm either way, one vertex a millimetre.
-Mesh FlatGrid(int h) {
-  Mesh m;
-  const int n = 2 * h + 1;
-  m.V.resize(n * n, 3);
-  for (int y = 0; y < n; ++y)
-    for (int x = 0; x < n; ++x) m.V.row(y * n + x) << x - h, y - h, 0;
-  m.F.resize(2 * (n - 1) * (n - 1), 3);
-  int f = 0;
-  for (int y = 0; y + 1 < n; ++y)
-    for (int x = 0; x + 1 < n; ++x) {
-      const int a = y * n + x;
-      m.F.row(f++) << a, a + 1, a + n + 1;
-      m.F.row(f++) << a, a + n + 1, a + n;
-    }
-  return m;
-}
-
 // The points of a 3D curve in the camera's pixels, about a pixel apart.
 std::vector<Eigen::Vector2d> Drawn(const Camera& cam,
                                    const std::function<Eigen::Vector3d(double)>& c, double t0,
@@ -109,7 +91,7 @@ TEST(CrossSketch, TwoGreatCirclesOverASphereGiveItsNormalAndThePatchFollowsIt) {
 }
 
 TEST(CrossSketch, StraightLinesAtSixtyDegreesMakeTheIsometricPlane) {
-  const Mesh grid = FlatGrid(60);
+  const Mesh grid = testing::MakeFlatGrid(60);
   const Camera cam = FrontCamera();
   // Two straight strokes through the origin, 60 degrees apart, the acute angle opening to +x:
   // the isometric corner, its normal 54.7 degrees from the view, its projection along the

@@ -257,13 +257,19 @@ TEST_F(Editor, TheHeadFollowsAnEditAndMatchesWhatSavingMakes) {
       15 * session_->head().photos.front_frame.mm_per_pixel * session_->head().to_generic.scale;
   EXPECT_GT(now.x() - was.x(), 0.5 * expected) << expected;
   EXPECT_EQ(session_->head().texture.image.width, EditorOptions().preview_texture_size);
-  // Saving redoes the photo path on these features at the full texture size: the same shape,
-  // but for the 1/100 pixel features.json keeps (measured: 0.0023 mm at most).
+  // Saving redoes the photo path on these features at the full texture size, with the dense
+  // silhouette fit the live head leaves out: the live head with that fit is the saved shape, but
+  // for the 1/100 pixel features.json keeps (measured: 0.0023 mm at most without the fit).
+  EXPECT_TRUE(session_->head().silhouettes.views.empty());
   PhotoHead full;
   ASSERT_TRUE(session_->Finalize(session_->state(), &full).ok());
   EXPECT_EQ(full.texture.image.width, PhotoPipelineOptions().texture.size);
-  ASSERT_EQ(full.mesh.V.rows(), session_->head().mesh.V.rows());
-  EXPECT_LT((full.mesh.V - session_->head().mesh.V).cwiseAbs().maxCoeff(), 0.01);
+  EXPECT_EQ(full.silhouettes.views.size(), 2u);
+  PhotoHead fitted = session_->head();
+  pipeline_->FitSilhouettes(&fitted);
+  ASSERT_EQ(full.mesh.V.rows(), fitted.mesh.V.rows());
+  EXPECT_GT((full.mesh.V - session_->head().mesh.V).cwiseAbs().maxCoeff(), 0.1);  // the fit
+  EXPECT_LT((full.mesh.V - fitted.mesh.V).cwiseAbs().maxCoeff(), 0.01);
 }
 
 TEST_F(Editor, AReliefMovesTheVerticesInsideItsRegionAlongTheirNormalsByTheDrawnHeight) {

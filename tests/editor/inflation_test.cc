@@ -22,24 +22,6 @@ Camera FrontCamera() {
   return c;
 }
 
-// A flat grid in z = 0 facing the camera, `h` mm either way, one vertex a millimetre.
-Mesh FlatGrid(int h) {
-  Mesh m;
-  const int n = 2 * h + 1;
-  m.V.resize(n * n, 3);
-  for (int y = 0; y < n; ++y)
-    for (int x = 0; x < n; ++x) m.V.row(y * n + x) << x - h, y - h, 0;
-  m.F.resize(2 * (n - 1) * (n - 1), 3);
-  int f = 0;
-  for (int y = 0; y + 1 < n; ++y)
-    for (int x = 0; x + 1 < n; ++x) {
-      const int a = y * n + x;
-      m.F.row(f++) << a, a + 1, a + n + 1;
-      m.F.row(f++) << a, a + n + 1, a + n;
-    }
-  return m;
-}
-
 // The ellipse x^2/a^2 + y^2/b^2 = 1 about the model's origin, in the camera's pixels.
 std::vector<Eigen::Vector2d> Ellipse(double a, double b, const Camera& cam) {
   std::vector<Eigen::Vector2d> p;
@@ -105,7 +87,7 @@ TEST(Inflation, AnEllipseOverAPlaneIsTheHalfEllipsoidOfTheRoundCrossSection) {
   const double a = 80, b = 50;
   InflationShape shape;
   shape.silhouette = Ellipse(a, b, FrontCamera());
-  const Inflated r = Inflate(FlatGrid(100), shape);
+  const Inflated r = Inflate(testing::MakeFlatGrid(100), shape);
   // The seed's vertical chords with the round profile: z = sqrt(b^2 (1 - x^2/a^2) - y^2), a
   // half ellipsoid of semi-axes a, b, b.
   const double volume = 2.0 / 3 * M_PI * a * b * b;
@@ -147,7 +129,7 @@ TEST(Inflation, ADrawnProfileCurveGivesItsCrossSection) {
   ASSERT_TRUE(ProfileFromSketch(sketch, InflationOptions(), &shape.profile).ok());
   ASSERT_TRUE(CheckProfile(shape.profile, InflationOptions()).ok());
   for (double s : {0.0, 0.3, 0.55, 0.9}) EXPECT_NEAR(shape.profile.At(s), 1 - s * s, 0.005) << s;
-  const Inflated r = Inflate(FlatGrid(100), shape);
+  const Inflated r = Inflate(testing::MakeFlatGrid(100), shape);
   // Each vertical chord (half length c) is c (1 - (y / c)^2) high: the volume is
   // (4/3) a b^2 times the profile's integral over [-1, 1], 4/3.
   const double volume = 16.0 / 9 * a * b * b;
@@ -165,7 +147,7 @@ TEST(Inflation, ADrawnProfileCurveGivesItsCrossSection) {
   left.region = {{100, 100}, {170, 100}, {170, 300}, {100, 300}};  // x from -100 to -30 mm
   left.profile.points = {{0, 2}, {0.9, 2}, {1, 0}};
   shape.local.push_back(left);
-  const Inflated l = Inflate(FlatGrid(100), shape);
+  const Inflated l = Inflate(testing::MakeFlatGrid(100), shape);
   for (int v = 0; v < l.mesh.V.rows(); ++v) {
     const double x = l.mesh.V(v, 0), y = l.mesh.V(v, 1);
     const double c = b * std::sqrt(std::max(0.0, 1 - x * x / (a * a)));
@@ -217,7 +199,7 @@ TEST(Inflation, OverASphereTheOutlineFollowsTheSilhouetteOutAndIn) {
 TEST(Inflation, HeldVerticesStayAndTheMoveFadesNearThem) {
   InflationShape shape;
   shape.silhouette = Ellipse(80, 50, FrontCamera());
-  const Mesh grid = FlatGrid(100);
+  const Mesh grid = testing::MakeFlatGrid(100);
   const int centre = 100 * 201 + 100;  // (0, 0)
   ASSERT_EQ(grid.V.row(centre), Eigen::RowVector3d(0, 0, 0));
   const Inflated r = Inflate(grid, shape, {centre});

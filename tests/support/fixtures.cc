@@ -67,6 +67,23 @@ Mesh MakeUvSphere(double radius, int rings, int segments, const Eigen::Vector3d&
   return m;
 }
 
+Mesh MakeFlatGrid(int h) {
+  Mesh m;
+  const int n = 2 * h + 1;
+  m.V.resize(n * n, 3);
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) m.V.row(y * n + x) << x - h, y - h, 0;
+  m.F.resize(2 * (n - 1) * (n - 1), 3);
+  int f = 0;
+  for (int y = 0; y + 1 < n; ++y)
+    for (int x = 0; x + 1 < n; ++x) {
+      const int a = y * n + x;
+      m.F.row(f++) << a, a + 1, a + n + 1;
+      m.F.row(f++) << a, a + n + 1, a + n;
+    }
+  return m;
+}
+
 Mesh MakeBox(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   Mesh m;
   m.V.resize(8, 3);

@@ -20,6 +20,10 @@ Mesh MakeBox(const Eigen::Vector3d& min, const Eigen::Vector3d& max);
 /// A square in the z = `z` plane from (-h,-h) to (h,h) facing +z, UVs 0..1 across it.
 Mesh MakeQuad(double h, double z = 0.0);
 
+/// A flat grid in z = 0 facing +z, `h` mm either way, one vertex a millimetre (two triangles a
+/// cell).
+Mesh MakeFlatGrid(int h);
+
 /// A checkerboard RGB image with `cells` cells across, alternating `a` and `b`, and a red
 /// top-left cell so that flips show.
 Image MakeChecker(int width, int height, int cells, const Eigen::Vector3f& a = {0.9f, 0.9f, 0.9f},
