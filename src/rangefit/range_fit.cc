@@ -258,6 +258,10 @@ Status ScanFitter::Run(const Mesh& scan_in, ScanHead* out) const {
   t = std::chrono::steady_clock::now();
   UseUnlitViews(&viewed.views, &h.photos);
   h.seconds["views"] += Since(t);
+  // The head lies on the scan's own surface as these frames see it: the views are read through
+  // the frames as they are (no detectors' offset to take back, pipeline/pixel_frame.h).
+  h.front_pixels = h.photos.front_frame;
+  h.side_pixels = h.photos.side_frame;
   if (!(s = pipeline_->Texture(&h)).ok()) return s;
   h.warnings = h.photos.warnings;
   for (const auto& w : h.points3d.warnings) h.warnings.push_back(w);
