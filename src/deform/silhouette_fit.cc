@@ -197,37 +197,35 @@ Eigen::Matrix<double, 2, 3> Jacobian(const SilhouetteView& view, const Eigen::Ve
 // The view with its projection shifted by the translation that best lays the head's outline on
 // the photo's: the frames place the head by its calibrated feature points, whose common offset
 // from the photo's pixels (a few pixels) is not the head's shape. Least squares over the outline
-// pixels within `reach` of the photo's outline, along the photo's distance gradient; 8 rounds.
+// pixels within `reach` of the photo's outline, along the photo's distance gradient; up to 8
+// rounds. The head is rasterized once: a shifted projection's outline is the outline shifted.
 SilhouetteView Aligned(const Mesh& mesh, const std::vector<char>& outer,
                        const std::vector<std::pair<int, int>>& cut, const Eigen::MatrixXd& V,
                        const SilhouetteView& view, const cv::Mat1f& photo, double reach,
                        Eigen::Vector2d* offset) {
+  std::vector<Eigen::Vector2d> outline;
+  ForOutlinePixels(Project(mesh, outer, cut, V, view, 1), view,
+                   [&](int x, int y) { outline.emplace_back(x + 0.5, y + 0.5); });
   Eigen::Vector2d o = Eigen::Vector2d::Zero();
-  SilhouetteView shifted = view;
-  auto shift = [&](const Eigen::Vector2d& by) {
-    const auto project = view.project;
-    shifted.project = [project, by](const Eigen::Vector3d& X) { return (project(X) + by).eval(); };
-  };
   for (int round = 0; round < 8; ++round) {
-    shift(o);
-    const Projection p = Project(mesh, outer, cut, V, shifted, 1);
     Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
     Eigen::Vector2d b = Eigen::Vector2d::Zero();
-    ForOutlinePixels(p, shifted, [&](int x, int y) {
-      const Eigen::Vector2d q(x + 0.5, y + 0.5);
-      const double d = Sample(photo, q);
-      Eigen::Vector2d g = Gradient(photo, q);
-      if (!(std::abs(d) < reach) || !(g.norm() > 0.3)) return;
+    for (const Eigen::Vector2d& q : outline) {
+      const double d = Sample(photo, q + o);
+      Eigen::Vector2d g = Gradient(photo, q + o);
+      if (!(std::abs(d) < reach) || !(g.norm() > 0.3)) continue;
       g.normalize();
       A += g * g.transpose();
       b -= d * g;
-    });
+    }
     if (!(A.determinant() > 1e-6 * A.trace() * A.trace())) break;
     const Eigen::Vector2d step = A.ldlt().solve(b);
     o += step;
     if (step.norm() < 0.05) break;
   }
-  shift(o);
+  SilhouetteView shifted = view;
+  const auto project = view.project;
+  shifted.project = [project, o](const Eigen::Vector3d& X) { return (project(X) + o).eval(); };
   *offset = o;
   return shifted;
 }
