@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <initializer_list>
 #include <nlohmann/json.hpp>
 
+#include "animation/mpa_rig.h"
 #include "editor/edit_session.h"
 #include "render/studio_photos.h"
 #include "support/fixtures.h"
@@ -101,6 +103,26 @@ class Editor : public ::testing::Test {
     const Status s = session_->PointerUp(stroke.back());
     EXPECT_TRUE(s.ok()) << s.message();
     return stroke;
+  }
+  /// The expression rig built on the session's head: its neutral face is the head, and the first
+  /// of `actions` the rig has, at its maximum, moves the head by more than a millimetre.
+  void ExpectAnExpressionMovesTheHead(std::initializer_list<const char*> actions) const {
+    const Eigen::MatrixXd& V = session_->head().mesh.V;
+    MpaRig rig;
+    ASSERT_TRUE(MpaRig::Create(*head_, session_->head().mesh, &rig).ok());
+    for (const char* name : actions) {
+      const int mpa = rig.FindMpa(name);
+      if (mpa < 0) continue;
+      Eigen::MatrixXd neutral = V, posed = V;
+      rig.Evaluate(Eigen::VectorXd::Zero(rig.num_mpas()), &neutral);
+      Eigen::VectorXd w = Eigen::VectorXd::Zero(rig.num_mpas());
+      w[mpa] = rig.max(mpa);
+      rig.Evaluate(w, &posed);
+      EXPECT_TRUE(neutral == V) << "the neutral face is the edited head";
+      EXPECT_GT((posed - neutral).rowwise().norm().maxCoeff(), 1.0) << name;
+      return;
+    }
+    ADD_FAILURE() << "no action found";
   }
   /// The radius of the cheek's region: a third of the distance between the cheeks' centres.
   double CheekRadius() const {

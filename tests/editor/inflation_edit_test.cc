@@ -263,21 +263,7 @@ TEST_F(InflationEditor, AnInflationHoldsPinsReplaysBitForBitAndTheExpressionsMov
   EXPECT_EQ(bad.code(), StatusCode::kInputError);
   EXPECT_NE(bad.message().find("bad.json: inflation 1"), std::string::npos) << bad.message();
   // The expression rig on the inflated head: an action moves its region of the edited surface.
-  MpaRig rig;
-  ASSERT_TRUE(MpaRig::Create(*head_, session_->head().mesh, &rig).ok());
-  for (const char* name : {"raise_l_o_eyebrow", "raise_b_midlip", "open_jaw"}) {
-    const int mpa = rig.FindMpa(name);
-    if (mpa < 0) continue;
-    Eigen::MatrixXd neutral = V, posed = V;
-    rig.Evaluate(Eigen::VectorXd::Zero(rig.num_mpas()), &neutral);
-    Eigen::VectorXd w = Eigen::VectorXd::Zero(rig.num_mpas());
-    w[mpa] = rig.max(mpa);
-    rig.Evaluate(w, &posed);
-    EXPECT_TRUE(neutral == V) << "the neutral face is the edited head";
-    EXPECT_GT((posed - neutral).rowwise().norm().maxCoeff(), 1.0) << name;
-    return;
-  }
-  ADD_FAILURE() << "no action found";
+  ExpectAnExpressionMovesTheHead({"raise_l_o_eyebrow", "raise_b_midlip", "open_jaw"});
 }
 
 // The real window: G, a hair silhouette drawn over the front photo, a save; the saved head is
